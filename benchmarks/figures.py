@@ -1,0 +1,61 @@
+"""Make the README's pictures: a rendered totems scene, and the quick suite's curves.
+
+    python benchmarks/figures.py [--out docs]
+
+The curves come from `colourgym bench --out`, the same code users run.
+"""
+
+from __future__ import annotations
+
+import argparse
+import shutil
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from colourgym.cli import main as colourgym
+
+
+def scene_picture(path: Path, seed: int = 5) -> None:
+    import cv2
+
+    from colourgym.render import PyrenderRenderer
+    from colourgym.scene import make_scenario
+
+    scenario = make_scenario("totems")
+    rng = np.random.default_rng(seed)
+    tiles = []
+    with PyrenderRenderer() as renderer:
+        for _ in range(3):
+            scene = scenario.sample(rng)
+            frame = renderer.render(scene, rng)
+            image = frame.image.copy()
+            # Outline each named cover in white, to show the masks.
+            for mask in frame.named_masks:
+                edge = mask & ~cv2.erode(mask.astype(np.uint8), np.ones((3, 3), np.uint8)).astype(
+                    bool
+                )
+                image[edge] = 255
+            c = scene.conditions
+            big = cv2.resize(frame.image, (320, 240), interpolation=cv2.INTER_NEAREST)
+            mbig = cv2.resize(image, (320, 240), interpolation=cv2.INTER_NEAREST)
+            label = f"{c['cct']:.0f} K, sun {c['sun_elevation_deg']:.0f} deg"
+            cv2.putText(big, label, (6, 16), cv2.FONT_HERSHEY_SIMPLEX, 0.45, (0, 0, 0), 1)
+            tiles.append(np.vstack([big, mbig]))
+    cv2.imwrite(str(path), np.hstack(tiles)[..., ::-1])
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--out", type=Path, default=Path("docs"))
+    args = parser.parse_args()
+    args.out.mkdir(parents=True, exist_ok=True)
+    scene_picture(args.out / "scene.png")
+    with tempfile.TemporaryDirectory() as tmp:
+        assert colourgym(["bench", "--out", tmp]) == 0
+        shutil.copy(Path(tmp) / "curves.png", args.out / "curves.png")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,89 @@
+"""Pools and held-out sets of objects, rendered and named, for one seeded run."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from colourgym.learners._features import mean_rgb
+from colourgym.oracle._person import SimulatedPerson
+from colourgym.render._pyrender import PyrenderRenderer
+from colourgym.scene._scenarios import Scenario
+from colourgym.utils._seeding import SeedStreams
+
+
+@dataclass(frozen=True, eq=False)
+class Dataset:
+    """Features of rendered objects with what a person says about them.
+
+    Attributes
+    ----------
+    X_pool
+        Features of the objects the learner may ask about, ``(n_pool, n_features)``.
+    answers_pool
+        What the person answers when asked about each pool object (with their slips).
+    X_test
+        Features of the held-out objects, ``(n_test, n_features)``.
+    y_test
+        The person's names for them without slips: the target of "naming as people do".
+    n_frames
+        Frames rendered to collect the objects.
+    """
+
+    X_pool: np.ndarray
+    answers_pool: np.ndarray
+    X_test: np.ndarray
+    y_test: np.ndarray
+    n_frames: int
+
+
+def collect(
+    scenario: Scenario,
+    renderer: PyrenderRenderer,
+    person: SimulatedPerson,
+    streams: SeedStreams,
+    n_objects: int,
+    *,
+    min_pixels: int = 20,
+    max_frames: int = 100_000,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
+    """Render scenes until ``n_objects`` objects show at least ``min_pixels`` named pixels.
+
+    Returns features (mean RGB of the named part), the person's answers (from the oracle
+    stream), their slip-free names, and the number of frames rendered.
+    """
+    feats, answers, truth = [], [], []
+    frames = 0
+    while len(truth) < n_objects:
+        if frames >= max_frames:
+            raise RuntimeError(
+                f"only {len(truth)} of {n_objects} objects were visible in {frames} frames"
+            )
+        scene = scenario.sample(streams.scene)
+        frame = renderer.render(scene, streams.render)
+        frames += 1
+        visible = np.flatnonzero(frame.visible_pixels() >= min_pixels)
+        if not len(visible):
+            continue
+        objects = [scene.objects[i] for i in visible]
+        feats.append(mean_rgb(frame.image, frame.named_masks[visible]))
+        truth.extend(person.true_names(scene, objects))
+        answers.extend(person.answer(scene, objects, streams.oracle))
+    X = np.vstack(feats)[:n_objects]
+    return X, np.array(answers[:n_objects]), np.array(truth[:n_objects]), frames
+
+
+def make_dataset(
+    scenario: Scenario,
+    renderer: PyrenderRenderer,
+    person: SimulatedPerson,
+    streams: SeedStreams,
+    *,
+    n_pool: int,
+    n_test: int,
+) -> Dataset:
+    """Draw the pool, then the held-out set, from the run's streams."""
+    X_pool, answers, _, f1 = collect(scenario, renderer, person, streams, n_pool)
+    X_test, _, y_test, f2 = collect(scenario, renderer, person, streams, n_test)
+    return Dataset(X_pool, answers, X_test, y_test, f1 + f2)

@@ -1,0 +1,109 @@
+"""Run a suite: for each seed, one dataset shared by every learner x strategy."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass
+
+import numpy as np
+from sklearn.base import clone
+
+from colourgym.bench._dataset import Dataset, make_dataset
+from colourgym.bench._suites import Suite
+from colourgym.learners._registry import make_learner
+from colourgym.oracle._registry import make_oracle
+from colourgym.render._pyrender import PyrenderRenderer
+from colourgym.scene._scenarios import make_scenario
+from colourgym.strategies._base import labelled_mask
+from colourgym.strategies._strategies import make_strategy
+from colourgym.utils._seeding import spawn_streams
+
+#: Columns of a results table, one row per run x answer.
+COLUMNS = (
+    "suite", "scenario", "oracle", "learner", "strategy", "seed", "n_answers", "accuracy",
+    "balanced_accuracy",
+)  # fmt: skip
+
+
+@dataclass(frozen=True)
+class RunKey:
+    """Identifies one run of a suite."""
+
+    learner: str
+    strategy: str
+    seed: int
+
+
+def run_curve(
+    dataset: Dataset, learner_name: str, strategy_name: str, seed: int, budget: int
+) -> list[tuple[int, float, float]]:
+    """One active-learning run: ask, refit, score on the held-out set, ``budget`` times.
+
+    Every learner x strategy of a seed starts from the same streams, so runs are paired: the
+    first query (made before any answer) is the same random pick for every strategy.
+
+    Returns
+    -------
+    list of (n_answers, accuracy, balanced_accuracy)
+    """
+    streams = spawn_streams(seed)
+    learner = make_learner(learner_name)
+    if "random_state" in learner.get_params():
+        learner.set_params(random_state=streams.int_seed("learner"))
+    strategy = make_strategy(strategy_name, random_state=streams.strategy)
+    X = dataset.X_pool
+    y = np.full(len(X), np.nan, dtype=object)
+    y_test = dataset.y_test
+    classes = np.unique(y_test)
+    curve = []
+    for n in range(1, budget + 1):
+        (idx,) = strategy.query(X, y, learner)
+        y[idx] = dataset.answers_pool[idx]
+        lab = labelled_mask(y)
+        model = clone(learner).fit(X[lab], y[lab].astype(str))
+        pred = model.predict(dataset.X_test)
+        correct = pred == y_test
+        recall = [correct[y_test == c].mean() for c in classes]
+        curve.append((n, float(correct.mean()), float(np.mean(recall))))
+    return curve
+
+
+def iter_suite(
+    suite: Suite,
+    base_seed: int = 0,
+    *,
+    on_run: Callable[[RunKey], None] | None = None,
+) -> Iterator[dict]:
+    """Yield result rows of every run of ``suite`` (one row per answer), in a fixed order."""
+    scenario = make_scenario(suite.scenario)
+    person = make_oracle(suite.oracle)
+    renderer = PyrenderRenderer(scenario.config.width, scenario.config.height)
+    try:
+        for i in range(suite.n_seeds):
+            seed = base_seed + i
+            dataset = make_dataset(
+                scenario, renderer, person, spawn_streams(seed),
+                n_pool=suite.n_pool, n_test=suite.n_test,
+            )  # fmt: skip
+            for learner in suite.learners:
+                for strategy in suite.strategies:
+                    curve = run_curve(dataset, learner, strategy, seed, suite.budget)
+                    for n, acc, bal in curve:
+                        yield {
+                            "suite": suite.name, "scenario": suite.scenario,
+                            "oracle": suite.oracle, "learner": learner, "strategy": strategy,
+                            "seed": seed, "n_answers": n, "accuracy": acc,
+                            "balanced_accuracy": bal,
+                        }  # fmt: skip
+                    if on_run is not None:
+                        on_run(RunKey(learner, strategy, seed))
+    finally:
+        renderer.close()
+
+
+def run_suite(suite: Suite, base_seed: int = 0, *, on_run=None) -> tuple[list[dict], float]:
+    """All rows of ``suite`` and the wall time it took, seconds."""
+    start = time.perf_counter()
+    rows = list(iter_suite(suite, base_seed, on_run=on_run))
+    return rows, time.perf_counter() - start

@@ -1,0 +1,101 @@
+"""Benchmark suites: named grids of scenario x learner x strategy x seeds."""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+from typing import Any
+
+from colourgym.learners._registry import LEARNERS
+from colourgym.oracle._registry import ORACLES
+from colourgym.scene._scenarios import SCENARIOS
+from colourgym.strategies._strategies import STRATEGIES
+from colourgym.utils._errors import ColourGymError
+from colourgym.utils._registry import Registry
+
+
+@dataclass(frozen=True)
+class Suite:
+    """A grid of runs.
+
+    Attributes
+    ----------
+    name
+        Registry name.
+    scenario
+        Scenario of every run.
+    learners, strategies
+        Names crossed with each other and with the seeds.
+    n_seeds
+        Runs per learner x strategy; seed ``i`` of a suite run is ``base_seed + i``.
+    budget
+        Answers per run.
+    n_pool, n_test
+        Objects the learner may ask about, and held-out objects it is scored on.
+    oracle
+        Who answers.
+    checkpoints
+        Answer counts reported in the summary table.
+    target
+        Accuracy whose answers-to-reach is reported.
+    """
+
+    name: str
+    scenario: str = "totems"
+    learners: tuple[str, ...] = ("paper-knn", "spheres")
+    strategies: tuple[str, ...] = ("random", "margin")
+    n_seeds: int = 5
+    budget: int = 40
+    n_pool: int = 150
+    n_test: int = 200
+    oracle: str = "person"
+    checkpoints: tuple[int, ...] = (5, 10, 20, 40)
+    target: float = 0.9
+
+    def __post_init__(self) -> None:
+        SCENARIOS.check_name(self.scenario)
+        ORACLES.check_name(self.oracle)
+        for name in self.learners:
+            LEARNERS.check_name(name)
+        for name in self.strategies:
+            STRATEGIES.check_name(name)
+        if self.n_seeds < 1:
+            raise ColourGymError(f"n_seeds must be >= 1, got {self.n_seeds}")
+        if not (1 <= self.budget <= self.n_pool):
+            raise ColourGymError(
+                f"budget must be within 1..n_pool ({self.n_pool}), got {self.budget}"
+            )
+        if self.n_test < 1:
+            raise ColourGymError(f"n_test must be >= 1, got {self.n_test}")
+        if not (0.0 < self.target <= 1.0):
+            raise ColourGymError(f"target must be within (0, 1], got {self.target}")
+
+    def to_dict(self) -> dict[str, Any]:
+        """The suite as plain data, for result files."""
+        return dataclasses.asdict(self)
+
+
+SUITES: Registry[Suite] = Registry("suite")
+SUITES.add(
+    "quick",
+    lambda: Suite("quick"),
+    doc="Two learners x random and margin x 5 seeds on totems, 40 answers: about a minute.",
+)
+
+
+def make_suite(name: str, **overrides: Any) -> Suite:
+    """A registered suite, with fields replaced by ``overrides`` (e.g. ``n_seeds=3``)."""
+    suite = SUITES.make(name)
+    fields = {f.name for f in dataclasses.fields(Suite)} - {"name"}
+    unknown = sorted(set(overrides) - fields)
+    if unknown:
+        raise ColourGymError(
+            f"unknown suite field(s) {', '.join(unknown)}; "
+            f"valid fields: {', '.join(sorted(fields))}"
+        )
+    return dataclasses.replace(suite, **overrides) if overrides else suite
+
+
+def list_suites() -> list[str]:
+    """Names of the registered suites."""
+    return SUITES.names()

@@ -1,0 +1,196 @@
+"""The ``colourgym`` command."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+from colourgym._version import __version__
+from colourgym.utils._errors import ColourGymError, MissingExtraError
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with one-line errors: ``colourgym: error: <what was wrong>``."""
+
+    def error(self, message: str):  # noqa: D102
+        raise ColourGymError(message)
+
+
+def _names(text: str) -> tuple[str, ...]:
+    names = tuple(n.strip() for n in text.split(",") if n.strip())
+    if not names:
+        raise argparse.ArgumentTypeError("expected a comma-separated list of names")
+    return names
+
+
+def _non_negative_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a non-negative integer, got {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"expected a non-negative integer, got {text!r}")
+    return value
+
+
+def _positive_int(text: str) -> int:
+    value = _non_negative_int(text)
+    if value == 0:
+        raise argparse.ArgumentTypeError("expected a positive integer, got 0")
+    return value
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of ``colourgym``."""
+    parser = _Parser(
+        prog="colourgym",
+        description="Robots learn colour names from (simulated) people; measure how many "
+        "answers they need.",
+    )
+    parser.add_argument("--version", action="version", version=f"colourgym {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+
+    bench = sub.add_parser("bench", help="run a benchmark suite (default: quick)")
+    bench.add_argument("--suite", default="quick", help="suite name (see `colourgym list`)")
+    bench.add_argument("--seed", type=_non_negative_int, default=0, help="base seed (default 0)")
+    bench.add_argument("--out", type=Path, help="write curves.csv, curves.png, summary.json here")
+    bench.add_argument("--json", action="store_true", help="print the summary as JSON on stdout")
+    bench.add_argument("--learners", type=_names, help="comma-separated learners to run")
+    bench.add_argument("--strategies", type=_names, help="comma-separated strategies to run")
+    bench.add_argument("--seeds", type=_positive_int, help="number of seeds per combination")
+    bench.add_argument("--budget", type=_positive_int, help="answers per run")
+
+    info = sub.add_parser("info", help="version and the headless GL backend found")
+    info.add_argument("--json", action="store_true", help="print as JSON")
+    info.add_argument(
+        "--require-gl", action="store_true", help="exit with status 1 if no GL backend works"
+    )
+
+    sub.add_parser("list", help="the names of scenarios, learners, strategies, oracles, suites")
+    return parser
+
+
+def _bench(args) -> int:
+    from colourgym.bench import (
+        format_table,
+        make_suite,
+        manifest,
+        run_suite,
+        summarise,
+        write_results,
+    )
+
+    overrides = {}
+    if args.learners:
+        overrides["learners"] = args.learners
+    if args.strategies:
+        overrides["strategies"] = args.strategies
+    if args.seeds:
+        overrides["n_seeds"] = args.seeds
+    if args.budget:
+        overrides["budget"] = args.budget
+        overrides["checkpoints"] = tuple(c for c in (5, 10, 20, 40) if c <= args.budget) or (
+            args.budget,
+        )
+    suite = make_suite(args.suite, **overrides)
+    n_runs = suite.n_seeds * len(suite.learners) * len(suite.strategies)
+    bar = None
+    if sys.stdout.isatty():
+        from tqdm import tqdm
+
+        bar = tqdm(total=n_runs, desc=f"{suite.name} suite", unit="run", file=sys.stderr)
+    rows, wall = run_suite(suite, args.seed, on_run=(lambda key: bar.update()) if bar else None)
+    if bar is not None:
+        bar.close()
+    summary = summarise(rows, suite)
+    meta = manifest(suite, args.seed, wall)
+    paths = write_results(args.out, rows, suite, summary, meta) if args.out else {}
+    if args.json:
+        payload = {"suite": suite.name, "base_seed": args.seed, "wall_time_s": round(wall, 3),
+                   "summary": summary, "files": {k: str(v) for k, v in paths.items()}}  # fmt: skip
+        print(json.dumps(payload, indent=2))
+    else:
+        print(
+            f"{suite.name} suite on {suite.scenario}: {len(suite.learners)} learners x "
+            f"{len(suite.strategies)} strategies x {suite.n_seeds} seeds (base seed {args.seed}), "
+            f"{suite.budget} answers each, {suite.n_test} held-out objects"
+        )
+        print(format_table(summary, suite))
+        print(f"wall time {wall:.1f} s")
+        for path in paths.values():
+            print(f"wrote {path}")
+    return 0
+
+
+def _info(args) -> int:
+    import platform as _platform
+
+    from colourgym.render._gl import probe_backends
+
+    probes = probe_backends()
+    found = next((name for name, p in probes.items() if p.get("ok")), None)
+    data = {
+        "colourgym": __version__,
+        "python": _platform.python_version(),
+        "gl_backend": found.upper().replace("OSMESA", "OSMesa") if found else "none",
+        "gl_renderer": probes[found]["renderer"] if found else None,
+        "gl_version": probes[found]["version"] if found else None,
+        "probes": probes,
+    }
+    if args.json:
+        print(json.dumps(data, indent=2))
+    else:
+        print(f"colourgym {data['colourgym']} (Python {data['python']})")
+        print(f"GL backend: {data['gl_backend']}")
+        if found:
+            print(f"GL renderer: {data['gl_renderer']} ({data['gl_version']})")
+        for name, p in probes.items():
+            state = p["renderer"] if p.get("ok") else f"unavailable: {p.get('error')}"
+            print(f"  {name}: {state}")
+    if args.require_gl and not found:
+        print("colourgym: error: no headless GL backend works (tried EGL and OSMesa)",
+              file=sys.stderr)  # fmt: skip
+        return 1
+    return 0
+
+
+def _list(args) -> int:
+    from colourgym.bench._suites import SUITES
+    from colourgym.learners._registry import LEARNERS
+    from colourgym.names._vocabulary import VOCABULARIES
+    from colourgym.oracle._registry import ORACLES
+    from colourgym.scene._scenarios import SCENARIOS
+    from colourgym.strategies._strategies import STRATEGIES
+
+    for reg in (SCENARIOS, LEARNERS, STRATEGIES, ORACLES, VOCABULARIES, SUITES):
+        print(f"{reg.kind_plural}:")
+        for name, doc in reg.describe().items():
+            print(f"  {name:12s} {doc}")
+    return 0
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run ``colourgym``; returns the exit status (2 for bad input, 1 for a failure)."""
+    parser = build_parser()
+    try:
+        args = parser.parse_args(argv)
+        if args.command is None:
+            parser.print_help()
+            return 0
+        return {"bench": _bench, "info": _info, "list": _list}[args.command](args)
+    except ColourGymError as exc:
+        print(f"colourgym: error: {exc}", file=sys.stderr)
+        return 2
+    except MissingExtraError as exc:
+        print(f"colourgym: error: {exc}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        print("colourgym: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

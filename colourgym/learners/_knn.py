@@ -1,0 +1,130 @@
+"""The seed paper's learner: k nearest neighbours with K chosen on a random 3:1 split."""
+
+from __future__ import annotations
+
+import numpy as np
+from sklearn.base import BaseEstimator, ClassifierMixin
+from sklearn.neighbors import KNeighborsClassifier
+from sklearn.utils.multiclass import check_classification_targets
+from sklearn.utils.validation import check_is_fitted, check_random_state, validate_data
+
+
+def select_k(
+    X: np.ndarray,
+    y: np.ndarray,
+    *,
+    k_values=range(1, 11),
+    validation_fraction: float = 0.25,
+    random_state=None,
+) -> tuple[int, dict[int, float]]:
+    """Choose K as the seed paper does: score each K on one random train/validation split.
+
+    The data are split at random (not stratified) into training and validation sets in the
+    ratio 3:1; each K is fitted on the training part and scored on the validation part. K
+    larger than the training set is skipped. Ties go to the smallest K.
+
+    Returns
+    -------
+    best_k : int
+        The best-scoring K.
+    scores : dict
+        Validation accuracy of each K tried.
+    """
+    rng = check_random_state(random_state)
+    n = len(y)
+    n_val = max(1, int(round(n * validation_fraction)))
+    order = rng.permutation(n)
+    val, train = order[:n_val], order[n_val:]
+    scores: dict[int, float] = {}
+    for k in k_values:
+        if k > len(train):
+            break
+        model = KNeighborsClassifier(n_neighbors=k).fit(X[train], y[train])
+        scores[k] = float(np.mean(model.predict(X[val]) == y[val]))
+    best = max(scores, key=lambda k: (scores[k], -k))
+    return best, scores
+
+
+class PaperKNN(ClassifierMixin, BaseEstimator):
+    """k-NN in the input space with K picked by the seed paper's protocol.
+
+    At each fit, the labelled data are split 3:1 at random; K = 1..10 are scored on the
+    validation quarter; the best K is made odd (an even K becomes K + 1, as the paper used
+    K = 3 when K = 2 won), capped at the number of samples; and the final classifier is fitted
+    on all the data with Euclidean distance. With fewer than ``min_samples_for_selection``
+    samples there is nothing to validate on, and K = 1 is used.
+
+    Parameters
+    ----------
+    k_max
+        Largest K scored (the paper: 10).
+    validation_fraction
+        Share of the data held out for choosing K (the paper: 1/4, a 3:1 split).
+    make_odd
+        Round an even best K up to the next odd number.
+    min_samples_for_selection
+        Fewest samples at which K is selected rather than set to 1.
+    random_state
+        Seed of the split.
+
+    Attributes
+    ----------
+    k_ : int
+        The K of the fitted classifier.
+    k_scores_ : dict
+        Validation accuracy of each K tried at the last fit (empty if none were).
+    classes_ : ndarray
+        Class labels.
+    """
+
+    def __init__(
+        self,
+        *,
+        k_max: int = 10,
+        validation_fraction: float = 0.25,
+        make_odd: bool = True,
+        min_samples_for_selection: int = 4,
+        random_state=None,
+    ) -> None:
+        self.k_max = k_max
+        self.validation_fraction = validation_fraction
+        self.make_odd = make_odd
+        self.min_samples_for_selection = min_samples_for_selection
+        self.random_state = random_state
+
+    def fit(self, X, y):
+        """Choose K on a random 3:1 split of ``(X, y)``, then fit on all of it."""
+        X, y = validate_data(self, X, y)
+        check_classification_targets(y)
+        if not (isinstance(self.k_max, int | np.integer) and self.k_max >= 1):
+            raise ValueError(f"k_max must be an int >= 1, got {self.k_max!r}")
+        if not (0.0 < self.validation_fraction < 1.0):
+            raise ValueError(
+                f"validation_fraction must be within (0, 1), got {self.validation_fraction!r}"
+            )
+        n = len(y)
+        if n >= max(2, self.min_samples_for_selection):
+            best, scores = select_k(
+                X, y, k_values=range(1, self.k_max + 1),
+                validation_fraction=self.validation_fraction, random_state=self.random_state,
+            )  # fmt: skip
+        else:
+            best, scores = 1, {}
+        k = best + 1 if (self.make_odd and best % 2 == 0) else best
+        self.k_ = int(min(k, n))
+        self.k_scores_ = scores
+        self.knn_ = KNeighborsClassifier(n_neighbors=self.k_).fit(X, y)
+        self.classes_ = self.knn_.classes_
+        return self
+
+    def predict_proba(self, X):
+        """Share of the K neighbours in each class, shape ``(n, n_classes)``."""
+        check_is_fitted(self)
+        X = validate_data(self, X, reset=False)
+        return self.knn_.predict_proba(X)
+
+    def predict(self, X):
+        """The majority class of the K neighbours."""
+        check_is_fitted(self)
+        X = validate_data(self, X, reset=False)
+        return self.knn_.predict(X)

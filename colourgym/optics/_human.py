@@ -1,0 +1,84 @@
+"""Light to percept: what a person sees of a surface, with colour constancy."""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+import numpy as np
+
+from colourgym.scene._spectral import illuminant_d65, observer_cmfs
+from colourgym.utils._errors import ColourGymError, require
+
+#: Chromatic adaptation transforms accepted by :func:`adapted_lab`.
+ADAPTATION_TRANSFORMS = ("CAT02", "CAT16", "Bradford", "Von Kries")
+
+
+def surface_xyz(reflectance: np.ndarray, spd: np.ndarray) -> np.ndarray:
+    """CIE XYZ (1931 2 degree) of surfaces under a light, scaled so a perfect white has Y = 1."""
+    cmfs = observer_cmfs()
+    return (np.asarray(reflectance) * spd) @ cmfs / float(spd @ cmfs[:, 1])
+
+
+@lru_cache(maxsize=8)
+def _cat_matrix(transform: str) -> np.ndarray:
+    colour = require("colour", "colour-science")
+    return np.asarray(colour.CHROMATIC_ADAPTATION_TRANSFORMS[transform])
+
+
+def adapt(
+    xyz: np.ndarray,
+    white: np.ndarray,
+    white_reference: np.ndarray,
+    *,
+    degree: float = 1.0,
+    transform: str = "CAT02",
+) -> np.ndarray:
+    """Von Kries adaptation in a cone space with a degree of adaptation ``degree``.
+
+    With ``degree = 1`` this is ``colour.adaptation.chromatic_adaptation_VonKries``; lower
+    degrees blend the cone gains towards 1 as CIECAM02 does, for incomplete constancy.
+
+    Parameters
+    ----------
+    xyz
+        Colours to adapt, shape ``(..., 3)``.
+    white, white_reference
+        XYZ of the adapting (test) and reference whites, same luminance.
+    degree
+        Degree of adaptation in [0, 1].
+    transform
+        One of :data:`ADAPTATION_TRANSFORMS`.
+    """
+    if transform not in ADAPTATION_TRANSFORMS:
+        raise ColourGymError(
+            f"unknown adaptation transform {transform!r}; valid: {', '.join(ADAPTATION_TRANSFORMS)}"
+        )
+    if not (0.0 <= degree <= 1.0):
+        raise ColourGymError(f"degree of adaptation must be within [0, 1], got {degree}")
+    m = _cat_matrix(transform)
+    lms_w = m @ np.asarray(white, dtype=float)
+    lms_wr = m @ np.asarray(white_reference, dtype=float)
+    gain = degree * lms_wr / lms_w + (1.0 - degree)
+    matrix = np.linalg.inv(m) @ np.diag(gain) @ m
+    return np.asarray(xyz) @ matrix.T
+
+
+def adapted_lab(
+    reflectance: np.ndarray,
+    spd: np.ndarray,
+    *,
+    degree: float = 1.0,
+    transform: str = "CAT02",
+) -> np.ndarray:
+    """CIELAB (D65 reference) of surfaces as a person adapted to the light ``spd`` sees them.
+
+    The surface's XYZ under ``spd`` is adapted from the light's white to D65's white; with full
+    adaptation a surface looks nearly as it would in daylight: colour constancy.
+    """
+    colour = require("colour", "colour-science")
+    xyz = surface_xyz(reflectance, spd)
+    white = surface_xyz(np.ones_like(spd), spd)
+    d65 = illuminant_d65()
+    white_d65 = surface_xyz(np.ones_like(d65), d65)
+    adapted = adapt(xyz, white, white_d65, degree=degree, transform=transform)
+    return colour.XYZ_to_Lab(adapted, colour.XYZ_to_xy(white_d65))

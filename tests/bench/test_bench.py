@@ -1,0 +1,90 @@
+import math
+
+import numpy as np
+import pytest
+
+from colourgym.bench import (
+    accuracy_at,
+    answers_to_reach,
+    format_table,
+    make_suite,
+    rows_to_csv,
+    run_suite,
+    summarise,
+    write_results,
+)
+from colourgym.utils import ColourGymError
+
+
+@pytest.fixture(scope="module")
+def small():
+    return make_suite("quick", n_seeds=2, budget=12, n_pool=40, n_test=40, checkpoints=(5, 10))
+
+
+@pytest.fixture(scope="module")
+def rows(small):
+    return run_suite(small, base_seed=7)[0]
+
+
+def test_rows_cover_the_grid(small, rows):
+    keys = {(r["learner"], r["strategy"], r["seed"]) for r in rows}
+    assert len(keys) == 2 * 2 * 2 and {r["seed"] for r in rows} == {7, 8}
+    assert len(rows) == len(keys) * small.budget
+    assert all(0.0 <= r["accuracy"] <= 1.0 for r in rows)
+
+
+def test_same_seed_same_csv_bytes(small, rows):
+    again = run_suite(small, base_seed=7)[0]
+    assert rows_to_csv(rows).encode() == rows_to_csv(again).encode()
+    other = run_suite(small, base_seed=8)[0]
+    assert rows_to_csv(other) != rows_to_csv(rows)
+
+
+def test_learning_curves_rise(rows):
+    first = np.mean([r["accuracy"] for r in rows if r["n_answers"] == 1])
+    last = np.mean([r["accuracy"] for r in rows if r["n_answers"] == 12])
+    assert last > first + 0.2
+
+
+def test_strategies_share_the_cold_start(rows):
+    firsts = {}
+    for r in rows:
+        if r["n_answers"] == 1:
+            firsts.setdefault((r["learner"], r["seed"]), set()).add(r["accuracy"])
+    assert all(len(v) == 1 for v in firsts.values())
+
+
+def test_metrics_known_values():
+    n = np.array([1, 2, 3, 4])
+    acc = np.array([0.2, 0.95, 0.85, 0.97])
+    assert accuracy_at(n, acc, 3) == 0.85
+    assert math.isnan(accuracy_at(n, acc, 10))
+    assert answers_to_reach(n, acc, 0.9) == 2
+    assert math.isnan(answers_to_reach(n, acc, 0.99))
+
+
+def test_summary_and_table(small, rows):
+    summary = summarise(rows, small)
+    assert {(s["learner"], s["strategy"]) for s in summary} == {
+        (a, b) for a in small.learners for b in small.strategies
+    }
+    for s in summary:
+        assert 0 <= s["reached"] <= s["runs"] == 2
+    table = format_table(summary, small)
+    assert "acc@5" in table and "answers to 90%" in table and "paper-knn" in table
+
+
+def test_write_results(tmp_path, small, rows):
+    paths = write_results(tmp_path, rows, small, summarise(rows, small), {"x": 1})
+    assert paths["csv"].read_text().startswith("suite,scenario,oracle,learner")
+    assert paths["png"].read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.mark.parametrize(
+    "overrides, match",
+    [({"learners": ("knn",)}, "valid learners"), ({"budget": 0}, "budget"),
+     ({"colour": 1}, "valid fields"), ({"scenario": "pool"}, "valid scenarios")],
+)  # fmt: skip
+def test_bad_suites_fail_clearly(overrides, match):
+    with pytest.raises(ColourGymError, match=match):
+        make_suite("quick", **overrides)

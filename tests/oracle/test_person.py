@@ -1,0 +1,87 @@
+import dataclasses
+
+import numpy as np
+import pytest
+
+from colourgym.oracle import SimulatedPerson, list_oracles, make_oracle, soft_naming
+from colourgym.scene import daylight_spd, sample_totems
+from colourgym.scene._scene import Light
+from colourgym.scene._totems import TotemsConfig
+from colourgym.utils import ColourGymError
+
+
+def _scene_with(colour: str, cct: float, rng):
+    cfg = TotemsConfig(n_totems=(3, 3), colours=(colour,), paint_jitter=0.0, cct=(cct, cct))
+    return sample_totems(rng, cfg)
+
+
+@pytest.mark.parametrize("cct", [4000.0, 5500.0, 6500.0, 10000.0])
+@pytest.mark.parametrize(
+    "paint, name",
+    [("red", "red"), ("green", "green"), ("blue", "blue"), ("yellow", "yellow"), ("black", "grey")],
+)
+def test_noiseless_person_names_totem_covers_under_daylight(paint, name, cct, rng):
+    person = make_oracle("noiseless")
+    scene = _scene_with(paint, cct, rng)
+    assert person.true_names(scene) == [name] * 3
+
+
+def test_person_names_the_white_body_white_under_warm_light_only_with_constancy(rng):
+    scene = _scene_with("red", 4000.0, rng)
+    warm = tuple(
+        Light(light.kind, daylight_spd(2200.0), light.irradiance, light.direction)
+        for light in scene.lights
+    )
+    scene = dataclasses.replace(scene, lights=warm)
+    body = scene.objects[0].parts[0]
+    whites = [
+        dataclasses.replace(o, parts=(dataclasses.replace(body, named=True),))
+        for o in scene.objects
+    ]
+    constant = SimulatedPerson(lapse=0.0, adaptation_degree=1.0)
+    naive = SimulatedPerson(lapse=0.0, adaptation_degree=0.0)
+    assert constant.true_names(scene, whites) == ["white"] * 3
+    assert "white" not in naive.true_names(scene, whites)
+
+
+def test_lapses_happen_at_their_rate_and_are_seeded(rng):
+    scene = _scene_with("red", 6500.0, rng)
+    objects = list(scene.objects) * 400
+    person = SimulatedPerson(lapse=0.2)
+    a = person.answer(scene, objects, np.random.default_rng(1))
+    b = person.answer(scene, objects, np.random.default_rng(1))
+    assert a == b
+    wrong = np.mean([x != "red" for x in a])
+    # A lapse picks one of 9 names at random, so 8/9 of lapses are wrong: 0.178 expected.
+    assert 0.14 < wrong < 0.22
+    assert set(a) <= set(person.vocabulary.terms)
+
+
+def test_person_answers_in_its_vocabulary(rng):
+    scene = _scene_with("black", 6500.0, rng)
+    assert make_oracle("noiseless", vocabulary="basic11").true_names(scene) == ["black"] * 3
+
+
+def test_soft_naming_rows_sum_to_one_and_pick_the_near_term():
+    samples = np.array([[50.0, 60.0, 40.0], [50.0, -50.0, 40.0]])
+    labels = np.array([0, 1])
+    p = soft_naming(np.array([[52.0, 55.0, 38.0], [200.0, 0.0, 0.0]]), samples, labels, 2, k=2)
+    np.testing.assert_allclose(p.sum(axis=1), 1.0)
+    assert p[0, 0] > 0.99
+
+
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [({"lapse": 1.0}, "lapse"), ({"adaptation_degree": -1}, "adaptation"),
+     ({"transform": "nope"}, "valid"), ({"k": 0}, "k must")],
+)  # fmt: skip
+def test_person_refuses_bad_parameters(kwargs, match):
+    with pytest.raises(ColourGymError, match=match):
+        SimulatedPerson(**kwargs)
+
+
+def test_registry():
+    assert list_oracles() == ["noiseless", "person"]
+    with pytest.raises(ColourGymError, match="valid options"):
+        make_oracle("person", patience=3)
+    assert make_oracle("noiseless").lapse == 0.0

@@ -1,0 +1,72 @@
+import colour
+import numpy as np
+import pytest
+
+from colourgym.scene import (
+    WAVELENGTHS,
+    camera_sensitivities,
+    daylight_spd,
+    illuminant_d65,
+    observer_cmfs,
+    reflectance_from_srgb,
+)
+from colourgym.utils import ColourGymError
+
+
+def test_grid_is_380_to_780_in_5nm():
+    assert WAVELENGTHS[0] == 380 and WAVELENGTHS[-1] == 780 and len(WAVELENGTHS) == 81
+
+
+@pytest.mark.parametrize("srgb", [(1.0, 0.0, 0.0), (0.2, 0.5, 0.9), (0.5, 0.5, 0.5)])
+def test_reflectance_matches_colour_science_mallett2019(srgb):
+    from colour.recovery import RGB_to_sd_Mallett2019
+
+    ours = reflectance_from_srgb(np.array(srgb))
+    linear = colour.cctf_decoding(np.array(srgb), function="sRGB")
+    ref = RGB_to_sd_Mallett2019(linear).values
+    np.testing.assert_allclose(ours, ref, atol=1e-12)
+
+
+def test_reflectance_round_trips_to_srgb_under_d65():
+    srgb = np.array([[0.8, 0.2, 0.1], [0.1, 0.6, 0.3], [0.9, 0.9, 0.9]])
+    refl = reflectance_from_srgb(srgb)
+    cmfs, d65 = observer_cmfs(), illuminant_d65()
+    xyz = (refl * d65) @ cmfs / (d65 @ cmfs[:, 1])
+    back = colour.XYZ_to_sRGB(xyz)
+    np.testing.assert_allclose(back, srgb, atol=0.01)
+
+
+def test_reflectance_is_batched_and_bounded():
+    out = reflectance_from_srgb(np.random.default_rng(0).random((4, 5, 3)))
+    assert out.shape == (4, 5, 81)
+    assert out.min() >= 0 and out.max() <= 1
+
+
+@pytest.mark.parametrize("bad", [np.array([1.2, 0, 0]), np.array([np.nan, 0, 0]), np.zeros(4)])
+def test_reflectance_refuses_bad_input(bad):
+    with pytest.raises(ColourGymError):
+        reflectance_from_srgb(bad)
+
+
+def test_daylight_6504_is_d65_shaped():
+    ours = daylight_spd(6504.0)
+    np.testing.assert_allclose(ours, illuminant_d65(), rtol=0.02, atol=0.01)
+
+
+def test_low_cct_is_redder():
+    warm, cool = daylight_spd(3000.0), daylight_spd(9000.0)
+    blue, red = WAVELENGTHS == 450, WAVELENGTHS == 650
+    assert warm[red] / warm[blue] > cool[red] / cool[blue]
+
+
+@pytest.mark.parametrize("cct", [500, 30000, float("nan")])
+def test_daylight_refuses_out_of_range(cct):
+    with pytest.raises(ColourGymError, match="1000-25000"):
+        daylight_spd(cct)
+
+
+def test_camera_sensitivities_and_unknown_camera():
+    s = camera_sensitivities()
+    assert s.shape == (81, 3) and s[:, 1].max() == pytest.approx(1.0)
+    with pytest.raises(ColourGymError, match="Nikon 5100"):
+        camera_sensitivities("Brownie")
