@@ -114,8 +114,9 @@ def _bench(args) -> int:
         print(json.dumps(payload, indent=2))
     else:
         print(
-            f"{suite.name} suite on {suite.scenario}: {len(suite.learners)} learners x "
-            f"{len(suite.strategies)} strategies x {suite.n_seeds} seeds (base seed {args.seed}), "
+            f"{suite.name} suite on {suite.scenario}: {_count(suite.learners, 'learner')} x "
+            f"{_count(suite.strategies, 'strateg')} x {_count(range(suite.n_seeds), 'seed')} "
+            f"(base seed {args.seed}), "
             f"{suite.budget} answers each, {suite.n_test} held-out objects"
         )
         print(format_table(summary, suite))
@@ -123,6 +124,13 @@ def _bench(args) -> int:
         for path in paths.values():
             print(f"wrote {path}")
     return 0
+
+
+def _count(items, stem: str) -> str:
+    n = len(items)
+    if stem.endswith("g"):
+        return f"{n} {stem}{'y' if n == 1 else 'ies'}"
+    return f"{n} {stem}{'' if n == 1 else 's'}"
 
 
 def _info(args) -> int:
