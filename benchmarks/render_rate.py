@@ -50,7 +50,7 @@ def main() -> None:
     import pyrender
 
     def baseline(scene):
-        prs, _, _ = renderer._build(scene)
+        prs = renderer._build(scene)[0]
         renderer._renderer.render(prs, flags=pyrender.RenderFlags.SHADOWS_DIRECTIONAL)
 
     noise = np.random.default_rng(1)

@@ -69,6 +69,21 @@ def build_parser() -> argparse.ArgumentParser:
         "--require-gl", action="store_true", help="exit with status 1 if no GL backend works"
     )
 
+    render = sub.add_parser(
+        "render", help="render a scenario: PNG image, masks and a ground-truth JSON"
+    )
+    render.add_argument("scenario", help="scenario name (see `colourgym list`)")
+    render.add_argument("--seed", type=_non_negative_int, default=0, help="scene seed (default 0)")
+    render.add_argument("--regime", help="lighting regime (default: the scenario's default)")
+    render.add_argument("--out", type=Path, default=Path("render"), help="output folder")
+    render.add_argument(
+        "--grid", action="store_true", help="a contact sheet of the scenario across all regimes"
+    )
+    render.add_argument("--rows", type=_positive_int, default=3, help="scenes per regime in --grid")
+    render.add_argument("--width", type=_positive_int, help="image width, pixels")
+    render.add_argument("--height", type=_positive_int, help="image height, pixels")
+    render.add_argument("--spectra", action="store_true", help="put spectra in the JSON too")
+
     sub.add_parser("list", help="the names of scenarios, learners, strategies, oracles, suites")
     return parser
 
@@ -133,6 +148,55 @@ def _count(items, stem: str) -> str:
     return f"{n} {stem}{'' if n == 1 else 's'}"
 
 
+def _render(args) -> int:
+    import numpy as np
+
+    from colourgym.render import PyrenderRenderer, contact_sheet, write_frame, write_png
+    from colourgym.scene import make_scenario, scene_to_dict
+    from colourgym.scene._scenarios import SCENARIOS, scenario_regimes
+    from colourgym.utils import spawn_streams
+
+    SCENARIOS.check_name(args.scenario)
+    size = {k: v for k, v in (("width", args.width), ("height", args.height)) if v}
+    if args.regime is not None:
+        valid = scenario_regimes(args.scenario)
+        if args.regime not in valid:
+            raise ColourGymError(
+                f"unknown regime {args.regime!r} for {args.scenario}; valid regimes: "
+                + ", ".join(valid)
+            )
+        size["regime"] = args.regime
+    scenario = make_scenario(args.scenario, **size)
+    with PyrenderRenderer(scenario.config.width, scenario.config.height) as renderer:
+        if args.grid:
+            regimes = scenario_regimes(args.scenario)
+            rows = []
+            for r in range(args.rows):
+                row = []
+                for regime in regimes:
+                    streams = spawn_streams(args.seed + r)
+                    sc = make_scenario(args.scenario, **{**size, "regime": regime})
+                    row.append(renderer.render(sc.sample(streams.scene), streams.render).image)
+                rows.append(row)
+            labels = [f"seed {args.seed + r}" for r in range(args.rows)]
+            args.out.mkdir(parents=True, exist_ok=True)
+            path = args.out / f"{args.scenario}_regimes.png"
+            write_png(path, contact_sheet(rows, list(regimes), labels))
+            print(f"wrote {path}")
+            return 0
+        streams = spawn_streams(args.seed)
+        scene = scenario.sample(streams.scene)
+        frame = renderer.render(scene, streams.render)
+        truth = {"scenario": args.scenario, "seed": args.seed,
+                 **scene_to_dict(scene, spectra=args.spectra)}  # fmt: skip
+        paths = write_frame(args.out, frame, truth, stem=f"{args.scenario}_seed{args.seed}")
+    n_vis = int(np.sum(frame.visible_pixels() > 0))
+    print(f"{args.scenario} seed {args.seed}: {len(scene.objects)} objects, {n_vis} visible")
+    for key in ("image", "labels", "truth"):
+        print(f"wrote {paths[key]}")
+    return 0
+
+
 def _info(args) -> int:
     import platform as _platform
 
@@ -188,7 +252,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         if args.command is None:
             parser.print_help()
             return 0
-        return {"bench": _bench, "info": _info, "list": _list}[args.command](args)
+        commands = {"bench": _bench, "info": _info, "list": _list, "render": _render}
+        return commands[args.command](args)
     except ColourGymError as exc:
         print(f"colourgym: error: {exc}", file=sys.stderr)
         return 2

@@ -13,8 +13,10 @@ SMALL = ["--seeds", "1", "--budget", "6", "--learners", "spheres", "--strategies
     "argv, match",
     [
         (["bench", "--suite", "nope"], "unknown suite 'nope'; valid suites: quick"),
-        (["bench", "--learners", "knn"], "valid learners: paper-knn, spheres"),
-        (["bench", "--strategies", "entropy"], "valid strategies: margin, random"),
+        (["bench", "--learners", "knn-x"], "unknown learner 'knn-x'"),
+        (["bench", "--learners", "knn-x"], "paper-knn"),
+        (["bench", "--strategies", "guess"], "unknown strategy 'guess'"),
+        (["bench", "--strategies", "guess"], "margin"),
         (["bench", "--seed", "x"], "--seed: expected a non-negative integer"),
         (["bench", "--budget", "0"], "--budget: expected a positive integer"),
         (["frob"], "invalid choice: 'frob'"),

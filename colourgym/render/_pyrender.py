@@ -27,6 +27,54 @@ _HALF = 0.5
 _INTENSITY = _HALF * math.pi / 0.96
 _GAMMA = 2.2
 _MAX_PARTS = 8
+_GLOSSY_ROUGHNESS = 0.25
+_SKY_HEIGHT = 1000.0
+
+
+def _linear(channel: np.ndarray) -> np.ndarray:
+    """A gamma-encoded shading channel back to linear, 1 for a white surface facing the light."""
+    return (channel.astype(np.float64) / 255.0) ** _GAMMA / _HALF
+
+
+def _rotation(angles) -> np.ndarray:
+    """4x4 rotation about x, then y, then z, by ``angles`` (radians)."""
+    ax, ay, az = angles
+    cx, sx, cy, sy, cz, sz = (math.cos(ax), math.sin(ax), math.cos(ay), math.sin(ay),
+                              math.cos(az), math.sin(az))  # fmt: skip
+    rx = np.array([[1, 0, 0], [0, cx, -sx], [0, sx, cx]])
+    ry = np.array([[cy, 0, sy], [0, 1, 0], [-sy, 0, cy]])
+    rz = np.array([[cz, -sz, 0], [sz, cz, 0], [0, 0, 1]])
+    out = np.eye(4)
+    out[:3, :3] = rz @ ry @ rx
+    return out
+
+
+def part_pose(part, base: np.ndarray | None = None) -> np.ndarray:
+    """World pose of a unit primitive: base @ translate(offset) @ rotate @ scale(size)."""
+    local = np.diag([part.size[0], part.size[1], part.size[2], 1.0])
+    pose = _rotation(part.rotation) @ local
+    pose[:3, 3] = part.offset
+    return pose if base is None else base @ pose
+
+
+def scene_parts(scene: Scene) -> list[tuple[int, object, np.ndarray, int, bool]]:
+    """Every drawn part as (segmentation code, part, world pose, object index or -1, named)."""
+    out = []
+    for k, obj in enumerate(scene.objects):
+        if len(obj.parts) > _MAX_PARTS:
+            raise ValueError(f"an object may have at most {_MAX_PARTS} parts, got {len(obj.parts)}")
+        c, s = math.cos(obj.yaw), math.sin(obj.yaw)
+        base = np.eye(4)
+        base[:3, :3] = [[c, -s, 0], [s, c, 0], [0, 0, 1]]
+        base[:3, 3] = obj.position
+        for p_index, part in enumerate(obj.parts):
+            out.append((1 + k * _MAX_PARTS + p_index, part, part_pose(part, base), k, part.named))
+    first_prop = 1 + len(scene.objects) * _MAX_PARTS
+    for j, part in enumerate(scene.props):
+        out.append((first_prop + j, part, part_pose(part), -1, False))
+    if out and out[-1][0] >= 1 << 16:
+        raise ValueError("too many parts to tell apart in one frame (at most 65535)")
+    return out
 
 
 def look_at(position, target, up=(0.0, 0.0, 1.0)) -> np.ndarray:
@@ -117,59 +165,72 @@ class PyrenderRenderer:
         """``"pyrender/<platform>"``."""
         return f"pyrender/{self.platform}"
 
-    def _mesh(self, shape: str):
-        if shape not in self._meshes:
+    def _mesh(self, shape: str, glossy: bool = False):
+        key = (shape, glossy)
+        if key not in self._meshes:
             trimesh = require("trimesh", "trimesh")
             pr = self._pyrender
             if shape == "cylinder":
                 geom = trimesh.creation.cylinder(radius=1.0, height=1.0, sections=32)
                 geom.apply_translation((0.0, 0.0, 0.5))
+            elif shape == "triangle":
+                geom = trimesh.creation.cylinder(radius=1.0, height=1.0, sections=3)
+                geom.apply_transform(_rotation((0.0, 0.0, math.pi / 2)))  # a corner along +y
+                geom.apply_translation((0.0, 0.0, 0.5))
+            elif shape == "cone":
+                geom = trimesh.creation.cone(radius=1.0, height=1.0, sections=32)
+            elif shape == "sphere":
+                geom = trimesh.creation.icosphere(subdivisions=3, radius=1.0)
             elif shape == "box":
                 geom = trimesh.creation.box(extents=(1.0, 1.0, 1.0))
             else:
-                raise ValueError(f"unknown part shape {shape!r}; valid: cylinder, box")
+                raise ValueError(f"unknown part shape {shape!r}")
             material = pr.MetallicRoughnessMaterial(
-                baseColorFactor=(1.0, 1.0, 1.0, 1.0), metallicFactor=0.0, roughnessFactor=1.0
+                baseColorFactor=(1.0, 1.0, 1.0, 1.0),
+                metallicFactor=0.0,
+                roughnessFactor=_GLOSSY_ROUGHNESS if glossy else 1.0,
             )
-            self._meshes[shape] = pr.Mesh.from_trimesh(geom, material=material, smooth=False)
-        return self._meshes[shape]
+            smooth = shape in ("sphere",)
+            self._meshes[key] = pr.Mesh.from_trimesh(geom, material=material, smooth=smooth)
+        return self._meshes[key]
 
     def _stage(self):
-        """The persistent pyrender scene: one light and the camera stay, meshes change.
+        """The persistent pyrender scene: the lights and the camera stay, meshes change.
 
-        The one directional light serves as the sun (with shadows) in the first pass and
-        as the sky's zenith term in the second: pyrender draws a shadow map for every
-        directional light in the scene, so a second light would double the shadow cost.
+        Both lights are drawn in one pass, each in its own colour channel: the sun is a red
+        directional light with a shadow map, the sky a green point light high overhead (its
+        rays are vertical to within 1e-4 rad over the scene) plus green ambient light. With
+        white materials the red channel is then the sun's shading and the green the sky's.
         """
         if self._stage_nodes is None:
             pr = self._pyrender
-            prs = pr.Scene(bg_color=(0.0, 0.0, 0.0, 0.0), ambient_light=(0.0, 0.0, 0.0))
-            light = prs.add(pr.DirectionalLight(color=(1.0, 1.0, 1.0), intensity=_INTENSITY))
+            prs = pr.Scene(bg_color=(0.0, 0.0, 0.0, 0.0), ambient_light=(0.0, _HALF * 0.5, 0.0))
+            sun = prs.add(pr.DirectionalLight(color=(1.0, 0.0, 0.0), intensity=_INTENSITY))
+            zenith = np.eye(4)
+            zenith[2, 3] = _SKY_HEIGHT
+            prs.add(
+                pr.PointLight(color=(0.0, 1.0, 0.0), intensity=_INTENSITY * 0.5 * _SKY_HEIGHT**2),
+                pose=zenith,
+            )
             cam = prs.add(pr.PerspectiveCamera(yfov=1.0, znear=0.05, zfar=500.0))
-            self._stage_nodes = (prs, light, cam)
+            self._stage_nodes = (prs, sun, cam)
         return self._stage_nodes
 
     def _build(self, scene: Scene):
         prs, light_node, cam_node = self._stage()
         for node in list(prs.mesh_nodes):
             prs.remove_node(node)
-        seg_map = {}
-        for k, obj in enumerate(scene.objects):
-            c, s = math.cos(obj.yaw), math.sin(obj.yaw)
-            base = np.eye(4)
-            base[:3, :3] = [[c, -s, 0], [s, c, 0], [0, 0, 1]]
-            base[:3, 3] = obj.position
-            for p_index, part in enumerate(obj.parts):
-                local = np.diag([part.size[0], part.size[1], part.size[2], 1.0])
-                local[:3, 3] = part.offset
-                node = prs.add(self._mesh(part.shape), pose=base @ local)
-                code = 1 + k * _MAX_PARTS + p_index
-                seg_map[node] = (code & 255, code >> 8, 0)
+        seg_map, glossy = {}, []
+        for code, part, pose, _, _ in scene_parts(scene):
+            node = prs.add(self._mesh(part.shape), pose=pose)
+            seg_map[node] = (code & 255, code >> 8, 0)
+            if part.gloss > 0:
+                glossy.append((node, part, pose))
         cam = scene.camera
         cam_node.camera.yfov = cam.yfov
         cam_node.camera.aspectRatio = cam.width / cam.height
         prs.set_pose(cam_node, look_at(cam.position, cam.target))
-        return prs, seg_map, light_node
+        return prs, seg_map, light_node, glossy
 
     def _passes(self, scene: Scene):
         pr = self._pyrender
@@ -181,73 +242,103 @@ class PyrenderRenderer:
             )
         if self._renderer is None:
             self._renderer = pr.OffscreenRenderer(self.width, self.height)
-        prs, seg_map, light_node = self._build(scene)
+        prs, seg_map, light_node, glossy = self._build(scene)
+        if not seg_map:  # nothing to draw: only water and sky (or the wall)
+            zeros = np.zeros((self.height, self.width))
+            return zeros, zeros, None, zeros.astype(np.int64), zeros.astype(np.float32)
         flags = pr.RenderFlags
         sun = next(light for light in scene.lights if light.kind == "sun")
         prs.set_pose(light_node, _light_pose(sun.direction))
-        light_node.light.intensity = _INTENSITY
-        prs.ambient_light = np.zeros(3)
-        sun_img, _ = self._renderer.render(prs, flags=flags.SHADOWS_DIRECTIONAL)
-        # Sky: half from straight above, half ambient, i.e. (1 + max(n_z, 0)) / 2 of the
-        # zenith irradiance on a white surface, a Lambertian sky without occlusion.
-        prs.set_pose(light_node, _light_pose((0.0, 0.0, -1.0)))
-        light_node.light.intensity = _INTENSITY * 0.5
-        prs.ambient_light = np.full(3, _HALF * 0.5)
-        sky_img, _ = self._renderer.render(prs)
+        # Sky: (1 + max(n_z, 0)) / 2 of the zenith irradiance on a white surface, half from
+        # straight above, half ambient: a Lambertian sky without occlusion.
+        shade_img, _ = self._renderer.render(prs, flags=flags.SHADOWS_DIRECTIONAL)
         seg_img, depth = self._renderer.render(prs, flags=flags.SEG, seg_node_map=seg_map)
-        lin = lambda img: (img[..., 0].astype(np.float64) / 255.0) ** _GAMMA / _HALF  # noqa: E731
         code = seg_img[..., 0].astype(np.int64) + (seg_img[..., 1].astype(np.int64) << 8)
-        return lin(sun_img), lin(sky_img), code, depth.astype(np.float32)
+        sun_shade, sky_shade = _linear(shade_img[..., 0]), _linear(shade_img[..., 1])
+        specular = None
+        if glossy and sun.irradiance > 0:
+            # The sun's highlights: the same pass with glossy parts drawn glossy, minus the
+            # matte pass, leaves the specular term (the light's colour, not the paint's).
+            for node, part, pose in glossy:
+                prs.remove_node(node)
+                prs.add(self._mesh(part.shape, glossy=True), pose=pose)
+            gloss_img, _ = self._renderer.render(prs, flags=flags.SHADOWS_DIRECTIONAL)
+            specular = np.clip(_linear(gloss_img[..., 0]) - sun_shade, 0.0, None)
+        return sun_shade, sky_shade, specular, code, depth.astype(np.float32)
 
     def render(self, scene: Scene, rng: np.random.Generator | None = None) -> Frame:
         """Render ``scene``; ``rng`` (the render stream) draws sensor noise, none if ``None``."""
-        sun_shade, sky_shade, code, depth = self._passes(scene)
+        sun_shade, sky_shade, specular, code, depth = self._passes(scene)
         sun = next(light for light in scene.lights if light.kind == "sun")
         sky = next(light for light in scene.lights if light.kind == "sky")
         pipe = self.pipeline
         h, w = code.shape
+        ones = np.ones_like(sun.spd)
 
-        # Objects: each part's spectral response to each light (a table indexed by the
-        # segmentation code), scaled per pixel by the light's shading.
+        # Each part's spectral response to each light, and its emission, as tables indexed
+        # by the segmentation code; each pixel then scales them by its shading.
+        parts = scene_parts(scene)
         n = len(scene.objects)
-        n_codes = 1 + n * _MAX_PARTS
-        refl = np.zeros((n_codes, sun.spd.shape[0]))
+        n_codes = 1 + max((c for c, *_ in parts), default=0)
+        refl = np.zeros((n_codes, ones.shape[0]))
+        emission = np.zeros((n_codes, ones.shape[0]))
+        gloss = np.zeros(n_codes)
         owner = np.full(n_codes, -1)
         is_named = np.zeros(n_codes, dtype=bool)
-        for k, obj in enumerate(scene.objects):
-            for p_index, part in enumerate(obj.parts):
-                c = 1 + k * _MAX_PARTS + p_index
-                refl[c], owner[c], is_named[c] = part.surface.reflectance, k, part.named
+        for c, part, _, k, named in parts:
+            refl[c], gloss[c], owner[c], is_named[c] = (
+                part.surface.reflectance,
+                part.gloss,
+                k,
+                named,
+            )
+            if part.emission is not None:
+                emission[c] = part.emission
+        code = np.minimum(code, n_codes - 1)
         sun_table = sun.irradiance * pipe.raw(refl, sun.spd)
         sky_table = sky.irradiance * pipe.raw(refl, sky.spd)
-        code = np.minimum(code, n_codes - 1)
+        emit_table = pipe.raw(ones, emission) if emission.any() else None
         raw = sun_shade[..., None] * sun_table[code] + sky_shade[..., None] * sky_table[code]
+        if emit_table is not None:
+            raw += emit_table[code]
+        if specular is not None:
+            white_sun = sun.irradiance * pipe.raw(ones, sun.spd)
+            raw += (gloss[code] * specular)[..., None] * white_sun
         pixel_owner = owner[code]
         masks = pixel_owner[None] == np.arange(n)[:, None, None]
         named = masks & is_named[code][None]
 
-        # Water and sky, where no object was drawn.
+        # Where no part was drawn: water and sky at sea, the wall in a room.
         rays = self._camera_rays(scene.camera)
-        empty = code == 0
-        below = empty & (rays[..., 2] < 0)
-        above = empty & ~below
-        sun_cos = max(0.0, -float(sun.direction[2]))
-        water = scene.water.reflectance
-        diffuse = sun.irradiance * sun_cos * pipe.raw(water, sun.spd) + sky.irradiance * pipe.raw(
-            water, sky.spd
-        )
-        cos_view = np.clip(-rays[below][:, 2], 0.0, 1.0)
-        fresnel = 0.02 + 0.98 * (1.0 - cos_view) ** 5
-        sky_raw = pipe.raw(np.ones_like(scene.sky_radiance), scene.sky_radiance)
-        raw[below] = diffuse + fresnel[:, None] * sky_raw
-        raw[above] = sky_raw
-        cz = scene.camera.position[2]
-        t = cz / np.clip(-rays[..., 2], 1e-9, None)
         forward = self._forward(scene.camera)
-        depth = np.where(below, (t * (rays @ forward)).astype(np.float32), depth)
+        empty = code == 0
+        sky_raw = pipe.raw(ones, scene.sky_radiance)
+        if scene.environment == "room":
+            wall_light = sky.irradiance * sky.spd + 0.3 * sun.irradiance * sun.spd
+            raw[empty] = pipe.raw(scene.water.reflectance, wall_light)
+        else:
+            below = empty & (rays[..., 2] < 0)
+            above = empty & ~below
+            sun_cos = max(0.0, -float(sun.direction[2]))
+            water = scene.water.reflectance
+            diffuse = sun.irradiance * sun_cos * pipe.raw(water, sun.spd)
+            diffuse = diffuse + sky.irradiance * pipe.raw(water, sky.spd)
+            cos_view = np.clip(-rays[below][:, 2], 0.0, 1.0)
+            fresnel = 0.02 + 0.98 * (1.0 - cos_view) ** 5
+            raw[below] = diffuse + fresnel[:, None] * sky_raw
+            raw[above] = sky_raw
+            t = scene.camera.position[2] / np.clip(-rays[..., 2], 1e-9, None)
+            depth = np.where(below, (t * (rays @ forward)).astype(np.float32), depth)
+
+        if scene.fog_density > 0:
+            # Fog: light from distance d is attenuated by exp(-density d) and replaced by
+            # airlight, the sky's radiance scattered towards the camera.
+            distance = np.where(depth > 0, depth / np.clip(rays @ forward, 1e-6, None), np.inf)
+            transmission = np.exp(-scene.fog_density * distance)[..., None]
+            raw = raw * transmission + (1.0 - transmission) * sky_raw
 
         # Exposure: a perfect white facing the sun, under the open sky, reaches the set level.
-        white = pipe.raw(np.ones_like(sun.spd), sun.irradiance * sun.spd + sky.irradiance * sky.spd)
+        white = pipe.raw(ones, sun.irradiance * sun.spd + sky.irradiance * sky.spd)
         raw *= self.pipeline.model.exposure / float(white[1])
         if rng is not None:
             raw = pipe.add_noise(raw, rng)

@@ -1,6 +1,17 @@
 """Scene stage: surfaces (reflectance spectra), lights (spectra), camera, layouts and samplers."""
 
-from colourgym.scene._scenarios import Scenario, list_scenarios, make_scenario
+from colourgym.scene._describe import scene_to_dict
+from colourgym.scene._lighting import LAMPS, REGIMES, Regime, lamp_spd
+from colourgym.scene._robotx import (
+    BUOY_PAINTS,
+    DOCK_SHAPES,
+    SIGNAL_COLOURS,
+    BuoysConfig,
+    DeliverConfig,
+    DockConfig,
+    LightBuoyConfig,
+)
+from colourgym.scene._scenarios import Scenario, list_scenarios, make_scenario, scenario_regimes
 from colourgym.scene._scene import CameraPose, Light, Part, Scene, SceneObject, Surface
 from colourgym.scene._spectral import (
     WAVELENGTHS,
@@ -11,6 +22,7 @@ from colourgym.scene._spectral import (
     reflectance_from_srgb,
 )
 from colourgym.scene._totems import TOTEM_PAINTS, TotemsConfig, sample_totems
+from colourgym.scene._webcam import PROTOTYPE_PAINTS, WebcamConfig
 
 __all__ = [
     "WAVELENGTHS",
@@ -30,5 +42,20 @@ __all__ = [
     "make_scenario",
     "observer_cmfs",
     "reflectance_from_srgb",
+    "scenario_regimes",
+    "scene_to_dict",
+    "lamp_spd",
+    "LAMPS",
+    "REGIMES",
+    "Regime",
+    "BUOY_PAINTS",
+    "DOCK_SHAPES",
+    "SIGNAL_COLOURS",
+    "PROTOTYPE_PAINTS",
+    "BuoysConfig",
+    "DeliverConfig",
+    "DockConfig",
+    "LightBuoyConfig",
+    "WebcamConfig",
     "sample_totems",
 ]

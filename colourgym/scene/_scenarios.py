@@ -8,8 +8,19 @@ from typing import Any
 
 import numpy as np
 
+from colourgym.scene._robotx import (
+    BuoysConfig,
+    DeliverConfig,
+    DockConfig,
+    LightBuoyConfig,
+    sample_buoys,
+    sample_deliver,
+    sample_dock,
+    sample_light_buoy,
+)
 from colourgym.scene._scene import Scene
 from colourgym.scene._totems import TotemsConfig, sample_totems
+from colourgym.scene._webcam import WebcamConfig, sample_webcam
 from colourgym.utils._errors import ColourGymError
 from colourgym.utils._registry import Registry
 
@@ -33,9 +44,43 @@ class Scenario:
         """Draw one scene from the scene stream ``rng``."""
         return _SAMPLERS[self.name](rng, self.config)
 
+    @property
+    def regimes(self) -> tuple[str, ...]:
+        """The lighting regimes this scenario offers."""
+        return scenario_regimes(self.name)
 
-_SAMPLERS = {"totems": sample_totems}
-_CONFIGS = {"totems": TotemsConfig}
+
+def scenario_regimes(name: str) -> tuple[str, ...]:
+    """Lighting regimes a scenario offers: lamps indoors, daylight regimes outdoors."""
+    from colourgym.scene._lighting import LAMPS, REGIMES
+
+    return ("indoor", *LAMPS) if name == "webcam" else tuple(REGIMES)
+
+
+_SAMPLERS = {
+    "webcam": sample_webcam,
+    "totems": sample_totems,
+    "buoys": sample_buoys,
+    "light-buoy": sample_light_buoy,
+    "dock": sample_dock,
+    "deliver": sample_deliver,
+}
+_CONFIGS = {
+    "webcam": WebcamConfig,
+    "totems": TotemsConfig,
+    "buoys": BuoysConfig,
+    "light-buoy": LightBuoyConfig,
+    "dock": DockConfig,
+    "deliver": DeliverConfig,
+}
+_DOCS = {
+    "webcam": "The seed paper's setting: a coloured card filling a laptop webcam's view, indoors.",
+    "totems": "RobotX totems (white body, coloured cover) on water under sampled daylight.",
+    "buoys": "Marker, round and can buoys in the RobotX simulator's colours.",
+    "light-buoy": "Scan the code: an LED panel showing three colours, then off.",
+    "dock": "Three placards with a red, green, blue or yellow circle, cross, triangle, rectangle.",
+    "deliver": "The detect-and-deliver platform: a tower with one colour per face.",
+}
 
 SCENARIOS: Registry[Scenario] = Registry("scenario")
 
@@ -56,11 +101,8 @@ def _factory(name: str, config_cls):
     return make
 
 
-SCENARIOS.add(
-    "totems",
-    _factory("totems", TotemsConfig),
-    doc="RobotX totems (white body, coloured cover) on water under sampled daylight.",
-)
+for _name, _cls in _CONFIGS.items():
+    SCENARIOS.add(_name, _factory(_name, _cls), doc=_DOCS[_name])
 
 
 def make_scenario(name: str, **options: Any) -> Scenario:

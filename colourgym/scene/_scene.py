@@ -27,29 +27,56 @@ class Surface:
     reflectance: np.ndarray = field(repr=False)
 
 
-@dataclass(frozen=True)
+#: Primitive shapes a part can have.
+SHAPES = ("cylinder", "box", "sphere", "cone", "triangle")
+
+
+@dataclass(frozen=True, eq=False)
 class Part:
     """One primitive of an object, with one surface.
 
     Attributes
     ----------
     shape
-        ``"cylinder"`` (axis along +z, base at ``offset``) or ``"box"`` (centred on ``offset``).
+        One of :data:`SHAPES`. ``"cylinder"``, ``"cone"`` and ``"triangle"`` (a prism with an
+        equilateral cross-section, one corner along +y) have their axis along +z and their base
+        at ``offset``; ``"box"`` and ``"sphere"`` are centred on ``offset``.
     size
-        Cylinder: (radius, radius, height). Box: extents along x, y, z, metres.
+        Extents: cylinder, cone, triangle: (radius, radius, height); box: extents along x, y, z;
+        sphere: (radius, radius, radius). Metres.
     offset
         Position of the part relative to the object's anchor, metres.
     surface
         The part's surface.
     named
         Whether this is the part a person names when asked about the object.
+    rotation
+        Rotation of the part about its own x, y and z axes (applied in that order), radians.
+    gloss
+        Share of specular (mirror-like) reflection in [0, 1]; 0 is matte paint.
+    emission
+        Spectral radiance the part emits (an LED panel), shape ``(81,)``, in the units of a
+        white matte surface under irradiance 1; ``None`` for no emission.
     """
 
-    shape: Literal["cylinder", "box"]
+    shape: Literal["cylinder", "box", "sphere", "cone", "triangle"]
     size: tuple[float, float, float]
     offset: tuple[float, float, float]
     surface: Surface
     named: bool = False
+    rotation: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    gloss: float = 0.0
+    emission: np.ndarray | None = field(default=None, repr=False)
+
+    def __post_init__(self) -> None:
+        if self.shape not in SHAPES:
+            raise ValueError(
+                f"unknown part shape {self.shape!r}; valid shapes: {', '.join(SHAPES)}"
+            )
+        if not all(float(v) > 0 for v in self.size):
+            raise ValueError(f"part sizes must be > 0, got {self.size}")
+        if not (0.0 <= self.gloss <= 1.0):
+            raise ValueError(f"gloss must be within [0, 1], got {self.gloss}")
 
 
 @dataclass(frozen=True)
@@ -67,7 +94,11 @@ class SceneObject:
     yaw
         Rotation about z, radians.
     parts
-        Its primitives; exactly one is ``named``.
+        Its primitives; at least one is ``named``, and all named parts share one surface
+        (the two bars of a cross).
+    attributes
+        What the object is beyond its colour (``{"shape": "triangle"}`` for a dock symbol,
+        ``{"paint": "red"}``), for tasks and records; never shown to learners.
     """
 
     index: int
@@ -75,6 +106,7 @@ class SceneObject:
     position: tuple[float, float, float]
     yaw: float
     parts: tuple[Part, ...]
+    attributes: dict = field(default_factory=dict)
 
     @property
     def named_part(self) -> Part:
@@ -141,12 +173,22 @@ class Scene:
     camera
         The camera pose and image size.
     water
-        The water plane's surface.
+        The water plane's surface (a room's wall when ``environment`` is ``"room"``).
     sky_radiance
         Spectral radiance of the sky background seen by the camera, shape ``(81,)``, in the same
         units as a white surface lit by the lights.
     conditions
         The sampled conditions (``cct``, ``sun_elevation_deg``...), for records and plots.
+    props
+        Parts drawn but never asked about (a dock's frame, a platform's body), placed in world
+        coordinates by their ``offset`` and ``rotation``.
+    environment
+        ``"sea"``: rays that meet nothing hit the water plane z = 0 below the horizon and the
+        sky above it. ``"room"``: they meet a wall of the ``water`` surface (a room's wall),
+        lit by the diffuse light only.
+    fog_density
+        Extinction coefficient of fog, per metre; 0 for clear air. Light from distance d is
+        attenuated by exp(-density d) and replaced by airlight (the sky's radiance).
     """
 
     objects: tuple[SceneObject, ...]
@@ -155,6 +197,9 @@ class Scene:
     water: Surface
     sky_radiance: np.ndarray = field(repr=False)
     conditions: dict = field(default_factory=dict)
+    props: tuple[Part, ...] = ()
+    environment: Literal["sea", "room"] = "sea"
+    fog_density: float = 0.0
 
     def illuminant(self) -> np.ndarray:
         """Total spectral irradiance on a horizontal surface in full light, shape ``(81,)``.
@@ -165,5 +210,7 @@ class Scene:
         for light in self.lights:
             d = np.asarray(light.direction)
             cos = max(0.0, -float(d[2])) if light.kind == "sun" else 1.0
+            if self.environment == "room" and light.kind == "sun":
+                cos = 1.0  # indoors the lamp is the light a person adapts to
             total = total + light.irradiance * cos * light.spd
         return total

@@ -123,3 +123,14 @@ def illuminant_d65() -> np.ndarray:
     colour = _colour()
     values = _on_grid(colour.SDS_ILLUMINANTS["D65"])
     return values / values[np.searchsorted(WAVELENGTHS, 560.0)]
+
+
+@lru_cache(maxsize=16)
+def led_spd(peak_nm: float, half_width_nm: float = 25.0) -> np.ndarray:
+    """Spectral power of a single LED (Ohno 2005) peaking at ``peak_nm``, peak normalised to 1."""
+    if not (380.0 <= peak_nm <= 780.0):
+        raise ColourGymError(f"LED peak must be within 380-780 nm, got {peak_nm}")
+    colour = _colour()
+    sd = colour.sd_single_led(peak_nm, shape=_shape(), half_spectral_width=half_width_nm)
+    values = _on_grid(sd)
+    return values / values.max()

@@ -28,17 +28,17 @@ def test_scene_has_three_to_six_totems_with_one_named_cover(totems, rng):
 
 
 def test_daylight_conditions_are_sampled_within_range(totems, rng):
-    cfg = totems.config
+    cfg = totems.config.lighting()
     ccts, elevations = [], []
     for _ in range(50):
         c = totems.sample(rng).conditions
         ccts.append(c["cct"])
         elevations.append(c["sun_elevation_deg"])
+    assert cfg.name == "daylight"
     assert cfg.cct[0] <= min(ccts) and max(ccts) <= cfg.cct[1]
     assert np.ptp(ccts) > 2000
-    assert (
-        cfg.sun_elevation_deg[0] <= min(elevations) <= max(elevations) <= cfg.sun_elevation_deg[1]
-    )
+    lo, hi = cfg.elevation_deg
+    assert lo <= min(elevations) <= max(elevations) <= hi
 
 
 def test_same_seed_same_scene(totems):

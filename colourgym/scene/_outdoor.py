@@ -1,0 +1,152 @@
+"""What every scenario shares: image settings, the camera on the boat, paints, placement."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from colourgym.scene._lighting import REGIMES, Regime, check_regime
+from colourgym.scene._scene import CameraPose, Surface
+from colourgym.scene._spectral import reflectance_from_srgb
+from colourgym.utils._errors import ColourGymError
+
+WHITE_PAINT = (0.92, 0.92, 0.92)
+BLACK_PAINT = (0.05, 0.05, 0.05)
+WATER_PAINT = (0.06, 0.16, 0.2)
+
+
+@dataclass(frozen=True)
+class ViewConfig:
+    """Image settings every scenario has.
+
+    Attributes
+    ----------
+    width, height
+        Image size, pixels (16-4096).
+    yfov_deg
+        Vertical field of view, degrees (5-120).
+    paint_jitter
+        Half-width of the uniform per-channel variation of each paint in sRGB (0-0.5), so no
+        two objects are exactly alike.
+    """
+
+    width: int = 160
+    height: int = 120
+    yfov_deg: float = 40.0
+    paint_jitter: float = 0.08
+
+    def __post_init__(self) -> None:
+        for name in ("width", "height"):
+            v = getattr(self, name)
+            if not (isinstance(v, int | np.integer) and 16 <= v <= 4096):
+                raise ColourGymError(f"{name} must be an int within 16-4096 pixels, got {v!r}")
+        if not (5.0 <= self.yfov_deg <= 120.0):
+            raise ColourGymError(f"yfov_deg must be within 5-120 degrees, got {self.yfov_deg}")
+        if not (0.0 <= self.paint_jitter <= 0.5):
+            raise ColourGymError(f"paint_jitter must be within [0, 0.5], got {self.paint_jitter}")
+
+
+@dataclass(frozen=True)
+class OutdoorConfig(ViewConfig):
+    """Settings of a scenario on the water.
+
+    Attributes
+    ----------
+    regime
+        Lighting regime, one of :data:`colourgym.scene.REGIMES`.
+    cct
+        Override of the regime's range of sun colour temperatures, kelvin (1000-25000).
+    sun_elevation_deg
+        Override of the regime's range of sun elevations, degrees (0-90].
+    distance
+        Range of the objects' distance ahead of the camera, metres.
+    """
+
+    regime: str = "daylight"
+    cct: tuple[float, float] | None = None
+    sun_elevation_deg: tuple[float, float] | None = None
+    distance: tuple[float, float] = (4.0, 9.0)
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        check_regime(self.regime)
+        if self.cct is not None and not (1000 <= self.cct[0] <= self.cct[1] <= 25000):
+            raise ColourGymError(f"cct must be a range within 1000-25000 K, got {self.cct}")
+        e = self.sun_elevation_deg
+        if e is not None and not (0 < e[0] <= e[1] <= 90):
+            raise ColourGymError(f"sun_elevation_deg must be a range within (0, 90], got {e}")
+        if not (0.5 <= self.distance[0] <= self.distance[1] <= 200):
+            raise ColourGymError(f"distance must be a range within 0.5-200 m, got {self.distance}")
+
+    def lighting(self) -> Regime:
+        """The regime with this config's overrides applied."""
+        regime = REGIMES[self.regime]
+        if self.cct is not None:
+            regime = dataclasses.replace(regime, cct=self.cct)
+        if self.sun_elevation_deg is not None:
+            regime = dataclasses.replace(regime, elevation_deg=self.sun_elevation_deg)
+        return regime
+
+
+def boat_camera(config: ViewConfig, height: float = 1.6, look_at_y: float = 8.0) -> CameraPose:
+    """The camera on the boat's mast, looking ahead (+y) and slightly down at the water."""
+    return CameraPose(
+        position=(0.0, 0.0, height),
+        target=(0.0, look_at_y, 0.6),
+        yfov=math.radians(config.yfov_deg),
+        width=config.width,
+        height=config.height,
+    )
+
+
+def sky_radiance(sky) -> np.ndarray:
+    """Radiance of the sky near the horizon, in the units of a white surface under irradiance 1.
+
+    A uniform sky of irradiance E has radiance E in these units; the sky near the horizon,
+    where the camera sees it, is brighter than the average, by a factor of 1.5 here.
+    """
+    return sky.spd * sky.irradiance * 1.5
+
+
+def jittered(rng: np.random.Generator, srgb, jitter: float) -> tuple[float, float, float]:
+    """A paint varied uniformly by up to ``jitter`` per sRGB channel, kept within [0.02, 0.98]."""
+    value = np.clip(np.asarray(srgb, dtype=float) + rng.uniform(-jitter, jitter, 3), 0.02, 0.98)
+    return (float(value[0]), float(value[1]), float(value[2]))
+
+
+def surface(name: str, srgb) -> Surface:
+    """A matte surface of the paint ``srgb`` with its reflectance recovered (Mallett 2019)."""
+    return Surface(name=name, srgb=tuple(srgb), reflectance=reflectance_from_srgb(np.asarray(srgb)))
+
+
+def linear_to_srgb(linear) -> tuple[float, float, float]:
+    """Encode linear RGB (as the RobotX simulator lists its buoy colours) to sRGB."""
+    x = np.clip(np.asarray(linear, dtype=float), 0.0, 1.0)
+    enc = np.where(x <= 0.0031308, 12.92 * x, 1.055 * x ** (1 / 2.4) - 0.055)
+    return (float(enc[0]), float(enc[1]), float(enc[2]))
+
+
+def place(
+    rng: np.random.Generator,
+    n: int,
+    config: ViewConfig,
+    distance: tuple[float, float],
+    min_gap: float,
+    *,
+    spread: float = 0.8,
+) -> list[tuple[float, float]]:
+    """Up to ``n`` ground positions in view, ``distance`` ahead, at least ``min_gap`` apart."""
+    aspect = config.width / config.height
+    half_h = math.atan(math.tan(math.radians(config.yfov_deg) / 2) * aspect)
+    positions: list[tuple[float, float]] = []
+    tries = 0
+    while len(positions) < n and tries < 1000:
+        tries += 1
+        y = rng.uniform(*distance)
+        x = rng.uniform(-spread, spread) * math.tan(half_h) * y
+        if all(math.hypot(x - px, y - py) > min_gap for px, py in positions):
+            positions.append((x, y))
+    return positions

@@ -1,0 +1,300 @@
+"""RobotX scenarios beyond totems: buoys, the scan-the-code light buoy, the dock, the platform."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from colourgym.scene._lighting import sample_outdoor_light
+from colourgym.scene._outdoor import (
+    BLACK_PAINT,
+    WATER_PAINT,
+    WHITE_PAINT,
+    OutdoorConfig,
+    boat_camera,
+    jittered,
+    linear_to_srgb,
+    place,
+    sky_radiance,
+    surface,
+)
+from colourgym.scene._scene import Part, Scene, SceneObject
+from colourgym.scene._spectral import led_spd
+from colourgym.utils._errors import ColourGymError
+
+#: Buoy kinds and paints as the RobotX simulator (VRX) lists them, in linear RGB.
+BUOY_PAINTS: dict[str, dict[str, tuple[float, float, float]]] = {
+    "marker": {
+        "red": (0.792, 0.004, 0.027), "green": (0.063, 0.439, 0.259),
+        "white": (0.8, 0.8, 0.8), "black": (0.003, 0.003, 0.003),
+    },
+    "round": {"orange": (0.992, 0.188, 0.0), "white": (0.8, 0.8, 0.8), "black": (0.003,) * 3},
+    "can": {"red": (0.663, 0.278, 0.255), "green": (0.337, 0.580, 0.475)},
+}  # fmt: skip
+
+#: The colours of the light buoy, the dock's symbols and the delivery platform's faces.
+SIGNAL_COLOURS: dict[str, tuple[float, float, float]] = {
+    "red": (1.0, 0.0, 0.0),
+    "green": (0.0, 1.0, 0.0),
+    "blue": (0.0, 0.0, 1.0),
+    "yellow": (1.0, 1.0, 0.0),
+}
+
+#: LED peak wavelengths of the light buoy's colours, nm; yellow is an amber LED.
+LED_PEAKS = {"red": 630.0, "green": 525.0, "blue": 465.0, "yellow": 590.0}
+
+#: The dock's symbols.
+DOCK_SHAPES = ("circle", "cross", "triangle", "rectangle")
+
+
+def _sea_scene(objects, lights, conditions, fog, config, props=()) -> Scene:
+    return Scene(
+        objects=tuple(objects),
+        lights=lights,
+        camera=boat_camera(config),
+        water=surface("water", WATER_PAINT),
+        sky_radiance=sky_radiance(lights[1]),
+        conditions=conditions,
+        props=tuple(props),
+        fog_density=fog,
+    )
+
+
+def _check_colours(colours, valid, what: str) -> None:
+    bad = [c for c in colours if c not in valid]
+    if bad or not colours:
+        raise ColourGymError(f"unknown {what} {bad}; valid: {', '.join(valid)}")
+
+
+@dataclass(frozen=True)
+class BuoysConfig(OutdoorConfig):
+    """Settings of the ``buoys`` scenario: marker, round and can buoys.
+
+    Attributes
+    ----------
+    n_buoys
+        Inclusive range of buoys per scene (1-12).
+    kinds
+        Buoy kinds to draw from (keys of :data:`BUOY_PAINTS`).
+    """
+
+    n_buoys: tuple[int, int] = (3, 6)
+    kinds: tuple[str, ...] = tuple(BUOY_PAINTS)
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if not (1 <= self.n_buoys[0] <= self.n_buoys[1] <= 12):
+            raise ColourGymError(f"n_buoys must satisfy 1 <= low <= high <= 12, got {self.n_buoys}")
+        _check_colours(self.kinds, tuple(BUOY_PAINTS), "buoy kind(s)")
+
+
+def sample_buoys(rng: np.random.Generator, config: BuoysConfig = BuoysConfig()) -> Scene:
+    """Sample one ``buoys`` scene."""
+    light_rng, rng = rng.spawn(2)  # lighting never shifts the layout
+    lights, conditions, fog, gloss = sample_outdoor_light(light_rng, config.lighting())
+    n = int(rng.integers(config.n_buoys[0], config.n_buoys[1] + 1))
+    objects = []
+    for index, (x, y) in enumerate(place(rng, n, config, config.distance, 0.9)):
+        kind = config.kinds[int(rng.integers(len(config.kinds)))]
+        paints = BUOY_PAINTS[kind]
+        colour = list(paints)[int(rng.integers(len(paints)))]
+        paint = jittered(rng, linear_to_srgb(paints[colour]), config.paint_jitter)
+        skin = surface(f"{kind} buoy {colour}", paint)
+        if kind == "marker":
+            parts = (Part("cylinder", (0.16, 0.16, 1.1), (0, 0, -0.1), skin, True, gloss=gloss),)
+        elif kind == "round":
+            parts = (Part("sphere", (0.3, 0.3, 0.3), (0, 0, 0.15), skin, True, gloss=gloss),)
+        else:
+            parts = (Part("cylinder", (0.25, 0.25, 0.6), (0, 0, -0.1), skin, True, gloss=gloss),)
+        attrs = {"paint": colour, "buoy": kind}
+        objects.append(SceneObject(index, f"{kind}-buoy", (x, y, 0.0), 0.0, parts, attrs))
+    return _sea_scene(objects, lights, conditions, fog, config)
+
+
+@dataclass(frozen=True)
+class LightBuoyConfig(OutdoorConfig):
+    """Settings of the ``light-buoy`` scenario (scan the code).
+
+    The panel shows three colours (no colour twice in a row), 1 s each, then is off for 2 s;
+    a scene is the buoy at a random time of its 5 s cycle.
+
+    Attributes
+    ----------
+    colours
+        Colours of the sequence (keys of :data:`SIGNAL_COLOURS`).
+    led_radiance
+        The lit panel's radiance relative to a white surface in full sun (0-20).
+    """
+
+    colours: tuple[str, ...] = tuple(SIGNAL_COLOURS)
+    led_radiance: float = 1.5
+    distance: tuple[float, float] = (5.0, 10.0)
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        _check_colours(self.colours, tuple(SIGNAL_COLOURS), "light colour(s)")
+        if len(self.colours) < 2:
+            raise ColourGymError("a light sequence needs at least 2 colours")
+        if not (0.0 < self.led_radiance <= 20.0):
+            raise ColourGymError(f"led_radiance must be within (0, 20], got {self.led_radiance}")
+
+
+def sample_light_buoy(
+    rng: np.random.Generator, config: LightBuoyConfig = LightBuoyConfig()
+) -> Scene:
+    """Sample the light buoy at a random moment of its sequence."""
+    light_rng, rng = rng.spawn(2)  # lighting never shifts the layout
+    lights, conditions, fog, _ = sample_outdoor_light(light_rng, config.lighting())
+    sequence = [config.colours[int(rng.integers(len(config.colours)))]]
+    while len(sequence) < 3:
+        c = config.colours[int(rng.integers(len(config.colours)))]
+        if c != sequence[-1]:
+            sequence.append(c)
+    t = float(rng.uniform(0.0, 5.0))
+    state = sequence[int(t)] if t < 3.0 else "off"
+    (x, y), *_ = place(rng, 1, config, config.distance, 1.0, spread=0.5)
+    sun_white = lights[0].irradiance + lights[1].irradiance
+    emission = (
+        None if state == "off" else led_spd(LED_PEAKS[state]) * config.led_radiance * sun_white
+    )
+    panel = Part("box", (0.5, 0.04, 0.5), (0.0, -0.27, 1.3), surface("led panel", BLACK_PAINT),
+                 named=True, emission=emission)  # fmt: skip
+    body = Part("box", (0.5, 0.5, 1.6), (0.0, 0.0, 0.7), surface("light buoy black", BLACK_PAINT))
+    yaw = math.atan2(x, y) * -1.0  # face the panel (on the body's -y side) to the camera
+    obj = SceneObject(0, "light-buoy", (x, y, 0.0), yaw, (body, panel), {"state": state})
+    conditions = {**conditions, "sequence": sequence, "time_s": t, "state": state}
+    return _sea_scene([obj], lights, conditions, fog, config)
+
+
+@dataclass(frozen=True)
+class DockConfig(OutdoorConfig):
+    """Settings of the ``dock`` scenario: three bays, each with a placard and a symbol.
+
+    Attributes
+    ----------
+    colours
+        Symbol colours (keys of :data:`SIGNAL_COLOURS`).
+    shapes
+        Symbol shapes (of :data:`DOCK_SHAPES`).
+    """
+
+    colours: tuple[str, ...] = tuple(SIGNAL_COLOURS)
+    shapes: tuple[str, ...] = DOCK_SHAPES
+    distance: tuple[float, float] = (6.0, 9.0)
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        _check_colours(self.colours, tuple(SIGNAL_COLOURS), "symbol colour(s)")
+        _check_colours(self.shapes, DOCK_SHAPES, "shape(s)")
+
+
+def _symbol(shape: str, paint, gloss: float) -> tuple[Part, ...]:
+    """A symbol 0.5 m across on the front (-y) face of a placard centred at the origin."""
+    y = -0.05
+    # A prism's axis turned from +z to -y (towards the camera), its +y corner turned up.
+    face = (math.pi / 2, 0.0, 0.0)
+    if shape == "circle":
+        return (Part("cylinder", (0.25, 0.25, 0.04), (0, -0.03, 0), paint, True, face, gloss),)
+    if shape == "triangle":
+        return (Part("triangle", (0.3, 0.3, 0.04), (0, -0.03, -0.05), paint, True, face, gloss),)
+    if shape == "rectangle":
+        return (Part("box", (0.5, 0.04, 0.32), (0, y, 0), paint, True, gloss=gloss),)
+    return (
+        Part("box", (0.5, 0.04, 0.12), (0, y, 0), paint, True, gloss=gloss),
+        Part("box", (0.12, 0.04, 0.5), (0, y - 0.001, 0), paint, True, gloss=gloss),
+    )
+
+
+def sample_dock(rng: np.random.Generator, config: DockConfig = DockConfig()) -> Scene:
+    """Sample the dock: three placards in a row, each with a symbol of a colour and a shape."""
+    light_rng, rng = rng.spawn(2)  # lighting never shifts the layout
+    lights, conditions, fog, gloss = sample_outdoor_light(light_rng, config.lighting())
+    y = rng.uniform(*config.distance)
+    x0 = rng.uniform(-0.6, 0.6)
+    white = surface("placard white", WHITE_PAINT)
+    objects, props = [], []
+    for index in range(3):
+        x = x0 + (index - 1) * 1.6
+        colour = config.colours[int(rng.integers(len(config.colours)))]
+        shape = config.shapes[int(rng.integers(len(config.shapes)))]
+        paint = surface(
+            f"symbol {colour}", jittered(rng, SIGNAL_COLOURS[colour], config.paint_jitter)
+        )
+        # The symbol's parts are placed relative to the placard centre, 1.1 m up.
+        symbol = tuple(
+            Part(
+                p.shape,
+                p.size,
+                (p.offset[0], p.offset[1], p.offset[2] + 1.1),
+                p.surface,
+                True,
+                p.rotation,
+                p.gloss,
+            )  # fmt: skip
+            for p in _symbol(shape, paint, gloss)
+        )
+        placard = Part("box", (1.0, 0.06, 1.0), (0.0, 0.0, 1.1), white)
+        attrs = {"paint": colour, "shape": shape, "bay": index}
+        objects.append(SceneObject(index, "placard", (x, y, 0.0), 0.0, (placard, *symbol), attrs))
+        props.append(Part("box", (0.12, 0.12, 0.8), (x, y + 0.1, 0.2), surface("post", (0.4,) * 3)))
+    return _sea_scene(objects, lights, conditions, fog, config, props)
+
+
+@dataclass(frozen=True)
+class DeliverConfig(OutdoorConfig):
+    """Settings of the ``deliver`` scenario: a floating platform with one colour per face.
+
+    Attributes
+    ----------
+    colours
+        Face colours, four distinct ones drawn per platform (keys of :data:`SIGNAL_COLOURS`).
+    """
+
+    colours: tuple[str, ...] = tuple(SIGNAL_COLOURS)
+    distance: tuple[float, float] = (6.0, 10.0)
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        _check_colours(self.colours, tuple(SIGNAL_COLOURS), "face colour(s)")
+        if len(set(self.colours)) < 4:
+            raise ColourGymError("the platform's four faces need 4 distinct colours")
+
+
+def sample_deliver(rng: np.random.Generator, config: DeliverConfig = DeliverConfig()) -> Scene:
+    """Sample the detect-and-deliver platform at a random heading."""
+    light_rng, rng = rng.spawn(2)  # lighting never shifts the layout
+    lights, conditions, fog, gloss = sample_outdoor_light(light_rng, config.lighting())
+    (x, y), *_ = place(rng, 1, config, config.distance, 1.0, spread=0.4)
+    yaw = float(rng.uniform(-math.pi, math.pi))
+    order = rng.permutation(len(config.colours))[:4]
+    objects = []
+    c, s = math.cos(yaw), math.sin(yaw)
+    for face in range(4):
+        colour = config.colours[int(order[face])]
+        paint = surface(
+            f"face {colour}", jittered(rng, SIGNAL_COLOURS[colour], config.paint_jitter)
+        )
+        angle = face * math.pi / 2
+        # Each face is a panel on one side of a 1.2 m tower standing on the platform.
+        px, py = 0.62 * math.sin(angle), -0.62 * math.cos(angle)
+        wx, wy = x + c * px - s * py, y + s * px + c * py
+        panel = Part("box", (1.1, 0.04, 1.0), (0.0, 0.0, 1.05), paint, True, gloss=gloss)
+        objects.append(
+            SceneObject(
+                face,
+                "platform-face",
+                (wx, wy, 0.0),
+                yaw + angle,
+                (panel,),
+                {"paint": colour, "face": face},
+            )  # fmt: skip
+        )
+    grey = surface("platform grey", (0.45, 0.45, 0.45))
+    props = (
+        Part("box", (2.4, 2.4, 0.4), (x, y, 0.1), grey, rotation=(0.0, 0.0, yaw)),
+        Part("box", (1.2, 1.2, 1.2), (x, y, 1.0), grey, rotation=(0.0, 0.0, yaw)),
+    )
+    conditions = {**conditions, "platform_yaw_deg": math.degrees(yaw)}
+    return _sea_scene(objects, lights, conditions, fog, config, props)

@@ -1,0 +1,156 @@
+"""Every registered scenario and its lighting regimes."""
+
+import json
+
+import numpy as np
+import pytest
+
+from colourgym.scene import (
+    REGIMES,
+    list_scenarios,
+    make_scenario,
+    scenario_regimes,
+    scene_to_dict,
+)
+from colourgym.utils import ColourGymError
+
+
+@pytest.fixture(params=list_scenarios())
+def name(request):
+    return request.param
+
+
+def test_every_scenario_samples_nameable_objects(name):
+    scenario = make_scenario(name)
+    rng = np.random.default_rng(0)
+    for _ in range(10):
+        scene = scenario.sample(rng)
+        assert scene.objects
+        for i, obj in enumerate(scene.objects):
+            assert obj.index == i
+            named = [p for p in obj.parts if p.named]
+            assert named and len({id(p.surface) for p in named}) == 1
+
+
+def test_every_regime_of_every_scenario_samples(name):
+    for regime in scenario_regimes(name):
+        scene = make_scenario(name, regime=regime).sample(np.random.default_rng(1))
+        assert scene.conditions["regime"] in (regime, *scene.conditions.get("lamp", ()))
+
+
+def test_regime_does_not_shift_the_layout(name):
+    layouts = set()
+    for regime in scenario_regimes(name):
+        scene = make_scenario(name, regime=regime).sample(np.random.default_rng(4))
+        layouts.add(tuple(o.position for o in scene.objects))
+    assert len(layouts) == 1
+
+
+def test_same_seed_same_ground_truth(name):
+    a = make_scenario(name).sample(np.random.default_rng(9))
+    b = make_scenario(name).sample(np.random.default_rng(9))
+    c = make_scenario(name).sample(np.random.default_rng(10))
+    da, db = scene_to_dict(a, spectra=True), scene_to_dict(b, spectra=True)
+    assert json.dumps(da) == json.dumps(db)
+    assert json.dumps(da) != json.dumps(scene_to_dict(c, spectra=True))
+
+
+def test_unknown_regime_lists_the_valid_ones(name):
+    with pytest.raises(ColourGymError, match="valid regimes: "):
+        make_scenario(name, regime="moonlight")
+
+
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [({"width": 0}, "width"), ({"height": 5000}, "height"), ({"yfov_deg": 0}, "yfov"),
+     ({"paint_jitter": -1}, "paint_jitter")],
+)  # fmt: skip
+def test_bad_view_settings_fail_when_the_spec_is_made(name, kwargs, match):
+    with pytest.raises(ColourGymError, match=match):
+        make_scenario(name, **kwargs)
+
+
+def test_regimes_sample_in_their_ranges():
+    for regime in REGIMES.values():
+        lo, hi = regime.cct
+        ccts = [
+            make_scenario("totems", regime=regime.name).sample(np.random.default_rng(s)).conditions
+            for s in range(20)
+        ]
+        assert all(lo - 1e-6 <= c["cct"] <= hi + 1e-6 for c in ccts)
+        assert all(regime.elevation_deg[0] <= c["sun_elevation_deg"] <= regime.elevation_deg[1]
+                   for c in ccts)  # fmt: skip
+        if regime.name == "fog":
+            assert all(c["fog_density"] > 0 for c in ccts)
+        if regime.name == "glare":
+            assert all(c["gloss"] >= 0.5 for c in ccts)
+
+
+def test_dusk_is_redder_than_noon():
+    def red_blue(regime):
+        scene = make_scenario("totems", regime=regime).sample(np.random.default_rng(0))
+        sun = scene.lights[0].spd
+        return sun[-10:].mean() / sun[10:20].mean()
+
+    assert red_blue("dusk") > 2 * red_blue("noon")
+
+
+def test_light_buoy_runs_its_sequence():
+    scenario = make_scenario("light-buoy")
+    states = []
+    for s in range(200):
+        scene = scenario.sample(np.random.default_rng(s))
+        c = scene.conditions
+        seq, t = c["sequence"], c["time_s"]
+        assert len(seq) == 3 and seq[0] != seq[1] != seq[2]
+        expected = seq[int(t)] if t < 3 else "off"
+        assert c["state"] == expected == scene.objects[0].attributes["state"]
+        panel = scene.objects[0].named_part
+        assert (panel.emission is None) == (expected == "off")
+        states.append(expected)
+    share_off = states.count("off") / len(states)
+    assert 0.3 < share_off < 0.5  # 2 s of every 5
+
+
+def test_dock_has_three_bays_with_shapes_and_colours():
+    seen = set()
+    for s in range(40):
+        scene = make_scenario("dock").sample(np.random.default_rng(s))
+        assert [o.attributes["bay"] for o in scene.objects] == [0, 1, 2]
+        for o in scene.objects:
+            seen.add(o.attributes["shape"])
+            n_named = sum(p.named for p in o.parts)
+            assert n_named == (2 if o.attributes["shape"] == "cross" else 1)
+    assert seen == {"circle", "cross", "triangle", "rectangle"}
+
+
+def test_deliver_faces_have_four_distinct_colours():
+    scene = make_scenario("deliver").sample(np.random.default_rng(0))
+    assert len({o.attributes["paint"] for o in scene.objects}) == 4
+
+
+def test_webcam_paints_span_the_colour_range():
+    scenario = make_scenario("webcam")
+    paints = np.array(
+        [scenario.sample(np.random.default_rng(s)).objects[0].named_part.surface.srgb
+         for s in range(300)]
+    )  # fmt: skip
+    assert paints.min() < 0.06 and paints.max() > 0.94
+    assert np.all(np.ptp(paints, axis=0) > 0.85)
+    protos = make_scenario("webcam", paints="prototypes").sample(np.random.default_rng(0))
+    assert protos.objects[0].attributes["paint"] in (
+        "grey", "blue", "brown", "green", "orange", "red", "violet", "white", "yellow",
+    )  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    "name, kwargs, match",
+    [("totems", {"cct": (-5.0, 3000.0)}, "1000-25000"), ("buoys", {"kinds": ("spar",)}, "valid"),
+     ("dock", {"shapes": ("star",)}, "valid: circle"), ("deliver", {"colours": ("red",)}, "4"),
+     ("light-buoy", {"led_radiance": 0.0}, "led_radiance"),
+     ("webcam", {"regime": "noon"}, "valid regimes: indoor, A"),
+     ("totems", {"distance": (0.0, 3.0)}, "distance")],
+)  # fmt: skip
+def test_out_of_range_options_fail_with_the_valid_range(name, kwargs, match):
+    with pytest.raises(ColourGymError, match=match):
+        make_scenario(name, **kwargs)

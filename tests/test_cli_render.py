@@ -1,0 +1,50 @@
+import json
+
+import numpy as np
+import pytest
+
+from colourgym.cli import main
+
+
+def test_render_writes_image_masks_and_truth(tmp_path, capsys):
+    assert main(["render", "dock", "--seed", "2", "--out", str(tmp_path)]) == 0
+    truth = json.loads((tmp_path / "dock_seed2.json").read_text())
+    assert truth["scenario"] == "dock" and len(truth["objects"]) == 3
+    assert {o["attributes"]["shape"] for o in truth["objects"]} <= {
+        "circle", "cross", "triangle", "rectangle",
+    }  # fmt: skip
+    import cv2
+
+    labels = cv2.imread(str(tmp_path / "dock_seed2_masks.png"), cv2.IMREAD_UNCHANGED)
+    assert labels.shape == (120, 160)
+    assert set(np.unique(labels)) <= {0, 1, 2, 3}
+    image = cv2.imread(str(tmp_path / "dock_seed2.png"))
+    assert image.shape == (120, 160, 3)
+
+
+def test_render_is_reproducible(tmp_path):
+    for d in ("a", "b"):
+        assert main(["render", "totems", "--seed", "4", "--out", str(tmp_path / d)]) == 0
+    a = (tmp_path / "a" / "totems_seed4.png").read_bytes()
+    assert a == (tmp_path / "b" / "totems_seed4.png").read_bytes()
+    ta = (tmp_path / "a" / "totems_seed4.json").read_text()
+    assert ta == (tmp_path / "b" / "totems_seed4.json").read_text()
+
+
+def test_render_grid_makes_a_contact_sheet(tmp_path):
+    assert main(["render", "light-buoy", "--grid", "--rows", "1", "--out", str(tmp_path)]) == 0
+    import cv2
+
+    sheet = cv2.imread(str(tmp_path / "light-buoy_regimes.png"))
+    assert sheet.shape[1] > 7 * 320  # one column per regime, tiles at twice the size
+
+
+@pytest.mark.parametrize(
+    "argv, match",
+    [(["render", "harbour"], "valid scenarios"),
+     (["render", "dock", "--regime", "night"], "valid regimes: daylight"),
+     (["render", "dock", "--width", "0"], "positive integer")],
+)  # fmt: skip
+def test_render_bad_input(argv, match, capsys):
+    assert main(argv) == 2
+    assert match in capsys.readouterr().err
