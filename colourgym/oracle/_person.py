@@ -1,74 +1,137 @@
-"""A simulated person who names surfaces from the XKCD survey, with colour constancy."""
+"""Simulated people who name surfaces from the XKCD survey, with colour constancy."""
 
 from __future__ import annotations
 
+import math
+from dataclasses import asdict, dataclass
+
 import numpy as np
 
-from colourgym.names._vocabulary import Vocabulary, make_vocabulary
+from colourgym.names._model import soft_naming
+from colourgym.names._vocabulary import BASIC_TERMS, Vocabulary
 from colourgym.names._xkcd import xkcd_naming_data
 from colourgym.optics._human import ADAPTATION_TRANSFORMS, adapted_lab
+from colourgym.oracle._answer import Answer, Oracle, resolve_object
+from colourgym.oracle._perception import (
+    ViewingConditions,
+    check_deficiency,
+    perceive_pixels,
+    perceive_surfaces,
+)
 from colourgym.scene._scene import Scene, SceneObject
 from colourgym.utils._errors import ColourGymError
 
+#: Spoken form of an abstention.
+NOT_SURE = "not sure"
 
-def soft_naming(
-    lab: np.ndarray, sample_lab: np.ndarray, sample_labels: np.ndarray, n_terms: int, *,
-    k: int = 12, kernel: float = 6.0,
-) -> np.ndarray:  # fmt: skip
-    """Probability of each term for colours, by a Gaussian-weighted k nearest neighbours.
 
-    Parameters
+@dataclass(frozen=True)
+class Persona:
+    """How one simulated person differs from the survey's average namer.
+
+    Attributes
     ----------
-    lab
-        Colours to name, shape ``(n, 3)`` (CIELAB).
-    sample_lab, sample_labels
-        Named samples (CIELAB) and their integer term labels.
-    n_terms
-        Number of terms.
-    k
-        Neighbours that vote.
-    kernel
-        Standard deviation of the Gaussian weight, CIELAB units.
-
-    Returns
-    -------
-    numpy.ndarray
-        Shape ``(n, n_terms)``, rows summing to 1.
+    lapse
+        Probability of a random name (a slip of attention or of the keyboard), in [0, 1).
+    noise
+        Standard deviation, CIELAB units, of the noise added to the percept at each answer:
+        near a boundary it flips the name, near a prototype it does not.
+    centre_shift
+        Per basic term (in :data:`~colourgym.names.BASIC_TERMS` order), a CIELAB offset of
+        all that term's samples: where this person puts the category. Empty for none.
+    modifier_rate
+        How often the person qualifies a name ("light blue", "dark green", "reddish").
+    compound_rate
+        How often the person answers with a compound ("blue-green") when a second term is
+        plausible.
+    abstain_margin
+        The person says "not sure" when the top name's probability beats the runner-up's by
+        less than this.
+    fatigue
+        Relative rise of ``noise`` per 100 answers given.
+    response_time
+        Median seconds per answer, near a prototype; boundary colours take up to twice as
+        long.
+    deficiency
+        ``None``, ``"protan"``, ``"deutan"`` or ``"tritan"`` (Machado 2009).
+    severity
+        Severity of the deficiency in [0, 1] (1 is dichromacy).
     """
-    lab = np.atleast_2d(lab)
-    d2 = ((lab[:, None, :] - sample_lab[None, :, :]) ** 2).sum(-1)
-    k = min(k, len(sample_lab))
-    nearest = np.argpartition(d2, k - 1, axis=1)[:, :k]
-    rows = np.arange(len(lab))[:, None]
-    # Weights relative to the nearest neighbour keep far-away colours from underflowing.
-    dn = d2[rows, nearest]
-    w = np.exp(-(dn - dn.min(axis=1, keepdims=True)) / (2.0 * kernel**2))
-    proba = np.zeros((len(lab), n_terms))
-    np.add.at(proba, (np.repeat(rows, k, axis=1), sample_labels[nearest]), w)
-    return proba / proba.sum(axis=1, keepdims=True)
+
+    lapse: float = 0.02
+    noise: float = 0.0
+    centre_shift: tuple[tuple[float, float, float], ...] = ()
+    modifier_rate: float = 0.0
+    compound_rate: float = 0.0
+    abstain_margin: float = 0.0
+    fatigue: float = 0.0
+    response_time: float = 2.0
+    deficiency: str | None = None
+    severity: float = 1.0
+
+    def __post_init__(self) -> None:
+        if not (0.0 <= self.lapse < 1.0):
+            raise ColourGymError(f"lapse must be within [0, 1), got {self.lapse}")
+        for name in ("modifier_rate", "compound_rate", "abstain_margin"):
+            value = getattr(self, name)
+            if not (0.0 <= value <= 1.0):
+                raise ColourGymError(f"{name} must be within [0, 1], got {value}")
+        for name in ("noise", "fatigue", "response_time"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value >= 0.0):
+                raise ColourGymError(f"{name} must be finite and >= 0, got {value}")
+        shift = tuple(tuple(float(x) for x in row) for row in self.centre_shift)
+        if shift and (len(shift) != len(BASIC_TERMS) or any(len(r) != 3 for r in shift)):
+            raise ColourGymError(
+                f"centre_shift needs one (L, a, b) offset per basic term "
+                f"({len(BASIC_TERMS)}: {', '.join(BASIC_TERMS)}), or none"
+            )
+        object.__setattr__(self, "centre_shift", shift)
+        check_deficiency(self.deficiency, self.severity)
+
+    @property
+    def plain(self) -> bool:
+        """Whether only lapses set this person apart from the survey's average namer."""
+        return (
+            self.noise == 0 and not any(any(r) for r in self.centre_shift)
+            and self.modifier_rate == 0 and self.compound_rate == 0
+            and self.abstain_margin == 0 and self.deficiency is None
+        )  # fmt: skip
 
 
-class SimulatedPerson:
+class SimulatedPerson(Oracle):
     """A person who looks at an object's surface in the scene and says its colour name.
 
     The person sees the surface's reflectance under the scene's light, adapts to that light
-    (colour constancy, a von Kries transform of a given degree), and names the percept with the
-    XKCD survey's centroids through a soft nearest-neighbour vote in CIELAB. Their usual answer
-    is the most likely name; with probability ``lapse`` they say a random name of the
-    vocabulary instead (a slip of attention or of the keyboard).
+    (colour constancy: a chromatic adaptation transform at a degree of adaptation, fixed or
+    from the viewing conditions), sees through their colour-vision deficiency if any, and
+    names the percept with the XKCD survey's centroids (shifted by their own category
+    centres) through a soft nearest-neighbour vote in CIELAB. :meth:`ask` adds the person's
+    habits: percept noise that rises with fatigue, lapses, "not sure" near boundaries,
+    modified and compound names, and a response time.
 
     Parameters
     ----------
     vocabulary
-        The names the person answers with (a registered name or a Vocabulary).
+        The names the person answers with (a registered name, a Vocabulary or a mapping of
+        classes to words); every basic term must fall in one of its classes.
     lapse
         Probability of a random answer, in [0, 1).
     adaptation_degree
-        Degree of chromatic adaptation, 1 for full colour constancy, 0 for none.
+        Degree of chromatic adaptation, 1 for full colour constancy, 0 for none; ``None``
+        takes it from ``viewing`` and the scene's light (CIECAM02's formula).
     transform
         Chromatic adaptation transform, one of ``ADAPTATION_TRANSFORMS``.
     k, kernel
         Neighbours and kernel width (CIELAB units) of the naming vote.
+    noise, centre_shift, modifier_rate, compound_rate, abstain_margin, fatigue, response_time
+        The persona's traits; see :class:`Persona`.
+    deficiency, severity
+        Colour-vision deficiency and its severity; see :class:`Persona`.
+    viewing
+        Viewing conditions for ``adaptation_degree=None``; outdoors by day if not given.
+    budget
+        Most questions answered; ``None`` for no limit.
     """
 
     def __init__(
@@ -76,16 +139,31 @@ class SimulatedPerson:
         vocabulary: str | Vocabulary = "paper9",
         *,
         lapse: float = 0.02,
-        adaptation_degree: float = 1.0,
+        adaptation_degree: float | None = 1.0,
         transform: str = "CAT02",
         k: int = 12,
         kernel: float = 6.0,
+        noise: float = 0.0,
+        centre_shift: tuple[tuple[float, float, float], ...] = (),
+        modifier_rate: float = 0.0,
+        compound_rate: float = 0.0,
+        abstain_margin: float = 0.0,
+        fatigue: float = 0.0,
+        response_time: float = 2.0,
+        deficiency: str | None = None,
+        severity: float = 1.0,
+        viewing: ViewingConditions | None = None,
+        budget: int | None = None,
     ) -> None:
-        if not (0.0 <= lapse < 1.0):
-            raise ColourGymError(f"lapse must be within [0, 1), got {lapse}")
-        if not (0.0 <= adaptation_degree <= 1.0):
+        super().__init__(vocabulary, budget=budget)
+        self.persona = Persona(
+            lapse=lapse, noise=noise, centre_shift=centre_shift, modifier_rate=modifier_rate,
+            compound_rate=compound_rate, abstain_margin=abstain_margin, fatigue=fatigue,
+            response_time=response_time, deficiency=deficiency, severity=severity,
+        )  # fmt: skip
+        if adaptation_degree is not None and not (0.0 <= adaptation_degree <= 1.0):
             raise ColourGymError(
-                f"adaptation_degree must be within [0, 1], got {adaptation_degree}"
+                f"adaptation_degree must be within [0, 1] or None, got {adaptation_degree}"
             )
         if transform not in ADAPTATION_TRANSFORMS:
             raise ColourGymError(
@@ -93,23 +171,67 @@ class SimulatedPerson:
             )
         if k < 1 or kernel <= 0:
             raise ColourGymError(f"k must be >= 1 and kernel > 0, got k={k}, kernel={kernel}")
-        self.vocabulary = make_vocabulary(vocabulary)
+        if viewing is not None and not isinstance(viewing, ViewingConditions):
+            raise ColourGymError(
+                f"viewing must be a ViewingConditions, got {type(viewing).__name__}"
+            )
+        classes = self.vocabulary.basic_term_classes()
+        missing = [t for t in BASIC_TERMS if t not in classes]
+        if missing:
+            raise ColourGymError(
+                f"vocabulary {self.vocabulary.name!r} has no class for the basic term(s) "
+                f"{', '.join(missing)}; give each one of: {', '.join(self.vocabulary.terms)}"
+            )
         self.lapse = float(lapse)
-        self.adaptation_degree = float(adaptation_degree)
+        self.adaptation_degree = None if adaptation_degree is None else float(adaptation_degree)
         self.transform = transform
         self.k = int(k)
         self.kernel = float(kernel)
+        self.viewing = viewing or ViewingConditions()
         data = xkcd_naming_data()
-        self._sample_lab = data.lab
+        basic = np.array([BASIC_TERMS.index(t) for t in data.terms])
+        lab = data.lab
+        if self.persona.centre_shift:
+            lab = lab + np.asarray(self.persona.centre_shift)[basic]
+        self._sample_lab = lab
+        self._sample_basic = basic
         self._sample_labels = np.array([self.vocabulary.index(t) for t in data.terms])
+        self._class_of_basic = np.array([self.vocabulary.index(t) for t in BASIC_TERMS])
+
+    @classmethod
+    def from_persona(
+        cls, persona: Persona, vocabulary: str | Vocabulary = "paper9", **options
+    ) -> SimulatedPerson:
+        """A simulated person with the traits of ``persona`` and other ``options``."""
+        return cls(vocabulary, **asdict(persona), **options)
+
+    # -- perception -------------------------------------------------------------------------
+
+    def degree(self, spd: np.ndarray) -> float:
+        """The degree of adaptation the person reaches under the light ``spd``."""
+        if self.adaptation_degree is not None:
+            return self.adaptation_degree
+        return self.viewing.degree(spd)
+
+    def perceive(self, reflectance: np.ndarray, spd: np.ndarray) -> np.ndarray:
+        """CIELAB (D65) of surfaces as the person sees them under ``spd``, shape ``(n, 3)``."""
+        refl = np.atleast_2d(np.asarray(reflectance, dtype=float))
+        p = self.persona
+        degree = self.degree(spd)
+        if p.deficiency is None:
+            return adapted_lab(refl, spd, degree=degree, transform=self.transform)
+        return perceive_surfaces(
+            refl, spd, degree=degree, transform=self.transform,
+            deficiency=p.deficiency, severity=p.severity,
+        )  # fmt: skip
 
     def percept(self, scene: Scene, objects: list[SceneObject] | None = None) -> np.ndarray:
         """CIELAB of the named surfaces as the person sees them, shape ``(n, 3)``."""
         objects = list(scene.objects) if objects is None else objects
         refl = np.stack([o.named_part.surface.reflectance for o in objects])
-        return adapted_lab(
-            refl, scene.illuminant(), degree=self.adaptation_degree, transform=self.transform
-        )
+        return self.perceive(refl, scene.illuminant())
+
+    # -- naming -----------------------------------------------------------------------------
 
     def name_probabilities(self, lab: np.ndarray) -> np.ndarray:
         """Probability of each vocabulary term for percepts ``lab``, shape ``(n, terms)``."""
@@ -118,19 +240,169 @@ class SimulatedPerson:
             k=self.k, kernel=self.kernel,
         )  # fmt: skip
 
+    def basic_probabilities(self, lab: np.ndarray) -> np.ndarray:
+        """Probability of each basic term for percepts ``lab``, shape ``(n, 11)``."""
+        return soft_naming(
+            lab, self._sample_lab, self._sample_basic, len(BASIC_TERMS),
+            k=self.k, kernel=self.kernel,
+        )  # fmt: skip
+
+    def names_of(self, lab: np.ndarray) -> list[str]:
+        """The names the person gives percepts ``lab`` without slips or noise."""
+        proba = self.name_probabilities(lab)
+        return [self.vocabulary.terms[i] for i in proba.argmax(axis=1)]
+
     def true_names(self, scene: Scene, objects: list[SceneObject] | None = None) -> list[str]:
         """The names the person gives without slips: the most likely term for each object."""
-        proba = self.name_probabilities(self.percept(scene, objects))
-        return [self.vocabulary.terms[i] for i in proba.argmax(axis=1)]
+        return self.names_of(self.percept(scene, objects))
+
+    def _respond(self, lab: np.ndarray, rng: np.random.Generator, question: int):
+        """What the person says about percept ``lab``: (text, response time, best class)."""
+        p = self.persona
+        n = len(self.vocabulary)
+        sigma = p.noise * (1.0 + p.fatigue * (question - 1) / 100.0)
+        jitter = rng.standard_normal(3)
+        u = rng.random(3)
+        slip_term = int(rng.integers(n))
+        rt_z = float(rng.standard_normal())
+        lab = np.asarray(lab, dtype=float) + sigma * jitter
+        pb = self.basic_probabilities(lab[None, :])[0]
+        pv = np.zeros(n)
+        np.add.at(pv, self._class_of_basic, pb)
+        order = np.argsort(-pv, kind="stable")
+        best = int(order[0])
+        margin = float(pv[best] - (pv[order[1]] if n > 1 else 0.0))
+        rt = p.response_time * math.exp(0.3 * rt_z) * (2.0 - margin)
+        if u[0] < p.lapse:
+            return self.vocabulary.terms[slip_term], rt, best
+        if margin < p.abstain_margin:
+            return NOT_SURE, rt * 1.2, best
+        in_class = np.flatnonzero(self._class_of_basic == best)
+        word_i = int(in_class[np.argmax(pb[in_class])])
+        word = BASIC_TERMS[word_i]
+        text = word
+        others = np.argsort(-pb, kind="stable")
+        second = next(int(i) for i in others if i != word_i)
+        if u[1] < p.compound_rate and pb[second] > 0.15:
+            text = f"{BASIC_TERMS[second]}-{word}"
+        elif u[2] < p.modifier_rate:
+            if lab[0] > 70:
+                text = f"light {word}"
+            elif lab[0] < 35:
+                text = f"dark {word}"
+            else:
+                text = f"{word}ish"
+        if self.vocabulary.read(text).index != best:
+            text = word
+        return text, rt, best
+
+    def respond(self, lab: np.ndarray, rng: np.random.Generator) -> Answer:
+        """Answer one question about a percept ``lab`` (CIELAB, shape ``(3,)``); counted."""
+        question = self._next_question()
+        text, rt, _ = self._respond(lab, rng, question)
+        return self._record(text, rt, question)
+
+    def ask(
+        self,
+        scene: Scene | None = None,
+        obj: SceneObject | int | None = None,
+        rng: np.random.Generator | None = None,
+        *,
+        pixels: np.ndarray | None = None,
+    ) -> Answer:
+        """Ask what colour one object in the scene is; see :meth:`Oracle.ask`."""
+        target = resolve_object(scene, obj)
+        if rng is None:
+            raise ColourGymError("a simulated person needs the oracle stream: pass rng")
+        return self.respond(self.percept(scene, [target])[0], rng)
 
     def answer(
         self, scene: Scene, objects: list[SceneObject] | None, rng: np.random.Generator
     ) -> list[str]:
-        """What the person answers when asked about each object (with slips, from ``rng``)."""
-        names = self.true_names(scene, objects)
-        slips = rng.random(len(names)) < self.lapse
-        random_terms = rng.integers(len(self.vocabulary), size=len(names))
-        return [
-            self.vocabulary.terms[r] if s else n
-            for n, s, r in zip(names, slips, random_terms, strict=True)
-        ]
+        """What the person answers about each object, as vocabulary terms (counted).
+
+        A forced choice: an abstention is replaced by the person's best guess.
+        """
+        objects = list(scene.objects) if objects is None else objects
+        if self.persona.plain and self.persona.fatigue == 0:
+            self._next_question(len(objects))
+            names = self.true_names(scene, objects)
+            slips = rng.random(len(names)) < self.lapse
+            random_terms = rng.integers(len(self.vocabulary), size=len(names))
+            return [
+                self.vocabulary.terms[r] if s else n
+                for n, s, r in zip(names, slips, random_terms, strict=True)
+            ]
+        first = self._next_question(len(objects))
+        out = []
+        for i, lab in enumerate(self.percept(scene, objects)):
+            text, _, best = self._respond(lab, rng, first + i)
+            term = self.vocabulary.read(text).term
+            out.append(term if term is not None else self.vocabulary.terms[best])
+        return out
+
+
+class ScreenPerson(SimulatedPerson):
+    """A person who names what the robot's screen shows, as when labelling recorded images.
+
+    They look at the object's pixels (encoded sRGB), adapted to the screen's white, not at
+    the scene; so they see the camera's colour cast. Pass the pixels to :meth:`ask`.
+    """
+
+    def __init__(
+        self,
+        vocabulary: str | Vocabulary = "paper9",
+        *,
+        lapse: float = 0.02,
+        k: int = 12,
+        kernel: float = 6.0,
+        noise: float = 0.0,
+        modifier_rate: float = 0.0,
+        compound_rate: float = 0.0,
+        abstain_margin: float = 0.0,
+        fatigue: float = 0.0,
+        response_time: float = 2.0,
+        deficiency: str | None = None,
+        severity: float = 1.0,
+        budget: int | None = None,
+    ) -> None:
+        super().__init__(
+            vocabulary, lapse=lapse, k=k, kernel=kernel, noise=noise,
+            modifier_rate=modifier_rate, compound_rate=compound_rate,
+            abstain_margin=abstain_margin, fatigue=fatigue, response_time=response_time,
+            deficiency=deficiency, severity=severity, budget=budget,
+        )  # fmt: skip
+
+    def pixel_percept(self, pixels: np.ndarray | list[np.ndarray]) -> np.ndarray:
+        """CIELAB of objects shown on the screen: one pixel array per object, shape (n, 3)."""
+        groups = pixels if isinstance(pixels, list | tuple) else [pixels]
+        p = self.persona
+        return np.stack(
+            [perceive_pixels(g, deficiency=p.deficiency, severity=p.severity) for g in groups]
+        )
+
+    def names_of_pixels(self, pixels: np.ndarray | list[np.ndarray]) -> list[str]:
+        """The names the person gives the displayed objects without slips or noise."""
+        return self.names_of(self.pixel_percept(pixels))
+
+    def percept(self, scene: Scene, objects: list[SceneObject] | None = None) -> np.ndarray:
+        """Refused: this person sees the screen; use :meth:`pixel_percept`."""
+        raise ColourGymError(
+            "the 'screen' person names displayed pixels, not the scene: "
+            "call ask(pixels=...) or names_of_pixels(...)"
+        )
+
+    def ask(
+        self,
+        scene: Scene | None = None,
+        obj: SceneObject | int | None = None,
+        rng: np.random.Generator | None = None,
+        *,
+        pixels: np.ndarray | None = None,
+    ) -> Answer:
+        """Ask what colour the object shown by ``pixels`` is; the scene is not looked at."""
+        if pixels is None:
+            raise ColourGymError("the 'screen' person needs the object's pixels: pass pixels=")
+        if rng is None:
+            raise ColourGymError("a simulated person needs the oracle stream: pass rng")
+        return self.respond(self.pixel_percept(pixels)[0], rng)

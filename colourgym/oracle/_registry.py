@@ -1,28 +1,100 @@
-"""The oracle registry."""
+"""The oracle registry: ``make_oracle(name, **options)`` and ``list_oracles()``."""
 
 from __future__ import annotations
 
+from io import TextIOBase
 from typing import Any
 
-from colourgym.oracle._person import SimulatedPerson
+from colourgym.names._vocabulary import Vocabulary
+from colourgym.oracle._answer import Oracle
+from colourgym.oracle._perception import ViewingConditions
+from colourgym.oracle._person import ScreenPerson, SimulatedPerson
+from colourgym.oracle._population import PopulationConfig, sample_population
+from colourgym.oracle._terminal import TerminalPerson
+from colourgym.utils._errors import ColourGymError
 from colourgym.utils._registry import Registry
 
-ORACLES: Registry[SimulatedPerson] = Registry("oracle")
+ORACLES: Registry[Oracle] = Registry("oracle")
 ORACLES.add("person", SimulatedPerson)
 
 
-def _noiseless(vocabulary="paper9", *, adaptation_degree=1.0, transform="CAT02", k=12, kernel=6.0):
+def _noiseless(
+    vocabulary: str | Vocabulary = "paper9", *, adaptation_degree: float | None = 1.0,
+    transform: str = "CAT02", k: int = 12, kernel: float = 6.0, budget: int | None = None,
+) -> SimulatedPerson:  # fmt: skip
     """A simulated person who never slips (``lapse = 0``): the known-answer oracle."""
     return SimulatedPerson(
         vocabulary, lapse=0.0, adaptation_degree=adaptation_degree, transform=transform,
-        k=k, kernel=kernel,
+        k=k, kernel=kernel, budget=budget,
     )  # fmt: skip
 
 
+def _perfect(vocabulary: str | Vocabulary = "paper9", *, budget: int | None = None):
+    """Always the survey's top name with full constancy, instantly: no slips, no doubt."""
+    return SimulatedPerson(vocabulary, lapse=0.0, response_time=0.0, budget=budget)
+
+
+def _population(
+    vocabulary: str | Vocabulary = "paper9", *, seed: int = 0, member: int = 0,
+    size: int = 100, cvd_rate: float = 0.0, viewing: ViewingConditions | None = None,
+    budget: int | None = None,
+) -> SimulatedPerson:  # fmt: skip
+    """One person of a seeded population, with their own centres, noise, habits, fatigue."""
+    if not (isinstance(member, int) and 0 <= member < size):
+        raise ColourGymError(f"member must be an int within 0-{size - 1}, got {member!r}")
+    persona = sample_population(size, seed, PopulationConfig(cvd_rate=cvd_rate))[member]
+    return SimulatedPerson.from_persona(
+        persona, vocabulary, adaptation_degree=None, transform="CAT16", viewing=viewing,
+        budget=budget,
+    )  # fmt: skip
+
+
+def _deficient(kind: str):
+    def factory(
+        vocabulary: str | Vocabulary = "paper9", *, severity: float = 1.0, lapse: float = 0.0,
+        noise: float = 0.0, viewing: ViewingConditions | None = None, budget: int | None = None,
+    ) -> SimulatedPerson:  # fmt: skip
+        return SimulatedPerson(
+            vocabulary, lapse=lapse, noise=noise, deficiency=kind, severity=severity,
+            adaptation_degree=None, transform="CAT16", viewing=viewing, budget=budget,
+        )  # fmt: skip
+
+    return factory
+
+
+def _screen(
+    vocabulary: str | Vocabulary = "paper9", *, lapse: float = 0.0, noise: float = 0.0,
+    deficiency: str | None = None, severity: float = 1.0, budget: int | None = None,
+) -> ScreenPerson:  # fmt: skip
+    """A person naming the object's pixels on the robot's screen (pass ``pixels`` to ask)."""
+    return ScreenPerson(
+        vocabulary, lapse=lapse, noise=noise, deficiency=deficiency, severity=severity,
+        budget=budget,
+    )  # fmt: skip
+
+
+def _terminal(
+    vocabulary: str | Vocabulary = "paper9", *, stream: TextIOBase | None = None,
+    out: TextIOBase | None = None, image_dir: str | None = None, budget: int | None = None,
+) -> TerminalPerson:  # fmt: skip
+    """A real person typing names in the terminal; unknown words are refused and re-asked."""
+    return TerminalPerson(vocabulary, stream=stream, out=out, image_dir=image_dir, budget=budget)
+
+
 ORACLES.add("noiseless", _noiseless)
+ORACLES.add("perfect", _perfect)
+ORACLES.add("population", _population)
+ORACLES.add("screen", _screen)
+ORACLES.add("terminal", _terminal)
+for _kind, _what in [
+    ("protan", "red-weak (protanomaly, Machado 2009)"),
+    ("deutan", "green-weak (deuteranomaly, Machado 2009)"),
+    ("tritan", "blue-weak (tritanomaly, Machado 2009)"),
+]:
+    ORACLES.add(_kind, _deficient(_kind), doc=f"A {_what} person; severity 1 is dichromacy.")
 
 
-def make_oracle(name: str, **options: Any) -> SimulatedPerson:
+def make_oracle(name: str, **options: Any) -> Oracle:
     """Build a registered oracle; unknown names and options fail listing the valid ones."""
     return ORACLES.make(name, **options)
 

@@ -24,3 +24,11 @@ def test_xkcd_red_centroid_is_reddish_in_lab():
     data = xkcd_naming_data()
     red = data.lab[[n == "red" for n in data.names]][0]
     assert red[1] > 50 and red[0] > 30
+
+
+def test_grey_anchors_run_along_the_neutral_axis_between_black_and_white():
+    data = xkcd_naming_data()
+    grey = np.array([n == "anchor" for n in data.names]) & (data.terms == "grey")
+    assert grey.sum() == 36
+    assert (data.lab[grey, 0] > 25).all() and (data.lab[grey, 0] < 92).all()
+    assert (np.abs(data.lab[grey, 1:]) <= 3).all()
