@@ -24,6 +24,9 @@ from colourgym.utils._errors import ColourGymError
 #: Spoken form of an abstention.
 NOT_SURE = "not sure"
 
+#: Answers over which fatigue builds up (its time constant).
+FATIGUE_ANSWERS = 100.0
+
 
 @dataclass(frozen=True)
 class Persona:
@@ -48,7 +51,9 @@ class Persona:
         The person says "not sure" when the top name's probability beats the runner-up's by
         less than this.
     fatigue
-        Relative rise of ``noise`` per 100 answers given.
+        Relative rise of ``noise`` with answers given: after ``n`` answers the noise is
+        ``noise * (1 + fatigue * (1 - exp(-n / 100)))``, most of the rise in the first few
+        hundred answers.
     response_time
         Median seconds per answer, near a prototype; boundary colours take up to twice as
         long.
@@ -260,7 +265,7 @@ class SimulatedPerson(Oracle):
         """What the person says about percept ``lab``: (text, response time, best class)."""
         p = self.persona
         n = len(self.vocabulary)
-        sigma = p.noise * (1.0 + p.fatigue * (question - 1) / 100.0)
+        sigma = p.noise * (1.0 + p.fatigue * -math.expm1(-(question - 1) / FATIGUE_ANSWERS))
         jitter = rng.standard_normal(3)
         u = rng.random(3)
         slip_term = int(rng.integers(n))

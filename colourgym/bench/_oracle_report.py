@@ -1,0 +1,212 @@
+"""The ``oracle-report``: how simulated people agree, repeat themselves and resist lighting.
+
+It compares the people's names with names read off the camera's raw pixels, and shows what
+each colour-vision deficiency changes.
+
+Everything is computed on surfaces (the 24 ColorChecker patches and reflectances recovered
+from seeded random sRGB), so the report is fast and exact; the camera side runs the same
+spectral pipeline the renderer uses (:class:`colourgym.optics.CameraPipeline`).
+"""
+
+from __future__ import annotations
+
+from itertools import combinations
+from typing import Any
+
+import numpy as np
+
+from colourgym.optics._camera import CameraPipeline
+from colourgym.oracle._perception import DEFICIENCIES
+from colourgym.oracle._person import SimulatedPerson
+from colourgym.oracle._population import sample_population
+from colourgym.oracle._registry import make_oracle
+from colourgym.scene._spectral import daylight_spd, illuminant_d65, reflectance_from_srgb
+from colourgym.utils._errors import ColourGymError, require
+
+#: Lights the stability table compares with D65.
+REPORT_LIGHTS = ("A", "FL11", "2500K")
+
+
+def _light(name: str) -> np.ndarray:
+    if name.endswith("K") and name[:-1].isdigit():
+        return daylight_spd(float(name[:-1]))
+    colour = require("colour", "colour-science")
+    from colourgym.scene._spectral import WAVELENGTHS, _on_grid
+
+    if name not in colour.SDS_ILLUMINANTS:
+        raise ColourGymError(
+            f"unknown light {name!r}; valid: a CCT such as '2500K', or one of "
+            f"{', '.join(sorted(colour.SDS_ILLUMINANTS))}"
+        )
+    values = _on_grid(colour.SDS_ILLUMINANTS[name])
+    return values / values[int(np.searchsorted(WAVELENGTHS, 560.0))]
+
+
+def report_surfaces(n_random: int, seed: int) -> tuple[list[str], np.ndarray]:
+    """The 24 ColorChecker patches and ``n_random`` surfaces from seeded random sRGB."""
+    colour = require("colour", "colour-science")
+    from colourgym.scene._spectral import _on_grid
+
+    patches = colour.SDS_COLOURCHECKERS["ColorChecker N Ohta"]
+    names = [f"colorchecker:{k}" for k in patches]
+    refl = [np.stack([_on_grid(sd) for sd in patches.values()])]
+    if n_random:
+        srgb = np.random.default_rng(np.random.SeedSequence(seed).spawn(1)[0]).random((n_random, 3))
+        refl.append(reflectance_from_srgb(srgb))
+        names += [f"random:{i}" for i in range(n_random)]
+    return names, np.vstack(refl)
+
+
+def camera_names(
+    reflectance: np.ndarray, spd: np.ndarray, vocabulary: str = "basic11"
+) -> list[str]:
+    """Names read off a daylight-balanced camera's pixels (auto-exposed for the light)."""
+    camera = CameraPipeline()
+    raw = camera.raw(reflectance, spd)
+    raw = raw * camera.model.exposure / camera.raw(np.ones_like(spd), spd)[1]
+    screen = make_oracle("screen", vocabulary=vocabulary)
+    return screen.names_of_pixels(list(camera.to_srgb(raw)[:, None, :]))
+
+
+def _answers(person: SimulatedPerson, lab: np.ndarray, rng: np.random.Generator) -> list:
+    return [person.respond(x, rng).term for x in lab]
+
+
+def oracle_report(
+    *,
+    n_people: int = 20,
+    n_surfaces: int = 300,
+    seed: int = 0,
+    vocabulary: str = "basic11",
+    lights: tuple[str, ...] = REPORT_LIGHTS,
+    severity: float = 1.0,
+) -> dict[str, Any]:
+    """Compute the oracle report as plain data (JSON-ready).
+
+    Parameters
+    ----------
+    n_people
+        People drawn from the seeded population for agreement and consistency.
+    n_surfaces
+        Random surfaces added to the 24 ColorChecker patches.
+    seed
+        Seed of the population, the surfaces and the answers.
+    vocabulary
+        The vocabulary everyone answers in.
+    lights
+        Lights compared with D65 for stability (CIE names or a CCT such as ``"2500K"``).
+    severity
+        Severity of the deficiencies compared with normal vision.
+
+    Returns
+    -------
+    dict
+        ``parameters``; ``agreement`` (mean pairwise agreement of the population, the share
+        of surfaces all name alike, abstentions counted as answers); ``consistency`` (share
+        of surfaces a person names alike when asked twice, mean and range over people);
+        ``stability`` (per light, the share of surfaces named as under D65 by the person
+        and off the camera's pixels); ``deficiencies`` (per deficiency, the share of names
+        changed and the commonest changes).
+    """
+    if n_people < 2:
+        raise ColourGymError(f"n_people must be >= 2 to measure agreement, got {n_people}")
+    if n_surfaces < 0:
+        raise ColourGymError(f"n_surfaces must be >= 0, got {n_surfaces}")
+    names, refl = report_surfaces(n_surfaces, seed)
+    d65 = illuminant_d65()
+    ss = np.random.SeedSequence(seed)
+    pop_seed, ask_seed = ss.spawn(2)
+    people = [
+        SimulatedPerson.from_persona(
+            p, vocabulary, adaptation_degree=None, transform="CAT16"
+        )  # fmt: skip
+        for p in sample_population(n_people, pop_seed)
+    ]
+    streams = [np.random.default_rng(s) for s in ask_seed.spawn(n_people)]
+    first, second = [], []
+    for person, rng in zip(people, streams, strict=True):
+        lab = person.perceive(refl, d65)
+        first.append(_answers(person, lab, rng))
+        second.append(_answers(person, lab, rng))
+    answers = np.array([[str(t) for t in row] for row in first])
+    pairwise = [
+        float(np.mean(answers[i] == answers[j])) for i, j in combinations(range(n_people), 2)
+    ]
+    unanimous = float(np.mean((answers == answers[0]).all(axis=0)))
+    again = [
+        float(np.mean(np.array(a, dtype=object) == np.array(b, dtype=object)))
+        for a, b in zip(first, second, strict=True)
+    ]
+    abstained = float(np.mean(answers == "None"))
+
+    person = make_oracle("noiseless", vocabulary=vocabulary)
+    person_d65 = np.array(person.names_of(person.perceive(refl, d65)))
+    camera_d65 = np.array(camera_names(refl, d65, vocabulary))
+    stability = {}
+    for light in lights:
+        spd = _light(light)
+        seen = np.array(person.names_of(person.perceive(refl, spd)))
+        shot = np.array(camera_names(refl, spd, vocabulary))
+        stability[light] = {
+            "person": float(np.mean(seen == person_d65)),
+            "camera": float(np.mean(shot == camera_d65)),
+        }
+
+    deficiencies = {}
+    for kind in DEFICIENCIES:
+        cvd = make_oracle(kind, vocabulary=vocabulary, severity=severity)
+        seen = np.array(cvd.names_of(cvd.perceive(refl, d65)))
+        changed = seen != person_d65
+        pairs: dict[tuple[str, str], int] = {}
+        for a, b in zip(person_d65[changed], seen[changed], strict=True):
+            pairs[(str(a), str(b))] = pairs.get((str(a), str(b)), 0) + 1
+        top = sorted(pairs.items(), key=lambda kv: (-kv[1], kv[0]))[:8]
+        deficiencies[kind] = {
+            "changed": float(changed.mean()),
+            "changes": [{"normal": a, "seen": b, "count": n} for (a, b), n in top],
+        }
+
+    return {
+        "parameters": {
+            "n_people": n_people,
+            "n_surfaces": len(names),
+            "seed": seed,
+            "vocabulary": vocabulary,
+            "lights": list(lights),
+            "severity": severity,
+            "surfaces": "24 ColorChecker N Ohta patches + Mallett 2019 reflectances of "
+            f"{n_surfaces} seeded random sRGB colours",
+        },  # fmt: skip
+        "agreement": {
+            "pairwise": float(np.mean(pairwise)),
+            "unanimous": unanimous,
+            "abstained": abstained,
+        },  # fmt: skip
+        "consistency": {
+            "mean": float(np.mean(again)),
+            "min": float(np.min(again)),
+            "max": float(np.max(again)),
+        },  # fmt: skip
+        "stability": stability,
+        "deficiencies": deficiencies,
+    }
+
+
+def format_oracle_report(report: dict[str, Any]) -> str:
+    """The report as plain-text tables."""
+    p, a, c = report["parameters"], report["agreement"], report["consistency"]
+    lines = [
+        f"{p['n_people']} people, {p['n_surfaces']} surfaces, vocabulary {p['vocabulary']}, "
+        f"seed {p['seed']}",
+        f"agreement: pairwise {a['pairwise']:.1%}, unanimous {a['unanimous']:.1%}, "
+        f"abstained {a['abstained']:.1%}",
+        f"asked twice: same name {c['mean']:.1%} (people range {c['min']:.1%}-{c['max']:.1%})",
+        "names as under D65:   person   camera",
+    ]
+    for light, s in report["stability"].items():
+        lines.append(f"  {light:18s} {s['person']:7.1%} {s['camera']:8.1%}")
+    lines.append(f"deficiencies (severity {p['severity']}): names changed, commonest changes")
+    for kind, d in report["deficiencies"].items():
+        changes = ", ".join(f"{x['normal']}->{x['seen']} {x['count']}" for x in d["changes"][:4])
+        lines.append(f"  {kind:7s} {d['changed']:6.1%}  {changes}")
+    return "\n".join(lines)
