@@ -84,6 +84,18 @@ def build_parser() -> argparse.ArgumentParser:
     render.add_argument("--height", type=_positive_int, help="image height, pixels")
     render.add_argument("--spectra", action="store_true", help="put spectra in the JSON too")
 
+    report = sub.add_parser(
+        "oracle-report",
+        help="how the simulated people agree, repeat themselves, resist lighting, and what "
+        "colour blindness changes",
+    )
+    report.add_argument("--json", action="store_true", help="print the report as JSON")
+    report.add_argument("--out", type=Path, help="also write oracle-report.json and .txt here")
+    report.add_argument("--people", type=_positive_int, default=20, help="population size")
+    report.add_argument("--surfaces", type=_positive_int, default=300, help="surfaces named")
+    report.add_argument("--seed", type=_non_negative_int, default=0, help="seed (default 0)")
+    report.add_argument("--vocabulary", default="basic11", help="vocabulary name")
+
     sub.add_parser("list", help="the names of scenarios, learners, strategies, oracles, suites")
     return parser
 
@@ -197,17 +209,44 @@ def _render(args) -> int:
     return 0
 
 
+def _oracle_report(args) -> int:
+    from colourgym.bench._oracle_report import format_oracle_report, oracle_report
+    from colourgym.names._vocabulary import VOCABULARIES
+
+    VOCABULARIES.check_name(args.vocabulary)
+    report = oracle_report(
+        n_people=args.people, n_surfaces=args.surfaces, seed=args.seed,
+        vocabulary=args.vocabulary,
+    )  # fmt: skip
+    text = format_oracle_report(report)
+    print(json.dumps(report, indent=2) if args.json else text)
+    if args.out is not None:
+        args.out.mkdir(parents=True, exist_ok=True)
+        (args.out / "oracle-report.json").write_text(json.dumps(report, indent=2) + "\n")
+        (args.out / "oracle-report.txt").write_text(text + "\n")
+        print(f"wrote {args.out / 'oracle-report.json'}", file=sys.stderr)
+    return 0
+
+
 def _info(args) -> int:
+    import os
     import platform as _platform
 
     from colourgym.render._gl import probe_backends
 
     probes = probe_backends()
-    found = next((name for name, p in probes.items() if p.get("ok")), None)
+    # The platform rendering will use: PYOPENGL_PLATFORM if set, else EGL (see render._gl).
+    selected = os.environ.get("PYOPENGL_PLATFORM", "egl").lower()
+    if selected not in probes:
+        from colourgym.render._gl import probe_platform
+
+        probes[selected] = probe_platform(selected)
+    found = selected if probes[selected].get("ok") else None
     data = {
         "colourgym": __version__,
         "python": _platform.python_version(),
-        "gl_backend": found.upper().replace("OSMESA", "OSMesa") if found else "none",
+        "gl_backend": {"egl": "EGL", "osmesa": "OSMesa"}.get(found, found) if found else "none",
+        "gl_platform_selected": selected,
         "gl_renderer": probes[found]["renderer"] if found else None,
         "gl_version": probes[found]["version"] if found else None,
         "probes": probes,
@@ -216,14 +255,16 @@ def _info(args) -> int:
         print(json.dumps(data, indent=2))
     else:
         print(f"colourgym {data['colourgym']} (Python {data['python']})")
-        print(f"GL backend: {data['gl_backend']}")
+        print(f"GL backend in use: {data['gl_backend']} (PYOPENGL_PLATFORM={selected})")
         if found:
             print(f"GL renderer: {data['gl_renderer']} ({data['gl_version']})")
         for name, p in probes.items():
             state = p["renderer"] if p.get("ok") else f"unavailable: {p.get('error')}"
             print(f"  {name}: {state}")
     if args.require_gl and not found:
-        print("colourgym: error: no headless GL backend works (tried EGL and OSMesa)",
+        works = [n for n, p in probes.items() if p.get("ok")]
+        hint = f"; working: {', '.join(works)}" if works else " (tried EGL and OSMesa)"
+        print(f"colourgym: error: the GL platform {selected!r} does not work{hint}",
               file=sys.stderr)  # fmt: skip
         return 1
     return 0
@@ -252,7 +293,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         if args.command is None:
             parser.print_help()
             return 0
-        commands = {"bench": _bench, "info": _info, "list": _list, "render": _render}
+        commands = {
+            "bench": _bench, "info": _info, "list": _list, "render": _render,
+            "oracle-report": _oracle_report,
+        }  # fmt: skip
         return commands[args.command](args)
     except ColourGymError as exc:
         print(f"colourgym: error: {exc}", file=sys.stderr)
@@ -263,6 +307,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("colourgym: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:  # output piped into `head` and the like
+        sys.stderr.close()
+        return 0
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -48,3 +48,18 @@ def test_render_grid_makes_a_contact_sheet(tmp_path):
 def test_render_bad_input(argv, match, capsys):
     assert main(argv) == 2
     assert match in capsys.readouterr().err
+
+
+def test_oracle_report_json_and_files(tmp_path, capsys):
+    argv = ["oracle-report", "--people", "3", "--surfaces", "30", "--json", "--out", str(tmp_path)]
+    assert main(argv) == 0
+    captured = capsys.readouterr()
+    report = json.loads(captured.out)
+    assert (tmp_path / "oracle-report.json").exists() and (tmp_path / "oracle-report.txt").exists()
+    assert "pre-generated" not in captured.err
+    assert json.loads((tmp_path / "oracle-report.json").read_text()) == report
+
+
+def test_oracle_report_refuses_unknown_vocabulary(capsys):
+    assert main(["oracle-report", "--vocabulary", "klingon"]) == 2
+    assert "valid vocabularies" in capsys.readouterr().err

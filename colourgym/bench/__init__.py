@@ -2,6 +2,7 @@
 
 from colourgym.bench._dataset import Dataset, collect, make_dataset
 from colourgym.bench._metrics import accuracy_at, answers_to_reach, normalised_auc
+from colourgym.bench._oracle_report import format_oracle_report, oracle_report
 from colourgym.bench._results import (
     format_table,
     manifest,
@@ -21,6 +22,7 @@ __all__ = [
     "accuracy_at",
     "answers_to_reach",
     "collect",
+    "format_oracle_report",
     "format_table",
     "iter_suite",
     "list_suites",
@@ -28,6 +30,7 @@ __all__ = [
     "make_suite",
     "manifest",
     "normalised_auc",
+    "oracle_report",
     "plot_curves",
     "rows_to_csv",
     "run_curve",

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cached_property
+from typing import Literal
 
 import numpy as np
 
@@ -24,27 +25,54 @@ class CameraModel:
     ----------
     sensor
         Name of spectral sensitivities shipped with colour-science.
+    white_balance
+        ``"daylight"``: fixed gains for daylight of ``white_balance_cct``, whatever the scene's
+        light (a camera set to its daylight preset; other light gives a colour cast).
+        ``"scene"``: the preset that matches the scene's light (a white surface comes out
+        neutral). ``"grey-world"``: automatic, gains that make the frame's mean neutral.
     white_balance_cct
-        The white-balance preset: the camera is balanced, and its colour correction fitted,
-        for daylight of this colour temperature, whatever the scene's light (like a camera set
-        to its "daylight" preset). A scene lit differently comes out with a colour cast.
+        Colour temperature of the daylight preset; the colour correction is fitted for it.
+    exposure_mode
+        ``"auto"``: a perfect white facing the light reaches ``exposure``. ``"fixed"``: the
+        exposure that does so in bright daylight (sun and sky irradiance 1.3), kept whatever
+        the light, so dusk comes out dark.
     exposure
-        Raw level (green) of a perfect white in the scene's full light; 1 would clip.
+        Raw level (green) of a perfect white in full light; 1 would clip.
     read_noise, shot_noise
         Standard deviations of additive and signal-dependent noise on the raw signal.
+    jpeg_quality
+        Encode each frame as a JPEG of this quality (1-100) and decode it, as a streaming
+        camera does; ``None`` for none.
     """
 
     sensor: str = "Nikon 5100 (NPL)"
+    white_balance: Literal["daylight", "scene", "grey-world"] = "daylight"
     white_balance_cct: float = 5500.0
+    exposure_mode: Literal["auto", "fixed"] = "auto"
     exposure: float = 0.8
     read_noise: float = 0.002
     shot_noise: float = 0.006
+    jpeg_quality: int | None = None
 
     def __post_init__(self) -> None:
+        if self.white_balance not in ("daylight", "scene", "grey-world"):
+            raise ColourGymError(
+                f"unknown white_balance {self.white_balance!r}; valid: daylight, scene, grey-world"
+            )
+        if self.exposure_mode not in ("auto", "fixed"):
+            raise ColourGymError(
+                f"unknown exposure_mode {self.exposure_mode!r}; valid: auto, fixed"
+            )
         if not (0.05 <= self.exposure <= 1.0):
             raise ColourGymError(f"exposure must be within [0.05, 1], got {self.exposure}")
+        if not (4000.0 <= self.white_balance_cct <= 25000.0):
+            raise ColourGymError(
+                f"white_balance_cct must be within 4000-25000 K, got {self.white_balance_cct}"
+            )
         if self.read_noise < 0 or self.shot_noise < 0:
             raise ColourGymError("noise levels must be >= 0")
+        if self.jpeg_quality is not None and not (1 <= self.jpeg_quality <= 100):
+            raise ColourGymError(f"jpeg_quality must be within 1-100, got {self.jpeg_quality}")
 
 
 class CameraPipeline:
@@ -99,15 +127,51 @@ class CameraPipeline:
         camera = self.raw(refl, self.preset) * self.white_balance
         return np.asarray(colour.characterisation.matrix_colour_correction(camera, target))
 
-    def to_linear_srgb(self, raw: np.ndarray) -> np.ndarray:
-        """White balance and colour-correct raw RGB, shape ``(..., 3)``, unclipped."""
-        return (np.asarray(raw) * self.white_balance) @ self.correction.T
+    def gains(self, raw: np.ndarray | None = None, illuminant: np.ndarray | None = None):
+        """White-balance gains of the model's mode.
 
-    def to_srgb(self, raw: np.ndarray) -> np.ndarray:
+        Parameters
+        ----------
+        raw
+            The frame's raw signal, ``(..., 3)``, for ``"grey-world"``.
+        illuminant
+            The scene's light, ``(81,)``, for ``"scene"``.
+        """
+        mode = self.model.white_balance
+        if mode == "daylight":
+            return self.white_balance
+        if mode == "scene":
+            if illuminant is None:
+                raise ValueError("white_balance='scene' needs the scene's illuminant")
+            white = self.raw(np.ones_like(illuminant), illuminant)
+            return white[1] / white
+        if raw is None:
+            raise ValueError("white_balance='grey-world' needs the frame's raw signal")
+        mean = np.asarray(raw).reshape(-1, 3).mean(axis=0)
+        return mean[1] / np.clip(mean, 1e-9, None)
+
+    def to_linear_srgb(self, raw: np.ndarray, gains: np.ndarray | None = None) -> np.ndarray:
+        """White balance (the preset's, or ``gains``) and colour-correct, unclipped."""
+        g = self.white_balance if gains is None else gains
+        return (np.asarray(raw) * g) @ self.correction.T
+
+    def to_srgb(self, raw: np.ndarray, gains: np.ndarray | None = None) -> np.ndarray:
         """The full pipeline: white balance, correction, clipping, sRGB encoding, in [0, 1]."""
         colour = require("colour", "colour-science")
-        linear = np.clip(self.to_linear_srgb(raw), 0.0, 1.0)
+        linear = np.clip(self.to_linear_srgb(raw, gains), 0.0, 1.0)
         return colour.cctf_encoding(linear, function="sRGB")
+
+    def jpeg(self, image: np.ndarray) -> np.ndarray:
+        """Encode an 8-bit RGB image as JPEG at the model's quality and decode it again."""
+        if self.model.jpeg_quality is None:
+            return image
+        cv2 = require("cv2", "opencv-python-headless")
+        ok, buf = cv2.imencode(
+            ".jpg", image[..., ::-1], [cv2.IMWRITE_JPEG_QUALITY, int(self.model.jpeg_quality)]
+        )
+        if not ok:  # pragma: no cover
+            raise RuntimeError("JPEG encoding failed")
+        return cv2.imdecode(buf, cv2.IMREAD_COLOR)[..., ::-1].copy()
 
     def add_noise(self, raw: np.ndarray, rng: np.random.Generator) -> np.ndarray:
         """Add read and shot noise from the render stream ``rng``."""

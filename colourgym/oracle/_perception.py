@@ -113,9 +113,14 @@ def cvd_matrix(deficiency: str, severity: float = 1.0) -> np.ndarray:
     """
     check_deficiency(deficiency, severity)
     colour = require("colour", "colour-science")
-    return np.asarray(
-        colour.blindness.matrix_cvd_Machado2009(DEFICIENCIES[deficiency], float(severity))
-    )
+    import warnings
+
+    with warnings.catch_warnings():
+        # colour-science notes that its tritanomaly matrices use another shift domain than
+        # protanomaly and deuteranomaly; that is how Machado et al. published them.
+        warnings.filterwarnings("ignore", message="(?s).*pre-generated matrices")
+        matrix = colour.blindness.matrix_cvd_Machado2009(DEFICIENCIES[deficiency], float(severity))
+    return np.asarray(matrix)
 
 
 def simulate_deficiency(

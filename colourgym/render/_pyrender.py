@@ -109,6 +109,31 @@ def _light_pose(direction) -> np.ndarray:
     return look_at(np.zeros(3), d, up=(0.0, 1.0, 0.0) if abs(d[2]) > 0.99 else (0.0, 0.0, 1.0))
 
 
+def _stable_program_cache(offscreen) -> None:
+    """Key pyrender's shader cache without the GL context object.
+
+    pyrender keys compiled shaders on ``OpenGL.contextdata.getContext()``, which on OSMesa is
+    a new object at every call, so every draw recompiled every shader (a leak of about 34 MiB
+    per frame and a 4-6x slowdown). Each renderer owns one cache and one context, so the key
+    needs no context at all; the lookup runs with a constant context id.
+    """
+    import OpenGL.contextdata
+    from pyrender.shader_program import ShaderProgramCache
+
+    class StableProgramCache(ShaderProgramCache):
+        def get_program(self, *args, **kwargs):
+            original = OpenGL.contextdata.getContext
+            OpenGL.contextdata.getContext = lambda *a, **k: 0
+            try:
+                return super().get_program(*args, **kwargs)
+            finally:
+                OpenGL.contextdata.getContext = original
+
+    renderer = offscreen._renderer
+    renderer._program_cache.clear()
+    renderer._program_cache = StableProgramCache()
+
+
 def _release_offscreen(offscreen) -> None:
     """Free an OffscreenRenderer's GL objects and context without ``eglTerminate``.
 
@@ -241,7 +266,7 @@ class PyrenderRenderer:
                 f"{self.width}x{self.height}"
             )
         if self._renderer is None:
-            self._renderer = pr.OffscreenRenderer(self.width, self.height)
+            self._open()
         prs, seg_map, light_node, glossy = self._build(scene)
         if not seg_map:  # nothing to draw: only water and sky (or the wall)
             zeros = np.zeros((self.height, self.width))
@@ -337,13 +362,19 @@ class PyrenderRenderer:
             transmission = np.exp(-scene.fog_density * distance)[..., None]
             raw = raw * transmission + (1.0 - transmission) * sky_raw
 
-        # Exposure: a perfect white facing the sun, under the open sky, reaches the set level.
-        white = pipe.raw(ones, sun.irradiance * sun.spd + sky.irradiance * sky.spd)
-        raw *= self.pipeline.model.exposure / float(white[1])
+        # Exposure: "auto" brings a perfect white facing the sun, under the open sky, to the
+        # set level; "fixed" keeps the exposure of bright daylight whatever the light.
+        model = pipe.model
+        if model.exposure_mode == "auto":
+            white = pipe.raw(ones, sun.irradiance * sun.spd + sky.irradiance * sky.spd)
+        else:
+            white = pipe.raw(ones, 1.3 * pipe.preset)
+        raw *= model.exposure / float(white[1])
+        gains = pipe.gains(raw=raw, illuminant=scene.illuminant())
         if rng is not None:
             raw = pipe.add_noise(raw, rng)
-        srgb = pipe.to_srgb(raw)
-        image = np.round(np.clip(srgb, 0.0, 1.0) * 255.0).astype(np.uint8)
+        srgb = pipe.to_srgb(raw, gains)
+        image = pipe.jpeg(np.round(np.clip(srgb, 0.0, 1.0) * 255.0).astype(np.uint8))
         return Frame(image=image, masks=masks, named_masks=named, depth=depth, backend=self.backend)
 
     def _camera_rays(self, camera: CameraPose) -> np.ndarray:
@@ -356,6 +387,10 @@ class PyrenderRenderer:
     def _forward(camera: CameraPose) -> np.ndarray:
         f = np.asarray(camera.target, dtype=float) - np.asarray(camera.position, dtype=float)
         return f / np.linalg.norm(f)
+
+    def _open(self) -> None:
+        self._renderer = self._pyrender.OffscreenRenderer(self.width, self.height)
+        _stable_program_cache(self._renderer)
 
     def close(self) -> None:
         """Release this renderer's GL context (other renderers in the process keep theirs)."""
@@ -374,7 +409,7 @@ class PyrenderRenderer:
     def gl_info(self) -> dict[str, str]:
         """The GL renderer and version strings of this renderer's context."""
         if self._renderer is None:
-            self._renderer = self._pyrender.OffscreenRenderer(self.width, self.height)
+            self._open()
         self._renderer._platform.make_current()
         from OpenGL import GL
 

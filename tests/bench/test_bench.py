@@ -82,7 +82,7 @@ def test_write_results(tmp_path, small, rows):
 
 @pytest.mark.parametrize(
     "overrides, match",
-    [({"learners": ("knn",)}, "valid learners"), ({"budget": 0}, "budget"),
+    [({"learners": ("knn-x",)}, "valid learners"), ({"budget": 0}, "budget"),
      ({"colour": 1}, "valid fields"), ({"scenario": "pool"}, "valid scenarios")],
 )  # fmt: skip
 def test_bad_suites_fail_clearly(overrides, match):
