@@ -8,6 +8,8 @@ from sklearn.neighbors import KNeighborsClassifier
 from sklearn.utils.multiclass import check_classification_targets
 from sklearn.utils.validation import check_is_fitted, check_random_state, validate_data
 
+from colourgym.learners._base import WrappedClassifier
+
 
 def select_k(
     X: np.ndarray,
@@ -128,3 +130,32 @@ class PaperKNN(ClassifierMixin, BaseEstimator):
         check_is_fitted(self)
         X = validate_data(self, X, reset=False)
         return self.knn_.predict(X)
+
+
+class KNNClassifier(WrappedClassifier):
+    """k nearest neighbours with a fixed K (scikit-learn's ``KNeighborsClassifier``).
+
+    While fewer than ``n_neighbors`` answers exist, all of them vote. With uniform weights
+    the active loop can update its pool posteriors exactly after each answer instead of
+    refitting (:class:`~colourgym.learners.IncrementalKNN`).
+
+    Parameters
+    ----------
+    n_neighbors
+        K.
+    weights
+        ``"uniform"`` or ``"distance"``, as in ``KNeighborsClassifier``.
+    """
+
+    def __init__(self, *, n_neighbors: int = 3, weights: str = "uniform") -> None:
+        self.n_neighbors = n_neighbors
+        self.weights = weights
+
+    def _check_params(self):
+        if not (isinstance(self.n_neighbors, int | np.integer) and self.n_neighbors >= 1):
+            raise ValueError(f"n_neighbors must be an int >= 1, got {self.n_neighbors!r}")
+        if self.weights not in ("uniform", "distance"):
+            raise ValueError(f"weights must be 'uniform' or 'distance', got {self.weights!r}")
+
+    def _build(self, X, y):
+        return KNeighborsClassifier(n_neighbors=min(self.n_neighbors, len(X)), weights=self.weights)

@@ -1,0 +1,199 @@
+"""Posteriors over a fixed pool, kept up to date as answers arrive.
+
+One protocol, two implementations: :class:`IncrementalKNN` updates the cached pool posteriors
+of a uniform-weight k-NN exactly after each answer (one distance per pool sample), and
+:class:`RefitPool` refits any other learner. Labelled samples are tracked by a mask and label
+codes over the pool, never by copying the pool.
+"""
+
+from __future__ import annotations
+
+from typing import Protocol, runtime_checkable
+
+import numpy as np
+from sklearn.base import clone
+
+from colourgym.learners._knn import KNNClassifier
+from colourgym.utils._errors import ColourGymError
+
+
+@runtime_checkable
+class PoolPosteriors(Protocol):
+    """Posteriors over a pool, updated one answer at a time.
+
+    Attributes
+    ----------
+    learner
+        The estimator whose posteriors these are (never fitted in place).
+    labelled_
+        Boolean mask over the pool: which samples have an answer.
+    classes_
+        Labels answered so far, sorted, as a refitted classifier's ``classes_``.
+    """
+
+    learner: object
+    labelled_: np.ndarray
+    classes_: np.ndarray
+
+    def add(self, index: int, label) -> None:
+        """Record the answer ``label`` for pool sample ``index``."""
+
+    def pool_proba(self) -> np.ndarray:
+        """Posteriors of every pool sample, ``(n_pool, n_classes)`` (``classes_`` order)."""
+
+
+class _PoolBase:
+    def __init__(self, learner, X_pool) -> None:
+        X = np.asarray(X_pool, dtype=float)
+        if X.ndim != 2 or len(X) == 0:
+            raise ColourGymError(f"X_pool must be a non-empty 2-D array, got shape {X.shape}")
+        self.learner = learner
+        self.X = X
+        self.labelled_ = np.zeros(len(X), dtype=bool)
+        self.codes_ = np.full(len(X), -1)
+        self.classes_ = np.array([], dtype=object)
+        self._cache: np.ndarray | None = None
+
+    def _code(self, label) -> tuple[int, np.ndarray | None]:
+        """Code of ``label``, inserting it in sorted order; also the old-to-new code map."""
+        if len(self.classes_) and label in set(self.classes_.tolist()):
+            return int(np.flatnonzero(self.classes_ == label)[0]), None
+        new = np.array(sorted([*self.classes_.tolist(), label]))
+        remap = np.searchsorted(new, self.classes_) if len(self.classes_) else np.array([], int)
+        self.classes_ = new
+        lab = self.codes_ >= 0
+        if len(remap):
+            self.codes_[lab] = remap[self.codes_[lab]]
+        return int(np.searchsorted(new, label)), remap
+
+    def _check_index(self, index) -> int:
+        i = int(index)
+        if not 0 <= i < len(self.X):
+            raise ColourGymError(f"pool index must be within [0, {len(self.X) - 1}], got {i}")
+        if self.labelled_[i]:
+            raise ColourGymError(f"pool sample {i} already has an answer")
+        return i
+
+
+class RefitPool(_PoolBase):
+    """Pool posteriors by refitting a clone of ``learner`` on the answers after each one.
+
+    Parameters
+    ----------
+    learner
+        Any scikit-learn classifier with ``predict_proba``.
+    X_pool
+        Pool features, ``(n_pool, n_features)``.
+    """
+
+    def add(self, index, label) -> None:
+        """Record the answer ``label`` for pool sample ``index``."""
+        i = self._check_index(index)
+        code, _ = self._code(label)
+        self.labelled_[i] = True
+        self.codes_[i] = code
+        self._cache = None
+
+    def fitted(self):
+        """A clone of the learner fitted on the answers so far."""
+        lab = self.labelled_
+        return clone(self.learner).fit(self.X[lab], self.classes_[self.codes_[lab]])
+
+    def pool_proba(self) -> np.ndarray:
+        """Posteriors of every pool sample, ``(n_pool, n_classes)``."""
+        if not self.labelled_.any():
+            raise ColourGymError("no answers yet; pool posteriors need at least one")
+        if self._cache is None:
+            model = self.fitted()
+            p = model.predict_proba(self.X)
+            full = np.zeros((len(self.X), len(self.classes_)))
+            full[:, np.searchsorted(self.classes_, model.classes_)] = p
+            self._cache = full
+        return self._cache
+
+
+class IncrementalKNN(_PoolBase):
+    """Exact incremental posteriors of a uniform k-NN over a fixed pool.
+
+    For every pool sample it keeps the squared distances and label codes of its ``K``
+    nearest answered samples. An answer costs one distance per pool sample and a merge into
+    the rows it enters. Distance ties are broken by the order the answers arrived (the
+    earlier wins); elsewhere the posteriors equal those of :class:`KNNClassifier` refitted on
+    the same answers.
+
+    Parameters
+    ----------
+    learner
+        A :class:`KNNClassifier` with ``weights="uniform"``.
+    X_pool
+        Pool features, ``(n_pool, n_features)``.
+    """
+
+    def __init__(self, learner, X_pool) -> None:
+        if not isinstance(learner, KNNClassifier) or learner.weights != "uniform":
+            raise ColourGymError("IncrementalKNN needs a KNNClassifier with weights='uniform'")
+        super().__init__(learner, X_pool)
+        k = int(learner.n_neighbors)
+        self.k = k
+        self.dist_ = np.full((len(self.X), k), np.inf)
+        self.nbr_codes_ = np.full((len(self.X), k), -1, dtype=np.intp)
+        self.counts_ = np.zeros((len(self.X), 0), order="F")
+        self._k_eff = 0
+
+    def add(self, index, label) -> None:
+        """Record the answer ``label`` for pool sample ``index`` and update the posteriors."""
+        i = self._check_index(index)
+        code, remap = self._code(label)
+        if remap is not None:
+            valid = self.nbr_codes_ >= 0
+            self.nbr_codes_[valid] = remap[self.nbr_codes_[valid]]
+            self.counts_ = np.asfortranarray(np.insert(self.counts_, code, 0.0, axis=1))
+        self.labelled_[i] = True
+        self.codes_[i] = code
+        diff = self.X - self.X[i]
+        d = np.einsum("ij,ij->i", diff, diff)
+        rows = np.flatnonzero(d < self.dist_[:, -1])
+        if len(rows):
+            dropped = self.nbr_codes_[rows, -1]
+            dist = np.concatenate([self.dist_[rows], d[rows, None]], axis=1)
+            codes = np.concatenate(
+                [self.nbr_codes_[rows], np.full((len(rows), 1), code, np.intp)], axis=1
+            )
+            order = np.argsort(dist, axis=1, kind="stable")[:, : self.k]
+            self.dist_[rows] = np.take_along_axis(dist, order, axis=1)
+            self.nbr_codes_[rows] = np.take_along_axis(codes, order, axis=1)
+            full = dropped >= 0
+            np.subtract.at(self.counts_, (rows[full], dropped[full]), 1.0)
+            self.counts_[rows, code] += 1.0
+        k_eff = min(self.k, int(self.labelled_.sum()))
+        if self._cache is None or remap is not None or k_eff != self._k_eff:
+            self._cache = self.counts_ / k_eff
+        elif len(rows):
+            self._cache[rows] = self.counts_[rows] / k_eff
+        self._k_eff = k_eff
+
+    def pool_proba(self) -> np.ndarray:
+        """Posteriors of every pool sample, ``(n_pool, n_classes)``: neighbour vote shares."""
+        if self._cache is None:
+            raise ColourGymError("no answers yet; pool posteriors need at least one")
+        return self._cache  # column-major, updated in place by the next answer
+
+
+def pool_posteriors(learner, X_pool) -> PoolPosteriors:
+    """Pool posteriors for ``learner``: exact incremental where the maths allows, else refits.
+
+    Parameters
+    ----------
+    learner
+        A scikit-learn classifier with ``predict_proba``.
+    X_pool
+        Pool features, ``(n_pool, n_features)``.
+
+    Returns
+    -------
+    PoolPosteriors
+        :class:`IncrementalKNN` for a uniform :class:`KNNClassifier`, else :class:`RefitPool`.
+    """
+    if isinstance(learner, KNNClassifier) and learner.weights == "uniform":
+        return IncrementalKNN(learner, X_pool)
+    return RefitPool(learner, X_pool)

@@ -1,0 +1,137 @@
+"""Every registered learner copes with the first answers of an active run."""
+
+import numpy as np
+import pytest
+
+from colourgym.learners import (
+    GaussianNBClassifier,
+    KNNClassifier,
+    LabelSpreadingClassifier,
+    ParzenClassifier,
+    PriorParzen,
+    RBFSVMClassifier,
+    RegularisedQDA,
+    list_learners,
+    make_learner,
+)
+from colourgym.utils import ColourGymError
+
+
+@pytest.fixture(params=list_learners())
+def name(request):
+    return request.param
+
+
+@pytest.mark.parametrize(
+    "X, y",
+    [
+        (np.array([[10.0, 20, 30]]), np.array(["red"])),
+        (np.array([[10.0, 20, 30], [12.0, 22, 30]]), np.array(["red", "red"])),
+        (np.array([[10.0, 20, 30], [10.0, 20, 30]]), np.array(["red", "blue"])),
+        (np.array([[10.0, 20, 30], [200.0, 20, 30]]), np.array(["red", "blue"])),
+    ],
+    ids=["one-sample", "one-class", "equal-points", "two-classes"],
+)
+def test_fits_the_first_answers_and_gives_finite_probabilities(name, X, y):
+    model = make_learner(name).fit(X, y)
+    p = model.predict_proba(np.array([[10.0, 20, 30], [250.0, 250, 250], [0.0, 0, 0]]))
+    assert p.shape == (3, len(np.unique(y)))
+    assert np.isfinite(p).all()
+    np.testing.assert_allclose(p.sum(axis=1), 1.0)
+    assert set(model.predict(X)) <= set(y)
+
+
+def test_two_well_separated_answers_are_told_apart(name):
+    X = np.array([[10.0, 20, 30], [200.0, 20, 30]])
+    model = make_learner(name).fit(X, ["red", "blue"])
+    if name == "label-spreading":
+        pytest.skip("needs the pool to spread over; tested below")
+    if name == "knn":
+        pytest.skip("with K = 3 both answers vote everywhere: a tie, by design")
+    assert list(model.predict(X + 1.0)) == ["red", "blue"]
+
+
+def test_registry_refuses_unknown_names_and_options():
+    with pytest.raises(ColourGymError, match="valid learners: gnb, knn, label-spreading"):
+        make_learner("kn")
+    with pytest.raises(ColourGymError, match="valid options: n_neighbors, weights"):
+        make_learner("knn", k=3)
+
+
+def test_knn_uses_every_answer_until_there_are_k():
+    model = KNNClassifier(n_neighbors=5).fit([[0.0], [1.0], [10.0]], ["a", "a", "b"])
+    np.testing.assert_allclose(model.predict_proba([[0.5]]), [[2 / 3, 1 / 3]])
+
+
+def test_gnb_floors_zero_variances():
+    model = GaussianNBClassifier().fit(np.ones((2, 3)), ["a", "b"])
+    assert np.all(model.estimator_.var_ >= 1e-9)
+    np.testing.assert_allclose(model.predict_proba(np.ones((1, 3))), [[0.5, 0.5]])
+
+
+def test_qda_covariance_is_shrunk_to_the_pooled_one():
+    X = np.array([[0.0, 0.0], [2.0, 0.0], [10.0, 10.0]])
+    model = RegularisedQDA(prior_count=1.0, ridge=1e-12).fit(X, [0, 0, 1])
+    s0 = np.cov(X, rowvar=False, bias=True)
+    s_a = np.array([[2.0, 0.0], [0.0, 0.0]])  # sum of squared deviations of class 0
+    np.testing.assert_allclose(model.covariances_[0], (s_a + s0) / 3, atol=1e-9)
+    np.testing.assert_allclose(model.covariances_[1], s0 / 2, atol=1e-9)
+    np.testing.assert_allclose(model.means_, [[1.0, 0.0], [10.0, 10.0]])
+
+
+def test_parzen_probabilities_match_the_kernel_sums():
+    X = np.array([[0.0], [1.0], [4.0]])
+    model = ParzenClassifier(bandwidth=2.0).fit(X, ["a", "a", "b"])
+    k = np.exp(-((2.0 - X[:, 0]) ** 2) / 8)
+    expected = np.array([k[0] + k[1], k[2]]) / k.sum()
+    np.testing.assert_allclose(model.predict_proba([[2.0]])[0], expected)
+    # far from every sample the nearest class still wins, with no nan
+    assert model.predict([[1e4]])[0] == "b"
+
+
+def test_prior_names_colours_before_any_answer_and_answers_override_it():
+    prior_X = np.array([[250.0, 10, 10], [10.0, 250, 10]])
+    model = PriorParzen(prior_X=prior_X, prior_y=["red", "green"], prior_weight=0.2)
+    assert list(model.fit_prior().predict([[240.0, 20, 20], [20.0, 240, 20]])) == ["red", "green"]
+    # one answer says this red-ish colour is "orange"; it outweighs the prior near it
+    adapted = model.fit(np.array([[245.0, 15, 15]]), ["orange"])
+    assert list(adapted.classes_) == ["green", "orange", "red"]
+    assert adapted.predict([[244.0, 15, 15]])[0] == "orange"
+    assert adapted.predict([[15.0, 245, 15]])[0] == "green"
+
+
+def test_prior_refuses_a_mismatched_prior_and_fit_prior_without_one():
+    with pytest.raises(ValueError, match="prior_X has 3 features"):
+        PriorParzen(prior_X=np.zeros((2, 3)), prior_y=["a", "b"]).fit(np.zeros((2, 2)), [0, 1])
+    with pytest.raises(ColourGymError, match="no prior"):
+        PriorParzen().fit_prior()
+
+
+def test_xkcd_prior_is_srgb_in_0_255_with_basic_terms():
+    from colourgym.learners import xkcd_prior
+
+    X, y = xkcd_prior()
+    assert X.shape[1] == 3 and X.min() >= 0 and X.max() <= 255
+    assert {"red", "green", "blue", "white", "black"} <= set(y)
+    model = PriorParzen(prior_X=X, prior_y=y).fit_prior()
+    assert list(model.predict([[230.0, 20, 20], [20.0, 40, 220]])) == ["red", "blue"]
+
+
+def test_label_spreading_uses_the_unlabelled_pool():
+    # A chain of unlabelled points links the "b" answer to the far end of the line.
+    X = np.array([[float(i), 0.0] for i in range(0, 21)])
+    y = np.full(21, np.nan, dtype=object)
+    y[0], y[10] = "a", "b"
+    semi = LabelSpreadingClassifier(gamma=20.0, alpha=0.9).fit(X, y)
+    assert semi.transduction_[20] == "b" and semi.transduction_[1] == "a"
+    assert semi.predict([[19.0, 0.0]])[0] == "b"
+
+
+def test_svm_probabilities_follow_the_decision_values():
+    X = np.array([[0.0, 0], [1.0, 0], [5.0, 0], [6.0, 0]])
+    model = RBFSVMClassifier().fit(X, [0, 0, 1, 1])
+    grid = np.linspace(-1, 7, 20)[:, None] * [1.0, 0.0]
+    d = model.decision_function(grid)
+    p = model.predict_proba(grid)[:, 1]
+    assert np.all(np.diff(p)[np.diff(d) > 0] > 0)
+    np.testing.assert_array_equal(model.predict(grid), (d > 0).astype(int))

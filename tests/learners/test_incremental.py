@@ -1,0 +1,62 @@
+import numpy as np
+import pytest
+
+from colourgym.learners import (
+    IncrementalKNN,
+    KNNClassifier,
+    ParzenClassifier,
+    PoolPosteriors,
+    RefitPool,
+    pool_posteriors,
+)
+from colourgym.utils import ColourGymError
+
+
+def _pool(n, seed):
+    rng = np.random.default_rng(seed)
+    X = rng.uniform(0, 255, (n, 3))
+    names = np.array(["red", "green", "blue", "grey", "yellow"])
+    # labels arrive in a random order, new classes appearing late and out of sorted order
+    return X, names[rng.integers(5, size=n)], rng.permutation(n)
+
+
+@pytest.mark.parametrize("k", [1, 3, 7])
+@pytest.mark.parametrize("seed", [0, 1])
+def test_incremental_and_refit_posteriors_are_identical(k, seed):
+    X, labels, order = _pool(500, seed)
+    inc = pool_posteriors(KNNClassifier(n_neighbors=k), X)
+    assert isinstance(inc, IncrementalKNN) and isinstance(inc, PoolPosteriors)
+    ref = RefitPool(KNNClassifier(n_neighbors=k), X)
+    for step, i in enumerate(order[:40]):
+        inc.add(i, labels[i])
+        ref.add(i, labels[i])
+        if step < 12 or step % 7 == 0:
+            np.testing.assert_array_equal(inc.classes_, ref.classes_)
+            np.testing.assert_array_equal(inc.pool_proba(), ref.pool_proba())
+    np.testing.assert_array_equal(inc.labelled_, ref.labelled_)
+    assert inc.labelled_.sum() == 40
+
+
+def test_refit_pool_serves_any_learner():
+    X, labels, order = _pool(100, 2)
+    pool = pool_posteriors(ParzenClassifier(bandwidth=30.0), X)
+    assert isinstance(pool, RefitPool)
+    for i in order[:5]:
+        pool.add(i, labels[i])
+    model = ParzenClassifier(bandwidth=30.0).fit(X[order[:5]], labels[order[:5]])
+    cols = np.searchsorted(pool.classes_, model.classes_)
+    np.testing.assert_allclose(pool.pool_proba()[:, cols], model.predict_proba(X))
+
+
+def test_pool_posteriors_refuse_bad_use():
+    X, labels, _ = _pool(10, 0)
+    pool = pool_posteriors(KNNClassifier(), X)
+    with pytest.raises(ColourGymError, match="no answers"):
+        pool.pool_proba()
+    pool.add(3, "red")
+    with pytest.raises(ColourGymError, match="already has an answer"):
+        pool.add(3, "red")
+    with pytest.raises(ColourGymError, match=r"within \[0, 9\]"):
+        pool.add(10, "red")
+    with pytest.raises(ColourGymError, match="weights='uniform'"):
+        IncrementalKNN(KNNClassifier(weights="distance"), X)
