@@ -1,20 +1,59 @@
-"""Strategies stage: which object to ask a person about next."""
+"""Strategies stage: which object to ask a person about next (pool) or whether to ask (stream)."""
 
-from colourgym.strategies._base import QueryStrategy, fitted_clone, labelled_mask, margin_scores
+from colourgym.strategies._base import (
+    QueryStrategy,
+    base_learner,
+    candidate_proba,
+    fitted_clone,
+    is_pool_posteriors,
+    labelled_mask,
+    margin_scores,
+    select_top,
+)
 from colourgym.strategies._strategies import (
+    DensityWeighted,
+    DiversitySampling,
+    EntropySampling,
+    ExpectedErrorReduction,
+    LeastConfidentSampling,
     MarginSampling,
+    QueryByCommittee,
     RandomSampling,
+    entropy_scores,
+    knn_density,
+    least_confident_scores,
     list_strategies,
     make_strategy,
+    min_distances,
+    vote_entropy,
 )
+from colourgym.strategies._stream import StreamRandom, StreamStrategy, StreamUncertainty
 
 __all__ = [
+    "DensityWeighted",
+    "DiversitySampling",
+    "EntropySampling",
+    "ExpectedErrorReduction",
+    "LeastConfidentSampling",
     "MarginSampling",
+    "QueryByCommittee",
     "QueryStrategy",
     "RandomSampling",
+    "StreamRandom",
+    "StreamStrategy",
+    "StreamUncertainty",
+    "base_learner",
+    "candidate_proba",
+    "entropy_scores",
     "fitted_clone",
+    "is_pool_posteriors",
+    "knn_density",
     "labelled_mask",
+    "least_confident_scores",
     "list_strategies",
     "make_strategy",
     "margin_scores",
+    "min_distances",
+    "select_top",
+    "vote_entropy",
 ]
