@@ -146,6 +146,28 @@ def xyz_to_lab_d65(xyz: np.ndarray) -> np.ndarray:
     return np.asarray(colour.XYZ_to_Lab(xyz, colour.XYZ_to_xy(white)))
 
 
+#: Luminance factor at which an emitter's colour is judged: a light is named by its colour,
+#: not by how much brighter than white it is (L* of about 60).
+EMITTER_LUMINANCE = 0.3
+
+
+def effective_reflectance(part, spd: np.ndarray) -> np.ndarray:
+    """The reflectance that gives the stimulus a person sees of ``part`` under the light ``spd``.
+
+    A plain surface is its reflectance. An emitter (an LED panel) is named by its light: its
+    emission divided by the light, scaled to a luminance factor of ``EMITTER_LUMINANCE``, so that
+    it passes through the same adaptation and naming as surfaces.
+    """
+    if part.emission is None:
+        return part.surface.reflectance
+    from colourgym.scene._spectral import observer_cmfs
+
+    ybar = observer_cmfs()[:, 1]
+    light = np.maximum(spd, 1e-9)
+    k = EMITTER_LUMINANCE * float(light @ ybar) / max(float(part.emission @ ybar), 1e-12)
+    return part.emission / light * k
+
+
 def perceive_surfaces(
     reflectance: np.ndarray,
     spd: np.ndarray,

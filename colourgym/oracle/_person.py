@@ -15,6 +15,7 @@ from colourgym.oracle._answer import Answer, Oracle, resolve_object
 from colourgym.oracle._perception import (
     ViewingConditions,
     check_deficiency,
+    effective_reflectance,
     perceive_pixels,
     perceive_surfaces,
 )
@@ -233,8 +234,9 @@ class SimulatedPerson(Oracle):
     def percept(self, scene: Scene, objects: list[SceneObject] | None = None) -> np.ndarray:
         """CIELAB of the named surfaces as the person sees them, shape ``(n, 3)``."""
         objects = list(scene.objects) if objects is None else objects
-        refl = np.stack([o.named_part.surface.reflectance for o in objects])
-        return self.perceive(refl, scene.illuminant())
+        light = scene.illuminant()
+        refl = np.stack([effective_reflectance(o.named_part, light) for o in objects])
+        return self.perceive(refl, light)
 
     # -- naming -----------------------------------------------------------------------------
 

@@ -42,8 +42,8 @@ SIGNAL_COLOURS: dict[str, tuple[float, float, float]] = {
     "yellow": (1.0, 1.0, 0.0),
 }
 
-#: LED peak wavelengths of the light buoy's colours, nm; yellow is an amber LED.
-LED_PEAKS = {"red": 630.0, "green": 525.0, "blue": 465.0, "yellow": 590.0}
+#: LED peak wavelengths of the light buoy's colours, nm (a 585-590 nm "amber" LED looks orange).
+LED_PEAKS = {"red": 630.0, "green": 525.0, "blue": 465.0, "yellow": 578.0}
 
 #: The dock's symbols.
 DOCK_SHAPES = ("circle", "cross", "triangle", "rectangle")

@@ -86,3 +86,15 @@ def test_registry():
     with pytest.raises(ColourGymError, match="valid options"):
         make_oracle("person", patience=3)
     assert make_oracle("noiseless").lapse == 0.0
+
+
+def test_the_light_buoy_is_named_by_its_light_in_every_regime():
+    from colourgym.scene import make_scenario
+
+    person = make_oracle("noiseless")
+    for regime in ("noon", "dusk", "overcast", "fog"):
+        scenario = make_scenario("light-buoy", regime=regime)
+        for s in range(40):
+            scene = scenario.sample(np.random.default_rng(s))
+            state = scene.conditions["state"]
+            assert person.true_names(scene) == ["grey" if state == "off" else state]
