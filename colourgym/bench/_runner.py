@@ -11,13 +11,16 @@ from sklearn.base import clone
 
 from colourgym.bench._dataset import Dataset, make_dataset
 from colourgym.bench._suites import Suite
+from colourgym.learners._incremental import pool_posteriors
 from colourgym.learners._registry import make_learner
 from colourgym.oracle._registry import make_oracle
 from colourgym.render._pyrender import PyrenderRenderer
 from colourgym.scene._scenarios import make_scenario
-from colourgym.strategies._base import labelled_mask
 from colourgym.strategies._strategies import make_strategy
 from colourgym.utils._seeding import spawn_streams
+
+#: Learners fitted on the whole pool, answered or not.
+SEMI_SUPERVISED = frozenset({"label-spreading"})
 
 #: Columns of a results table, one row per run x answer.
 COLUMNS = (
@@ -56,12 +59,20 @@ def run_curve(
     y = np.full(len(X), np.nan, dtype=object)
     y_test = dataset.y_test
     classes = np.unique(y_test)
+    # Pool posteriors the strategies read: updated exactly per answer for k-NN, refitted
+    # otherwise; answered samples are tracked by the pool's mask.
+    pool = pool_posteriors(learner, X)
+    semi_supervised = learner_name in SEMI_SUPERVISED
     curve = []
     for n in range(1, budget + 1):
-        (idx,) = strategy.query(X, y, learner)
+        (idx,) = strategy.query(X, y, pool)
         y[idx] = dataset.answers_pool[idx]
-        lab = labelled_mask(y)
-        model = clone(learner).fit(X[lab], y[lab].astype(str))
+        pool.add(idx, y[idx])
+        if semi_supervised:  # learns from the unanswered pool too (nan = unanswered)
+            model = clone(learner).fit(X, y)
+        else:
+            lab = pool.labelled_
+            model = clone(learner).fit(X[lab], y[lab].astype(str))
         pred = model.predict(dataset.X_test)
         correct = pred == y_test
         recall = [correct[y_test == c].mean() for c in classes]

@@ -9,7 +9,7 @@ from typing import Any
 from colourgym.learners._registry import LEARNERS
 from colourgym.oracle._registry import ORACLES
 from colourgym.scene._scenarios import SCENARIOS
-from colourgym.strategies._strategies import STRATEGIES
+from colourgym.strategies._strategies import STRATEGIES, list_strategies
 from colourgym.utils._errors import ColourGymError
 from colourgym.utils._registry import Registry
 
@@ -57,8 +57,18 @@ class Suite:
         ORACLES.check_name(self.oracle)
         for name in self.learners:
             LEARNERS.check_name(name)
+        pool_strategies = list_strategies("pool")
         for name in self.strategies:
             STRATEGIES.check_name(name)
+            if name not in pool_strategies:
+                raise ColourGymError(
+                    f"strategy {name!r} decides whether to ask about a stream; a suite picks "
+                    f"from a pool: use one of {', '.join(pool_strategies)}"
+                )
+        if "prior" in self.learners:
+            raise ColourGymError(
+                "learner 'prior' needs simulated pre-training data, which suites do not make yet"
+            )
         if self.n_seeds < 1:
             raise ColourGymError(f"n_seeds must be >= 1, got {self.n_seeds}")
         if not (1 <= self.budget <= self.n_pool):

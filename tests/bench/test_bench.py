@@ -88,3 +88,18 @@ def test_write_results(tmp_path, small, rows):
 def test_bad_suites_fail_clearly(overrides, match):
     with pytest.raises(ColourGymError, match=match):
         make_suite("quick", **overrides)
+
+
+@pytest.mark.parametrize("learner", ["knn", "label-spreading", "logreg"])
+def test_other_learners_run_in_a_suite(learner):
+    suite = make_suite("quick", n_seeds=1, budget=6, n_pool=20, n_test=20, checkpoints=(5,),
+                       learners=(learner,), strategies=("margin", "entropy"))  # fmt: skip
+    rows = run_suite(suite, base_seed=1)[0]
+    assert len(rows) == 2 * 6 and all(0 <= r["accuracy"] <= 1 for r in rows)
+
+
+def test_stream_strategies_and_prior_are_refused_in_pool_suites():
+    with pytest.raises(ColourGymError, match="stream"):
+        make_suite("quick", strategies=("stream-random",))
+    with pytest.raises(ColourGymError, match="prior"):
+        make_suite("quick", learners=("prior",))
