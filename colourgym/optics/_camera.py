@@ -127,6 +127,19 @@ class CameraPipeline:
         camera = self.raw(refl, self.preset) * self.white_balance
         return np.asarray(colour.characterisation.matrix_colour_correction(camera, target))
 
+    def exposure_scale(self, sun, sky) -> float:
+        """Factor from scene raw to exposed raw, for the model's exposure mode.
+
+        ``"auto"`` brings a perfect white facing the sun, under the open sky, to the set level;
+        ``"fixed"`` keeps the exposure of bright daylight (irradiance 1.3) whatever the light.
+        """
+        ones = np.ones_like(self.preset)
+        if self.model.exposure_mode == "auto":
+            white = self.raw(ones, sun.irradiance * sun.spd + sky.irradiance * sky.spd)
+        else:
+            white = self.raw(ones, 1.3 * self.preset)
+        return self.model.exposure / float(white[1])
+
     def gains(self, raw: np.ndarray | None = None, illuminant: np.ndarray | None = None):
         """White-balance gains of the model's mode.
 

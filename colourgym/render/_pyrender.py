@@ -16,6 +16,7 @@ import numpy as np
 
 from colourgym.optics._camera import CameraModel, CameraPipeline
 from colourgym.render._frame import Frame
+from colourgym.render._geometry import _rotation, camera_rays, look_at, scene_parts
 from colourgym.render._gl import select_platform
 from colourgym.scene._scene import CameraPose, Scene
 from colourgym.utils._errors import require
@@ -26,7 +27,6 @@ from colourgym.utils._errors import require
 _HALF = 0.5
 _INTENSITY = _HALF * math.pi / 0.96
 _GAMMA = 2.2
-_MAX_PARTS = 8
 _GLOSSY_ROUGHNESS = 0.25
 _SKY_HEIGHT = 1000.0
 
@@ -34,72 +34,6 @@ _SKY_HEIGHT = 1000.0
 def _linear(channel: np.ndarray) -> np.ndarray:
     """A gamma-encoded shading channel back to linear, 1 for a white surface facing the light."""
     return (channel.astype(np.float64) / 255.0) ** _GAMMA / _HALF
-
-
-def _rotation(angles) -> np.ndarray:
-    """4x4 rotation about x, then y, then z, by ``angles`` (radians)."""
-    ax, ay, az = angles
-    cx, sx, cy, sy, cz, sz = (math.cos(ax), math.sin(ax), math.cos(ay), math.sin(ay),
-                              math.cos(az), math.sin(az))  # fmt: skip
-    rx = np.array([[1, 0, 0], [0, cx, -sx], [0, sx, cx]])
-    ry = np.array([[cy, 0, sy], [0, 1, 0], [-sy, 0, cy]])
-    rz = np.array([[cz, -sz, 0], [sz, cz, 0], [0, 0, 1]])
-    out = np.eye(4)
-    out[:3, :3] = rz @ ry @ rx
-    return out
-
-
-def part_pose(part, base: np.ndarray | None = None) -> np.ndarray:
-    """World pose of a unit primitive: base @ translate(offset) @ rotate @ scale(size)."""
-    local = np.diag([part.size[0], part.size[1], part.size[2], 1.0])
-    pose = _rotation(part.rotation) @ local
-    pose[:3, 3] = part.offset
-    return pose if base is None else base @ pose
-
-
-def scene_parts(scene: Scene) -> list[tuple[int, object, np.ndarray, int, bool]]:
-    """Every drawn part as (segmentation code, part, world pose, object index or -1, named)."""
-    out = []
-    for k, obj in enumerate(scene.objects):
-        if len(obj.parts) > _MAX_PARTS:
-            raise ValueError(f"an object may have at most {_MAX_PARTS} parts, got {len(obj.parts)}")
-        c, s = math.cos(obj.yaw), math.sin(obj.yaw)
-        base = np.eye(4)
-        base[:3, :3] = [[c, -s, 0], [s, c, 0], [0, 0, 1]]
-        base[:3, 3] = obj.position
-        for p_index, part in enumerate(obj.parts):
-            out.append((1 + k * _MAX_PARTS + p_index, part, part_pose(part, base), k, part.named))
-    first_prop = 1 + len(scene.objects) * _MAX_PARTS
-    for j, part in enumerate(scene.props):
-        out.append((first_prop + j, part, part_pose(part), -1, False))
-    if out and out[-1][0] >= 1 << 16:
-        raise ValueError("too many parts to tell apart in one frame (at most 65535)")
-    return out
-
-
-def look_at(position, target, up=(0.0, 0.0, 1.0)) -> np.ndarray:
-    """Camera-to-world pose (OpenGL convention: the camera looks along its -z)."""
-    position = np.asarray(position, dtype=float)
-    forward = np.asarray(target, dtype=float) - position
-    forward /= np.linalg.norm(forward)
-    right = np.cross(forward, up)
-    right /= np.linalg.norm(right)
-    true_up = np.cross(right, forward)
-    pose = np.eye(4)
-    pose[:3, 0], pose[:3, 1], pose[:3, 2], pose[:3, 3] = right, true_up, -forward, position
-    return pose
-
-
-def camera_rays(camera: CameraPose) -> np.ndarray:
-    """World-space unit ray directions through each pixel centre, ``(height, width, 3)``."""
-    pose = look_at(camera.position, camera.target)
-    aspect = camera.width / camera.height
-    t = math.tan(camera.yfov / 2)
-    xs = ((np.arange(camera.width) + 0.5) / camera.width * 2 - 1) * t * aspect
-    ys = (1 - (np.arange(camera.height) + 0.5) / camera.height * 2) * t
-    gx, gy = np.meshgrid(xs, ys)
-    d = np.stack([gx, gy, -np.ones_like(gx)], axis=-1) @ pose[:3, :3].T
-    return d / np.linalg.norm(d, axis=-1, keepdims=True)
 
 
 def _light_pose(direction) -> np.ndarray:
@@ -362,14 +296,7 @@ class PyrenderRenderer:
             transmission = np.exp(-scene.fog_density * distance)[..., None]
             raw = raw * transmission + (1.0 - transmission) * sky_raw
 
-        # Exposure: "auto" brings a perfect white facing the sun, under the open sky, to the
-        # set level; "fixed" keeps the exposure of bright daylight whatever the light.
-        model = pipe.model
-        if model.exposure_mode == "auto":
-            white = pipe.raw(ones, sun.irradiance * sun.spd + sky.irradiance * sky.spd)
-        else:
-            white = pipe.raw(ones, 1.3 * pipe.preset)
-        raw *= model.exposure / float(white[1])
+        raw *= pipe.exposure_scale(sun, sky)
         gains = pipe.gains(raw=raw, illuminant=scene.illuminant())
         if rng is not None:
             raw = pipe.add_noise(raw, rng)

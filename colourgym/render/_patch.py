@@ -1,0 +1,246 @@
+"""The analytic patch sampler: an object's visible pixels without a rasteriser.
+
+Each named part is covered by a fixed set of points, area-uniform on its primitive. For a
+scene, the points are posed, those facing the camera and in its view are kept, and each is
+given the colour the renderer would give it: the same sun and sky shading terms (the sun's
+cosine, the sky's (1 + n_z) / 2), the same spectral response of its surface to each light,
+emission, fog and camera pipeline. A point stands for the pixels around it, weighted by its
+area's projection, foreshortening over distance squared. Shadows cast by other objects,
+occlusion by other objects and specular highlights are not modelled.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+
+from colourgym.optics._camera import CameraModel, CameraPipeline
+from colourgym.render._geometry import look_at, scene_parts
+from colourgym.scene._scene import Scene
+from colourgym.utils._errors import ColourGymError, require
+
+
+@dataclass(frozen=True, eq=False)
+class PatchObservation:
+    """Colour statistics of each object's visible named surface in one scene.
+
+    Attributes
+    ----------
+    mean, median, trimmed_mean
+        ``(n_objects, 3)`` encoded sRGB in 0-255, as a mean over pixels would give; the
+        trimmed mean drops the brightest and darkest 10 % of the weight (highlights, shadow).
+        ``nan`` for objects with no visible point.
+    samples
+        ``(n_objects, n_points, 3)`` the colour of every point (0-255).
+    weights
+        ``(n_objects, n_points)`` each point's share of the object's pixels (0 if unseen).
+    visible
+        ``(n_objects,)`` whether any point of the object is seen.
+    """
+
+    mean: np.ndarray
+    median: np.ndarray
+    trimmed_mean: np.ndarray
+    samples: np.ndarray
+    weights: np.ndarray
+    visible: np.ndarray
+
+
+@lru_cache(maxsize=16)
+def unit_samples(shape: str, n: int) -> tuple[np.ndarray, np.ndarray]:
+    """``n`` points, area-uniform, and their normals on a unit primitive (the renderer's)."""
+    trimesh = require("trimesh", "trimesh")
+    from colourgym.render._geometry import _rotation
+
+    if shape == "cylinder":
+        mesh = trimesh.creation.cylinder(radius=1.0, height=1.0, sections=32)
+        mesh.apply_translation((0.0, 0.0, 0.5))
+    elif shape == "triangle":
+        mesh = trimesh.creation.cylinder(radius=1.0, height=1.0, sections=3)
+        mesh.apply_transform(_rotation((0.0, 0.0, np.pi / 2)))
+        mesh.apply_translation((0.0, 0.0, 0.5))
+    elif shape == "cone":
+        mesh = trimesh.creation.cone(radius=1.0, height=1.0, sections=32)
+    elif shape == "sphere":
+        mesh = trimesh.creation.icosphere(subdivisions=3, radius=1.0)
+    elif shape == "box":
+        mesh = trimesh.creation.box(extents=(1.0, 1.0, 1.0))
+    else:
+        raise ValueError(f"unknown part shape {shape!r}")
+    points, faces = trimesh.sample.sample_surface(mesh, n, seed=0)
+    if shape == "sphere":
+        normals = points / np.linalg.norm(points, axis=1, keepdims=True)
+    else:
+        normals = mesh.face_normals[faces]
+    return np.asarray(points, dtype=float), np.asarray(normals, dtype=float)
+
+
+class PatchSampler:
+    """Observe every object's named surface in a scene from its spectra, without rendering.
+
+    Parameters
+    ----------
+    camera
+        The camera's colour pipeline (white balance ``"daylight"`` or ``"scene"``;
+        ``"grey-world"`` needs a whole frame).
+    n_points
+        Points per named part.
+    """
+
+    def __init__(self, camera: CameraModel = CameraModel(), n_points: int = 96) -> None:
+        if camera.white_balance == "grey-world":
+            raise ColourGymError(
+                "the patch sampler sees no whole frame, so it cannot white-balance by grey "
+                "world; use white_balance 'daylight' or 'scene'"
+            )
+        if not (8 <= n_points <= 100_000):
+            raise ColourGymError(f"n_points must be within 8-100000, got {n_points}")
+        self.pipeline = CameraPipeline(camera)
+        self.n_points = int(n_points)
+
+    def observe(self, scene: Scene, rng: np.random.Generator | None = None) -> PatchObservation:
+        """Colour statistics of each object; ``rng`` adds the sensor noise per point."""
+        return self.observe_many([scene], rng)[0]
+
+    def observe_many(
+        self, scenes: list[Scene], rng: np.random.Generator | None = None
+    ) -> list[PatchObservation]:
+        """:meth:`observe` for many scenes at once, in one vectorised pass."""
+        pipe = self.pipeline
+        n = self.n_points
+        ones = np.ones_like(pipe.preset)
+        # One row per named part: its pose, surface, and the index of its scene and object.
+        shapes, poses, refl, rows, emitters = [], [], [], [], []
+        per_scene = []
+        for si, scene in enumerate(scenes):
+            sun = next(light for light in scene.lights if light.kind == "sun")
+            sky = next(light for light in scene.lights if light.kind == "sky")
+            per_scene.append((sun, sky))
+            for _, part, pose, k, named in scene_parts(scene):
+                if not named:
+                    continue
+                if part.emission is not None:
+                    emitters.append((len(rows), part.emission))
+                shapes.append(part.shape)
+                poses.append(pose)
+                refl.append(part.surface.reflectance)
+                rows.append((si, k))
+        n_objects = [len(scene.objects) for scene in scenes]
+        if not rows:
+            return [_statistics(np.full((m, 0, 3), np.nan), np.zeros((m, 0))) for m in n_objects]
+        scene_of = np.array([r[0] for r in rows])
+        unit = {shape: unit_samples(shape, n) for shape in set(shapes)}
+        P = np.stack([unit[shape][0] for shape in shapes])  # (parts, n, 3)
+        Nl = np.stack([unit[shape][1] for shape in shapes])
+        pose = np.stack(poses)
+        M, t = pose[:, :3, :3], pose[:, :3, 3]
+        W = P @ M.transpose(0, 2, 1) + t[:, None, :]
+        Nw = Nl @ np.linalg.inv(M)  # normals transform by the inverse transpose
+        n_len = np.sqrt((Nw * Nw).sum(axis=-1))
+        area = np.abs(np.linalg.det(M))[:, None] * n_len
+        Nw /= n_len[..., None]
+
+        # Per-scene camera and light terms, spread to each part's row.
+        cams = [look_at(sc.camera.position, sc.camera.target) for sc in scenes]
+        cam_pos = np.stack([c[:3, 3] for c in cams])[scene_of]
+        cam_rot = np.stack([c[:3, :3] for c in cams])[scene_of]
+        tan = np.array([np.tan(sc.camera.yfov / 2) for sc in scenes])[scene_of]
+        aspect = np.array([sc.camera.width / sc.camera.height for sc in scenes])[scene_of]
+        sun_dir = np.array([sun.direction for sun, _ in per_scene])[scene_of]
+        sun_spd = np.stack([sun.irradiance * sun.spd for sun, _ in per_scene])[scene_of]
+        sky_spd = np.stack([sky.irradiance * sky.spd for _, sky in per_scene])[scene_of]
+        exposure = np.array([pipe.exposure_scale(sun, sky) for sun, sky in per_scene])[scene_of]
+        gains = np.stack([pipe.gains(illuminant=sc.illuminant()) for sc in scenes])[scene_of]
+        fog = np.array([sc.fog_density for sc in scenes])[scene_of]
+        airlight = np.stack([pipe.raw(ones, sc.sky_radiance) for sc in scenes])[scene_of]
+
+        # Visibility: facing the camera and inside its view.
+        view = cam_pos[:, None, :] - W
+        dist = np.sqrt((view * view).sum(axis=-1))
+        cos_view = (Nw * view).sum(axis=-1) / dist
+        local = -view @ cam_rot
+        depth = -local[..., 2]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            inside = (
+                (depth > 0.05)
+                & (np.abs(local[..., 0] / depth) <= (tan * aspect)[:, None])
+                & (np.abs(local[..., 1] / depth) <= tan[:, None])
+            )
+        w = np.where((cos_view > 0) & inside, area * cos_view / dist**2, 0.0)
+
+        # Colour: the renderer's shading terms and spectral responses.
+        refl = np.stack(refl)
+        sun_resp = pipe.raw(refl * sun_spd, ones)
+        sky_resp = pipe.raw(refl * sky_spd, ones)
+        sun_cos = np.clip(-(Nw @ sun_dir[:, :, None])[..., 0], 0.0, None)
+        sky_term = 0.5 + 0.5 * np.clip(Nw[..., 2], 0.0, None)
+        raw = sun_cos[..., None] * sun_resp[:, None] + sky_term[..., None] * sky_resp[:, None]
+        for i, emission in emitters:
+            raw[i] += pipe.raw(ones, emission)
+        trans = np.exp(-fog[:, None] * dist)[..., None]
+        raw = raw * trans + (1.0 - trans) * airlight[:, None, :]
+        raw *= exposure[:, None, None]
+        if rng is not None:
+            raw = pipe.add_noise(raw, rng)
+        colour = np.round(np.clip(pipe.to_srgb(raw, gains[:, None, :]), 0, 1) * 255.0)
+
+        # Gather each object's parts (a cross has two), then statistics for all at once.
+        offsets = np.concatenate([[0], np.cumsum(n_objects)])
+        g = offsets[scene_of] + np.array([r[1] for r in rows])
+        slot = np.zeros(len(rows), dtype=int)
+        seen: dict[int, int] = {}
+        for i, gi in enumerate(g.tolist()):
+            slot[i] = seen.get(gi, 0)
+            seen[gi] = slot[i] + 1
+        width = (int(slot.max()) + 1) * n
+        samples = np.full((int(offsets[-1]), width, 3), np.nan)
+        weights = np.zeros((int(offsets[-1]), width))
+        cols = slot[:, None] * n + np.arange(n)
+        samples[g[:, None], cols] = colour
+        weights[g[:, None], cols] = w
+        stats = _statistics(samples, weights)
+        return [
+            PatchObservation(*(getattr(stats, f)[a:b] for f in _FIELDS))
+            for a, b in zip(offsets[:-1], offsets[1:], strict=True)
+        ]
+
+
+_FIELDS = ("mean", "median", "trimmed_mean", "samples", "weights", "visible")
+
+
+def _weighted_quantile(values: np.ndarray, share: np.ndarray, q: float) -> np.ndarray:
+    """Weighted quantile along axis 1 of ``values`` (objects x points)."""
+    order = np.argsort(values, axis=1, kind="stable")
+    cum = np.cumsum(np.take_along_axis(share, order, axis=1), axis=1)
+    pos = np.minimum((cum < q).sum(axis=1), values.shape[1] - 1)
+    return np.take_along_axis(values, np.take_along_axis(order, pos[:, None], axis=1), axis=1)[:, 0]
+
+
+def _statistics(samples: np.ndarray, weights: np.ndarray) -> PatchObservation:
+    total = weights.sum(axis=1)
+    visible = total > 0
+    share = np.divide(weights, total[:, None], out=np.zeros_like(weights), where=visible[:, None])
+    filled = np.nan_to_num(samples)
+    mean = np.einsum("kn,kni->ki", share, filled)
+    if filled.shape[1]:
+        median = np.stack([_weighted_quantile(filled[..., c], share, 0.5) for c in range(3)], 1)
+        # Trimmed mean: drop the darkest and brightest 10 % of the weight, by luminance.
+        luma = filled @ np.array([0.2126, 0.7152, 0.0722])
+        order = np.argsort(luma, axis=1, kind="stable")
+        w_sorted = np.take_along_axis(share, order, axis=1)
+        cum = np.cumsum(w_sorted, axis=1)
+        # Each point keeps the part of its weight that lies within [0.1, 0.9] of the total.
+        kept = np.clip(np.minimum(cum, 0.9) - np.maximum(cum - w_sorted, 0.1), 0.0, None)
+        wk = np.zeros_like(share)
+        np.put_along_axis(wk, order, kept, axis=1)
+        norm = wk.sum(axis=1, keepdims=True)
+        trimmed = np.where(
+            norm > 0, np.einsum("kn,kni->ki", wk, filled) / np.maximum(norm, 1e-12), mean
+        )
+    else:
+        median = trimmed = mean.copy()
+    for a in (mean, median, trimmed):
+        a[~visible] = np.nan
+    return PatchObservation(mean, median, trimmed, samples, weights, visible)

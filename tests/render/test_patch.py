@@ -1,0 +1,101 @@
+"""The analytic patch sampler against the pyrender image, and its statistics."""
+
+import dataclasses
+
+import colour
+import numpy as np
+import pytest
+
+from colourgym.learners import mean_rgb
+from colourgym.optics import CameraModel
+from colourgym.render import PatchSampler
+from colourgym.render._patch import _statistics
+from colourgym.scene import list_scenarios, make_scenario, scenario_regimes
+from colourgym.utils import ColourGymError
+
+# The sampler models the renderer's shading terms but not cast shadows, occlusion by other
+# objects or highlights: each object is rendered alone, and highlights (glare) get a looser
+# bound. Stated tolerances, CIEDE2000 between the mean colours of the same object:
+MEDIAN_DE00, MAX_DE00 = 2.5, 8.0
+MEDIAN_DE00_GLARE, MAX_DE00_GLARE = 4.0, 12.0
+
+
+def _lab(rgb):
+    return colour.XYZ_to_Lab(colour.sRGB_to_XYZ(np.clip(np.asarray(rgb) / 255.0, 0, 1)))
+
+
+@pytest.fixture(scope="module")
+def sampler():
+    return PatchSampler()
+
+
+@pytest.mark.parametrize("name", list_scenarios())
+def test_patch_mean_matches_the_image_in_every_scenario_and_regime(renderer, sampler, name):
+    for regime in scenario_regimes(name):
+        scenario = make_scenario(name, regime=regime)
+        des = []
+        for s in range(3):
+            scene = scenario.sample(np.random.default_rng(s))
+            for obj in scene.objects:
+                alone = dataclasses.replace(
+                    scene, objects=(dataclasses.replace(obj, index=0),), props=()
+                )
+                frame = renderer.render(alone)
+                if frame.visible_pixels()[0] < 40:
+                    continue
+                image_mean = mean_rgb(frame.image, frame.named_masks[0])
+                patch_mean = sampler.observe(alone).mean[0]
+                des.append(float(colour.delta_E(_lab(image_mean), _lab(patch_mean),
+                                                method="CIE 2000")))  # fmt: skip
+        assert des, f"no visible object in {name}/{regime}"
+        glare = regime == "glare"
+        assert np.median(des) <= (MEDIAN_DE00_GLARE if glare else MEDIAN_DE00), (name, regime)
+        assert max(des) <= (MAX_DE00_GLARE if glare else MAX_DE00), (name, regime, des)
+
+
+def test_many_scenes_at_once_equal_one_at_a_time(sampler, totems):
+    scenes = [totems.sample(np.random.default_rng(s)) for s in range(4)]
+    together = sampler.observe_many(scenes)
+    for scene, obs in zip(scenes, together, strict=True):
+        alone = sampler.observe(scene)
+        np.testing.assert_allclose(obs.mean, alone.mean, equal_nan=True)
+        np.testing.assert_array_equal(obs.visible, alone.visible)
+
+
+def test_noise_is_seeded(sampler, totems):
+    scene = totems.sample(np.random.default_rng(1))
+    a = sampler.observe(scene, np.random.default_rng(5)).samples
+    b = sampler.observe(scene, np.random.default_rng(5)).samples
+    c = sampler.observe(scene).samples
+    np.testing.assert_array_equal(a, b)
+    assert not np.array_equal(np.nan_to_num(a), np.nan_to_num(c))
+
+
+def test_objects_behind_the_camera_are_not_visible(sampler, totems):
+    scene = totems.sample(np.random.default_rng(2))
+    behind = dataclasses.replace(
+        scene,
+        objects=tuple(
+            dataclasses.replace(o, position=(0.0, -5.0, 0.0)) for o in scene.objects
+        ),  # fmt: skip
+    )
+    obs = sampler.observe(behind)
+    assert not obs.visible.any() and np.isnan(obs.mean).all()
+
+
+def test_statistics_on_known_samples():
+    samples = np.array([[[10.0, 10, 10], [20, 20, 20], [30, 30, 30], [250, 250, 250]]])
+    weights = np.array([[1.0, 1.0, 1.0, 1.0]])
+    obs = _statistics(samples, weights)
+    np.testing.assert_allclose(obs.mean[0], [77.5] * 3)
+    np.testing.assert_allclose(obs.median[0], [20.0] * 3)
+    # The trimmed mean drops the darkest and the brightest 10 % of the weight: 10 and 250
+    # each carry 25 %, of which 15 % stays: (10*.15 + 20*.25 + 30*.25 + 250*.15) / 0.8.
+    np.testing.assert_allclose(obs.trimmed_mean[0], [64.375] * 3)
+
+
+def test_refuses_grey_world_and_bad_point_counts():
+    with pytest.raises(ColourGymError, match="grey world"):
+        PatchSampler(CameraModel(white_balance="grey-world"))
+    with pytest.raises(ColourGymError, match="n_points"):
+        PatchSampler(n_points=2)
