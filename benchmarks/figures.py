@@ -1,8 +1,10 @@
-"""Make the README's pictures: a rendered totems scene, and the quick suite's curves.
+"""Make the README's pictures: rendered scenes, contact sheets, the quick suite's curves.
 
     python benchmarks/figures.py [--out docs]
 
-The curves come from `colourgym bench --out`, the same code users run.
+The contact sheets come from `colourgym render SCENARIO --grid` and the curves from
+`colourgym bench --out`, the same code users run; sheets are stored as JPEG to keep the
+repository small.
 """
 
 from __future__ import annotations
@@ -46,12 +48,27 @@ def scene_picture(path: Path, seed: int = 5) -> None:
     cv2.imwrite(str(path), np.hstack(tiles)[..., ::-1])
 
 
+def contact_sheets(out: Path) -> None:
+    import cv2
+
+    from colourgym.scene import list_scenarios
+
+    out.mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryDirectory() as tmp:
+        for name in list_scenarios():
+            argv = ["render", name, "--grid", "--rows", "2", "--scale", "1", "--out", tmp]
+            assert colourgym(argv) == 0
+            sheet = cv2.imread(str(Path(tmp) / f"{name}_regimes.png"))
+            cv2.imwrite(str(out / f"{name}.jpg"), sheet, [cv2.IMWRITE_JPEG_QUALITY, 88])
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--out", type=Path, default=Path("docs"))
     args = parser.parse_args()
     args.out.mkdir(parents=True, exist_ok=True)
     scene_picture(args.out / "scene.png")
+    contact_sheets(args.out / "sheets")
     with tempfile.TemporaryDirectory() as tmp:
         assert colourgym(["bench", "--out", tmp]) == 0
         shutil.copy(Path(tmp) / "curves.png", args.out / "curves.png")

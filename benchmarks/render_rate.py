@@ -1,14 +1,16 @@
-"""Render rate of the totems scenario against a bare pyrender pass, in the same process.
+"""Render rate against a raw pyrender colour pass of the same scenes, in the same process.
 
-    python benchmarks/render_rate.py [--frames 200] [--width 160 --height 120] [--json]
+    python benchmarks/render_rate.py [--frames 200] [--sizes 160x120,320x240,640x480] [--json]
+    PYOPENGL_PLATFORM=osmesa python benchmarks/render_rate.py      # the OSMesa backend
 
-Cases (each over the same pre-sampled scenes):
-- baseline: one pyrender pass of the same geometry with a shadowing sun (what a simulator
-  that multiplies RGB light by RGB material pays per frame);
-- colourgym frame: PyrenderRenderer.render (sun pass with shadows, sky pass, segmentation,
-  spectral compositing, camera pipeline, sensor noise);
+Cases (each over the same pre-sampled totems scenes):
+- baseline: one pyrender colour pass of the same geometry with a shadowing sun, what a
+  simulator that multiplies RGB light by RGB material pays per frame;
+- frame: PyrenderRenderer.render (one shading pass with the sun's shadow map and the sky,
+  segmentation, spectral compositing, camera pipeline, sensor noise);
+- patch sampler: PatchSampler.observe_many over the same scenes (objects observed per s);
 - scene sampling: make_scenario("totems").sample alone.
-The ratio colourgym / baseline is what the spectral pipeline costs; it is stable across
+The ratio frame / baseline is what the spectral pipeline costs; it is comparable across
 machines where absolute times are not.
 """
 
@@ -29,25 +31,18 @@ def _time(fn, items) -> float:
     return (time.perf_counter() - start) / len(items)
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--frames", type=int, default=200)
-    parser.add_argument("--width", type=int, default=160)
-    parser.add_argument("--height", type=int, default=120)
-    parser.add_argument("--json", action="store_true")
-    args = parser.parse_args()
+def measure(width: int, height: int, frames: int) -> dict:
+    import pyrender
 
-    from colourgym.render import PyrenderRenderer
+    from colourgym.render import PatchSampler, PyrenderRenderer
     from colourgym.scene import make_scenario
 
-    scenario = make_scenario("totems", width=args.width, height=args.height)
+    scenario = make_scenario("totems", width=width, height=height)
     rng = np.random.default_rng(0)
-    scenes = [scenario.sample(rng) for _ in range(args.frames)]
-    renderer = PyrenderRenderer(args.width, args.height)
+    scenes = [scenario.sample(rng) for _ in range(frames)]
+    renderer = PyrenderRenderer(width, height)
     renderer.render(scenes[0])  # compile shaders, allocate the shadow map
     gl = renderer.gl_info()
-
-    import pyrender
 
     def baseline(scene):
         prs = renderer._build(scene)[0]
@@ -56,25 +51,60 @@ def main() -> None:
     noise = np.random.default_rng(1)
     t_base = _time(baseline, scenes)
     t_frame = _time(lambda s: renderer.render(s, noise), scenes)
-    t_sample = _time(lambda _: scenario.sample(rng), range(args.frames))
     renderer.close()
-    result = {
-        "size": f"{args.width}x{args.height}",
-        "frames": args.frames,
+    return {
+        "size": f"{width}x{height}",
+        "frames": frames,
         "baseline_ms": round(t_base * 1e3, 2),
         "frame_ms": round(t_frame * 1e3, 2),
         "frame_fps": round(1.0 / t_frame, 1),
         "ratio_frame_to_baseline": round(t_frame / t_base, 2),
-        "scene_sampling_ms": round(t_sample * 1e3, 3),
         "gl_renderer": gl["renderer"],
         "platform": renderer.platform,
-        "machine": platform.platform(),
     }
+
+
+def patch_rate(n_scenes: int = 2000) -> dict:
+    from colourgym.render import PatchSampler
+    from colourgym.scene import make_scenario
+
+    scenario = make_scenario("totems")
+    rng = np.random.default_rng(0)
+    start = time.perf_counter()
+    scenes = [scenario.sample(rng) for _ in range(n_scenes)]
+    t_sample = (time.perf_counter() - start) / n_scenes
+    out = {"scene_sampling_ms": round(t_sample * 1e3, 3)}
+    for n_points in (96, 32):
+        sampler = PatchSampler(n_points=n_points)
+        start = time.perf_counter()
+        obs = sampler.observe_many(scenes)
+        dt = time.perf_counter() - start
+        n_obj = sum(len(o.mean) for o in obs)
+        out[f"patch_observations_per_s_{n_points}pts"] = round(n_obj / dt)
+    return out
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--frames", type=int, default=200)
+    parser.add_argument("--sizes", default="160x120,320x240,640x480")
+    parser.add_argument("--json", action="store_true")
+    args = parser.parse_args()
+    results = [
+        measure(*(int(v) for v in size.split("x")), args.frames) for size in args.sizes.split(",")
+    ]
+    extra = {**patch_rate(), "machine": platform.platform()}
     if args.json:
-        print(json.dumps(result, indent=2))
-    else:
-        for k, v in result.items():
-            print(f"{k:26s} {v}")
+        print(json.dumps({"renders": results, **extra}, indent=2))
+        return
+    for r in results:
+        print(
+            f"{r['size']:>8s} {r['platform']}: baseline {r['baseline_ms']:6.2f} ms, "
+            f"frame {r['frame_ms']:6.2f} ms ({r['frame_fps']} fps), ratio "
+            f"{r['ratio_frame_to_baseline']}"
+        )
+    for k, v in extra.items():
+        print(f"{k}: {v}")
 
 
 if __name__ == "__main__":

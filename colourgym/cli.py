@@ -80,6 +80,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--grid", action="store_true", help="a contact sheet of the scenario across all regimes"
     )
     render.add_argument("--rows", type=_positive_int, default=3, help="scenes per regime in --grid")
+    render.add_argument("--scale", type=_positive_int, default=2, help="tile enlargement in --grid")
     render.add_argument("--width", type=_positive_int, help="image width, pixels")
     render.add_argument("--height", type=_positive_int, help="image height, pixels")
     render.add_argument("--spectra", action="store_true", help="put spectra in the JSON too")
@@ -193,7 +194,7 @@ def _render(args) -> int:
             labels = [f"seed {args.seed + r}" for r in range(args.rows)]
             args.out.mkdir(parents=True, exist_ok=True)
             path = args.out / f"{args.scenario}_regimes.png"
-            write_png(path, contact_sheet(rows, list(regimes), labels))
+            write_png(path, contact_sheet(rows, list(regimes), labels, scale=args.scale))
             print(f"wrote {path}")
             return 0
         streams = spawn_streams(args.seed)

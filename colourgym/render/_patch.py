@@ -17,7 +17,7 @@ from functools import lru_cache
 import numpy as np
 
 from colourgym.optics._camera import CameraModel, CameraPipeline
-from colourgym.render._geometry import look_at, scene_parts
+from colourgym.render._geometry import look_at
 from colourgym.scene._scene import Scene
 from colourgym.utils._errors import ColourGymError, require
 
@@ -111,22 +111,24 @@ class PatchSampler:
         pipe = self.pipeline
         n = self.n_points
         ones = np.ones_like(pipe.preset)
-        # One row per named part: its pose, surface, and the index of its scene and object.
-        shapes, poses, refl, rows, emitters = [], [], [], [], []
+        # One row per named part: its surface, and the index of its scene and object.
+        shapes, refl, rows, emitters, params = [], [], [], [], []
         per_scene = []
         for si, scene in enumerate(scenes):
             sun = next(light for light in scene.lights if light.kind == "sun")
             sky = next(light for light in scene.lights if light.kind == "sky")
             per_scene.append((sun, sky))
-            for _, part, pose, k, named in scene_parts(scene):
-                if not named:
-                    continue
-                if part.emission is not None:
-                    emitters.append((len(rows), part.emission))
-                shapes.append(part.shape)
-                poses.append(pose)
-                refl.append(part.surface.reflectance)
-                rows.append((si, k))
+            for k, obj in enumerate(scene.objects):
+                for part in obj.parts:
+                    if not part.named:
+                        continue
+                    if part.emission is not None:
+                        emitters.append((len(rows), part.emission))
+                    shapes.append(part.shape)
+                    refl.append(part.surface.reflectance)
+                    rows.append((si, k))
+                    params.append((*part.size, *part.offset, *part.rotation, obj.yaw,
+                                   *obj.position))  # fmt: skip
         n_objects = [len(scene.objects) for scene in scenes]
         if not rows:
             return [_statistics(np.full((m, 0, 3), np.nan), np.zeros((m, 0))) for m in n_objects]
@@ -134,8 +136,7 @@ class PatchSampler:
         unit = {shape: unit_samples(shape, n) for shape in set(shapes)}
         P = np.stack([unit[shape][0] for shape in shapes])  # (parts, n, 3)
         Nl = np.stack([unit[shape][1] for shape in shapes])
-        pose = np.stack(poses)
-        M, t = pose[:, :3, :3], pose[:, :3, 3]
+        M, t = _poses(np.array(params, dtype=float))
         W = P @ M.transpose(0, 2, 1) + t[:, None, :]
         Nw = Nl @ np.linalg.inv(M)  # normals transform by the inverse transpose
         n_len = np.sqrt((Nw * Nw).sum(axis=-1))
@@ -143,7 +144,7 @@ class PatchSampler:
         Nw /= n_len[..., None]
 
         # Per-scene camera and light terms, spread to each part's row.
-        cams = [look_at(sc.camera.position, sc.camera.target) for sc in scenes]
+        cams = [_camera_pose(sc.camera.position, sc.camera.target) for sc in scenes]
         cam_pos = np.stack([c[:3, 3] for c in cams])[scene_of]
         cam_rot = np.stack([c[:3, :3] for c in cams])[scene_of]
         tan = np.array([np.tan(sc.camera.yfov / 2) for sc in scenes])[scene_of]
@@ -208,6 +209,46 @@ class PatchSampler:
 
 
 _FIELDS = ("mean", "median", "trimmed_mean", "samples", "weights", "visible")
+
+
+@lru_cache(maxsize=64)
+def _camera_pose(position, target) -> np.ndarray:
+    """Camera-to-world pose; scenes of a scenario share their camera, so it is cached."""
+    return look_at(position, target)
+
+
+def _poses(params: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """World linear maps and translations of parts, vectorised (``render._geometry`` rules).
+
+    ``params`` rows: size (3), offset (3), rotation about x, y, z (3), object yaw, object
+    position (3). The map is yaw @ Rz @ Ry @ Rx @ diag(size); the translation is
+    yaw @ offset + position.
+    """
+    size, offset, rot, yaw, pos = (params[:, 0:3], params[:, 3:6], params[:, 6:9],
+                                   params[:, 9], params[:, 10:13])  # fmt: skip
+
+    def rz(a):
+        c, s = np.cos(a), np.sin(a)
+        z, o = np.zeros_like(a), np.ones_like(a)
+        return np.stack([np.stack([c, -s, z], -1), np.stack([s, c, z], -1),
+                         np.stack([z, z, o], -1)], -2)  # fmt: skip
+
+    def ry(a):
+        c, s = np.cos(a), np.sin(a)
+        z, o = np.zeros_like(a), np.ones_like(a)
+        return np.stack([np.stack([c, z, s], -1), np.stack([z, o, z], -1),
+                         np.stack([-s, z, c], -1)], -2)  # fmt: skip
+
+    def rx(a):
+        c, s = np.cos(a), np.sin(a)
+        z, o = np.zeros_like(a), np.ones_like(a)
+        return np.stack([np.stack([o, z, z], -1), np.stack([z, c, -s], -1),
+                         np.stack([z, s, c], -1)], -2)  # fmt: skip
+
+    base = rz(yaw)
+    linear = base @ rz(rot[:, 2]) @ ry(rot[:, 1]) @ rx(rot[:, 0]) * size[:, None, :]
+    translation = (base @ offset[:, :, None])[..., 0] + pos
+    return linear, translation
 
 
 def _weighted_quantile(values: np.ndarray, share: np.ndarray, q: float) -> np.ndarray:
