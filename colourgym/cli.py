@@ -91,7 +91,9 @@ def build_parser() -> argparse.ArgumentParser:
         "colour blindness changes",
     )
     report.add_argument("--json", action="store_true", help="print the report as JSON")
-    report.add_argument("--out", type=Path, help="also write oracle-report.json and .txt here")
+    report.add_argument(
+        "--out", type=Path, help="also write oracle-report.json, .txt and .png here"
+    )
     report.add_argument("--people", type=_positive_int, default=20, help="population size")
     report.add_argument("--surfaces", type=_positive_int, default=300, help="surfaces named")
     report.add_argument("--seed", type=_non_negative_int, default=0, help="seed (default 0)")
@@ -211,7 +213,11 @@ def _render(args) -> int:
 
 
 def _oracle_report(args) -> int:
-    from colourgym.bench._oracle_report import format_oracle_report, oracle_report
+    from colourgym.bench._oracle_report import (
+        format_oracle_report,
+        oracle_report,
+        plot_oracle_report,
+    )
     from colourgym.names._vocabulary import VOCABULARIES
 
     VOCABULARIES.check_name(args.vocabulary)
@@ -225,6 +231,7 @@ def _oracle_report(args) -> int:
         args.out.mkdir(parents=True, exist_ok=True)
         (args.out / "oracle-report.json").write_text(json.dumps(report, indent=2) + "\n")
         (args.out / "oracle-report.txt").write_text(text + "\n")
+        plot_oracle_report(report, args.out / "oracle-report.png")
         print(f"wrote {args.out / 'oracle-report.json'}", file=sys.stderr)
     return 0
 

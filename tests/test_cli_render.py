@@ -56,6 +56,7 @@ def test_oracle_report_json_and_files(tmp_path, capsys):
     captured = capsys.readouterr()
     report = json.loads(captured.out)
     assert (tmp_path / "oracle-report.json").exists() and (tmp_path / "oracle-report.txt").exists()
+    assert (tmp_path / "oracle-report.png").read_bytes()[:4] == b"\x89PNG"
     assert "pre-generated" not in captured.err
     assert json.loads((tmp_path / "oracle-report.json").read_text()) == report
 

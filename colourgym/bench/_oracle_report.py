@@ -210,3 +210,48 @@ def format_oracle_report(report: dict[str, Any]) -> str:
         changes = ", ".join(f"{x['normal']}->{x['seen']} {x['count']}" for x in d["changes"][:4])
         lines.append(f"  {kind:7s} {d['changed']:6.1%}  {changes}")
     return "\n".join(lines)
+
+
+def plot_oracle_report(report: dict[str, Any], path) -> None:
+    """Draw the report as one PNG.
+
+    Agreement and consistency, name stability across lighting for the person and the camera,
+    and the share of names each deficiency changes.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 3, figsize=(12, 3.6), dpi=100)
+    ag, co = report["agreement"], report["consistency"]
+    ax = axes[0]
+    ax.bar(["pairwise", "unanimous", "asked twice"], [ag["pairwise"], ag["unanimous"], co["mean"]],
+           color=["#4c72b0", "#55a868", "#c44e52"])  # fmt: skip
+    ax.errorbar([2], [co["mean"]], yerr=[[co["mean"] - co["min"]], [co["max"] - co["mean"]]],
+                color="black", capsize=4)  # fmt: skip
+    ax.set_ylim(0, 1)
+    ax.set_title("people agree (range over people)")
+    lights = list(report["stability"])
+    x = np.arange(len(lights))
+    ax = axes[1]
+    ax.bar(x - 0.2, [report["stability"][k]["person"] for k in lights], 0.4, label="person")
+    ax.bar(x + 0.2, [report["stability"][k]["camera"] for k in lights], 0.4, label="camera pixels")
+    ax.set_xticks(x, lights)
+    ax.set_ylim(0, 1)
+    ax.set_title("names kept from D65")
+    ax.legend(fontsize="small")
+    ax = axes[2]
+    kinds = list(report["deficiencies"])
+    ax.bar(kinds, [report["deficiencies"][k]["changed"] for k in kinds], color="#8172b2")
+    ax.set_ylim(0, 1)
+    ax.set_title(f"names changed by deficiency (severity {report['parameters']['severity']})")
+    p = report["parameters"]
+    fig.suptitle(
+        f"{p['n_people']} people, {p['n_surfaces']} surfaces, vocabulary {p['vocabulary']}, "
+        f"seed {p['seed']}",
+        fontsize="small",
+    )
+    fig.tight_layout()
+    fig.savefig(path, metadata={"Software": None})
+    plt.close(fig)
