@@ -29,6 +29,9 @@ class Dataset:
         The person's names for them without slips: the target of "naming as people do".
     n_frames
         Frames rendered to collect the objects.
+    names_pool, confidence_pool
+        The person's slip-free name for each pool object and its probability: what a person
+        who teaches (the ``teacher`` strategy) chooses by.
     """
 
     X_pool: np.ndarray
@@ -36,6 +39,8 @@ class Dataset:
     X_test: np.ndarray
     y_test: np.ndarray
     n_frames: int
+    names_pool: np.ndarray | None = None
+    confidence_pool: np.ndarray | None = None
 
 
 def collect(
@@ -51,9 +56,10 @@ def collect(
     """Render scenes until ``n_objects`` objects show at least ``min_pixels`` named pixels.
 
     Returns features (mean RGB of the named part), the person's answers (from the oracle
-    stream), their slip-free names, and the number of frames rendered.
+    stream), their slip-free names, the probability of those names, and the number of frames
+    rendered.
     """
-    feats, answers, truth = [], [], []
+    feats, answers, truth, confidence = [], [], [], []
     frames = 0
     while len(truth) < n_objects:
         if frames >= max_frames:
@@ -69,9 +75,12 @@ def collect(
         objects = [scene.objects[i] for i in visible]
         feats.append(mean_rgb(frame.image, frame.named_masks[visible]))
         truth.extend(person.true_names(scene, objects))
+        proba = person.name_probabilities(person.percept(scene, objects))
+        confidence.extend(proba.max(axis=1).tolist())
         answers.extend(person.answer(scene, objects, streams.oracle))
     X = np.vstack(feats)[:n_objects]
-    return X, np.array(answers[:n_objects]), np.array(truth[:n_objects]), frames
+    k = n_objects
+    return X, np.array(answers[:k]), np.array(truth[:k]), np.array(confidence[:k]), frames
 
 
 def make_dataset(
@@ -84,6 +93,6 @@ def make_dataset(
     n_test: int,
 ) -> Dataset:
     """Draw the pool, then the held-out set, from the run's streams."""
-    X_pool, answers, _, f1 = collect(scenario, renderer, person, streams, n_pool)
-    X_test, _, y_test, f2 = collect(scenario, renderer, person, streams, n_test)
-    return Dataset(X_pool, answers, X_test, y_test, f1 + f2)
+    X_pool, answers, names, confidence, f1 = collect(scenario, renderer, person, streams, n_pool)
+    X_test, _, y_test, _, f2 = collect(scenario, renderer, person, streams, n_test)
+    return Dataset(X_pool, answers, X_test, y_test, f1 + f2, names, confidence)

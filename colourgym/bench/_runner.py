@@ -16,7 +16,7 @@ from colourgym.learners._registry import make_learner
 from colourgym.oracle._registry import make_oracle
 from colourgym.render._pyrender import PyrenderRenderer
 from colourgym.scene._scenarios import make_scenario
-from colourgym.strategies._strategies import make_strategy
+from colourgym.strategies._strategies import make_strategy, teacher_order
 from colourgym.utils._seeding import spawn_streams
 
 #: Learners fitted on the whole pool, answered or not.
@@ -54,7 +54,10 @@ def run_curve(
     learner = make_learner(learner_name)
     if "random_state" in learner.get_params():
         learner.set_params(random_state=streams.int_seed("learner"))
-    strategy = make_strategy(strategy_name, random_state=streams.strategy)
+    options = {"random_state": streams.strategy}
+    if strategy_name == "teacher":  # the person shows each colour's clearest example in turn
+        options["order"] = teacher_order(dataset.names_pool, dataset.confidence_pool)
+    strategy = make_strategy(strategy_name, **options)
     X = dataset.X_pool
     y = np.full(len(X), np.nan, dtype=object)
     y_test = dataset.y_test

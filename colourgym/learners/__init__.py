@@ -19,6 +19,14 @@ from colourgym.learners._incremental import (
 )
 from colourgym.learners._knn import KNNClassifier, PaperKNN, select_k
 from colourgym.learners._parzen import ParzenClassifier, PriorParzen, parzen_log_scores, xkcd_prior
+from colourgym.learners._pixels import (
+    CONSTANCY_METHODS,
+    PIXEL_STATISTICS,
+    correct_image,
+    estimate_illuminant,
+    object_features,
+    pixel_statistic,
+)
 from colourgym.learners._registry import list_learners, make_learner
 from colourgym.learners._semi import LabelSpreadingClassifier
 from colourgym.learners._spaces import (
@@ -37,6 +45,12 @@ from colourgym.learners._spaces import (
 from colourgym.learners._spheres import ClassSpheres
 
 __all__ = [
+    "CONSTANCY_METHODS",
+    "PIXEL_STATISTICS",
+    "correct_image",
+    "estimate_illuminant",
+    "object_features",
+    "pixel_statistic",
     "ADAPTATIONS",
     "CAM16UCSFeatures",
     "ChromaticityFeatures",

@@ -19,12 +19,14 @@ from colourgym.strategies._strategies import (
     MarginSampling,
     QueryByCommittee,
     RandomSampling,
+    TeacherSampling,
     entropy_scores,
     knn_density,
     least_confident_scores,
     list_strategies,
     make_strategy,
     min_distances,
+    teacher_order,
     vote_entropy,
 )
 from colourgym.strategies._stream import StreamRandom, StreamStrategy, StreamUncertainty
@@ -42,6 +44,7 @@ __all__ = [
     "StreamRandom",
     "StreamStrategy",
     "StreamUncertainty",
+    "TeacherSampling",
     "base_learner",
     "candidate_proba",
     "entropy_scores",
@@ -55,5 +58,6 @@ __all__ = [
     "margin_scores",
     "min_distances",
     "select_top",
+    "teacher_order",
     "vote_entropy",
 ]

@@ -382,6 +382,71 @@ class ExpectedErrorReduction(QueryStrategy):
         return util
 
 
+def teacher_order(names, confidence) -> np.ndarray:
+    """Order objects as a person teaching would show them.
+
+    The clearest example of each name in turn, then the next clearest of each, and so on.
+    This is how the seed paper's people taught: they chose an object of a colour, showed it
+    and typed its name, going through the colours.
+
+    Parameters
+    ----------
+    names
+        The name the person gives each pool object, shape ``(n,)``.
+    confidence
+        How sure they are of it (e.g. the probability of that name), shape ``(n,)``.
+
+    Returns
+    -------
+    numpy.ndarray
+        Pool indices, first shown first. Names take turns in order of first appearance.
+    """
+    names = np.asarray(names)
+    confidence = np.asarray(confidence, dtype=float)
+    if names.shape != confidence.shape:
+        raise ColourGymError("names and confidence must have the same length")
+    queues = {}
+    for i in np.lexsort((np.arange(len(names)), -confidence)):
+        queues.setdefault(names[i], []).append(int(i))
+    order = []
+    depth = 0
+    while len(order) < len(names):
+        for q in queues.values():
+            if depth < len(q):
+                order.append(q[depth])
+        depth += 1
+    return np.array(order, dtype=int)
+
+
+class TeacherSampling(QueryStrategy):
+    """The seed paper's order: the person chooses what to show next, a scripted curriculum.
+
+    Parameters
+    ----------
+    order
+        Pool indices in the order the person shows them (see :func:`teacher_order`); the
+        bench builds it from the simulated person's own names and confidence.
+    random_state
+        Unused beyond ties; kept for the shared interface.
+    """
+
+    def __init__(self, *, order=None, random_state=None) -> None:
+        super().__init__(random_state=random_state)
+        self.order = order
+
+    def utilities(self, X, y, learner, candidates):
+        """Earlier in the teacher's order is more useful."""
+        if self.order is None:
+            raise ColourGymError(
+                "the 'teacher' strategy needs order=: the pool indices in the order the person "
+                "shows them (colourgym.strategies.teacher_order builds one)"
+            )
+        order = np.asarray(self.order, dtype=int)
+        rank = np.full(len(X), len(X), dtype=float)
+        rank[order] = np.arange(len(order))
+        return -rank[np.asarray(candidates, dtype=int)]
+
+
 STRATEGIES: Registry[QueryStrategy] = Registry("strategy")
 STRATEGIES.add("random", RandomSampling)
 STRATEGIES.add("margin", MarginSampling)
@@ -391,6 +456,7 @@ STRATEGIES.add("qbc", QueryByCommittee)
 STRATEGIES.add("density", DensityWeighted)
 STRATEGIES.add("diversity", DiversitySampling)
 STRATEGIES.add("eer", ExpectedErrorReduction)
+STRATEGIES.add("teacher", TeacherSampling)
 STRATEGIES.add("stream-random", StreamRandom)
 STRATEGIES.add("stream-uncertainty", StreamUncertainty)
 

@@ -103,3 +103,13 @@ def test_stream_strategies_and_prior_are_refused_in_pool_suites():
         make_suite("quick", strategies=("stream-random",))
     with pytest.raises(ColourGymError, match="prior"):
         make_suite("quick", learners=("prior",))
+
+
+def test_teacher_shows_every_colour_first():
+    suite = make_suite("quick", n_seeds=1, budget=5, n_pool=40, n_test=40, checkpoints=(5,),
+                       learners=("spheres",), strategies=("teacher", "random"))  # fmt: skip
+    rows = run_suite(suite, base_seed=2)[0]
+    acc = {r["strategy"]: r["accuracy"] for r in rows if r["n_answers"] == 5}
+    # Five answers, one per totem colour, clearest first: the teacher's curriculum beats chance.
+    assert acc["teacher"] >= acc["random"]
+    assert acc["teacher"] > 0.6

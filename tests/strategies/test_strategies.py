@@ -12,11 +12,11 @@ from colourgym.strategies import (
     entropy_scores,
     least_confident_scores,
     list_strategies,
-    make_strategy,
     margin_scores,
     select_top,
     vote_entropy,
 )
+from colourgym.strategies import make_strategy as _registry_make_strategy
 from colourgym.utils import ColourGymError
 
 
@@ -26,6 +26,13 @@ def _pool(n=30, n_labelled=6, seed=0):
     y = np.full(n, np.nan, dtype=object)
     y[:n_labelled] = np.where(X[:n_labelled, 0] > 127, "red", "grey")
     return X, y
+
+
+def make_strategy(name, **options):
+    """The registry's, with a scripted order for the teacher (last pool sample first)."""
+    if name == "teacher":
+        options.setdefault("order", np.arange(199, -1, -1) % 30)
+    return _registry_make_strategy(name, **options)
 
 
 @pytest.fixture(params=list_strategies("pool"))
@@ -273,3 +280,21 @@ def test_stream_uncertainty_asks_the_uncertain_arrival():
     asked = s.query(_LINE_X, _LINE_Y, ClassSpheres(prior_radius=40.0), candidates=arrivals,
                     batch_size=2)  # fmt: skip
     assert list(asked) == [3]
+
+
+def test_teacher_order_takes_each_name_in_turn_clearest_first():
+    from colourgym.strategies import teacher_order
+
+    names = np.array(["red", "blue", "red", "blue", "red"])
+    confidence = np.array([0.5, 0.9, 0.8, 0.6, 0.7])
+    # Blue has the clearest example (0.9), so blue goes first, then red, in turn.
+    np.testing.assert_array_equal(teacher_order(names, confidence), [1, 2, 3, 4, 0])
+
+
+def test_teacher_follows_its_order_and_needs_one():
+    X, y = _pool()
+    s = _registry_make_strategy("teacher", order=[7, 3, 12], random_state=0)
+    picks = list(s.query(X, y, PaperKNN(random_state=0), batch_size=3))
+    assert picks[:2] == [7, 12] and picks[2] >= 6  # 3 is already answered; then any other
+    with pytest.raises(ColourGymError, match="order="):
+        _registry_make_strategy("teacher").query(X, y, PaperKNN())
