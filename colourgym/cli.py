@@ -99,6 +99,15 @@ def build_parser() -> argparse.ArgumentParser:
     report.add_argument("--seed", type=_non_negative_int, default=0, help="seed (default 0)")
     report.add_argument("--vocabulary", default="basic11", help="vocabulary name")
 
+    replicate = sub.add_parser("replicate", help="reproduce a paper's protocol in simulation")
+    replicate.add_argument("paper", help="which paper: 'paper' (the seed paper's KNN protocol)")
+    replicate.add_argument("--seed", type=_non_negative_int, default=0, help="seed (default 0)")
+    replicate.add_argument(
+        "--paints", default="prototypes", help="'prototypes' (everyday objects) or 'uniform'"
+    )
+    replicate.add_argument("--json", action="store_true", help="print the report as JSON")
+    replicate.add_argument("--out", type=Path, help="also write paper.json and paper.txt here")
+
     sub.add_parser("list", help="the names of scenarios, learners, strategies, oracles, suites")
     return parser
 
@@ -236,6 +245,23 @@ def _oracle_report(args) -> int:
     return 0
 
 
+def _replicate(args) -> int:
+    if args.paper != "paper":
+        raise ColourGymError(f"unknown paper {args.paper!r}; valid: paper")
+    if args.paints not in ("prototypes", "uniform"):
+        raise ColourGymError(f"unknown paints {args.paints!r}; valid: prototypes, uniform")
+    from colourgym.bench._replicate import format_paper_report, replicate_paper
+
+    report = replicate_paper(seed=args.seed, paints=args.paints)
+    text = format_paper_report(report)
+    print(json.dumps(report, indent=2) if args.json else text)
+    if args.out is not None:
+        args.out.mkdir(parents=True, exist_ok=True)
+        (args.out / "paper.json").write_text(json.dumps(report, indent=2) + "\n")
+        (args.out / "paper.txt").write_text(text + "\n")
+    return 0
+
+
 def _info(args) -> int:
     import os
     import platform as _platform
@@ -303,7 +329,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             return 0
         commands = {
             "bench": _bench, "info": _info, "list": _list, "render": _render,
-            "oracle-report": _oracle_report,
+            "oracle-report": _oracle_report, "replicate": _replicate,
         }  # fmt: skip
         return commands[args.command](args)
     except ColourGymError as exc:
