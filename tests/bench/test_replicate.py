@@ -25,9 +25,11 @@ def test_confusion_matrix_is_table_one(report):
     ]  # fmt: skip
     assert cm.shape == (9, 9) and cm.sum() == 30
     assert np.trace(cm) / 30 == pytest.approx(report["test_accuracy"])
-    text = format_paper_report(report)
-    assert "grey   blue  brown" in text.replace("  grey", "grey") or "grey" in text.splitlines()[8]
-    assert "best K" in text and "paper" in text
+    lines = format_paper_report(report).splitlines()
+    header = lines.index(next(x for x in lines if x.startswith("Confusion matrix"))) + 1
+    assert lines[header].split() == report["classes"]
+    for t, row, line in zip(report["classes"], cm, lines[header + 1 : header + 10], strict=True):
+        assert line.split() == [t, *map(str, row)]
 
 
 def test_same_seed_same_report():
