@@ -16,6 +16,8 @@ from colourgym.scene._spectral import (
 )
 from colourgym.utils._errors import ColourGymError, require
 
+_LUT_SIZE = 65536
+
 
 @dataclass(frozen=True)
 class CameraModel:
@@ -173,6 +175,21 @@ class CameraPipeline:
         colour = require("colour", "colour-science")
         linear = np.clip(self.to_linear_srgb(raw, gains), 0.0, 1.0)
         return colour.cctf_encoding(linear, function="sRGB")
+
+    @cached_property
+    def _encode_lut(self) -> np.ndarray:
+        """8-bit sRGB codes of 65536 linear levels: the encoding a camera applies by table."""
+        colour = require("colour", "colour-science")
+        levels = np.linspace(0.0, 1.0, _LUT_SIZE)
+        return np.round(colour.cctf_encoding(levels, function="sRGB") * 255.0).astype(np.uint8)
+
+    def to_srgb8(self, raw: np.ndarray, gains: np.ndarray | None = None) -> np.ndarray:
+        """The full pipeline to 8-bit sRGB, encoding by a 16-bit table (a camera's tone table).
+
+        Matches ``round(to_srgb(raw) * 255)`` to within one code value.
+        """
+        linear = np.clip(self.to_linear_srgb(raw, gains), 0.0, 1.0)
+        return self._encode_lut[(linear * (_LUT_SIZE - 1) + 0.5).astype(np.int32)]
 
     def jpeg(self, image: np.ndarray) -> np.ndarray:
         """Encode an 8-bit RGB image as JPEG at the model's quality and decode it again."""

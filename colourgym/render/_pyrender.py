@@ -31,9 +31,13 @@ _GLOSSY_ROUGHNESS = 0.25
 _SKY_HEIGHT = 1000.0
 
 
+#: pyrender's 8-bit gamma-encoded shading back to linear, 1 for a white facing the light.
+_LINEAR = (np.arange(256) / 255.0) ** _GAMMA / _HALF
+
+
 def _linear(channel: np.ndarray) -> np.ndarray:
-    """A gamma-encoded shading channel back to linear, 1 for a white surface facing the light."""
-    return (channel.astype(np.float64) / 255.0) ** _GAMMA / _HALF
+    """A gamma-encoded shading channel back to linear, by table."""
+    return _LINEAR[channel]
 
 
 def _light_pose(direction) -> np.ndarray:
@@ -300,8 +304,7 @@ class PyrenderRenderer:
         gains = pipe.gains(raw=raw, illuminant=scene.illuminant())
         if rng is not None:
             raw = pipe.add_noise(raw, rng)
-        srgb = pipe.to_srgb(raw, gains)
-        image = pipe.jpeg(np.round(np.clip(srgb, 0.0, 1.0) * 255.0).astype(np.uint8))
+        image = pipe.jpeg(pipe.to_srgb8(raw, gains))
         return Frame(image=image, masks=masks, named_masks=named, depth=depth, backend=self.backend)
 
     def _camera_rays(self, camera: CameraPose) -> np.ndarray:

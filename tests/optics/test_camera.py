@@ -61,3 +61,11 @@ def test_noise_is_seeded_and_scales_with_signal(pipeline):
 def test_model_refuses_bad_exposure():
     with pytest.raises(ColourGymError, match="exposure"):
         CameraModel(exposure=3.0)
+
+
+def test_table_encoding_matches_the_exact_pipeline(pipeline):
+    raw = np.random.default_rng(0).uniform(0, 1.1, (5000, 3))
+    exact = np.round(np.clip(pipeline.to_srgb(raw), 0, 1) * 255)
+    table = pipeline.to_srgb8(raw).astype(float)
+    assert np.abs(exact - table).max() <= 1
+    assert np.mean(exact == table) > 0.99
