@@ -7,6 +7,7 @@ import math
 import numpy as np
 
 from colourgym.scene._scene import CameraPose, Scene
+from colourgym.utils._errors import require
 
 #: Parts per object that segmentation codes leave room for.
 _MAX_PARTS = 8
@@ -76,3 +77,28 @@ def camera_rays(camera: CameraPose) -> np.ndarray:
     gx, gy = np.meshgrid(xs, ys)
     d = np.stack([gx, gy, -np.ones_like(gx)], axis=-1) @ pose[:3, :3].T
     return d / np.linalg.norm(d, axis=-1, keepdims=True)
+
+
+def unit_mesh(shape: str):
+    """The unit primitive of a part shape as a trimesh mesh (the size scales it).
+
+    Cylinder, cone and triangle (an equilateral prism, one corner along +y): radius 1, axis
+    +z from 0 to 1. Box: unit cube centred on the origin. Sphere: radius 1.
+    """
+    trimesh = require("trimesh", "trimesh")
+    if shape == "cylinder":
+        mesh = trimesh.creation.cylinder(radius=1.0, height=1.0, sections=32)
+        mesh.apply_translation((0.0, 0.0, 0.5))
+    elif shape == "triangle":
+        mesh = trimesh.creation.cylinder(radius=1.0, height=1.0, sections=3)
+        mesh.apply_transform(_rotation((0.0, 0.0, math.pi / 2)))
+        mesh.apply_translation((0.0, 0.0, 0.5))
+    elif shape == "cone":
+        mesh = trimesh.creation.cone(radius=1.0, height=1.0, sections=32)
+    elif shape == "sphere":
+        mesh = trimesh.creation.icosphere(subdivisions=3, radius=1.0)
+    elif shape == "box":
+        mesh = trimesh.creation.box(extents=(1.0, 1.0, 1.0))
+    else:
+        raise ValueError(f"unknown part shape {shape!r}")
+    return mesh

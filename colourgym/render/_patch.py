@@ -17,7 +17,7 @@ from functools import lru_cache
 import numpy as np
 
 from colourgym.optics._camera import CameraModel, CameraPipeline
-from colourgym.render._geometry import look_at
+from colourgym.render._geometry import look_at, unit_mesh
 from colourgym.scene._scene import Scene
 from colourgym.utils._errors import ColourGymError, require
 
@@ -52,23 +52,7 @@ class PatchObservation:
 def unit_samples(shape: str, n: int) -> tuple[np.ndarray, np.ndarray]:
     """``n`` points, area-uniform, and their normals on a unit primitive (the renderer's)."""
     trimesh = require("trimesh", "trimesh")
-    from colourgym.render._geometry import _rotation
-
-    if shape == "cylinder":
-        mesh = trimesh.creation.cylinder(radius=1.0, height=1.0, sections=32)
-        mesh.apply_translation((0.0, 0.0, 0.5))
-    elif shape == "triangle":
-        mesh = trimesh.creation.cylinder(radius=1.0, height=1.0, sections=3)
-        mesh.apply_transform(_rotation((0.0, 0.0, np.pi / 2)))
-        mesh.apply_translation((0.0, 0.0, 0.5))
-    elif shape == "cone":
-        mesh = trimesh.creation.cone(radius=1.0, height=1.0, sections=32)
-    elif shape == "sphere":
-        mesh = trimesh.creation.icosphere(subdivisions=3, radius=1.0)
-    elif shape == "box":
-        mesh = trimesh.creation.box(extents=(1.0, 1.0, 1.0))
-    else:
-        raise ValueError(f"unknown part shape {shape!r}")
+    mesh = unit_mesh(shape)
     points, faces = trimesh.sample.sample_surface(mesh, n, seed=0)
     if shape == "sphere":
         normals = points / np.linalg.norm(points, axis=1, keepdims=True)

@@ -16,7 +16,7 @@ import numpy as np
 
 from colourgym.optics._camera import CameraModel, CameraPipeline
 from colourgym.render._frame import Frame
-from colourgym.render._geometry import _rotation, camera_rays, look_at, scene_parts
+from colourgym.render._geometry import camera_rays, look_at, scene_parts, unit_mesh
 from colourgym.render._gl import select_platform
 from colourgym.scene._scene import CameraPose, Scene
 from colourgym.utils._errors import require
@@ -131,23 +131,8 @@ class PyrenderRenderer:
     def _mesh(self, shape: str, glossy: bool = False):
         key = (shape, glossy)
         if key not in self._meshes:
-            trimesh = require("trimesh", "trimesh")
             pr = self._pyrender
-            if shape == "cylinder":
-                geom = trimesh.creation.cylinder(radius=1.0, height=1.0, sections=32)
-                geom.apply_translation((0.0, 0.0, 0.5))
-            elif shape == "triangle":
-                geom = trimesh.creation.cylinder(radius=1.0, height=1.0, sections=3)
-                geom.apply_transform(_rotation((0.0, 0.0, math.pi / 2)))  # a corner along +y
-                geom.apply_translation((0.0, 0.0, 0.5))
-            elif shape == "cone":
-                geom = trimesh.creation.cone(radius=1.0, height=1.0, sections=32)
-            elif shape == "sphere":
-                geom = trimesh.creation.icosphere(subdivisions=3, radius=1.0)
-            elif shape == "box":
-                geom = trimesh.creation.box(extents=(1.0, 1.0, 1.0))
-            else:
-                raise ValueError(f"unknown part shape {shape!r}")
+            geom = unit_mesh(shape)
             material = pr.MetallicRoughnessMaterial(
                 baseColorFactor=(1.0, 1.0, 1.0, 1.0),
                 metallicFactor=0.0,
