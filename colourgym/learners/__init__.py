@@ -13,6 +13,7 @@ from colourgym.learners._features import mean_rgb
 from colourgym.learners._gaussian import RegularisedQDA
 from colourgym.learners._incremental import (
     IncrementalKNN,
+    IncrementalParzen,
     PoolPosteriors,
     RefitPool,
     pool_posteriors,
@@ -45,6 +46,7 @@ from colourgym.learners._spaces import (
 from colourgym.learners._spheres import ClassSpheres
 
 __all__ = [
+    "IncrementalParzen",
     "CONSTANCY_METHODS",
     "PIXEL_STATISTICS",
     "correct_image",

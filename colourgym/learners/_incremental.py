@@ -13,7 +13,9 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 from sklearn.base import clone
 
+from colourgym.learners._base import softmax
 from colourgym.learners._knn import KNNClassifier
+from colourgym.learners._parzen import ParzenClassifier
 from colourgym.utils._errors import ColourGymError
 
 
@@ -179,6 +181,52 @@ class IncrementalKNN(_PoolBase):
         return self._cache  # column-major, updated in place by the next answer
 
 
+class IncrementalParzen(_PoolBase):
+    """Exact incremental posteriors of a Parzen-window classifier over a fixed pool.
+
+    For every pool sample it keeps each class's log kernel sum; an answer adds its kernel to
+    its class's sum (one distance per pool sample, a log-add-exp), and the posteriors are the
+    softmax of the sums, as :class:`ParzenClassifier` computes them from scratch.
+
+    Parameters
+    ----------
+    learner
+        A :class:`ParzenClassifier` (not a prior model: its prior centres would need refits).
+    X_pool
+        Pool features, ``(n_pool, n_features)``.
+    """
+
+    def __init__(self, learner, X_pool) -> None:
+        if type(learner) is not ParzenClassifier:
+            raise ColourGymError("IncrementalParzen needs a plain ParzenClassifier")
+        if not learner.bandwidth > 0:
+            raise ColourGymError(f"bandwidth must be > 0, got {learner.bandwidth!r}")
+        super().__init__(learner, X_pool)
+        self._two_h2 = 2.0 * float(learner.bandwidth) ** 2
+        self.log_sums_ = np.zeros((len(self.X), 0))
+
+    def add(self, index, label) -> None:
+        """Record the answer ``label`` for pool sample ``index`` and update the posteriors."""
+        i = self._check_index(index)
+        code, remap = self._code(label)
+        if remap is not None:
+            self.log_sums_ = np.insert(self.log_sums_, code, -np.inf, axis=1)
+        self.labelled_[i] = True
+        self.codes_[i] = code
+        diff = self.X - self.X[i]
+        log_kernel = -np.einsum("ij,ij->i", diff, diff) / self._two_h2
+        self.log_sums_[:, code] = np.logaddexp(self.log_sums_[:, code], log_kernel)
+        self._cache = None
+
+    def pool_proba(self) -> np.ndarray:
+        """Posteriors of every pool sample, ``(n_pool, n_classes)``."""
+        if not self.labelled_.any():
+            raise ColourGymError("no answers yet; pool posteriors need at least one")
+        if self._cache is None:
+            self._cache = softmax(self.log_sums_)
+        return self._cache
+
+
 def pool_posteriors(learner, X_pool) -> PoolPosteriors:
     """Pool posteriors for ``learner``: exact incremental where the maths allows, else refits.
 
@@ -192,8 +240,11 @@ def pool_posteriors(learner, X_pool) -> PoolPosteriors:
     Returns
     -------
     PoolPosteriors
-        :class:`IncrementalKNN` for a uniform :class:`KNNClassifier`, else :class:`RefitPool`.
+        :class:`IncrementalKNN` for a uniform :class:`KNNClassifier`,
+        :class:`IncrementalParzen` for a :class:`ParzenClassifier`, else :class:`RefitPool`.
     """
     if isinstance(learner, KNNClassifier) and learner.weights == "uniform":
         return IncrementalKNN(learner, X_pool)
+    if type(learner) is ParzenClassifier:
+        return IncrementalParzen(learner, X_pool)
     return RefitPool(learner, X_pool)

@@ -3,7 +3,9 @@ import pytest
 
 from colourgym.learners import (
     IncrementalKNN,
+    IncrementalParzen,
     KNNClassifier,
+    LogisticRegressionClassifier,
     ParzenClassifier,
     PoolPosteriors,
     RefitPool,
@@ -37,13 +39,28 @@ def test_incremental_and_refit_posteriors_are_identical(k, seed):
     assert inc.labelled_.sum() == 40
 
 
+@pytest.mark.parametrize("bandwidth", [5.0, 30.0])
+def test_incremental_parzen_equals_refits(bandwidth):
+    X, labels, order = _pool(400, 3)
+    inc = pool_posteriors(ParzenClassifier(bandwidth=bandwidth), X)
+    assert isinstance(inc, IncrementalParzen)
+    ref = RefitPool(ParzenClassifier(bandwidth=bandwidth), X)
+    for step, i in enumerate(order[:30]):
+        inc.add(i, labels[i])
+        ref.add(i, labels[i])
+        if step < 8 or step % 5 == 0:
+            np.testing.assert_array_equal(inc.classes_, ref.classes_)
+            # The same sums in another order: equal to rounding.
+            np.testing.assert_allclose(inc.pool_proba(), ref.pool_proba(), rtol=1e-9, atol=1e-12)
+
+
 def test_refit_pool_serves_any_learner():
     X, labels, order = _pool(100, 2)
-    pool = pool_posteriors(ParzenClassifier(bandwidth=30.0), X)
+    pool = pool_posteriors(LogisticRegressionClassifier(), X)
     assert isinstance(pool, RefitPool)
     for i in order[:5]:
         pool.add(i, labels[i])
-    model = ParzenClassifier(bandwidth=30.0).fit(X[order[:5]], labels[order[:5]])
+    model = LogisticRegressionClassifier().fit(X[order[:5]], labels[order[:5]])
     cols = np.searchsorted(pool.classes_, model.classes_)
     np.testing.assert_allclose(pool.pool_proba()[:, cols], model.predict_proba(X))
 
