@@ -34,7 +34,7 @@ def _time(fn, items) -> float:
 def measure(width: int, height: int, frames: int) -> dict:
     import pyrender
 
-    from colourgym.render import PatchSampler, PyrenderRenderer
+    from colourgym.render import PyrenderRenderer
     from colourgym.scene import make_scenario
 
     scenario = make_scenario("totems", width=width, height=height)
