@@ -62,6 +62,9 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--strategies", type=_names, help="comma-separated strategies to run")
     bench.add_argument("--seeds", type=_positive_int, help="number of seeds per combination")
     bench.add_argument("--budget", type=_positive_int, help="answers per run")
+    bench.add_argument(
+        "--obs-mode", help="'image' (pyrender, the default) or 'features' (patch sampler, no GL)"
+    )
 
     info = sub.add_parser("info", help="version and the headless GL backend found")
     info.add_argument("--json", action="store_true", help="print as JSON")
@@ -129,6 +132,8 @@ def _bench(args) -> int:
         overrides["strategies"] = args.strategies
     if args.seeds:
         overrides["n_seeds"] = args.seeds
+    if args.obs_mode:
+        overrides["obs_mode"] = args.obs_mode
     if args.budget:
         overrides["budget"] = args.budget
         overrides["checkpoints"] = tuple(c for c in (5, 10, 20, 40) if c <= args.budget) or (

@@ -6,10 +6,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from colourgym.learners._features import mean_rgb
+from colourgym.envs._objects import ObjectSource
 from colourgym.oracle._person import SimulatedPerson
-from colourgym.render._pyrender import PyrenderRenderer
-from colourgym.scene._scenarios import Scenario
 from colourgym.utils._seeding import SeedStreams
 
 
@@ -44,16 +42,14 @@ class Dataset:
 
 
 def collect(
-    scenario: Scenario,
-    renderer: PyrenderRenderer,
+    source: ObjectSource,
     person: SimulatedPerson,
     streams: SeedStreams,
     n_objects: int,
     *,
-    min_pixels: int = 20,
     max_frames: int = 100_000,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
-    """Render scenes until ``n_objects`` objects show at least ``min_pixels`` named pixels.
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, int]:
+    """Observe scenes until ``n_objects`` objects have been shown.
 
     Returns features (mean RGB of the named part), the person's answers (from the oracle
     stream), their slip-free names, the probability of those names, and the number of frames
@@ -66,26 +62,23 @@ def collect(
             raise RuntimeError(
                 f"only {len(truth)} of {n_objects} objects were visible in {frames} frames"
             )
-        scene = scenario.sample(streams.scene)
-        frame = renderer.render(scene, streams.render)
+        view = source.view(streams)
         frames += 1
-        visible = np.flatnonzero(frame.visible_pixels() >= min_pixels)
-        if not len(visible):
+        if not len(view.visible):
             continue
-        objects = [scene.objects[i] for i in visible]
-        feats.append(mean_rgb(frame.image, frame.named_masks[visible]))
-        truth.extend(person.true_names(scene, objects))
-        proba = person.name_probabilities(person.percept(scene, objects))
+        objects = [view.scene.objects[i] for i in view.visible]
+        feats.append(view.features)
+        truth.extend(person.true_names(view.scene, objects))
+        proba = person.name_probabilities(person.percept(view.scene, objects))
         confidence.extend(proba.max(axis=1).tolist())
-        answers.extend(person.answer(scene, objects, streams.oracle))
+        answers.extend(person.answer(view.scene, objects, streams.oracle))
     X = np.vstack(feats)[:n_objects]
     k = n_objects
     return X, np.array(answers[:k]), np.array(truth[:k]), np.array(confidence[:k]), frames
 
 
 def make_dataset(
-    scenario: Scenario,
-    renderer: PyrenderRenderer,
+    source: ObjectSource,
     person: SimulatedPerson,
     streams: SeedStreams,
     *,
@@ -93,6 +86,6 @@ def make_dataset(
     n_test: int,
 ) -> Dataset:
     """Draw the pool, then the held-out set, from the run's streams."""
-    X_pool, answers, names, confidence, f1 = collect(scenario, renderer, person, streams, n_pool)
-    X_test, _, y_test, _, f2 = collect(scenario, renderer, person, streams, n_test)
+    X_pool, answers, names, confidence, f1 = collect(source, person, streams, n_pool)
+    X_test, _, y_test, _, f2 = collect(source, person, streams, n_test)
     return Dataset(X_pool, answers, X_test, y_test, f1 + f2, names, confidence)

@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 
 from colourgym.bench._dataset import collect
+from colourgym.envs._objects import ObjectSource
 from colourgym.learners._knn import PaperKNN
 from colourgym.oracle._registry import make_oracle
-from colourgym.render._pyrender import PyrenderRenderer
 from colourgym.scene._scenarios import make_scenario
 from colourgym.utils._errors import ColourGymError
 from colourgym.utils._seeding import spawn_streams
@@ -58,9 +58,12 @@ def replicate_paper(
     person = make_oracle(oracle)
     terms = list(person.vocabulary.terms)
     streams = spawn_streams(seed)
-    with PyrenderRenderer(scenario.config.width, scenario.config.height) as renderer:
-        X_train, y_train, _, _, _ = collect(scenario, renderer, person, streams, n_train)
-        X_test, y_test, truth_test, _, _ = collect(scenario, renderer, person, streams, n_test)
+    source = ObjectSource(scenario, "image")
+    try:
+        X_train, y_train, _, _, _ = collect(source, person, streams, n_train)
+        X_test, y_test, truth_test, _, _ = collect(source, person, streams, n_test)
+    finally:
+        source.close()
     model = PaperKNN(random_state=streams.int_seed("learner")).fit(X_train, y_train)
     pred = model.predict(X_test)
     index = {t: i for i, t in enumerate(terms)}

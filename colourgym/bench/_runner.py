@@ -11,10 +11,10 @@ from sklearn.base import clone
 
 from colourgym.bench._dataset import Dataset, make_dataset
 from colourgym.bench._suites import Suite
+from colourgym.envs._objects import ObjectSource
 from colourgym.learners._incremental import pool_posteriors
 from colourgym.learners._registry import make_learner
 from colourgym.oracle._registry import make_oracle
-from colourgym.render._pyrender import PyrenderRenderer
 from colourgym.scene._scenarios import make_scenario
 from colourgym.strategies._strategies import make_strategy, teacher_order
 from colourgym.utils._seeding import spawn_streams
@@ -92,12 +92,12 @@ def iter_suite(
     """Yield result rows of every run of ``suite`` (one row per answer), in a fixed order."""
     scenario = make_scenario(suite.scenario)
     person = make_oracle(suite.oracle)
-    renderer = PyrenderRenderer(scenario.config.width, scenario.config.height)
+    source = ObjectSource(scenario, suite.obs_mode)
     try:
         for i in range(suite.n_seeds):
             seed = base_seed + i
             dataset = make_dataset(
-                scenario, renderer, person, spawn_streams(seed),
+                source, person, spawn_streams(seed),
                 n_pool=suite.n_pool, n_test=suite.n_test,
             )  # fmt: skip
             for learner in suite.learners:
@@ -113,7 +113,7 @@ def iter_suite(
                     if on_run is not None:
                         on_run(RunKey(learner, strategy, seed))
     finally:
-        renderer.close()
+        source.close()
 
 
 def run_suite(suite: Suite, base_seed: int = 0, *, on_run=None) -> tuple[list[dict], float]:

@@ -38,6 +38,9 @@ class Suite:
         Answer counts reported in the summary table.
     target
         Accuracy whose answers-to-reach is reported.
+    obs_mode
+        How objects are observed: ``"image"`` (pyrender images, the mean RGB of the named
+        part's pixels) or ``"features"`` (the analytic patch sampler, no GL, faster).
     """
 
     name: str
@@ -51,6 +54,7 @@ class Suite:
     oracle: str = "person"
     checkpoints: tuple[int, ...] = (5, 10, 20, 40)
     target: float = 0.9
+    obs_mode: str = "image"
 
     def __post_init__(self) -> None:
         SCENARIOS.check_name(self.scenario)
@@ -77,6 +81,8 @@ class Suite:
             )
         if self.n_test < 1:
             raise ColourGymError(f"n_test must be >= 1, got {self.n_test}")
+        if self.obs_mode not in ("image", "features"):
+            raise ColourGymError(f"unknown obs_mode {self.obs_mode!r}; valid: image, features")
         if not (0.0 < self.target <= 1.0):
             raise ColourGymError(f"target must be within (0, 1], got {self.target}")
 

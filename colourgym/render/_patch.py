@@ -38,6 +38,9 @@ class PatchObservation:
         ``(n_objects, n_points)`` each point's share of the object's pixels (0 if unseen).
     visible
         ``(n_objects,)`` whether any point of the object is seen.
+    pixels
+        ``(n_objects,)`` about how many pixels of the image the visible named surface covers
+        (its solid angle over a pixel's), to compare with a rendered mask's size.
     """
 
     mean: np.ndarray
@@ -46,6 +49,13 @@ class PatchObservation:
     samples: np.ndarray
     weights: np.ndarray
     visible: np.ndarray
+    pixels: np.ndarray
+
+
+@lru_cache(maxsize=16)
+def unit_area(shape: str) -> float:
+    """Surface area of a unit primitive."""
+    return float(unit_mesh(shape).area)
 
 
 @lru_cache(maxsize=16)
@@ -115,7 +125,10 @@ class PatchSampler:
                                    *obj.position))  # fmt: skip
         n_objects = [len(scene.objects) for scene in scenes]
         if not rows:
-            return [_statistics(np.full((m, 0, 3), np.nan), np.zeros((m, 0))) for m in n_objects]
+            return [
+                _statistics(np.full((m, 0, 3), np.nan), np.zeros((m, 0)), np.zeros(m))
+                for m in n_objects
+            ]
         scene_of = np.array([r[0] for r in rows])
         unit = {shape: unit_samples(shape, n) for shape in set(shapes)}
         P = np.stack([unit[shape][0] for shape in shapes])  # (parts, n, 3)
@@ -154,6 +167,10 @@ class PatchSampler:
                 & (np.abs(local[..., 1] / depth) <= tan[:, None])
             )
         w = np.where((cos_view > 0) & inside, area * cos_view / dist**2, 0.0)
+        # Pixels a point stands for: its share of the unit area, as solid angle, over a pixel's.
+        focal = np.array([sc.camera.height / 2 / np.tan(sc.camera.yfov / 2) for sc in scenes])
+        point_area = np.array([unit_area(shape) / n for shape in shapes])
+        px = w * (point_area * focal[scene_of] ** 2)[:, None]
 
         # Colour: the renderer's shading terms and spectral responses.
         refl = np.stack(refl)
@@ -185,14 +202,15 @@ class PatchSampler:
         cols = slot[:, None] * n + np.arange(n)
         samples[g[:, None], cols] = colour
         weights[g[:, None], cols] = w
-        stats = _statistics(samples, weights)
+        pixels = np.bincount(g, weights=px.sum(axis=1), minlength=int(offsets[-1]))
+        stats = _statistics(samples, weights, pixels)
         return [
             PatchObservation(*(getattr(stats, f)[a:b] for f in _FIELDS))
             for a, b in zip(offsets[:-1], offsets[1:], strict=True)
         ]
 
 
-_FIELDS = ("mean", "median", "trimmed_mean", "samples", "weights", "visible")
+_FIELDS = ("mean", "median", "trimmed_mean", "samples", "weights", "visible", "pixels")
 
 
 @lru_cache(maxsize=64)
@@ -243,7 +261,9 @@ def _weighted_quantile(values: np.ndarray, share: np.ndarray, q: float) -> np.nd
     return np.take_along_axis(values, np.take_along_axis(order, pos[:, None], axis=1), axis=1)[:, 0]
 
 
-def _statistics(samples: np.ndarray, weights: np.ndarray) -> PatchObservation:
+def _statistics(
+    samples: np.ndarray, weights: np.ndarray, pixels: np.ndarray | None = None
+) -> PatchObservation:
     total = weights.sum(axis=1)
     visible = total > 0
     share = np.divide(weights, total[:, None], out=np.zeros_like(weights), where=visible[:, None])
@@ -268,4 +288,6 @@ def _statistics(samples: np.ndarray, weights: np.ndarray) -> PatchObservation:
         median = trimmed = mean.copy()
     for a in (mean, median, trimmed):
         a[~visible] = np.nan
-    return PatchObservation(mean, median, trimmed, samples, weights, visible)
+    if pixels is None:
+        pixels = np.zeros(len(samples))
+    return PatchObservation(mean, median, trimmed, samples, weights, visible, pixels)

@@ -99,3 +99,17 @@ def test_refuses_grey_world_and_bad_point_counts():
         PatchSampler(CameraModel(white_balance="grey-world"))
     with pytest.raises(ColourGymError, match="n_points"):
         PatchSampler(n_points=2)
+
+
+@pytest.mark.parametrize("name", ["totems", "dock", "buoys", "webcam"])
+def test_pixel_estimate_is_close_to_the_mask_size(renderer, sampler, name):
+    ratios = []
+    for s in range(3):
+        scene = make_scenario(name).sample(np.random.default_rng(s))
+        for obj in scene.objects:
+            alone = dataclasses.replace(scene, objects=(dataclasses.replace(obj, index=0),),
+                                        props=())  # fmt: skip
+            frame = renderer.render(alone)
+            if frame.visible_pixels()[0] > 20:
+                ratios.append(sampler.observe(alone).pixels[0] / frame.visible_pixels()[0])
+    assert 0.75 < np.median(ratios) < 1.25, ratios

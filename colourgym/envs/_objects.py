@@ -1,0 +1,108 @@
+"""Scenes turned into the visible objects an agent is shown, with their features."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+
+from colourgym.learners._features import mean_rgb
+from colourgym.optics._camera import CameraModel
+from colourgym.render._frame import Frame
+from colourgym.render._patch import PatchSampler
+from colourgym.render._pyrender import PyrenderRenderer
+from colourgym.scene._scenarios import Scenario
+from colourgym.utils._errors import ColourGymError
+from colourgym.utils._seeding import SeedStreams
+
+#: How objects are observed: rendered images, the analytic patch sampler, or both.
+OBS_MODES = ("image", "features", "both")
+
+
+@dataclass(frozen=True, eq=False)
+class SceneView:
+    """One sampled scene and what the camera shows of it.
+
+    Attributes
+    ----------
+    scene
+        The scene (ground truth; for the person, never for learners).
+    visible
+        Indices of the objects shown (enough visible named pixels).
+    features
+        Mean RGB (0-255) of each shown object's named surface, ``(len(visible), 3)``: from the
+        image in ``image`` and ``both`` modes, from the patch sampler in ``features`` mode.
+    frame
+        The rendered frame, or ``None`` in ``features`` mode.
+    """
+
+    scene: object
+    visible: np.ndarray
+    features: np.ndarray
+    frame: Frame | None
+
+
+class ObjectSource:
+    """Sample scenes of a scenario and observe their objects in one of :data:`OBS_MODES`.
+
+    Parameters
+    ----------
+    scenario
+        The scenario.
+    mode
+        ``"image"`` (pyrender), ``"features"`` (patch sampler, no GL) or ``"both"``.
+    min_pixels
+        Objects whose named surface covers fewer pixels are not shown.
+    camera
+        The camera model of both backends.
+    """
+
+    def __init__(
+        self,
+        scenario: Scenario,
+        mode: Literal["image", "features", "both"] = "image",
+        *,
+        min_pixels: int = 20,
+        camera: CameraModel = CameraModel(),
+    ) -> None:
+        if mode not in OBS_MODES:
+            raise ColourGymError(
+                f"unknown observation mode {mode!r}; valid: {', '.join(OBS_MODES)}"
+            )
+        self.scenario = scenario
+        self.mode = mode
+        self.min_pixels = int(min_pixels)
+        self.camera = camera
+        self._renderer: PyrenderRenderer | None = None
+        self._sampler = PatchSampler(camera) if mode == "features" else None
+        self.frames = 0
+
+    @property
+    def renderer(self) -> PyrenderRenderer:
+        """The pyrender renderer, opened on first use."""
+        if self._renderer is None:
+            cfg = self.scenario.config
+            self._renderer = PyrenderRenderer(cfg.width, cfg.height, self.camera)
+        return self._renderer
+
+    def view(self, streams: SeedStreams) -> SceneView:
+        """Sample a scene from ``streams.scene``, observe it (noise from ``streams.render``)."""
+        scene = self.scenario.sample(streams.scene)
+        self.frames += 1
+        if self._sampler is not None:
+            obs = self._sampler.observe(scene, streams.render)
+            visible = np.flatnonzero(obs.visible & (obs.pixels >= self.min_pixels))
+            return SceneView(scene, visible, obs.mean[visible], None)
+        frame = self.renderer.render(scene, streams.render)
+        visible = np.flatnonzero(frame.visible_pixels() >= self.min_pixels)
+        features = mean_rgb(frame.image, frame.named_masks[visible]) if len(visible) else (
+            np.zeros((0, 3))
+        )  # fmt: skip
+        return SceneView(scene, visible, features, frame)
+
+    def close(self) -> None:
+        """Release the renderer's GL context, if one was opened."""
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
