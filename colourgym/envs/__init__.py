@@ -11,6 +11,11 @@ ENV_SPECS: dict[str, dict] = {
         "kwargs": {"scenario": "totems"},
         "max_episode_steps": None,
     },
+    "colourgym/ColourPool-v0": {
+        "entry_point": "colourgym.envs._colour_pool:ColourPoolEnv",
+        "kwargs": {"scenario": "totems"},
+        "max_episode_steps": None,
+    },
 }
 
 
@@ -31,11 +36,15 @@ register_envs()
 
 def __getattr__(name: str):
     # The env class pulls in the renderer and colour maths; load it only when asked for.
-    if name == "ColourQueryEnv":
-        from colourgym.envs._colour_query import ColourQueryEnv
+    if name in ("ColourQueryEnv", "InvalidAction"):
+        from colourgym.envs import _colour_query
 
-        return ColourQueryEnv
+        return getattr(_colour_query, name)
+    if name == "ColourPoolEnv":
+        from colourgym.envs._colour_pool import ColourPoolEnv
+
+        return ColourPoolEnv
     raise AttributeError(f"module 'colourgym.envs' has no attribute {name!r}")
 
 
-__all__ = ["ENV_SPECS", "ColourQueryEnv", "register_envs"]
+__all__ = ["ENV_SPECS", "ColourPoolEnv", "ColourQueryEnv", "InvalidAction", "register_envs"]

@@ -8,61 +8,99 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from colourgym.learners._features import mean_rgb
+from colourgym.envs._objects import OBS_MODES, ObjectSource
 from colourgym.names._vocabulary import make_vocabulary
 from colourgym.oracle._registry import make_oracle
-from colourgym.render._pyrender import PyrenderRenderer
 from colourgym.scene._scenarios import make_scenario
 from colourgym.utils._errors import ColourGymError
 from colourgym.utils._seeding import spawn_streams
+
+
+class InvalidAction(ColourGymError, AssertionError):
+    """An action outside the action space.
+
+    Raised where Gymnasium's own environments fail an ``assert action_space.contains``, so it
+    is an AssertionError as well as colourgym's one-line ValueError.
+    """
+
+
+def check_action(space: spaces.Discrete, action, what: str) -> int:
+    """Return ``action`` as an int if ``space`` contains it, else raise :class:`InvalidAction`."""
+    ok = isinstance(action, int | np.integer) or (
+        isinstance(action, np.ndarray) and action.shape == () and action.dtype.kind in "iu"
+    )
+    if not ok or isinstance(action, bool) or not space.contains(int(action)):
+        raise InvalidAction(f"invalid action {action!r}: {what}")
+    return int(action)
+
+
+def _observation_space(mode: str, height: int, width: int, n_names: int) -> spaces.Dict:
+    fields: dict[str, spaces.Space] = {}
+    if mode in ("image", "both"):
+        fields["image"] = spaces.Box(0, 255, (height, width, 3), np.uint8)
+        fields["mask"] = spaces.Box(0, 1, (height, width), np.uint8)
+    fields["mean_rgb"] = spaces.Box(0.0, 255.0, (3,), np.float32)
+    fields["answer"] = spaces.Discrete(n_names + 1)
+    return spaces.Dict(fields)
 
 
 class ColourQueryEnv(gym.Env):
     """A stream of objects; for each, the agent names its colour or asks the person.
 
     ## Description
-    Each step shows one object of a rendered scene (a RobotX totem on the water, say): the
-    camera image, the mask of the object's named part, and the mean RGB of those pixels. The
-    agent either names the colour, scored against what the person would call it, or asks
-    the person, who answers (with the occasional slip) at a cost. Then the next object is
-    shown; a new scene is rendered when the current one has no more visible objects.
+    Each step shows one object of a scene (a RobotX totem on the water, say): the mean RGB
+    of its named surface, and in ``image`` and ``both`` modes the camera image and the mask of
+    that surface. The agent either says a name, scored against what the person would call the
+    object, or asks the person, whose answer (with the occasional slip) arrives in the next
+    observation. A new scene is sampled when the current one has no more objects to show.
 
     ## Action Space
     ``Discrete(n_names + 1)``: actions ``0 .. n_names - 1`` say the name of that index
     (``env.unwrapped.names``); action ``n_names`` asks the person.
 
     ## Observation Space
-    ``Dict`` of ``image`` (``(height, width, 3)`` uint8 sRGB), ``mask`` (``(height, width)``
-    uint8, 1 on the object's named part) and ``mean_rgb`` (``(3,)`` float32, 0-255).
+    ``Dict`` of ``mean_rgb`` (``(3,)`` float32, 0-255: from the image's pixels, or from the
+    analytic patch sampler in ``features`` mode), ``answer`` (``Discrete(n_names + 1)``: the
+    index of the person's answer to the previous step's question, ``n_names`` when there was
+    none), and in ``image`` and ``both`` modes ``image`` (``(height, width, 3)`` uint8 sRGB)
+    and ``mask`` (``(height, width)`` uint8, 1 on the object's named surface).
 
     ## Rewards
-    +1 for a name the person agrees with, -1 for one they do not, ``-query_cost`` for asking.
+    ``correct_reward`` (+1) for a name the person agrees with, ``wrong_reward`` (-1) for one
+    they do not, ``-query_cost`` (-0.1) for asking.
 
     ## Starting State
     ``reset(seed=...)`` splits the seed into independent scene, render-noise and person
     streams, so the same seed shows the same objects and gets the same answers.
+    ``reset(options={"question_budget": n})`` changes the budget for that episode.
 
     ## Episode End
-    Never terminates; truncates after ``episode_length`` steps.
+    Terminates when the question budget (if any) is spent; truncates after
+    ``episode_length`` steps.
 
     ## Arguments
-    scenario
-        Registered scenario name.
-    oracle
-        Registered oracle name.
+    scenario, scenario_options
+        Registered scenario name and its options (``{"regime": "dusk"}``).
+    oracle, oracle_options
+        Registered oracle name and its options.
     vocabulary
         Registered vocabulary name.
+    obs_mode
+        ``"image"`` (pyrender), ``"features"`` (patch sampler, no GL) or ``"both"``.
     episode_length
         Steps per episode.
-    query_cost
-        Cost of asking, in reward units.
+    question_budget
+        Questions per episode, or ``None`` for no limit.
+    query_cost, correct_reward, wrong_reward
+        The rewards.
     min_pixels
-        Objects with fewer visible named pixels are skipped.
+        Objects whose named surface covers fewer pixels are not shown.
     render_mode
         ``None`` or ``"rgb_array"``.
 
     ## Version History
-    * v0: Initial version.
+    * v0: Initial version: observation modes, the answer in the next observation, a question
+      budget.
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 4}
@@ -73,8 +111,14 @@ class ColourQueryEnv(gym.Env):
         oracle: str = "person",
         vocabulary: str = "paper9",
         *,
+        scenario_options: dict | None = None,
+        oracle_options: dict | None = None,
+        obs_mode: str = "image",
         episode_length: int = 100,
+        question_budget: int | None = None,
         query_cost: float = 0.1,
+        correct_reward: float = 1.0,
+        wrong_reward: float = -1.0,
         min_pixels: int = 20,
         render_mode: str | None = None,
     ) -> None:
@@ -83,101 +127,117 @@ class ColourQueryEnv(gym.Env):
                 f"unknown render_mode {render_mode!r}; valid: None, "
                 + ", ".join(self.metadata["render_modes"])
             )
+        if obs_mode not in OBS_MODES:
+            raise ColourGymError(f"unknown obs_mode {obs_mode!r}; valid: {', '.join(OBS_MODES)}")
         if not (isinstance(episode_length, int) and episode_length >= 1):
             raise ColourGymError(f"episode_length must be an int >= 1, got {episode_length!r}")
+        if question_budget is not None and not (
+            isinstance(question_budget, int) and question_budget >= 0
+        ):
+            raise ColourGymError(f"question_budget must be an int >= 0, got {question_budget!r}")
         if query_cost < 0:
             raise ColourGymError(f"query_cost must be >= 0, got {query_cost!r}")
-        self.scenario = make_scenario(scenario)
+        self.scenario = make_scenario(scenario, **(scenario_options or {}))
         self.vocabulary = make_vocabulary(vocabulary)
-        self.person = make_oracle(oracle, vocabulary=self.vocabulary)
+        self.person = make_oracle(oracle, vocabulary=self.vocabulary, **(oracle_options or {}))
         self.names = self.vocabulary.terms
         self.ask_action = len(self.names)
+        self.obs_mode = obs_mode
         self.episode_length = episode_length
+        self.question_budget = question_budget
         self.query_cost = float(query_cost)
-        self.min_pixels = int(min_pixels)
+        self.correct_reward = float(correct_reward)
+        self.wrong_reward = float(wrong_reward)
         self.render_mode = render_mode
-        h, w = self.scenario.config.height, self.scenario.config.width
-        self.observation_space = spaces.Dict(
-            {
-                "image": spaces.Box(0, 255, (h, w, 3), np.uint8),
-                "mask": spaces.Box(0, 1, (h, w), np.uint8),
-                "mean_rgb": spaces.Box(0.0, 255.0, (3,), np.float32),
-            }
+        cfg = self.scenario.config
+        self.observation_space = _observation_space(
+            obs_mode, cfg.height, cfg.width, len(self.names)
         )
         self.action_space = spaces.Discrete(len(self.names) + 1)
-        self._renderer: PyrenderRenderer | None = None
+        self._source = ObjectSource(self.scenario, obs_mode, min_pixels=min_pixels)
         self._queue: list = []
         self._current = None
 
     def _next_object(self) -> None:
         while not self._queue:
-            scene = self.scenario.sample(self._streams.scene)
-            frame = self._renderer.render(scene, self._streams.render)
-            visible = np.flatnonzero(frame.visible_pixels() >= self.min_pixels)
-            self._queue = [(scene, frame, int(i)) for i in visible]
+            view = self._source.view(self._streams)
+            self._queue = [(view, j) for j in range(len(view.visible))]
         self._current = self._queue.pop(0)
 
-    def _obs(self) -> dict[str, np.ndarray]:
-        _, frame, i = self._current
-        mask = frame.named_masks[i]
-        return {
-            "image": frame.image.copy(),
-            "mask": mask.astype(np.uint8),
-            "mean_rgb": mean_rgb(frame.image, mask).astype(np.float32),
-        }
+    def _obs(self, answer: int) -> dict[str, np.ndarray]:
+        view, j = self._current
+        obs: dict[str, Any] = {}
+        if view.frame is not None and self.obs_mode != "features":
+            obs["image"] = view.frame.image.copy()
+            obs["mask"] = view.frame.named_masks[view.visible[j]].astype(np.uint8)
+        obs["mean_rgb"] = view.features[j].astype(np.float32)
+        obs["answer"] = int(answer)
+        return obs
+
+    def _object(self):
+        view, j = self._current
+        return view.scene, [view.scene.objects[int(view.visible[j])]]
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
         """Start an episode; the seed fixes the objects shown and the person's answers."""
         super().reset(seed=seed)
-        if self._renderer is None:
-            cfg = self.scenario.config
-            self._renderer = PyrenderRenderer(cfg.width, cfg.height)
+        options = dict(options or {})
+        budget = options.pop("question_budget", self.question_budget)
+        if options:
+            raise ColourGymError(
+                f"unknown reset option(s) {', '.join(sorted(options))}; valid: question_budget"
+            )
+        self._budget = budget
         self._streams = spawn_streams(int(self.np_random.integers(2**63 - 1)))
         self._queue = []
         self._steps = 0
         self._answers = 0
         self._next_object()
-        return self._obs(), {"n_answers": 0}
+        return self._obs(self.ask_action), {"n_answers": 0}
 
     def step(self, action):
         """Say a name (``0 .. n_names - 1``) or ask the person (``n_names``)."""
         if self._current is None:
             raise ColourGymError("call reset() before step()")
-        if not (isinstance(action, int | np.integer) or (
-            isinstance(action, np.ndarray) and action.shape == () and action.dtype.kind in "iu"
-        )) or not self.action_space.contains(int(action)):  # fmt: skip
-            raise ColourGymError(
-                f"invalid action {action!r}: use an int 0-{self.ask_action - 1} to say a name "
-                f"({', '.join(f'{i}={n}' for i, n in enumerate(self.names))}) or "
-                f"{self.ask_action} to ask the person"
-            )
-        action = int(action)
-        scene, _, i = self._current
-        obj = [scene.objects[i]]
+        action = check_action(
+            self.action_space,
+            action,
+            f"use an int 0-{self.ask_action - 1} to say a name "
+            f"({', '.join(f'{i}={n}' for i, n in enumerate(self.names))}) or "
+            f"{self.ask_action} to ask the person",
+        )
+        scene, obj = self._object()
         info: dict[str, Any] = {"asked": action == self.ask_action}
+        answer_index = self.ask_action
         if action == self.ask_action:
+            if self._budget is not None and self._answers >= self._budget:
+                raise InvalidAction(f"the question budget of {self._budget} is spent")
             answer = self.person.answer(scene, obj, self._streams.oracle)[0]
             self._answers += 1
             reward = -self.query_cost
-            info.update(answer=answer, answer_index=self.vocabulary.index(answer))
+            answer_index = self.vocabulary.index(answer)
+            info.update(answer=answer, answer_index=answer_index)
         else:
             correct = self.names[action] == self.person.true_names(scene, obj)[0]
-            reward = 1.0 if correct else -1.0
+            reward = self.correct_reward if correct else self.wrong_reward
             info["correct"] = bool(correct)
         info["n_answers"] = self._answers
         self._steps += 1
         self._next_object()
+        terminated = self._budget is not None and self._answers >= self._budget
         truncated = self._steps >= self.episode_length
-        return self._obs(), reward, False, truncated, info
+        return self._obs(answer_index), reward, terminated, truncated, info
 
     def render(self):
         """The current camera image (``rgb_array``), or ``None`` without a render mode."""
-        if self.render_mode == "rgb_array" and self._current is not None:
-            return self._current[1].image.copy()
-        return None
+        if self.render_mode != "rgb_array" or self._current is None:
+            return None
+        view, _ = self._current
+        frame = view.frame
+        if frame is None:  # features mode renders only when asked to
+            frame = self._source.renderer.render(view.scene)
+        return frame.image.copy()
 
     def close(self) -> None:
         """Release the renderer's GL context."""
-        if self._renderer is not None:
-            self._renderer.close()
-            self._renderer = None
+        self._source.close()

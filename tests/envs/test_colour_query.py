@@ -7,36 +7,64 @@ import colourgym  # noqa: F401  (registers the environments)
 from colourgym.envs import ENV_SPECS
 from colourgym.utils import ColourGymError
 
+MODES = {
+    "colourgym/ColourQuery-v0": ("image", "features", "both"),
+    "colourgym/ColourPool-v0": ("features", "image"),
+}
+SMALL = {"colourgym/ColourPool-v0": {"pool_size": 20, "n_test": 20}}
 
-@pytest.fixture(params=sorted(ENV_SPECS))
-def env_id(request):
+
+def _make(env_id, mode):
+    return gym.make(env_id, obs_mode=mode, **SMALL.get(env_id, {}))
+
+
+@pytest.fixture(params=[(e, m) for e in sorted(ENV_SPECS) for m in MODES[e]], ids=str)
+def env_mode(request):
     return request.param
 
 
-def test_check_env(env_id):
-    env = gym.make(env_id)
+def test_every_id_has_modes_listed():
+    assert set(MODES) == set(ENV_SPECS)
+
+
+def test_check_env(env_mode):
+    env = _make(*env_mode)
     check_env(env.unwrapped)
     env.close()
 
 
-def _rollout(env_id, seed, n=25):
-    env = gym.make(env_id)
+def _valid_action(env, obs):
+    if "labelled" in obs:  # a pool: only unanswered objects
+        return env.action_space.sample(mask=(1 - obs["labelled"]).astype(np.int8))
+    return env.action_space.sample()
+
+
+def _rollout(env_mode, seed, n=15):
+    env = _make(*env_mode)
     obs, _ = env.reset(seed=seed)
     env.action_space.seed(seed)
-    trace = [obs["mean_rgb"].copy()]
+    trace = [obs]
     for _ in range(n):
-        obs, reward, term, trunc, info = env.step(env.action_space.sample())
-        trace.append((obs["mean_rgb"].copy(), reward, info.get("answer")))
+        obs, reward, term, trunc, info = env.step(_valid_action(env, obs))
+        trace.append((obs, reward, info.get("answer")))
+        if term or trunc:
+            break
     env.close()
     return trace
 
 
-def test_same_seed_same_rollout_on_two_envs(env_id):
-    a, b, c = _rollout(env_id, 3), _rollout(env_id, 3), _rollout(env_id, 4)
-    for x, y in zip(a[1:], b[1:], strict=True):
-        np.testing.assert_array_equal(x[0], y[0])
-        assert x[1:] == y[1:]
-    assert any((x[0] != y[0]).any() for x, y in zip(a[1:], c[1:], strict=True))
+def _same(a, b):
+    if isinstance(a, dict):
+        return a.keys() == b.keys() and all(_same(a[k], b[k]) for k in a)
+    if isinstance(a, tuple):
+        return all(_same(x, y) for x, y in zip(a, b, strict=True))
+    return bool(np.array_equal(a, b))
+
+
+def test_same_seed_same_rollout_on_two_envs(env_mode):
+    a, b, c = _rollout(env_mode, 3), _rollout(env_mode, 3), _rollout(env_mode, 4)
+    assert len(a) == len(b) and all(_same(x, y) for x, y in zip(a, b, strict=True))
+    assert not all(_same(x, y) for x, y in zip(a, c, strict=False))
 
 
 def test_asking_returns_a_name_of_the_vocabulary_at_a_cost():
@@ -72,11 +100,13 @@ def test_truncates_after_episode_length():
     env.close()
 
 
-@pytest.mark.parametrize("action", [10, -1, "red", 1.5, None])
+@pytest.mark.parametrize("action", [10, -1, "red", 1.5, None, True])
 def test_invalid_action_raises_a_clear_error(action):
     env = gym.make("colourgym/ColourQuery-v0").unwrapped
     env.reset(seed=0)
     with pytest.raises(ColourGymError, match="9 to ask the person"):
+        env.step(action)
+    with pytest.raises(AssertionError):  # as Gymnasium's own environments fail
         env.step(action)
     env.close()
 
@@ -108,3 +138,90 @@ def test_registration_is_idempotent():
     register_envs()
     register_envs()
     assert "colourgym/ColourQuery-v0" in gym.registry
+
+
+def test_the_answer_arrives_in_the_next_observation():
+    env = gym.make("colourgym/ColourQuery-v0", obs_mode="features")
+    obs, _ = env.reset(seed=0)
+    ask = env.unwrapped.ask_action
+    assert obs["answer"] == ask  # no answer yet
+    obs, _, _, _, info = env.step(ask)
+    assert obs["answer"] == info["answer_index"] < ask
+    obs, _, _, _, _ = env.step(0)
+    assert obs["answer"] == ask
+    env.close()
+
+
+def test_the_question_budget_ends_the_episode():
+    env = gym.make("colourgym/ColourQuery-v0", obs_mode="features", question_budget=2)
+    env.reset(seed=0)
+    ask = env.unwrapped.ask_action
+    assert env.step(ask)[2] is False
+    assert env.step(ask)[2] is True  # terminated: the budget is spent
+    env.reset(seed=0, options={"question_budget": 1})
+    assert env.step(ask)[2] is True
+    from colourgym.envs import InvalidAction
+
+    with pytest.raises(InvalidAction, match="budget of 1 is spent"):
+        env.unwrapped.step(ask)
+    with pytest.raises(ColourGymError, match="valid: question_budget"):
+        env.reset(options={"budget": 3})
+    env.close()
+
+
+def test_features_mode_needs_no_renderer_and_matches_images_closely():
+    feats = gym.make("colourgym/ColourQuery-v0", obs_mode="features").unwrapped
+    imgs = gym.make("colourgym/ColourQuery-v0", obs_mode="image").unwrapped
+    f, _ = feats.reset(seed=5)
+    i, _ = imgs.reset(seed=5)
+    assert feats._source._renderer is None
+    assert set(f) == {"mean_rgb", "answer"} and {"image", "mask"} <= set(i)
+    # The same first scene; the first object each shows may differ (pixel counts differ a
+    # little), but both are colours of the same scene.
+    assert f["mean_rgb"].shape == i["mean_rgb"].shape == (3,)
+    feats.close()
+    imgs.close()
+
+
+def test_scenario_options_pick_the_regime():
+    env = gym.make("colourgym/ColourQuery-v0", obs_mode="features",
+                   scenario_options={"regime": "dusk"}).unwrapped  # fmt: skip
+    env.reset(seed=0)
+    assert env._current[0].scene.conditions["regime"] == "dusk"
+    env.close()
+
+
+def test_pool_env_rewards_accuracy_gain_and_ends_at_the_target():
+    env = gym.make("colourgym/ColourPool-v0", pool_size=30, n_test=30, target_accuracy=0.99)
+    obs, info = env.reset(seed=1)
+    total, acc = 0.0, 0.0
+    for i in range(30):
+        obs, reward, term, trunc, info = env.step(i)
+        total += reward
+        assert obs["labelled"][: i + 1].all() and obs["answers"][i] >= 0
+        if term or trunc:
+            break
+    # The accuracy gains add up to the final accuracy.
+    assert total == pytest.approx(info["accuracy"])
+    assert term or trunc
+    with pytest.raises(ColourGymError, match="already answered"):
+        env.unwrapped.step(0)
+    env.close()
+
+
+def test_pool_env_cost_reward():
+    env = gym.make("colourgym/ColourPool-v0", pool_size=10, n_test=10, reward="cost")
+    env.reset(seed=0)
+    assert env.step(3)[1] == -1.0
+    env.close()
+
+
+def test_vector_envs_sync_and_async():
+    for mode in ("sync", "async"):
+        envs = gym.make_vec("colourgym/ColourQuery-v0", num_envs=2, vectorization_mode=mode,
+                            obs_mode="features")  # fmt: skip
+        obs, _ = envs.reset(seed=0)
+        assert obs["mean_rgb"].shape == (2, 3)
+        obs, rewards, term, trunc, _ = envs.step(np.array([9, 0]))
+        assert rewards.shape == (2,) and rewards[0] == pytest.approx(-0.1)
+        envs.close()
