@@ -194,7 +194,7 @@ def test_scenario_options_pick_the_regime():
 def test_pool_env_rewards_accuracy_gain_and_ends_at_the_target():
     env = gym.make("colourgym/ColourPool-v0", pool_size=30, n_test=30, target_accuracy=0.99)
     obs, info = env.reset(seed=1)
-    total, acc = 0.0, 0.0
+    total = 0.0
     for i in range(30):
         obs, reward, term, trunc, info = env.step(i)
         total += reward
