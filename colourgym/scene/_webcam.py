@@ -4,14 +4,15 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Literal
 
 import numpy as np
 
 from colourgym.scene._lighting import LAMPS, sample_indoor_light
 from colourgym.scene._outdoor import ViewConfig, jittered, surface
-from colourgym.scene._scene import CameraPose, Part, Scene, SceneObject
-from colourgym.utils._errors import ColourGymError
+from colourgym.scene._scene import CameraPose, Part, Scene, SceneObject, Surface
+from colourgym.utils._errors import ColourGymError, require
 
 #: Paints near the prototypes of the paper's nine classes: the everyday objects people held up.
 PROTOTYPE_PAINTS: dict[str, tuple[float, float, float]] = {
@@ -21,6 +22,26 @@ PROTOTYPE_PAINTS: dict[str, tuple[float, float, float]] = {
 }  # fmt: skip
 
 WALL_PAINT = (0.62, 0.6, 0.56)
+
+#: How the webcam scenario's cards are painted.
+PAINT_SETS = ("uniform", "prototypes", "colorchecker")
+
+
+@lru_cache(maxsize=1)
+def colorchecker_surfaces() -> tuple[Surface, ...]:
+    """The 24 ColorChecker N Ohta patches as surfaces with their measured reflectances."""
+    from colourgym.scene._spectral import _on_grid
+
+    colour = require("colour", "colour-science")
+
+    patches = colour.SDS_COLOURCHECKERS["ColorChecker N Ohta"]
+    out = []
+    for name, sd in patches.items():
+        refl = np.clip(_on_grid(sd), 0.0, 1.0)
+        xyz = colour.sd_to_XYZ(sd, illuminant=colour.SDS_ILLUMINANTS["D65"]) / 100
+        srgb = tuple(float(v) for v in np.clip(colour.XYZ_to_sRGB(xyz), 0, 1))
+        out.append(Surface(name=f"colorchecker {name}", srgb=srgb, reflectance=refl))
+    return tuple(out)
 
 
 @dataclass(frozen=True)
@@ -33,7 +54,9 @@ class WebcamConfig(ViewConfig):
         Lamp: one of :data:`colourgym.scene.LAMPS`, or ``"indoor"`` for any of them.
     paints
         ``"uniform"``: cards drawn uniformly over the sRGB cube, boundaries included;
-        ``"prototypes"``: near the nine classes' prototypes, as everyday objects are.
+        ``"prototypes"``: near the nine classes' prototypes, as everyday objects are;
+        ``"colorchecker"``: the 24 patches of the ColorChecker with their measured
+        reflectances (N. Ohta's data, shipped with colour-science), not recovered ones.
     prototype_jitter
         Half-width of the sRGB variation around a prototype (0-0.5).
     distance
@@ -41,7 +64,7 @@ class WebcamConfig(ViewConfig):
     """
 
     regime: str = "indoor"
-    paints: Literal["uniform", "prototypes"] = "uniform"
+    paints: Literal["uniform", "prototypes", "colorchecker"] = "uniform"
     prototype_jitter: float = 0.12
     distance: tuple[float, float] = (0.35, 0.5)
     yfov_deg: float = 45.0
@@ -53,8 +76,8 @@ class WebcamConfig(ViewConfig):
             raise ColourGymError(
                 f"unknown regime {self.regime!r}; valid regimes: {', '.join(valid)}"
             )
-        if self.paints not in ("uniform", "prototypes"):
-            raise ColourGymError(f"paints must be 'uniform' or 'prototypes', got {self.paints!r}")
+        if self.paints not in PAINT_SETS:
+            raise ColourGymError(f"unknown paints {self.paints!r}; valid: {', '.join(PAINT_SETS)}")
         if not (0.0 <= self.prototype_jitter <= 0.5):
             raise ColourGymError(
                 f"prototype_jitter must be within [0, 0.5], got {self.prototype_jitter}"
@@ -68,9 +91,14 @@ def sample_webcam(rng: np.random.Generator, config: WebcamConfig = WebcamConfig(
     lamps = LAMPS if config.regime == "indoor" else (config.regime,)
     light_rng, rng = rng.spawn(2)  # lighting never shifts the layout
     lights, conditions = sample_indoor_light(light_rng, lamps)
+    measured = None
     if config.paints == "uniform":
         paint = tuple(float(v) for v in rng.uniform(0.03, 0.97, 3))
         label = "card"
+    elif config.paints == "colorchecker":
+        patches = colorchecker_surfaces()
+        measured = patches[int(rng.integers(len(patches)))]
+        paint, label = measured.srgb, measured.name.removeprefix("colorchecker ")
     else:
         label = list(PROTOTYPE_PAINTS)[int(rng.integers(len(PROTOTYPE_PAINTS)))]
         paint = jittered(rng, PROTOTYPE_PAINTS[label], config.prototype_jitter)
@@ -81,7 +109,8 @@ def sample_webcam(rng: np.random.Generator, config: WebcamConfig = WebcamConfig(
     w = h * 1.4
     tilt = (rng.uniform(-0.25, 0.25), 0.0, rng.uniform(-0.3, 0.3))
     x, z = rng.uniform(-0.1, 0.1) * view_h, 1.0 + rng.uniform(-0.1, 0.1) * view_h
-    card = Part("box", (w, 0.004, h), (0.0, 0.0, 0.0), surface(f"card {label}", paint), True, tilt)
+    skin = measured if measured is not None else surface(f"card {label}", paint)
+    card = Part("box", (w, 0.004, h), (0.0, 0.0, 0.0), skin, True, tilt)
     obj = SceneObject(0, "card", (x, d, z), 0.0, (card,), {"paint": label})
     camera = CameraPose(
         position=(0.0, 0.0, 1.0),

@@ -154,3 +154,22 @@ def test_webcam_paints_span_the_colour_range():
 def test_out_of_range_options_fail_with_the_valid_range(name, kwargs, match):
     with pytest.raises(ColourGymError, match=match):
         make_scenario(name, **kwargs)
+
+
+def test_webcam_colorchecker_cards_carry_measured_reflectances():
+    import colour
+
+    from colourgym.scene._spectral import _on_grid
+
+    measured = {
+        name: np.clip(_on_grid(sd), 0, 1)
+        for name, sd in colour.SDS_COLOURCHECKERS["ColorChecker N Ohta"].items()
+    }
+    seen = set()
+    for s in range(60):
+        scene = make_scenario("webcam", paints="colorchecker").sample(np.random.default_rng(s))
+        obj = scene.objects[0]
+        name = obj.attributes["paint"]
+        np.testing.assert_array_equal(obj.named_part.surface.reflectance, measured[name])
+        seen.add(name)
+    assert len(seen) > 15
