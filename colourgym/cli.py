@@ -58,6 +58,9 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--seed", type=_non_negative_int, default=0, help="base seed (default 0)")
     bench.add_argument("--out", type=Path, help="write curves.csv, curves.png, summary.json here")
     bench.add_argument("--json", action="store_true", help="print the summary as JSON on stdout")
+    bench.add_argument(
+        "--resume", action="store_true", help="continue an interrupted run in --out DIR"
+    )
     bench.add_argument("--learners", type=_names, help="comma-separated learners to run")
     bench.add_argument("--strategies", type=_names, help="comma-separated strategies to run")
     bench.add_argument("--seeds", type=_positive_int, help="number of seeds per combination")
@@ -146,12 +149,27 @@ def _bench(args) -> int:
         from tqdm import tqdm
 
         bar = tqdm(total=n_runs, desc=f"{suite.name} suite", unit="run", file=sys.stderr)
-    rows, wall = run_suite(suite, args.seed, on_run=(lambda key: bar.update()) if bar else None)
+    on_run = (lambda key: bar.update()) if bar else None
+    if args.resume and args.out is None:
+        raise ColourGymError("--resume continues the run in --out DIR; give --out")
+    resumed = 0
+    if args.out is not None:
+        # Each finished run goes to disk at once, so an interrupted suite can resume.
+        from colourgym.bench._journal import finish, run_suite_resumable
+
+        rows, wall, resumed = run_suite_resumable(
+            suite, args.seed, args.out, resume=args.resume, on_run=on_run
+        )
+    else:
+        rows, wall = run_suite(suite, args.seed, on_run=on_run)
     if bar is not None:
         bar.close()
     summary = summarise(rows, suite)
-    meta = manifest(suite, args.seed, wall)
-    paths = write_results(args.out, rows, suite, summary, meta) if args.out else {}
+    meta = manifest(suite, args.seed, wall, {"resumed_runs": resumed} if resumed else None)
+    paths = {}
+    if args.out is not None:
+        paths = write_results(args.out, rows, suite, summary, meta)
+        finish(args.out)
     if args.json:
         payload = {"suite": suite.name, "base_seed": args.seed, "wall_time_s": round(wall, 3),
                    "summary": summary, "files": {k: str(v) for k, v in paths.items()}}  # fmt: skip
@@ -327,6 +345,7 @@ def _list(args) -> int:
 def main(argv: Sequence[str] | None = None) -> int:
     """Run ``colourgym``; returns the exit status (2 for bad input, 1 for a failure)."""
     parser = build_parser()
+    argv_list = list(sys.argv[1:] if argv is None else argv)
     try:
         args = parser.parse_args(argv)
         if args.command is None:
@@ -344,7 +363,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"colourgym: error: {exc}", file=sys.stderr)
         return 1
     except KeyboardInterrupt:
-        print("colourgym: interrupted", file=sys.stderr)
+        hint = " (the runs that finished are kept: add --resume to continue)" if (
+            argv_list[:1] == ["bench"] and "--out" in argv_list
+        ) else ""  # fmt: skip
+        print(f"colourgym: interrupted{hint}", file=sys.stderr)
         return 130
     except BrokenPipeError:  # output piped into `head` and the like
         sys.stderr.close()

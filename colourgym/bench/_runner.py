@@ -83,6 +83,63 @@ def run_curve(
     return curve
 
 
+def run_keys(suite: Suite, base_seed: int = 0) -> list[RunKey]:
+    """Every run of ``suite``, in the order results are reported."""
+    return [
+        RunKey(learner, strategy, base_seed + i)
+        for i in range(suite.n_seeds)
+        for learner in suite.learners
+        for strategy in suite.strategies
+    ]
+
+
+def iter_runs(
+    suite: Suite, base_seed: int = 0, *, skip: set[RunKey] | frozenset = frozenset()
+) -> Iterator[tuple[RunKey, list[dict]]]:
+    """Run every run of ``suite`` not in ``skip``; yield each one's key and rows as it ends.
+
+    A seed's dataset is only made when one of its runs is still to do, and every run depends
+    on its seed, learner and strategy alone, so skipping runs changes no other run's rows.
+    """
+    scenario = make_scenario(suite.scenario)
+    person = make_oracle(suite.oracle)
+    source = ObjectSource(scenario, suite.obs_mode)
+    try:
+        for i in range(suite.n_seeds):
+            seed = base_seed + i
+            todo = [
+                RunKey(learner, strategy, seed)
+                for learner in suite.learners
+                for strategy in suite.strategies
+                if RunKey(learner, strategy, seed) not in skip
+            ]
+            if not todo:
+                continue
+            dataset = make_dataset(
+                source, person, spawn_streams(seed),
+                n_pool=suite.n_pool, n_test=suite.n_test,
+            )  # fmt: skip
+            for key in todo:
+                curve = run_curve(dataset, key.learner, key.strategy, seed, suite.budget)
+                rows = [
+                    {
+                        "suite": suite.name,
+                        "scenario": suite.scenario,
+                        "oracle": suite.oracle,
+                        "learner": key.learner,
+                        "strategy": key.strategy,
+                        "seed": seed,
+                        "n_answers": n,
+                        "accuracy": acc,
+                        "balanced_accuracy": bal,
+                    }  # fmt: skip
+                    for n, acc, bal in curve
+                ]
+                yield key, rows
+    finally:
+        source.close()
+
+
 def iter_suite(
     suite: Suite,
     base_seed: int = 0,
@@ -90,30 +147,10 @@ def iter_suite(
     on_run: Callable[[RunKey], None] | None = None,
 ) -> Iterator[dict]:
     """Yield result rows of every run of ``suite`` (one row per answer), in a fixed order."""
-    scenario = make_scenario(suite.scenario)
-    person = make_oracle(suite.oracle)
-    source = ObjectSource(scenario, suite.obs_mode)
-    try:
-        for i in range(suite.n_seeds):
-            seed = base_seed + i
-            dataset = make_dataset(
-                source, person, spawn_streams(seed),
-                n_pool=suite.n_pool, n_test=suite.n_test,
-            )  # fmt: skip
-            for learner in suite.learners:
-                for strategy in suite.strategies:
-                    curve = run_curve(dataset, learner, strategy, seed, suite.budget)
-                    for n, acc, bal in curve:
-                        yield {
-                            "suite": suite.name, "scenario": suite.scenario,
-                            "oracle": suite.oracle, "learner": learner, "strategy": strategy,
-                            "seed": seed, "n_answers": n, "accuracy": acc,
-                            "balanced_accuracy": bal,
-                        }  # fmt: skip
-                    if on_run is not None:
-                        on_run(RunKey(learner, strategy, seed))
-    finally:
-        source.close()
+    for key, rows in iter_runs(suite, base_seed):
+        yield from rows
+        if on_run is not None:
+            on_run(key)
 
 
 def run_suite(suite: Suite, base_seed: int = 0, *, on_run=None) -> tuple[list[dict], float]:
