@@ -10,7 +10,7 @@ import numpy as np
 
 from colourgym.scene._lighting import REGIMES, Regime, check_regime
 from colourgym.scene._scene import CameraPose, Surface
-from colourgym.scene._spectral import reflectance_from_srgb
+from colourgym.scene._spectral import reflectance_of_paint
 from colourgym.utils._errors import ColourGymError
 
 WHITE_PAINT = (0.92, 0.92, 0.92)
@@ -119,7 +119,7 @@ def jittered(rng: np.random.Generator, srgb, jitter: float) -> tuple[float, floa
 
 def surface(name: str, srgb) -> Surface:
     """A matte surface of the paint ``srgb`` with its reflectance recovered (Mallett 2019)."""
-    return Surface(name=name, srgb=tuple(srgb), reflectance=reflectance_from_srgb(np.asarray(srgb)))
+    return Surface(name=name, srgb=tuple(srgb), reflectance=reflectance_of_paint(srgb))
 
 
 def linear_to_srgb(linear) -> tuple[float, float, float]:

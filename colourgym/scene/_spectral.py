@@ -44,6 +44,18 @@ def _mallett2019_basis() -> np.ndarray:
     return _on_grid(MSDS_BASIS_FUNCTIONS_sRGB_MALLETT2019)
 
 
+@lru_cache(maxsize=64)
+def _reflectance_of(srgb: tuple[float, float, float]) -> np.ndarray:
+    out = reflectance_from_srgb(np.array(srgb))
+    out.setflags(write=False)
+    return out
+
+
+def reflectance_of_paint(srgb) -> np.ndarray:
+    """:func:`reflectance_from_srgb` of one paint, cached for paints used again and again."""
+    return _reflectance_of(tuple(float(v) for v in srgb))
+
+
 def reflectance_from_srgb(srgb: np.ndarray) -> np.ndarray:
     """Recover a reflectance spectrum from encoded sRGB with Mallett and Yuksel (2019).
 
@@ -88,9 +100,11 @@ def daylight_spd(cct: float) -> np.ndarray:
     if cct >= D_SERIES_MIN_CCT:
         xy = colour.temperature.CCT_to_xy_CIE_D(float(cct))
         sd = colour.sd_CIE_illuminant_D_series(xy)
+        # The D series is linearly interpolated between its tabulated wavelengths; doing that
+        # with np.interp gives the values align() gives, without its per-call overhead.
+        values = np.interp(WAVELENGTHS, sd.wavelengths, sd.values)
     else:
-        sd = colour.sd_blackbody(float(cct))
-    values = _on_grid(sd)
+        values = _on_grid(colour.sd_blackbody(float(cct)))
     return values / values[np.searchsorted(WAVELENGTHS, 560.0)]
 
 

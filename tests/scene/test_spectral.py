@@ -70,3 +70,22 @@ def test_camera_sensitivities_and_unknown_camera():
     assert s.shape == (81, 3) and s[:, 1].max() == pytest.approx(1.0)
     with pytest.raises(ColourGymError, match="Nikon 5100"):
         camera_sensitivities("Brownie")
+
+
+@pytest.mark.parametrize("cct", [4000.0, 5003.0, 6504.0, 8123.4, 25000.0])
+def test_daylight_equals_colour_sciences_aligned_d_series(cct):
+    from colourgym.scene._spectral import _on_grid
+
+    sd = colour.sd_CIE_illuminant_D_series(colour.temperature.CCT_to_xy_CIE_D(cct))
+    ref = _on_grid(sd)
+    np.testing.assert_allclose(daylight_spd(cct), ref / ref[36], rtol=1e-12)
+
+
+def test_cached_paint_reflectance_is_read_only_and_equal():
+    from colourgym.scene._spectral import reflectance_of_paint
+
+    a = reflectance_of_paint((0.2, 0.4, 0.6))
+    np.testing.assert_array_equal(a, reflectance_from_srgb(np.array([0.2, 0.4, 0.6])))
+    assert reflectance_of_paint([0.2, 0.4, 0.6]) is a
+    with pytest.raises(ValueError):
+        a[0] = 1.0
