@@ -161,11 +161,15 @@ class ColourQueryEnv(gym.Env):
     def _next_object(self) -> None:
         while not self._queue:
             view = self._source.view(self._streams)
-            self._queue = [(view, j) for j in range(len(view.visible))]
+            if len(view.visible):
+                # What the person calls each shown object, once per scene.
+                objects = [view.scene.objects[int(i)] for i in view.visible]
+                names = self.person.true_names(view.scene, objects)
+                self._queue = [(view, j, names[j]) for j in range(len(view.visible))]
         self._current = self._queue.pop(0)
 
     def _obs(self, answer: int) -> dict[str, np.ndarray]:
-        view, j = self._current
+        view, j, _ = self._current
         obs: dict[str, Any] = {}
         if view.frame is not None and self.obs_mode != "features":
             obs["image"] = view.frame.image.copy()
@@ -175,7 +179,7 @@ class ColourQueryEnv(gym.Env):
         return obs
 
     def _object(self):
-        view, j = self._current
+        view, j, _ = self._current
         return view.scene, [view.scene.objects[int(view.visible[j])]]
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
@@ -218,7 +222,7 @@ class ColourQueryEnv(gym.Env):
             answer_index = self.vocabulary.index(answer)
             info.update(answer=answer, answer_index=answer_index)
         else:
-            correct = self.names[action] == self.person.true_names(scene, obj)[0]
+            correct = self.names[action] == self._current[2]
             reward = self.correct_reward if correct else self.wrong_reward
             info["correct"] = bool(correct)
         info["n_answers"] = self._answers
@@ -232,7 +236,7 @@ class ColourQueryEnv(gym.Env):
         """The current camera image (``rgb_array``), or ``None`` without a render mode."""
         if self.render_mode != "rgb_array" or self._current is None:
             return None
-        view, _ = self._current
+        view = self._current[0]
         frame = view.frame
         if frame is None:  # features mode renders only when asked to
             frame = self._source.renderer.render(view.scene)

@@ -10,7 +10,7 @@ import numpy as np
 
 from colourgym.scene._lighting import REGIMES, Regime, check_regime
 from colourgym.scene._scene import CameraPose, Surface
-from colourgym.scene._spectral import reflectance_of_paint
+from colourgym.scene._spectral import reflectance_from_srgb, reflectance_of_paint
 from colourgym.utils._errors import ColourGymError
 
 WHITE_PAINT = (0.92, 0.92, 0.92)
@@ -120,6 +120,17 @@ def jittered(rng: np.random.Generator, srgb, jitter: float) -> tuple[float, floa
 def surface(name: str, srgb) -> Surface:
     """A matte surface of the paint ``srgb`` with its reflectance recovered (Mallett 2019)."""
     return Surface(name=name, srgb=tuple(srgb), reflectance=reflectance_of_paint(srgb))
+
+
+def surfaces(names: list[str], paints: list) -> list[Surface]:
+    """Matte surfaces of many paints, their reflectances recovered in one batch."""
+    if not paints:
+        return []
+    refl = reflectance_from_srgb(np.asarray(paints, dtype=float))
+    return [
+        Surface(name=n, srgb=tuple(p), reflectance=r)
+        for n, p, r in zip(names, paints, refl, strict=True)
+    ]
 
 
 def linear_to_srgb(linear) -> tuple[float, float, float]:

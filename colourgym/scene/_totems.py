@@ -17,6 +17,7 @@ from colourgym.scene._outdoor import (
     place,
     sky_radiance,
     surface,
+    surfaces,
 )
 from colourgym.scene._scene import Part, Scene, SceneObject
 from colourgym.utils._errors import ColourGymError
@@ -67,10 +68,16 @@ def sample_totems(rng: np.random.Generator, config: TotemsConfig = TotemsConfig(
     lights, conditions, fog, gloss = sample_outdoor_light(light_rng, config.lighting())
     n = int(rng.integers(config.n_totems[0], config.n_totems[1] + 1))
     white = surface("totem white", WHITE_PAINT)
-    objects = []
-    for index, (x, y) in enumerate(place(rng, n, config, config.distance, 0.9)):
+    positions = place(rng, n, config, config.distance, 0.9)
+    draws = []
+    for _ in positions:
         colour = config.colours[int(rng.integers(len(config.colours)))]
-        cover = surface(f"totem {colour}", jittered(rng, TOTEM_PAINTS[colour], config.paint_jitter))
+        draws.append((colour, jittered(rng, TOTEM_PAINTS[colour], config.paint_jitter)))
+    covers = surfaces([f"totem {c}" for c, _ in draws], [p for _, p in draws])
+    objects = []
+    for index, ((x, y), (colour, _), cover) in enumerate(
+        zip(positions, draws, covers, strict=True)
+    ):
         parts = (
             Part("cylinder", (0.2, 0.2, 0.9), (0.0, 0.0, -0.1), white),
             Part("cylinder", (0.22, 0.22, 0.45), (0.0, 0.0, 0.8), cover, named=True, gloss=gloss),
