@@ -54,7 +54,9 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
 
     bench = sub.add_parser("bench", help="run a benchmark suite (default: quick)")
-    bench.add_argument("--suite", default="quick", help="suite name (see `colourgym list`)")
+    bench.add_argument(
+        "--suite", default="quick", help="suite name (see `colourgym list`) or a TOML file"
+    )
     bench.add_argument("--seed", type=_non_negative_int, default=0, help="base seed (default 0)")
     bench.add_argument("--out", type=Path, help="write curves.csv, curves.png, summary.json here")
     bench.add_argument("--json", action="store_true", help="print the summary as JSON on stdout")
@@ -142,7 +144,12 @@ def _bench(args) -> int:
         overrides["checkpoints"] = tuple(c for c in (5, 10, 20, 40) if c <= args.budget) or (
             args.budget,
         )
-    suite = make_suite(args.suite, **overrides)
+    if args.suite.endswith(".toml"):
+        from colourgym.bench._suites import load_suite
+
+        suite = load_suite(args.suite, **overrides)
+    else:
+        suite = make_suite(args.suite, **overrides)
     n_runs = suite.n_seeds * len(suite.learners) * len(suite.strategies)
     bar = None
     if sys.stdout.isatty():

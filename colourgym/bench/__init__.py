@@ -12,7 +12,7 @@ from colourgym.bench._results import (
     write_results,
 )
 from colourgym.bench._runner import COLUMNS, RunKey, iter_suite, run_curve, run_suite
-from colourgym.bench._suites import Suite, list_suites, make_suite
+from colourgym.bench._suites import Suite, list_suites, load_suite, make_suite
 
 __all__ = [
     "COLUMNS",
@@ -26,6 +26,7 @@ __all__ = [
     "format_table",
     "iter_suite",
     "list_suites",
+    "load_suite",
     "make_dataset",
     "make_suite",
     "manifest",

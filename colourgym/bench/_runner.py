@@ -101,8 +101,8 @@ def iter_runs(
     A seed's dataset is only made when one of its runs is still to do, and every run depends
     on its seed, learner and strategy alone, so skipping runs changes no other run's rows.
     """
-    scenario = make_scenario(suite.scenario)
-    person = make_oracle(suite.oracle)
+    scenario = make_scenario(suite.scenario, **suite.scenario_options)
+    person = make_oracle(suite.oracle, **suite.oracle_options)
     source = ObjectSource(scenario, suite.obs_mode)
     try:
         for i in range(suite.n_seeds):

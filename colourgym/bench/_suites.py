@@ -41,6 +41,8 @@ class Suite:
     obs_mode
         How objects are observed: ``"image"`` (pyrender images, the mean RGB of the named
         part's pixels) or ``"features"`` (the analytic patch sampler, no GL, faster).
+    scenario_options, oracle_options
+        Options of the scenario (``{"regime": "dusk"}``) and of the oracle.
     """
 
     name: str
@@ -55,10 +57,15 @@ class Suite:
     checkpoints: tuple[int, ...] = (5, 10, 20, 40)
     target: float = 0.9
     obs_mode: str = "image"
+    scenario_options: dict = dataclasses.field(default_factory=dict)
+    oracle_options: dict = dataclasses.field(default_factory=dict)
 
     def __post_init__(self) -> None:
         SCENARIOS.check_name(self.scenario)
         ORACLES.check_name(self.oracle)
+        # Build them once, so that bad options fail here, with the valid ones listed.
+        SCENARIOS.make(self.scenario, **self.scenario_options)
+        ORACLES.make(self.oracle, **self.oracle_options)
         for name in self.learners:
             LEARNERS.check_name(name)
         pool_strategies = list_strategies("pool")
@@ -109,6 +116,50 @@ def make_suite(name: str, **overrides: Any) -> Suite:
             f"unknown suite field(s) {', '.join(unknown)}; "
             f"valid fields: {', '.join(sorted(fields))}"
         )
+    return dataclasses.replace(suite, **overrides) if overrides else suite
+
+
+def load_suite(path, **overrides: Any) -> Suite:
+    """A suite from a TOML file: a ``[suite]`` table of :class:`Suite` fields.
+
+    Example::
+
+        [suite]
+        name = "dusk-knn"
+        scenario = "totems"
+        learners = ["paper-knn", "knn"]
+        strategies = ["random", "margin"]
+        n_seeds = 10
+        budget = 60
+        [suite.scenario_options]
+        regime = "dusk"
+    """
+    import tomllib
+    from pathlib import Path
+
+    path = Path(path)
+    try:
+        data = tomllib.loads(path.read_text())
+    except FileNotFoundError:
+        raise ColourGymError(f"no suite file {str(path)!r}") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise ColourGymError(f"{path} is not valid TOML: {exc}") from None
+    table = data.get("suite")
+    if not isinstance(table, dict):
+        raise ColourGymError(f"{path} needs a [suite] table of suite fields")
+    fields = {f.name for f in dataclasses.fields(Suite)}
+    unknown = sorted(set(table) - fields)
+    if unknown:
+        raise ColourGymError(
+            f"unknown suite field(s) {', '.join(unknown)} in {path}; "
+            f"valid fields: {', '.join(sorted(fields))}"
+        )
+    values = {k: tuple(v) if isinstance(v, list) else v for k, v in table.items()}
+    values.setdefault("name", path.stem)
+    try:
+        suite = Suite(**values)
+    except TypeError as exc:
+        raise ColourGymError(f"bad suite in {path}: {exc}") from None
     return dataclasses.replace(suite, **overrides) if overrides else suite
 
 
