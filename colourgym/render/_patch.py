@@ -21,6 +21,9 @@ from colourgym.render._geometry import look_at, unit_mesh
 from colourgym.scene._scene import Scene
 from colourgym.utils._errors import ColourGymError, require
 
+#: Scenes per vectorised chunk of :meth:`PatchSampler.observe_many`.
+_CHUNK = 32
+
 
 @dataclass(frozen=True, eq=False)
 class PatchObservation:
@@ -101,7 +104,18 @@ class PatchSampler:
     def observe_many(
         self, scenes: list[Scene], rng: np.random.Generator | None = None
     ) -> list[PatchObservation]:
-        """:meth:`observe` for many scenes at once, in one vectorised pass."""
+        """:meth:`observe` for many scenes at once, vectorised over chunks of scenes.
+
+        Chunks keep the working arrays small enough to stay in the processor's cache.
+        """
+        out: list[PatchObservation] = []
+        for start in range(0, len(scenes), _CHUNK):
+            out.extend(self._observe_chunk(scenes[start : start + _CHUNK], rng))
+        return out
+
+    def _observe_chunk(
+        self, scenes: list[Scene], rng: np.random.Generator | None
+    ) -> list[PatchObservation]:
         pipe = self.pipeline
         n = self.n_points
         ones = np.ones_like(pipe.preset)
@@ -186,16 +200,14 @@ class PatchSampler:
         raw *= exposure[:, None, None]
         if rng is not None:
             raw = pipe.add_noise(raw, rng)
-        colour = np.round(np.clip(pipe.to_srgb(raw, gains[:, None, :]), 0, 1) * 255.0)
+        colour = pipe.to_srgb8(raw, gains[:, None, :]).astype(np.float64)
 
         # Gather each object's parts (a cross has two), then statistics for all at once.
         offsets = np.concatenate([[0], np.cumsum(n_objects)])
         g = offsets[scene_of] + np.array([r[1] for r in rows])
-        slot = np.zeros(len(rows), dtype=int)
-        seen: dict[int, int] = {}
-        for i, gi in enumerate(g.tolist()):
-            slot[i] = seen.get(gi, 0)
-            seen[gi] = slot[i] + 1
+        # Parts of one object are consecutive rows: each one's slot is its place in the run.
+        _, first = np.unique(g, return_index=True)
+        slot = np.arange(len(g)) - first[np.searchsorted(np.unique(g), g)]
         width = (int(slot.max()) + 1) * n
         samples = np.full((int(offsets[-1]), width, 3), np.nan)
         weights = np.zeros((int(offsets[-1]), width))
