@@ -40,6 +40,10 @@ def __getattr__(name: str):
         from colourgym.envs import _colour_query
 
         return getattr(_colour_query, name)
+    if name == "LearnerPolicy":
+        from colourgym.envs._policies import LearnerPolicy
+
+        return LearnerPolicy
     if name == "ColourPoolEnv":
         from colourgym.envs._colour_pool import ColourPoolEnv
 
@@ -47,4 +51,11 @@ def __getattr__(name: str):
     raise AttributeError(f"module 'colourgym.envs' has no attribute {name!r}")
 
 
-__all__ = ["ENV_SPECS", "ColourPoolEnv", "ColourQueryEnv", "InvalidAction", "register_envs"]
+__all__ = [
+    "ENV_SPECS",
+    "ColourPoolEnv",
+    "ColourQueryEnv",
+    "InvalidAction",
+    "LearnerPolicy",
+    "register_envs",
+]

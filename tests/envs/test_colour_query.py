@@ -225,3 +225,37 @@ def test_vector_envs_sync_and_async():
         obs, rewards, term, trunc, _ = envs.step(np.array([9, 0]))
         assert rewards.shape == (2,) and rewards[0] == pytest.approx(-0.1)
         envs.close()
+
+
+def test_a_learner_policy_learns_from_the_answers_it_asks_for():
+    from colourgym.envs import LearnerPolicy
+    from colourgym.learners import make_learner
+
+    env = gym.make("colourgym/ColourQuery-v0", obs_mode="features", episode_length=300,
+                   oracle="noiseless")  # fmt: skip
+    policy = LearnerPolicy(make_learner("spheres"), env.unwrapped.names, confidence=0.9)
+    obs, _ = env.reset(seed=0)
+    asked, correct = [], []
+    for _ in range(300):
+        obs, reward, term, trunc, info = env.step(policy(obs))
+        asked.append(info["asked"])
+        if not info["asked"]:
+            correct.append(info["correct"])
+        if term or trunc:
+            break
+    assert all(asked[:5])  # the warm-up: it asks before it names anything
+    assert len(policy.y) == sum(asked)  # every answer it asked for was recorded
+    assert np.mean(correct) > 0.6  # five totem colours: chance is 0.2
+    # An overconfident learner stops asking early: this one asked only a few times.
+    assert sum(asked) < 50
+    env.close()
+
+
+def test_learner_policy_refuses_bad_settings():
+    from colourgym.envs import LearnerPolicy
+    from colourgym.learners import make_learner
+
+    with pytest.raises(ColourGymError, match="confidence"):
+        LearnerPolicy(make_learner("spheres"), ["red"], confidence=2.0)
+    with pytest.raises(ColourGymError, match="warmup"):
+        LearnerPolicy(make_learner("spheres"), ["red"], warmup=0)
