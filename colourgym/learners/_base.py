@@ -27,7 +27,27 @@ def softmax(scores: np.ndarray) -> np.ndarray:
     return z
 
 
-class WrappedClassifier(ClassifierMixin, BaseEstimator):
+class ProbaPredictMixin:
+    """``predict`` as the most probable class of ``predict_proba``, for every learner."""
+
+    def predict(self, X):
+        """The most probable class of each sample.
+
+        Parameters
+        ----------
+        X : array-like of shape (n_samples, n_features)
+            Features.
+
+        Returns
+        -------
+        numpy.ndarray
+            Labels from ``classes_``.
+        """
+        check_is_fitted(self)
+        return self.classes_[np.argmax(self.predict_proba(X), axis=1)]
+
+
+class WrappedClassifier(ProbaPredictMixin, ClassifierMixin, BaseEstimator):
     """Base of the learners that wrap a scikit-learn classifier.
 
     The active loop refits after every answer, so a learner is fitted on one sample, then two,
@@ -97,22 +117,6 @@ class WrappedClassifier(ClassifierMixin, BaseEstimator):
         if self.estimator_ is None:
             return np.ones((len(X), 1))
         return self._proba(X)
-
-    def predict(self, X):
-        """The most probable class of each sample.
-
-        Parameters
-        ----------
-        X : array-like of shape (n_samples, n_features)
-            Features.
-
-        Returns
-        -------
-        numpy.ndarray
-            Labels from ``classes_``.
-        """
-        check_is_fitted(self)
-        return self.classes_[np.argmax(self.predict_proba(X), axis=1)]
 
 
 def labelled_mask(y) -> np.ndarray:

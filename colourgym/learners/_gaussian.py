@@ -7,10 +7,10 @@ from sklearn.base import BaseEstimator, ClassifierMixin
 from sklearn.utils.multiclass import check_classification_targets
 from sklearn.utils.validation import check_is_fitted, validate_data
 
-from colourgym.learners._base import softmax
+from colourgym.learners._base import ProbaPredictMixin, softmax
 
 
-class RegularisedQDA(ClassifierMixin, BaseEstimator):
+class RegularisedQDA(ProbaPredictMixin, ClassifierMixin, BaseEstimator):
     """QDA whose class covariances are shrunk towards the covariance of all the data.
 
     scikit-learn's ``QuadraticDiscriminantAnalysis`` refuses a class with one sample, which is
@@ -107,19 +107,3 @@ class RegularisedQDA(ClassifierMixin, BaseEstimator):
         check_is_fitted(self)
         X = validate_data(self, X, reset=False)
         return softmax(self._log_joint(X))
-
-    def predict(self, X):
-        """The most probable class.
-
-        Parameters
-        ----------
-        X : array-like of shape (n_samples, n_features)
-            Features.
-
-        Returns
-        -------
-        numpy.ndarray
-            Labels from ``classes_``.
-        """
-        check_is_fitted(self)
-        return self.classes_[np.argmax(self.predict_proba(X), axis=1)]

@@ -8,7 +8,7 @@ from sklearn.base import BaseEstimator, ClassifierMixin
 from sklearn.utils.multiclass import check_classification_targets
 from sklearn.utils.validation import check_array, check_is_fitted, validate_data
 
-from colourgym.learners._base import softmax
+from colourgym.learners._base import ProbaPredictMixin, softmax
 
 
 def parzen_log_scores(
@@ -52,7 +52,7 @@ def parzen_log_scores(
     return out
 
 
-class ParzenClassifier(ClassifierMixin, BaseEstimator):
+class ParzenClassifier(ProbaPredictMixin, ClassifierMixin, BaseEstimator):
     """Parzen-window classifier: each class scores the sum of Gaussian kernels at its samples.
 
     The posterior of class ``k`` at ``x`` is proportional to
@@ -126,22 +126,6 @@ class ParzenClassifier(ClassifierMixin, BaseEstimator):
             float(self.bandwidth),
         )  # fmt: skip
         return softmax(scores)
-
-    def predict(self, X):
-        """The most probable class.
-
-        Parameters
-        ----------
-        X : array-like of shape (n_samples, n_features)
-            Features.
-
-        Returns
-        -------
-        numpy.ndarray
-            Labels from ``classes_``.
-        """
-        check_is_fitted(self)
-        return self.classes_[np.argmax(self.predict_proba(X), axis=1)]
 
 
 class PriorParzen(ParzenClassifier):

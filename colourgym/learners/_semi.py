@@ -10,10 +10,10 @@ from sklearn.semi_supervised import LabelSpreading
 from sklearn.utils.multiclass import check_classification_targets
 from sklearn.utils.validation import check_is_fitted, column_or_1d, validate_data
 
-from colourgym.learners._base import labelled_mask
+from colourgym.learners._base import ProbaPredictMixin, labelled_mask
 
 
-class LabelSpreadingClassifier(ClassifierMixin, BaseEstimator):
+class LabelSpreadingClassifier(ProbaPredictMixin, ClassifierMixin, BaseEstimator):
     """Label spreading (Zhou et al. 2004) on standardised features, scikit-learn's.
 
     Follows the pool convention: ``fit(X_pool, y_pool)`` with ``np.nan`` (or ``None``) for
@@ -113,19 +113,3 @@ class LabelSpreadingClassifier(ClassifierMixin, BaseEstimator):
         bad = ~np.isfinite(p).all(axis=1)
         p[bad] = self.class_prior_
         return p
-
-    def predict(self, X):
-        """The most probable class.
-
-        Parameters
-        ----------
-        X : array-like of shape (n_samples, n_features)
-            Features.
-
-        Returns
-        -------
-        numpy.ndarray
-            Labels from ``classes_``.
-        """
-        check_is_fitted(self)
-        return self.classes_[np.argmax(self.predict_proba(X), axis=1)]

@@ -7,8 +7,10 @@ from sklearn.base import BaseEstimator, ClassifierMixin
 from sklearn.utils.multiclass import check_classification_targets
 from sklearn.utils.validation import check_is_fitted, validate_data
 
+from colourgym.learners._base import ProbaPredictMixin
 
-class ClassSpheres(ClassifierMixin, BaseEstimator):
+
+class ClassSpheres(ProbaPredictMixin, ClassifierMixin, BaseEstimator):
     """One isotropic Gaussian per class: a centre (the mean) and a radius (the spread).
 
     The seed paper describes its learnt colour regions as spheres with a centre and a radius
@@ -76,8 +78,3 @@ class ClassSpheres(ClassifierMixin, BaseEstimator):
         lj -= lj.max(axis=1, keepdims=True)
         p = np.exp(lj)
         return p / p.sum(axis=1, keepdims=True)
-
-    def predict(self, X):
-        """The most probable class."""
-        check_is_fitted(self)
-        return self.classes_[np.argmax(self.predict_proba(X), axis=1)]
