@@ -176,9 +176,15 @@ def test_features_mode_needs_no_renderer_and_matches_images_closely():
     i, _ = imgs.reset(seed=5)
     assert feats._source._renderer is None
     assert set(f) == {"mean_rgb", "answer"} and {"image", "mask"} <= set(i)
-    # The same first scene; the first object each shows may differ (pixel counts differ a
-    # little), but both are colours of the same scene.
-    assert f["mean_rgb"].shape == i["mean_rgb"].shape == (3,)
+    # The same first scene in both modes; the objects both show have close mean colours.
+    fv, iv = feats._current[0], imgs._current[0]
+    assert [o.position for o in fv.scene.objects] == [o.position for o in iv.scene.objects]
+    both = sorted(set(fv.visible.tolist()) & set(iv.visible.tolist()))
+    assert both
+    fmean = {int(k): fv.features[n] for n, k in enumerate(fv.visible)}
+    imean = {int(k): iv.features[n] for n, k in enumerate(iv.visible)}
+    diffs = [np.abs(fmean[k] - imean[k]).max() for k in both]
+    assert np.median(diffs) < 15  # 8-bit levels, with shadows and noise not modelled alike
     feats.close()
     imgs.close()
 
