@@ -8,7 +8,8 @@ Cases (each over the same pre-sampled totems scenes):
   simulator that multiplies RGB light by RGB material pays per frame;
 - frame: PyrenderRenderer.render (one shading pass with the sun's shadow map and the sky,
   segmentation, spectral compositing, camera pipeline, sensor noise);
-- patch sampler: PatchSampler.observe_many over the same scenes (objects observed per s);
+- patch sampler: PatchSampler.observe_many over the same scenes (objects observed per s of
+  CPU time, one core), against the image path (render, then each mask's mean colour);
 - scene sampling: make_scenario("totems").sample alone.
 The ratio frame / baseline is what the spectral pipeline costs; it is comparable across
 machines where absolute times are not.
@@ -64,8 +65,16 @@ def measure(width: int, height: int, frames: int) -> dict:
     }
 
 
-def patch_rate(n_scenes: int = 2000) -> dict:
-    from colourgym.render import PatchSampler
+def patch_rate(n_scenes: int = 2000, repeats: int = 5) -> dict:
+    """Objects observed per second of CPU time (one core), best and median of ``repeats``.
+
+    CPU time of this process, not wall time: the machine is shared, and the target is a rate
+    on one core. ``with_noise`` adds the sensor noise from a seeded stream, as the envs and
+    the bench do. The baseline is the image path on the same scenes: render, then the mean
+    colour of each object's mask.
+    """
+    from colourgym.learners import mean_rgb
+    from colourgym.render import PatchSampler, PyrenderRenderer
     from colourgym.scene import make_scenario
 
     scenario = make_scenario("totems")
@@ -73,14 +82,34 @@ def patch_rate(n_scenes: int = 2000) -> dict:
     start = time.perf_counter()
     scenes = [scenario.sample(rng) for _ in range(n_scenes)]
     t_sample = (time.perf_counter() - start) / n_scenes
-    out = {"scene_sampling_ms": round(t_sample * 1e3, 3)}
-    for n_points in (96, 32):
+    n_obj = sum(len(s.objects) for s in scenes)
+    out = {"scene_sampling_ms": round(t_sample * 1e3, 3), "objects": n_obj}
+    for n_points in (32, 96):
         sampler = PatchSampler(n_points=n_points)
-        start = time.perf_counter()
-        obs = sampler.observe_many(scenes)
-        dt = time.perf_counter() - start
-        n_obj = sum(len(o.mean) for o in obs)
-        out[f"patch_observations_per_s_{n_points}pts"] = round(n_obj / dt)
+        sampler.observe_many(scenes[:128])  # tables and caches
+        for noise in (False, True):
+            rates = []
+            for _ in range(repeats):
+                start = time.process_time()
+                sampler.observe_many(scenes, np.random.default_rng(1) if noise else None)
+                rates.append(n_obj / (time.process_time() - start))
+            key = f"patch_{n_points}pts{'_with_noise' if noise else ''}"
+            out[f"{key}_best"] = round(max(rates))
+            out[f"{key}_median"] = round(float(np.median(rates)))
+    renderer = PyrenderRenderer(160, 120)
+    try:
+        some = scenes[:100]
+        start = time.process_time()
+        for scene in some:
+            frame = renderer.render(scene, np.random.default_rng(1))
+            mean_rgb(frame.image, frame.named_masks)
+        dt = time.process_time() - start
+    finally:
+        renderer.close()
+    out["image_path_objects_per_s"] = round(sum(len(s.objects) for s in some) / dt)
+    out["ratio_patch_32pts_with_noise_to_image"] = round(
+        out["patch_32pts_with_noise_median"] / out["image_path_objects_per_s"], 1
+    )
     return out
 
 

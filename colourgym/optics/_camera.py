@@ -188,8 +188,21 @@ class CameraPipeline:
 
         Matches ``round(to_srgb(raw) * 255)`` to within one code value.
         """
-        linear = np.clip(self.to_linear_srgb(raw, gains), 0.0, 1.0)
-        return self._encode_lut[(linear * (_LUT_SIZE - 1) + 0.5).astype(np.int32)]
+        return self.encode8(self.to_linear_srgb(raw, gains))
+
+    def encode8(self, linear: np.ndarray, dtype=np.uint8) -> np.ndarray:
+        """Linear sRGB (unclipped) to 8-bit sRGB codes, by the camera's tone table.
+
+        ``dtype`` is the codes' type: ``uint8``, or ``float`` for the same values as floats.
+        """
+        index = (np.clip(linear, 0.0, 1.0) * (_LUT_SIZE - 1) + 0.5).astype(np.int32)
+        if np.dtype(dtype) == np.uint8:
+            return self._encode_lut[index]
+        return self._encode_lut_float[index].astype(dtype, copy=False)
+
+    @cached_property
+    def _encode_lut_float(self) -> np.ndarray:
+        return self._encode_lut.astype(np.float64)
 
     def jpeg(self, image: np.ndarray) -> np.ndarray:
         """Encode an 8-bit RGB image as JPEG at the model's quality and decode it again."""
@@ -205,8 +218,13 @@ class CameraPipeline:
 
     def add_noise(self, raw: np.ndarray, rng: np.random.Generator) -> np.ndarray:
         """Add read and shot noise from the render stream ``rng``."""
-        sigma = self.model.read_noise + self.model.shot_noise * np.sqrt(np.clip(raw, 0, None))
-        return raw + rng.standard_normal(raw.shape) * sigma
+        sigma = np.sqrt(np.maximum(raw, 0.0))
+        sigma *= self.model.shot_noise
+        sigma += self.model.read_noise
+        noise = rng.standard_normal(raw.shape)
+        noise *= sigma
+        noise += raw
+        return noise
 
 
 __all__ = ["CameraModel", "CameraPipeline", "WAVELENGTHS"]

@@ -11,48 +11,17 @@ occlusion by other objects and specular highlights are not modelled.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from functools import lru_cache
+from functools import cached_property, lru_cache
 
 import numpy as np
 
 from colourgym.optics._camera import CameraModel, CameraPipeline
-from colourgym.render._geometry import look_at, unit_mesh
+from colourgym.render._geometry import unit_mesh
 from colourgym.scene._scene import Scene
-from colourgym.utils._errors import ColourGymError, require
+from colourgym.utils._errors import ColourGymError
 
 #: Scenes per vectorised chunk of :meth:`PatchSampler.observe_many`.
-_CHUNK = 32
-
-
-@dataclass(frozen=True, eq=False)
-class PatchObservation:
-    """Colour statistics of each object's visible named surface in one scene.
-
-    Attributes
-    ----------
-    mean, median, trimmed_mean
-        ``(n_objects, 3)`` encoded sRGB in 0-255, as a mean over pixels would give; the
-        trimmed mean drops the brightest and darkest 10 % of the weight (highlights, shadow).
-        ``nan`` for objects with no visible point.
-    samples
-        ``(n_objects, n_points, 3)`` the colour of every point (0-255).
-    weights
-        ``(n_objects, n_points)`` each point's share of the object's pixels (0 if unseen).
-    visible
-        ``(n_objects,)`` whether any point of the object is seen.
-    pixels
-        ``(n_objects,)`` about how many pixels of the image the visible named surface covers
-        (its solid angle over a pixel's), to compare with a rendered mask's size.
-    """
-
-    mean: np.ndarray
-    median: np.ndarray
-    trimmed_mean: np.ndarray
-    samples: np.ndarray
-    weights: np.ndarray
-    visible: np.ndarray
-    pixels: np.ndarray
+_CHUNK = 128
 
 
 @lru_cache(maxsize=16)
@@ -63,14 +32,37 @@ def unit_area(shape: str) -> float:
 
 @lru_cache(maxsize=16)
 def unit_samples(shape: str, n: int) -> tuple[np.ndarray, np.ndarray]:
-    """``n`` points, area-uniform, and their normals on a unit primitive (the renderer's)."""
-    trimesh = require("trimesh", "trimesh")
+    """``n`` points, area-uniform, and their normals on a unit primitive (the renderer's).
+
+    The points are quasi-random (a scrambled Halton sequence, fixed seed): the first
+    coordinate picks the face by its share of the area (faces in raster order over the
+    primitive), and the other two the place on the face. They cover the
+    surface more evenly than independent draws, so fewer points give the same agreement with
+    the image.
+    """
+    from scipy.stats import qmc
+
     mesh = unit_mesh(shape)
-    points, faces = trimesh.sample.sample_surface(mesh, n, seed=0)
+    u = qmc.Halton(3, scramble=True, seed=0).random(n)
+    # Faces in raster order, by how far their normal tilts up, then by their direction
+    # around the axis, so that spreading the first coordinate spreads the points over the
+    # primitive (the mesh's own face order is periodic and would line up with the sequence).
+    centre = mesh.triangles_center
+    tilt = np.round(mesh.face_normals[:, 2], 1)
+    order = np.lexsort((np.arctan2(centre[:, 1], centre[:, 0]), tilt))
+    cum = np.cumsum(mesh.area_faces[order]) / mesh.area
+    face = order[np.minimum(np.searchsorted(cum, u[:, 0]), len(cum) - 1)]
+    tri = mesh.triangles[face]
+    r1, r2 = np.sqrt(u[:, 1]), u[:, 2]
+    points = (
+        (1.0 - r1)[:, None] * tri[:, 0]
+        + (r1 * (1.0 - r2))[:, None] * tri[:, 1]
+        + (r1 * r2)[:, None] * tri[:, 2]
+    )
     if shape == "sphere":
         normals = points / np.linalg.norm(points, axis=1, keepdims=True)
     else:
-        normals = mesh.face_normals[faces]
+        normals = mesh.face_normals[face]
     return np.asarray(points, dtype=float), np.asarray(normals, dtype=float)
 
 
@@ -86,7 +78,7 @@ class PatchSampler:
         Points per named part.
     """
 
-    def __init__(self, camera: CameraModel = CameraModel(), n_points: int = 96) -> None:
+    def __init__(self, camera: CameraModel = CameraModel(), n_points: int = 32) -> None:
         if camera.white_balance == "grey-world":
             raise ColourGymError(
                 "the patch sampler sees no whole frame, so it cannot white-balance by grey "
@@ -118,151 +110,344 @@ class PatchSampler:
     ) -> list[PatchObservation]:
         pipe = self.pipeline
         n = self.n_points
-        ones = np.ones_like(pipe.preset)
-        # One row per named part: its surface, and the index of its scene and object.
-        shapes, refl, rows, emitters, params = [], [], [], [], []
-        per_scene = []
-        for si, scene in enumerate(scenes):
-            sun = next(light for light in scene.lights if light.kind == "sun")
-            sky = next(light for light in scene.lights if light.kind == "sky")
-            per_scene.append((sun, sky))
+        sens = pipe.sensitivities / pipe._norm
+        # One row per named part: its shape, surface, pose and the index of its object.
+        shape_of, refl, params, emitters, obj_of = [], [], [], [], []
+        # One row per scene: its camera, fog and lights.
+        views, sun_spd, sky_spd, sky_radiance, n_objects = [], [], [], [], []
+        first = 0
+        for scene in scenes:
+            sun = sky = None
+            for light in scene.lights:
+                if light.kind == "sun" and sun is None:
+                    sun = light
+                elif light.kind == "sky" and sky is None:
+                    sky = light
+            if sun is None or sky is None:
+                raise ColourGymError("the patch sampler needs a scene lit by a sun and a sky")
+            cam = scene.camera
+            views.append((*cam.position, *cam.target, cam.yfov, cam.width, cam.height,
+                          scene.fog_density, *sun.direction))  # fmt: skip
+            sun_spd.append(sun.irradiance * sun.spd)
+            sky_spd.append(sky.irradiance * sky.spd)
+            sky_radiance.append(scene.sky_radiance)
             for k, obj in enumerate(scene.objects):
+                yaw, pos = obj.yaw, obj.position
                 for part in obj.parts:
-                    if not part.named:
-                        continue
-                    if part.emission is not None:
-                        emitters.append((len(rows), part.emission))
-                    shapes.append(part.shape)
-                    refl.append(part.surface.reflectance)
-                    rows.append((si, k))
-                    params.append((*part.size, *part.offset, *part.rotation, obj.yaw,
-                                   *obj.position))  # fmt: skip
-        n_objects = [len(scene.objects) for scene in scenes]
-        if not rows:
+                    if part.named:
+                        if part.emission is not None:
+                            emitters.append((len(obj_of), part.emission))
+                        shape_of.append(_SHAPE_INDEX[part.shape])
+                        refl.append(part.surface.reflectance)
+                        params.append((*part.size, *part.offset, *part.rotation, yaw, *pos))
+                        obj_of.append(first + k)
+            n_objects.append(len(scene.objects))
+            first += len(scene.objects)
+        if not obj_of:
             return [
                 _statistics(np.full((m, 0, 3), np.nan), np.zeros((m, 0)), np.zeros(m))
                 for m in n_objects
             ]
-        scene_of = np.array([r[0] for r in rows])
-        unit = {shape: unit_samples(shape, n) for shape in set(shapes)}
-        P = np.stack([unit[shape][0] for shape in shapes])  # (parts, n, 3)
-        Nl = np.stack([unit[shape][1] for shape in shapes])
-        M, t = _poses(np.array(params, dtype=float))
-        W = P @ M.transpose(0, 2, 1) + t[:, None, :]
-        Nw = Nl @ np.linalg.inv(M)  # normals transform by the inverse transpose
-        n_len = np.sqrt((Nw * Nw).sum(axis=-1))
-        area = np.abs(np.linalg.det(M))[:, None] * n_len
-        Nw /= n_len[..., None]
+        g = np.array(obj_of)
+        scene_index = np.repeat(np.arange(len(scenes)), n_objects)
+        scene_of = scene_index[g]
+        shape_of = np.array(shape_of)
+        P_all, N_all, area_all = _unit_tables(n)
+        # Per-scene camera and light terms, vectorised over the chunk's scenes.
+        views = np.array(views)
+        cam_pos, yfov, width, height, fog = (views[:, 0:3], views[:, 6], views[:, 7],
+                                             views[:, 8], views[:, 9])  # fmt: skip
+        cam_rots = _camera_rotations(cam_pos, views[:, 3:6])
+        aspect = width / height
+        sun_dir = views[:, 10:13]
+        sun_spd, sky_spd = np.array(sun_spd), np.array(sky_spd)
+        if self.pipeline.model.exposure_mode == "auto":
+            exposure = pipe.model.exposure / ((sun_spd + sky_spd) @ sens[:, 1])
+        else:
+            exposure = np.full(len(scenes), pipe.exposure_scale(sun, sky))
+        if pipe.model.white_balance == "scene":
+            white = np.array([sc.illuminant() for sc in scenes]) @ sens
+            gains = white[:, 1:2] / white
+        else:
+            gains = np.broadcast_to(pipe.white_balance, (len(scenes), 3))
+        # Everything after the light's arrival is linear up to the clip: fold white balance,
+        # colour correction and exposure into one 3x3 map per scene.
+        to_linear = (gains * exposure[:, None])[:, :, None] * pipe.correction.T[None]
 
-        # Per-scene camera and light terms, spread to each part's row.
-        cams = [_camera_pose(sc.camera.position, sc.camera.target) for sc in scenes]
-        cam_pos = np.stack([c[:3, 3] for c in cams])[scene_of]
-        cam_rot = np.stack([c[:3, :3] for c in cams])[scene_of]
-        tan = np.array([np.tan(sc.camera.yfov / 2) for sc in scenes])[scene_of]
-        aspect = np.array([sc.camera.width / sc.camera.height for sc in scenes])[scene_of]
-        sun_dir = np.array([sun.direction for sun, _ in per_scene])[scene_of]
-        sun_spd = np.stack([sun.irradiance * sun.spd for sun, _ in per_scene])[scene_of]
-        sky_spd = np.stack([sky.irradiance * sky.spd for _, sky in per_scene])[scene_of]
-        exposure = np.array([pipe.exposure_scale(sun, sky) for sun, sky in per_scene])[scene_of]
-        gains = np.stack([pipe.gains(illuminant=sc.illuminant()) for sc in scenes])[scene_of]
-        fog = np.array([sc.fog_density for sc in scenes])[scene_of]
-        airlight = np.stack([pipe.raw(ones, sc.sky_radiance) for sc in scenes])[scene_of]
+        # Work in each part's own frame: with its map R @ diag(size) + t, a point p's offset to
+        # the camera is R @ (size * (c - p)), c the camera in the frame divided by size, and
+        # a unit normal n turns into R @ (n / size), up to length; R keeps lengths and angles.
+        params = np.array(params, dtype=float)
+        R, t = _poses(params)
+        size = params[:, 0:3]
+        cam = ((cam_pos[scene_of] - t)[:, None, :] @ R)[:, 0] / size
+        d = (cam[:, None, :] - P_all[shape_of]) * size[:, None, :]
+        Ns = N_all[shape_of] / size[:, None, :]
+        n_len = np.sqrt(np.einsum("pni,pni->pn", Ns, Ns))
+        area = np.abs(size.prod(axis=1))[:, None] * n_len
+        # Cosines of each normal with the sun's direction and with the vertical.
+        towards = np.stack([(sun_dir[scene_of][:, None, :] @ R)[:, 0], R[:, 2, :]], axis=2)
+        cosines = (Ns @ towards) / n_len[..., None]
 
         # Visibility: facing the camera and inside its view.
-        view = cam_pos[:, None, :] - W
-        dist = np.sqrt((view * view).sum(axis=-1))
-        cos_view = (Nw * view).sum(axis=-1) / dist
-        local = -view @ cam_rot
-        depth = -local[..., 2]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            inside = (
-                (depth > 0.05)
-                & (np.abs(local[..., 0] / depth) <= (tan * aspect)[:, None])
-                & (np.abs(local[..., 1] / depth) <= tan[:, None])
-            )
+        dist = np.sqrt(np.einsum("pni,pni->pn", d, d))
+        cos_view = np.einsum("pni,pni->pn", Ns, d) / (n_len * dist)
+        local = d @ (R.transpose(0, 2, 1) @ cam_rots[scene_of])  # minus the camera-frame point
+        depth = local[..., 2]
+        tan = np.tan(yfov / 2)[scene_of][:, None] * depth
+        inside = (
+            (depth > 0.05)
+            & (np.abs(local[..., 1]) <= tan)
+            & (np.abs(local[..., 0]) <= tan * aspect[scene_of][:, None])
+        )
         w = np.where((cos_view > 0) & inside, area * cos_view / dist**2, 0.0)
         # Pixels a point stands for: its share of the unit area, as solid angle, over a pixel's.
-        focal = np.array([sc.camera.height / 2 / np.tan(sc.camera.yfov / 2) for sc in scenes])
-        point_area = np.array([unit_area(shape) / n for shape in shapes])
-        px = w * (point_area * focal[scene_of] ** 2)[:, None]
+        focal = height / 2 / np.tan(yfov / 2)
+        pixels = np.bincount(
+            g, w.sum(axis=1) * area_all[shape_of] * focal[scene_of] ** 2, minlength=first
+        )
 
         # Colour: the renderer's shading terms and spectral responses.
-        refl = np.stack(refl)
-        sun_resp = pipe.raw(refl * sun_spd, ones)
-        sky_resp = pipe.raw(refl * sky_spd, ones)
-        sun_cos = np.clip(-(Nw @ sun_dir[:, :, None])[..., 0], 0.0, None)
-        sky_term = 0.5 + 0.5 * np.clip(Nw[..., 2], 0.0, None)
-        raw = sun_cos[..., None] * sun_resp[:, None] + sky_term[..., None] * sky_resp[:, None]
-        for i, emission in emitters:
-            raw[i] += pipe.raw(ones, emission)
-        trans = np.exp(-fog[:, None] * dist)[..., None]
-        raw = raw * trans + (1.0 - trans) * airlight[:, None, :]
-        raw *= exposure[:, None, None]
-        if rng is not None:
+        refl = np.array(refl)
+        sun_cos = np.clip(-cosines[..., 0], 0.0, None)
+        sky_term = 0.5 + 0.5 * np.clip(cosines[..., 1], 0.0, None)
+        trans = np.exp(-fog[scene_of][:, None] * dist)
+        # Each point's signal is a weighted sum of three per-part colours, the surface's
+        # response to the sun and to the sky and the fog's airlight, weighted by the shading
+        # terms and the fog's transmission: one small matrix product per part.
+        weights = np.empty((*trans.shape, 3))
+        np.multiply(sun_cos, trans, out=weights[..., 0])
+        np.multiply(sky_term, trans, out=weights[..., 1])
+        np.subtract(1.0, trans, out=weights[..., 2])
+        basis = np.empty((len(g), 3, 3))
+        basis[:, 0] = (refl * sun_spd[scene_of]) @ sens
+        basis[:, 1] = (refl * sky_spd[scene_of]) @ sens
+        basis[:, 2] = (np.array(sky_radiance) @ sens)[scene_of]
+        if rng is None:
+            # Straight to linear sRGB: each part's basis mapped once.
+            to_part = to_linear[scene_of]
+            colour = weights @ (basis @ to_part)
+            for i, emission in emitters:  # emitted light passes the fog like reflected light
+                colour[i] += trans[i][:, None] * (emission @ sens @ to_part[i])
+        else:
+            # Noise is added to the raw signal, so go through it.
+            raw = weights @ (basis * exposure[scene_of][:, None, None])
+            for i, emission in emitters:
+                raw[i] += trans[i][:, None] * (emission @ sens) * exposure[scene_of[i]]
             raw = pipe.add_noise(raw, rng)
-        colour = pipe.to_srgb8(raw, gains[:, None, :]).astype(np.float64)
+            colour = raw @ (gains[:, :, None] * pipe.correction.T[None])[scene_of]
+        colour = pipe.encode8(colour, float)
+        return _observations(colour, w, g, pixels, np.cumsum([0, *n_objects]))
 
-        # Gather each object's parts (a cross has two), then statistics for all at once.
-        offsets = np.concatenate([[0], np.cumsum(n_objects)])
-        g = offsets[scene_of] + np.array([r[1] for r in rows])
+
+_SHAPES = ("box", "cone", "cylinder", "sphere", "triangle")
+_SHAPE_INDEX = {shape: i for i, shape in enumerate(_SHAPES)}
+
+
+@lru_cache(maxsize=16)
+def _unit_tables(n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Points, normals and each point's share of the area of every unit primitive."""
+    samples = [unit_samples(shape, n) for shape in _SHAPES]
+    points = np.stack([p for p, _ in samples])
+    normals = np.stack([q for _, q in samples])
+    return points, normals, np.array([unit_area(shape) / n for shape in _SHAPES])
+
+
+class _Points:
+    """Per-point colours and weights of a chunk of objects, with their statistics on demand.
+
+    The mean is what most callers need; the gathered samples, the median and the trimmed
+    mean are computed for the whole chunk at once, the first time any object asks.
+    """
+
+    def __init__(self, gather) -> None:
+        self._gather = gather
+
+    @cached_property
+    def arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``samples`` (objects, points, 3) with nan where unseen, ``weights``, ``share``."""
+        samples, weights = self._gather()
+        total = weights.sum(axis=1)
+        share = np.divide(
+            weights, total[:, None], out=np.zeros_like(weights), where=total[:, None] > 0
+        )
+        return samples, weights, share
+
+    @cached_property
+    def median(self) -> np.ndarray:
+        samples, _, share = self.arrays
+        filled = np.nan_to_num(samples)
+        if not filled.shape[1]:
+            return np.full((len(filled), 3), np.nan)
+        median = np.stack([_weighted_quantile(filled[..., c], share, 0.5) for c in range(3)], 1)
+        median[share.sum(axis=1) == 0] = np.nan
+        return median
+
+    @cached_property
+    def trimmed_mean(self) -> np.ndarray:
+        samples, _, share = self.arrays
+        filled = np.nan_to_num(samples)
+        mean = np.einsum("kn,kni->ki", share, filled)
+        seen = share.sum(axis=1) > 0
+        if filled.shape[1]:
+            # Drop the darkest and brightest 10 % of the weight, by luminance.
+            luma = filled @ np.array([0.2126, 0.7152, 0.0722])
+            order = np.argsort(luma, axis=1, kind="stable")
+            w_sorted = np.take_along_axis(share, order, axis=1)
+            cum = np.cumsum(w_sorted, axis=1)
+            # Each point keeps the part of its weight that lies within [0.1, 0.9] of the total.
+            kept = np.clip(np.minimum(cum, 0.9) - np.maximum(cum - w_sorted, 0.1), 0.0, None)
+            wk = np.zeros_like(share)
+            np.put_along_axis(wk, order, kept, axis=1)
+            norm = wk.sum(axis=1, keepdims=True)
+            mean = np.where(
+                norm > 0, np.einsum("kn,kni->ki", wk, filled) / np.maximum(norm, 1e-12), mean
+            )
+        mean[~seen] = np.nan
+        return mean
+
+
+class PatchObservation:
+    """Colour statistics of each object's visible named surface in one scene.
+
+    Attributes
+    ----------
+    mean
+        ``(n_objects, 3)`` encoded sRGB in 0-255, as a mean over pixels would give; ``nan``
+        for objects with no visible point.
+    median, trimmed_mean
+        As ``mean``; the trimmed mean drops the brightest and darkest 10 % of the weight
+        (highlights, shadow). Computed on first use.
+    samples
+        ``(n_objects, n_points, 3)`` the colour of every point (0-255; ``nan`` for points of
+        no part).
+    weights
+        ``(n_objects, n_points)`` each point's weight, its share of the object's pixels up
+        to a factor (0 if unseen).
+    visible
+        ``(n_objects,)`` whether any point of the object is seen.
+    pixels
+        ``(n_objects,)`` about how many pixels of the image the visible named surface covers
+        (its solid angle over a pixel's), to compare with a rendered mask's size.
+    """
+
+    __slots__ = ("mean", "visible", "pixels", "_points", "_span")
+
+    def __init__(self, mean, visible, pixels, points: _Points, span: slice) -> None:
+        self.mean = mean
+        self.visible = visible
+        self.pixels = pixels
+        self._points = points
+        self._span = span
+
+    @property
+    def samples(self) -> np.ndarray:
+        return self._points.arrays[0][self._span]
+
+    @property
+    def weights(self) -> np.ndarray:
+        return self._points.arrays[1][self._span]
+
+    @property
+    def median(self) -> np.ndarray:
+        return self._points.median[self._span]
+
+    @property
+    def trimmed_mean(self) -> np.ndarray:
+        return self._points.trimmed_mean[self._span]
+
+
+def _observations(colour, w, g, pixels, offsets) -> list[PatchObservation]:
+    """Each scene's observation from per-part point colours ``colour`` and weights ``w``.
+
+    ``g`` is each part's object (over the chunk), ``offsets`` the first object of each scene.
+    """
+    n_total = int(offsets[-1])
+    w_part = w.sum(axis=1)
+    c_part = np.einsum("pn,pni->pi", w, colour)
+    if np.array_equal(g, np.arange(n_total)):  # one named part per object, the usual case
+        w_sum, c_sum = w_part, c_part
+    else:
+        w_sum = np.bincount(g, w_part, minlength=n_total)
+        c_sum = np.stack([np.bincount(g, c_part[:, c], minlength=n_total) for c in range(3)], 1)
+    visible = w_sum > 0
+    with np.errstate(invalid="ignore", divide="ignore"):
+        mean = c_sum / w_sum[:, None]
+    mean[~visible] = np.nan
+
+    def gather():
         # Parts of one object are consecutive rows: each one's slot is its place in the run.
-        _, first = np.unique(g, return_index=True)
-        slot = np.arange(len(g)) - first[np.searchsorted(np.unique(g), g)]
+        n = colour.shape[1]
+        starts = np.flatnonzero(np.r_[True, g[1:] != g[:-1]])
+        slot = np.arange(len(g)) - np.repeat(starts, np.diff(np.r_[starts, len(g)]))
         width = (int(slot.max()) + 1) * n
-        samples = np.full((int(offsets[-1]), width, 3), np.nan)
-        weights = np.zeros((int(offsets[-1]), width))
+        samples = np.full((n_total, width, 3), np.nan)
+        weights = np.zeros((n_total, width))
         cols = slot[:, None] * n + np.arange(n)
         samples[g[:, None], cols] = colour
         weights[g[:, None], cols] = w
-        pixels = np.bincount(g, weights=px.sum(axis=1), minlength=int(offsets[-1]))
-        stats = _statistics(samples, weights, pixels)
-        return [
-            PatchObservation(*(getattr(stats, f)[a:b] for f in _FIELDS))
-            for a, b in zip(offsets[:-1], offsets[1:], strict=True)
-        ]
+        return samples, weights
+
+    points = _Points(gather)
+    return [
+        PatchObservation(mean[a:b], visible[a:b], pixels[a:b], points, slice(a, b))
+        for a, b in zip(offsets[:-1], offsets[1:], strict=True)
+    ]
 
 
-_FIELDS = ("mean", "median", "trimmed_mean", "samples", "weights", "visible", "pixels")
+def _statistics(
+    samples: np.ndarray, weights: np.ndarray, pixels: np.ndarray | None = None
+) -> PatchObservation:
+    """The observation of objects whose point colours and weights are given."""
+    total = weights.sum(axis=1)
+    visible = total > 0
+    share = np.divide(weights, total[:, None], out=np.zeros_like(weights), where=visible[:, None])
+    mean = np.einsum("kn,kni->ki", share, np.nan_to_num(samples))
+    mean[~visible] = np.nan
+    if pixels is None:
+        pixels = np.zeros(len(samples))
+    points = _Points(lambda: (samples, weights))
+    return PatchObservation(mean, visible, pixels, points, slice(None))
 
 
-@lru_cache(maxsize=64)
-def _camera_pose(position, target) -> np.ndarray:
-    """Camera-to-world pose; scenes of a scenario share their camera, so it is cached."""
-    return look_at(position, target)
+def _camera_rotations(position: np.ndarray, target: np.ndarray) -> np.ndarray:
+    """Camera-to-world rotations of many cameras (``render._geometry.look_at``, vectorised)."""
+    forward = target - position
+    forward /= np.linalg.norm(forward, axis=1, keepdims=True)
+    right = np.cross(forward, (0.0, 0.0, 1.0))
+    right /= np.linalg.norm(right, axis=1, keepdims=True)
+    true_up = np.cross(right, forward)
+    return np.stack([right, true_up, -forward], axis=2)
 
 
 def _poses(params: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """World linear maps and translations of parts, vectorised (``render._geometry`` rules).
+    """World rotations and translations of parts, vectorised (``render._geometry`` rules).
 
     ``params`` rows: size (3), offset (3), rotation about x, y, z (3), object yaw, object
-    position (3). The map is yaw @ Rz @ Ry @ Rx @ diag(size); the translation is
-    yaw @ offset + position.
+    position (3). A part's map is ``rotation @ diag(size)`` with rotation yaw @ Rz @ Ry @ Rx;
+    the translation is yaw @ offset + position.
     """
-    size, offset, rot, yaw, pos = (params[:, 0:3], params[:, 3:6], params[:, 6:9],
-                                   params[:, 9], params[:, 10:13])  # fmt: skip
-
-    def rz(a):
-        c, s = np.cos(a), np.sin(a)
-        z, o = np.zeros_like(a), np.ones_like(a)
-        return np.stack([np.stack([c, -s, z], -1), np.stack([s, c, z], -1),
-                         np.stack([z, z, o], -1)], -2)  # fmt: skip
-
-    def ry(a):
-        c, s = np.cos(a), np.sin(a)
-        z, o = np.zeros_like(a), np.ones_like(a)
-        return np.stack([np.stack([c, z, s], -1), np.stack([z, o, z], -1),
-                         np.stack([-s, z, c], -1)], -2)  # fmt: skip
-
-    def rx(a):
-        c, s = np.cos(a), np.sin(a)
-        z, o = np.zeros_like(a), np.ones_like(a)
-        return np.stack([np.stack([o, z, z], -1), np.stack([z, c, -s], -1),
-                         np.stack([z, s, c], -1)], -2)  # fmt: skip
-
-    base = rz(yaw)
-    linear = base @ rz(rot[:, 2]) @ ry(rot[:, 1]) @ rx(rot[:, 0]) * size[:, None, :]
-    translation = (base @ offset[:, :, None])[..., 0] + pos
-    return linear, translation
+    offset, rot, yaw, pos = params[:, 3:6], params[:, 6:9], params[:, 9], params[:, 10:13]
+    # yaw @ Rz(c) @ Ry(b) @ Rx(a) = Rz(yaw + c) @ Ry(b) @ Rx(a), written out.
+    sa, ca = np.sin(rot[:, 0]), np.cos(rot[:, 0])
+    sb, cb = np.sin(rot[:, 1]), np.cos(rot[:, 1])
+    sc, cc = np.sin(yaw + rot[:, 2]), np.cos(yaw + rot[:, 2])
+    rotation = np.empty((len(params), 3, 3))
+    rotation[:, 0, 0] = cc * cb
+    rotation[:, 0, 1] = cc * sb * sa - sc * ca
+    rotation[:, 0, 2] = cc * sb * ca + sc * sa
+    rotation[:, 1, 0] = sc * cb
+    rotation[:, 1, 1] = sc * sb * sa + cc * ca
+    rotation[:, 1, 2] = sc * sb * ca - cc * sa
+    rotation[:, 2, 0] = -sb
+    rotation[:, 2, 1] = cb * sa
+    rotation[:, 2, 2] = cb * ca
+    sy, cy = np.sin(yaw), np.cos(yaw)
+    translation = np.stack(
+        [cy * offset[:, 0] - sy * offset[:, 1], sy * offset[:, 0] + cy * offset[:, 1],
+         offset[:, 2]], axis=1,
+    ) + pos  # fmt: skip
+    return rotation, translation
 
 
 def _weighted_quantile(values: np.ndarray, share: np.ndarray, q: float) -> np.ndarray:
@@ -271,35 +456,3 @@ def _weighted_quantile(values: np.ndarray, share: np.ndarray, q: float) -> np.nd
     cum = np.cumsum(np.take_along_axis(share, order, axis=1), axis=1)
     pos = np.minimum((cum < q).sum(axis=1), values.shape[1] - 1)
     return np.take_along_axis(values, np.take_along_axis(order, pos[:, None], axis=1), axis=1)[:, 0]
-
-
-def _statistics(
-    samples: np.ndarray, weights: np.ndarray, pixels: np.ndarray | None = None
-) -> PatchObservation:
-    total = weights.sum(axis=1)
-    visible = total > 0
-    share = np.divide(weights, total[:, None], out=np.zeros_like(weights), where=visible[:, None])
-    filled = np.nan_to_num(samples)
-    mean = np.einsum("kn,kni->ki", share, filled)
-    if filled.shape[1]:
-        median = np.stack([_weighted_quantile(filled[..., c], share, 0.5) for c in range(3)], 1)
-        # Trimmed mean: drop the darkest and brightest 10 % of the weight, by luminance.
-        luma = filled @ np.array([0.2126, 0.7152, 0.0722])
-        order = np.argsort(luma, axis=1, kind="stable")
-        w_sorted = np.take_along_axis(share, order, axis=1)
-        cum = np.cumsum(w_sorted, axis=1)
-        # Each point keeps the part of its weight that lies within [0.1, 0.9] of the total.
-        kept = np.clip(np.minimum(cum, 0.9) - np.maximum(cum - w_sorted, 0.1), 0.0, None)
-        wk = np.zeros_like(share)
-        np.put_along_axis(wk, order, kept, axis=1)
-        norm = wk.sum(axis=1, keepdims=True)
-        trimmed = np.where(
-            norm > 0, np.einsum("kn,kni->ki", wk, filled) / np.maximum(norm, 1e-12), mean
-        )
-    else:
-        median = trimmed = mean.copy()
-    for a in (mean, median, trimmed):
-        a[~visible] = np.nan
-    if pixels is None:
-        pixels = np.zeros(len(samples))
-    return PatchObservation(mean, median, trimmed, samples, weights, visible, pixels)

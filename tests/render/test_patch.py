@@ -113,3 +113,47 @@ def test_pixel_estimate_is_close_to_the_mask_size(renderer, sampler, name):
             if frame.visible_pixels()[0] > 20:
                 ratios.append(sampler.observe(alone).pixels[0] / frame.visible_pixels()[0])
     assert 0.75 < np.median(ratios) < 1.25, ratios
+
+
+def test_camera_rotations_match_look_at():
+    from colourgym.render._geometry import look_at
+    from colourgym.render._patch import _camera_rotations
+
+    rng = np.random.default_rng(3)
+    pos, target = rng.normal(size=(6, 3)), rng.normal(size=(6, 3)) + (0.0, 5.0, 0.0)
+    want = np.stack([look_at(p, t)[:3, :3] for p, t in zip(pos, target, strict=True)])
+    np.testing.assert_allclose(_camera_rotations(pos, target), want, atol=1e-12)
+
+
+@pytest.mark.parametrize("shape", ["box", "cone", "cylinder", "sphere", "triangle"])
+def test_unit_samples_cover_the_surface_by_area(shape):
+    from colourgym.render._geometry import unit_mesh
+    from colourgym.render._patch import unit_samples
+
+    mesh = unit_mesh(shape)
+    points, normals = unit_samples(shape, 32)
+    assert points.shape == normals.shape == (32, 3)
+    np.testing.assert_allclose(np.linalg.norm(normals, axis=1), 1.0)
+    # Every point lies on a face: in its plane and within its triangle.
+    tri = mesh.triangles  # (faces, 3, 3)
+    a, b, c = tri[:, 0], tri[:, 1], tri[:, 2]
+    v0, v1 = b - a, c - a
+    rel = points[:, None, :] - a[None]
+    plane = np.abs((rel * mesh.face_normals[None]).sum(-1))
+    d00, d01, d11 = (v0 * v0).sum(-1), (v0 * v1).sum(-1), (v1 * v1).sum(-1)
+    d20, d21 = (rel * v0).sum(-1), (rel * v1).sum(-1)
+    den = d00 * d11 - d01 * d01
+    v, w = (d11 * d20 - d01 * d21) / den, (d00 * d21 - d01 * d20) / den
+    on = (plane < 1e-9) & (v >= -1e-9) & (w >= -1e-9) & (v + w <= 1 + 1e-9)
+    assert on.any(axis=1).all()
+    # Points facing up, down and sideways in proportion to those faces' areas (within 2 of
+    # the 32 points), and spread all around the axis: no quadrant is left empty.
+    up = mesh.face_normals[:, 2]
+    for sel_faces, sel_points in ((up > 0.5, normals[:, 2] > 0.5),
+                                  (up < -0.5, normals[:, 2] < -0.5)):  # fmt: skip
+        share = mesh.area_faces[sel_faces].sum() / mesh.area
+        assert abs(sel_points.sum() - 32 * share) <= 2, (shape, share, sel_points.sum())
+    side = np.abs(normals[:, 2]) < 0.5
+    if side.sum() >= 8:
+        angle = np.arctan2(points[side, 1], points[side, 0])
+        assert len(np.unique(np.floor((angle + np.pi) / (np.pi / 2)))) == 4
