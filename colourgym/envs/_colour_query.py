@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections import deque
 from typing import Any
 
 import gymnasium as gym
@@ -10,6 +11,7 @@ from gymnasium import spaces
 
 from colourgym.envs._objects import OBS_MODES, ObjectSource
 from colourgym.names._vocabulary import make_vocabulary
+from colourgym.oracle._person import SimulatedPerson
 from colourgym.oracle._registry import make_oracle
 from colourgym.scene._scenarios import make_scenario
 from colourgym.utils._errors import ColourGymError
@@ -24,13 +26,16 @@ class InvalidAction(ColourGymError, AssertionError):
     """
 
 
-def check_action(space: spaces.Discrete, action, what: str) -> int:
-    """Return ``action`` as an int if ``space`` contains it, else raise :class:`InvalidAction`."""
+def check_action(space: spaces.Discrete, action, what) -> int:
+    """Return ``action`` as an int if ``space`` contains it, else raise :class:`InvalidAction`.
+
+    ``what`` says what is valid: a string, or a function that makes it (only on error).
+    """
     ok = isinstance(action, int | np.integer) or (
         isinstance(action, np.ndarray) and action.shape == () and action.dtype.kind in "iu"
     )
     if not ok or isinstance(action, bool) or not space.contains(int(action)):
-        raise InvalidAction(f"invalid action {action!r}: {what}")
+        raise InvalidAction(f"invalid action {action!r}: {what() if callable(what) else what}")
     return int(action)
 
 
@@ -155,21 +160,42 @@ class ColourQueryEnv(gym.Env):
         )
         self.action_space = spaces.Discrete(len(self.names) + 1)
         self._source = ObjectSource(self.scenario, obs_mode, min_pixels=min_pixels)
-        self._queue: list = []
+        # Scenes observed per refill of the queue: in features mode many at once is faster,
+        # 4, 8 and then 16 after each reset (an episode often ends before it needs them all).
+        self._max_batch = 16 if obs_mode == "features" else 1
+        self._batch = 1
+        self._queue: deque = deque()
         self._current = None
 
     def _next_object(self) -> None:
         while not self._queue:
-            view = self._source.view(self._streams)
-            if len(view.visible):
-                # What the person calls each shown object, once per scene.
-                objects = [view.scene.objects[int(i)] for i in view.visible]
-                names = self.person.true_names(view.scene, objects)
-                self._queue = [(view, j, names[j]) for j in range(len(view.visible))]
-        self._current = self._queue.pop(0)
+            shown = [
+                (view, [view.scene.objects[int(i)] for i in view.visible])
+                for view in self._source.views(self._streams, self._batch)
+                if len(view.visible)
+            ]
+            self._batch = min(2 * self._batch, self._max_batch)
+            if not shown:
+                continue
+            # What the person sees and calls each shown object, once per scene.
+            if isinstance(self.person, SimulatedPerson):
+                labs = self.person.percepts([(view.scene, objects) for view, objects in shown])
+                names = self.person.names_of(np.concatenate(labs))
+            else:
+                labs = [[None] * len(objects) for _, objects in shown]
+                names = [
+                    n for view, objs in shown for n in self.person.true_names(view.scene, objs)
+                ]
+            flat = iter(names)
+            self._queue.extend(
+                (view, j, next(flat), lab[j])
+                for (view, objects), lab in zip(shown, labs, strict=True)
+                for j in range(len(objects))
+            )
+        self._current = self._queue.popleft()
 
     def _obs(self, answer: int) -> dict[str, np.ndarray]:
-        view, j, _ = self._current
+        view, j, *_ = self._current
         obs: dict[str, Any] = {}
         if view.frame is not None and self.obs_mode != "features":
             obs["image"] = view.frame.image.copy()
@@ -179,7 +205,7 @@ class ColourQueryEnv(gym.Env):
         return obs
 
     def _object(self):
-        view, j, _ = self._current
+        view, j, *_ = self._current
         return view.scene, [view.scene.objects[int(view.visible[j])]]
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
@@ -193,7 +219,8 @@ class ColourQueryEnv(gym.Env):
             )
         self._budget = budget
         self._streams = spawn_streams(int(self.np_random.integers(2**63 - 1)))
-        self._queue = []
+        self._queue = deque()
+        self._batch = min(4, self._max_batch)
         self._steps = 0
         self._answers = 0
         self._next_object()
@@ -206,9 +233,11 @@ class ColourQueryEnv(gym.Env):
         action = check_action(
             self.action_space,
             action,
-            f"use an int 0-{self.ask_action - 1} to say a name "
-            f"({', '.join(f'{i}={n}' for i, n in enumerate(self.names))}) or "
-            f"{self.ask_action} to ask the person",
+            lambda: (
+                f"use an int 0-{self.ask_action - 1} to say a name "
+                f"({', '.join(f'{i}={n}' for i, n in enumerate(self.names))}) or "
+                f"{self.ask_action} to ask the person"
+            ),
         )
         scene, obj = self._object()
         info: dict[str, Any] = {"asked": action == self.ask_action}
@@ -216,7 +245,11 @@ class ColourQueryEnv(gym.Env):
         if action == self.ask_action:
             if self._budget is not None and self._answers >= self._budget:
                 raise InvalidAction(f"the question budget of {self._budget} is spent")
-            answer = self.person.answer(scene, obj, self._streams.oracle)[0]
+            lab = self._current[3]
+            if lab is None:
+                answer = self.person.answer(scene, obj, self._streams.oracle)[0]
+            else:  # the percept is known from naming the scene
+                answer = self.person.answer_percepts(lab, self._streams.oracle)[0]
             self._answers += 1
             reward = -self.query_cost
             answer_index = self.vocabulary.index(answer)

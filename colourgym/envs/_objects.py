@@ -101,6 +101,23 @@ class ObjectSource:
         )  # fmt: skip
         return SceneView(scene, visible, features, frame)
 
+    def views(self, streams: SeedStreams, n: int) -> list[SceneView]:
+        """The next ``n`` :meth:`view` s: the same scenes, in the same order.
+
+        In ``features`` mode the ``n`` scenes are observed at once (render noise drawn for all
+        of them together), which is much faster per scene than one at a time.
+        """
+        if self._sampler is None or n == 1:
+            return [self.view(streams) for _ in range(n)]
+        scenes = [self.scenario.sample(streams.scene) for _ in range(n)]
+        self.frames += n
+        out = []
+        for scene, obs in zip(scenes, self._sampler.observe_many(scenes, streams.render),
+                              strict=True):  # fmt: skip
+            visible = np.flatnonzero(obs.visible & (obs.pixels >= self.min_pixels))
+            out.append(SceneView(scene, visible, obs.mean[visible], None))
+        return out
+
     def close(self) -> None:
         """Release the renderer's GL context, if one was opened."""
         if self._renderer is not None:

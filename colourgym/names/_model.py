@@ -43,15 +43,19 @@ def soft_naming(
         Shape ``(n, n_terms)``, rows summing to 1.
     """
     lab = np.atleast_2d(lab)
-    d2 = ((lab[:, None, :] - sample_lab[None, :, :]) ** 2).sum(-1)
+    # Squared distances channel by channel: the sum over the last axis of (lab - sample)^2,
+    # without the (n, samples, 3) temporary.
+    d2 = (lab[:, 0:1] - sample_lab[None, :, 0]) ** 2
+    d2 += (lab[:, 1:2] - sample_lab[None, :, 1]) ** 2
+    d2 += (lab[:, 2:3] - sample_lab[None, :, 2]) ** 2
     k = min(k, len(sample_lab))
     nearest = np.argpartition(d2, k - 1, axis=1)[:, :k]
     rows = np.arange(len(lab))[:, None]
     # Weights relative to the nearest neighbour keep far-away colours from underflowing.
     dn = d2[rows, nearest]
     w = np.exp(-(dn - dn.min(axis=1, keepdims=True)) / (2.0 * kernel**2))
-    proba = np.zeros((len(lab), n_terms))
-    np.add.at(proba, (np.repeat(rows, k, axis=1), sample_labels[nearest]), w)
+    cells = (rows * n_terms + sample_labels[nearest]).ravel()
+    proba = np.bincount(cells, w.ravel(), minlength=len(lab) * n_terms).reshape(-1, n_terms)
     return proba / proba.sum(axis=1, keepdims=True)
 
 

@@ -63,6 +63,34 @@ def adapt(
     return np.asarray(xyz) @ matrix.T
 
 
+def adapted_xyz(
+    reflectance: np.ndarray,
+    spd: np.ndarray,
+    *,
+    degree: float = 1.0,
+    transform: str = "CAT02",
+) -> np.ndarray:
+    """CIE XYZ of surfaces under ``spd``, adapted from the light's white to D65's white."""
+    xyz = surface_xyz(reflectance, spd)
+    white = surface_xyz(np.ones_like(spd), spd)
+    return adapt(xyz, white, _d65_white()[0], degree=degree, transform=transform)
+
+
+@lru_cache(maxsize=1)
+def _d65_white() -> tuple[np.ndarray, np.ndarray]:
+    """XYZ of a perfect white under D65 (Y = 1), and its chromaticity."""
+    colour = require("colour", "colour-science")
+    d65 = illuminant_d65()
+    white = surface_xyz(np.ones_like(d65), d65)
+    return white, np.asarray(colour.XYZ_to_xy(white))
+
+
+def lab_of_adapted(xyz: np.ndarray) -> np.ndarray:
+    """CIELAB of colours adapted to D65 (:func:`adapted_xyz`), D65 white."""
+    colour = require("colour", "colour-science")
+    return colour.XYZ_to_Lab(xyz, _d65_white()[1])
+
+
 def adapted_lab(
     reflectance: np.ndarray,
     spd: np.ndarray,
@@ -75,10 +103,4 @@ def adapted_lab(
     The surface's XYZ under ``spd`` is adapted from the light's white to D65's white; with full
     adaptation a surface looks nearly as it would in daylight: colour constancy.
     """
-    colour = require("colour", "colour-science")
-    xyz = surface_xyz(reflectance, spd)
-    white = surface_xyz(np.ones_like(spd), spd)
-    d65 = illuminant_d65()
-    white_d65 = surface_xyz(np.ones_like(d65), d65)
-    adapted = adapt(xyz, white, white_d65, degree=degree, transform=transform)
-    return colour.XYZ_to_Lab(adapted, colour.XYZ_to_xy(white_d65))
+    return lab_of_adapted(adapted_xyz(reflectance, spd, degree=degree, transform=transform))

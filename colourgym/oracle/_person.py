@@ -10,7 +10,12 @@ import numpy as np
 from colourgym.names._model import soft_naming
 from colourgym.names._vocabulary import BASIC_TERMS, Vocabulary
 from colourgym.names._xkcd import xkcd_naming_data
-from colourgym.optics._human import ADAPTATION_TRANSFORMS, adapted_lab
+from colourgym.optics._human import (
+    ADAPTATION_TRANSFORMS,
+    adapted_lab,
+    adapted_xyz,
+    lab_of_adapted,
+)
 from colourgym.oracle._answer import Answer, Oracle, resolve_object
 from colourgym.oracle._perception import (
     ViewingConditions,
@@ -238,6 +243,26 @@ class SimulatedPerson(Oracle):
         refl = np.stack([effective_reflectance(o.named_part, light) for o in objects])
         return self.perceive(refl, light)
 
+    def percepts(self, views: list[tuple[Scene, list[SceneObject]]]) -> list[np.ndarray]:
+        """:meth:`percept` of the objects of many scenes, one ``(n, 3)`` array per scene.
+
+        The same numbers as one :meth:`percept` per scene; for a person with normal colour
+        vision, CIELAB of all scenes is computed in one call.
+        """
+        if type(self).percept is not SimulatedPerson.percept or self.persona.deficiency:
+            return [self.percept(scene, objects) for scene, objects in views]
+        xyz = []
+        for scene, objects in views:
+            light = scene.illuminant()
+            refl = np.stack([effective_reflectance(o.named_part, light) for o in objects])
+            xyz.append(
+                adapted_xyz(refl, light, degree=self.degree(light), transform=self.transform)
+            )
+        if not xyz:
+            return []
+        lab = lab_of_adapted(np.concatenate(xyz))
+        return np.split(lab, np.cumsum([len(x) for x in xyz])[:-1])
+
     # -- naming -----------------------------------------------------------------------------
 
     def name_probabilities(self, lab: np.ndarray) -> np.ndarray:
@@ -331,19 +356,24 @@ class SimulatedPerson(Oracle):
         A forced choice: an abstention is replaced by the person's best guess.
         """
         objects = list(scene.objects) if objects is None else objects
+        return self.answer_percepts(self.percept(scene, objects), rng)
+
+    def answer_percepts(self, lab: np.ndarray, rng: np.random.Generator) -> list[str]:
+        """:meth:`answer` for objects whose percepts (:meth:`percept`) are known already."""
+        lab = np.atleast_2d(lab)
         if self.persona.plain and self.persona.fatigue == 0:
-            self._next_question(len(objects))
-            names = self.true_names(scene, objects)
+            self._next_question(len(lab))
+            names = self.names_of(lab)
             slips = rng.random(len(names)) < self.lapse
             random_terms = rng.integers(len(self.vocabulary), size=len(names))
             return [
                 self.vocabulary.terms[r] if s else n
                 for n, s, r in zip(names, slips, random_terms, strict=True)
             ]
-        first = self._next_question(len(objects))
+        first = self._next_question(len(lab))
         out = []
-        for i, lab in enumerate(self.percept(scene, objects)):
-            text, _, best = self._respond(lab, rng, first + i)
+        for i, one in enumerate(lab):
+            text, _, best = self._respond(one, rng, first + i)
             term = self.vocabulary.read(text).term
             out.append(term if term is not None else self.vocabulary.terms[best])
         return out

@@ -83,8 +83,18 @@ def check_regime(name: str, valid: tuple[str, ...] | None = None) -> str:
     return name
 
 
+#: Colour temperatures are drawn in steps of this many mired (micro reciprocal degrees): a
+#: fifth of the smallest difference people notice (about 5.5 mired), at every temperature.
+#: The D series is then one of about a thousand spectra, each computed once.
+MIRED_STEP = 1.0
+
+
 def _mired_uniform(rng: np.random.Generator, lo: float, hi: float) -> float:
-    return 1e6 / rng.uniform(1e6 / hi, 1e6 / lo) if hi > lo else float(lo)
+    """A colour temperature uniform in mired between ``lo`` and ``hi`` kelvin, on the steps."""
+    if hi <= lo:
+        return float(lo)
+    mired = round(rng.uniform(1e6 / hi, 1e6 / lo) / MIRED_STEP) * MIRED_STEP
+    return min(max(1e6 / mired, float(lo)), float(hi))
 
 
 def sample_outdoor_light(

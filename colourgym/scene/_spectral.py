@@ -79,7 +79,7 @@ def reflectance_from_srgb(srgb: np.ndarray) -> np.ndarray:
         raise ColourGymError(f"sRGB values need a last axis of 3, got shape {srgb.shape}")
     if np.any(~np.isfinite(srgb)) or np.any(srgb < 0) or np.any(srgb > 1):
         raise ColourGymError("sRGB values must be finite and within [0, 1]")
-    linear = colour.cctf_decoding(srgb, function="sRGB")
+    linear = colour.models.eotf_sRGB(srgb)
     return np.clip(linear @ _mallett2019_basis().T, 0.0, 1.0)
 
 
@@ -87,7 +87,7 @@ def daylight_spd(cct: float) -> np.ndarray:
     """Relative spectral power of daylight at a correlated colour temperature.
 
     CIE D series from :data:`D_SERIES_MIN_CCT` up (via ``CCT_to_xy_CIE_D``), a blackbody below.
-    Normalised to 1 at 560 nm.
+    Normalised to 1 at 560 nm. The array is shared between calls (cached) and read-only.
 
     Parameters
     ----------
@@ -96,6 +96,13 @@ def daylight_spd(cct: float) -> np.ndarray:
     """
     if not (1000.0 <= float(cct) <= 25000.0):
         raise ColourGymError(f"colour temperature must be within 1000-25000 K, got {cct}")
+    return _daylight_spd(float(cct))
+
+
+@lru_cache(maxsize=4096)
+def _daylight_spd(cct: float) -> np.ndarray:
+    # Scenes draw their temperatures on mired steps (scene._lighting), so a few thousand
+    # spectra cover them all; the arrays are shared, hence read-only.
     colour = _colour()
     if cct >= D_SERIES_MIN_CCT:
         xy = colour.temperature.CCT_to_xy_CIE_D(float(cct))
@@ -105,7 +112,9 @@ def daylight_spd(cct: float) -> np.ndarray:
         values = np.interp(WAVELENGTHS, sd.wavelengths, sd.values)
     else:
         values = _on_grid(colour.sd_blackbody(float(cct)))
-    return values / values[np.searchsorted(WAVELENGTHS, 560.0)]
+    values = values / values[np.searchsorted(WAVELENGTHS, 560.0)]
+    values.setflags(write=False)
+    return values
 
 
 @lru_cache(maxsize=4)

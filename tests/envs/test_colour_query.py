@@ -265,3 +265,25 @@ def test_learner_policy_refuses_bad_settings():
         LearnerPolicy(make_learner("spheres"), ["red"], confidence=2.0)
     with pytest.raises(ColourGymError, match="warmup"):
         LearnerPolicy(make_learner("spheres"), ["red"], warmup=0)
+
+
+def test_views_in_a_batch_are_the_scenes_of_one_at_a_time():
+    from colourgym.envs._objects import ObjectSource
+    from colourgym.scene import make_scenario
+    from colourgym.utils._seeding import spawn_streams
+
+    source = ObjectSource(make_scenario("totems"), "features")
+    one = [source.view(spawn_streams(5)) for _ in range(1)]
+    streams = spawn_streams(5)
+    singles = [source.view(streams) for _ in range(6)]
+    streams = spawn_streams(5)
+    batch = source.views(streams, 6)
+    assert one[0].scene.conditions == singles[0].scene.conditions
+    for a, b in zip(singles, batch, strict=True):
+        assert a.scene.conditions == b.scene.conditions
+        np.testing.assert_array_equal(a.visible, b.visible)
+        # Only the sensor noise is drawn in another order: the colours agree within it.
+        np.testing.assert_allclose(a.features, b.features, atol=6)
+    again = source.views(spawn_streams(5), 6)
+    for a, b in zip(batch, again, strict=True):
+        np.testing.assert_array_equal(a.features, b.features)

@@ -98,3 +98,28 @@ def test_the_light_buoy_is_named_by_its_light_in_every_regime():
             scene = scenario.sample(np.random.default_rng(s))
             state = scene.conditions["state"]
             assert person.true_names(scene) == ["grey" if state == "off" else state]
+
+
+@pytest.mark.parametrize("oracle", ["person", "deutan", "population", "noiseless"])
+def test_percepts_of_many_scenes_equal_one_scene_at_a_time(oracle):
+    from colourgym.scene import make_scenario
+
+    person = make_oracle(oracle)
+    views = []
+    for name, seed in (("totems", 0), ("buoys", 1), ("light-buoy", 2), ("webcam", 3)):
+        scene = make_scenario(name).sample(np.random.default_rng(seed))
+        views.append((scene, list(scene.objects)))
+    together = person.percepts(views)
+    for (scene, objects), lab in zip(views, together, strict=True):
+        np.testing.assert_allclose(lab, person.percept(scene, objects), rtol=0, atol=1e-12)
+
+
+@pytest.mark.parametrize("kwargs", [{}, {"noise": 3.0, "fatigue": 0.5, "modifier_rate": 0.3}])
+def test_answers_from_known_percepts_equal_answers_about_the_scene(kwargs):
+    scene = sample_totems(np.random.default_rng(4))
+    objects = list(scene.objects)
+    a, b = SimulatedPerson(**kwargs), SimulatedPerson(**kwargs)
+    for _ in range(3):  # the question count (fatigue) advances alike
+        want = a.answer(scene, objects, np.random.default_rng(9))
+        got = b.answer_percepts(b.percept(scene, objects), np.random.default_rng(9))
+        assert got == want

@@ -89,3 +89,26 @@ def test_cached_paint_reflectance_is_read_only_and_equal():
     assert reflectance_of_paint([0.2, 0.4, 0.6]) is a
     with pytest.raises(ValueError):
         a[0] = 1.0
+
+
+def test_colour_temperatures_are_drawn_on_mired_steps_within_the_regime():
+    from colourgym.scene import REGIMES
+    from colourgym.scene._lighting import MIRED_STEP, sample_outdoor_light
+
+    rng = np.random.default_rng(0)
+    for regime in REGIMES.values():
+        lo, hi = regime.cct
+        for _ in range(50):
+            _, conditions, _, _ = sample_outdoor_light(rng, regime)
+            cct = conditions["cct"]
+            assert lo - 1e-9 <= cct <= hi + 1e-9
+            mired = 1e6 / cct
+            on_step = abs(mired / MIRED_STEP - round(mired / MIRED_STEP)) < 1e-6
+            assert on_step or cct in (lo, hi), (regime.name, cct)
+
+
+def test_daylight_spectra_are_shared_and_read_only():
+    a, b = daylight_spd(5500.0), daylight_spd(5500.0)
+    assert a is b
+    with pytest.raises(ValueError):
+        a[0] = 1.0

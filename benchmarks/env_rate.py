@@ -1,0 +1,99 @@
+"""Steps per second of ColourQuery-v0 through gymnasium.make, against CartPole-v1.
+
+    python benchmarks/env_rate.py [--steps 5000] [--image-steps 500] [--json]
+
+Random actions, episodes of 100 steps. Rates are in CPU time of this process (one core; the
+machine is shared), best of three runs; CartPole-v1 in the same run is the named baseline,
+the cost of Gymnasium's own wrappers around a trivial env. Then the image mode in a vector env
+(AsyncVectorEnv) with 1 and 2 workers, in wall time, for its scaling.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import platform
+import time
+
+
+def _rate(env_id: str, steps: int, repeats: int = 3, **kwargs) -> float:
+    import gymnasium as gym
+
+    import colourgym  # noqa: F401
+
+    env = gym.make(env_id, **kwargs)
+    env.reset(seed=0)
+    env.action_space.seed(0)
+    actions = [env.action_space.sample() for _ in range(steps)]
+    best = 0.0
+    for _ in range(repeats):
+        env.reset(seed=0)
+        start = time.process_time()
+        for a in actions:
+            _, _, term, trunc, _ = env.step(a)
+            if term or trunc:
+                env.reset()
+        best = max(best, steps / (time.process_time() - start))
+    env.close()
+    return best
+
+
+def _vector_rate(workers: int, steps: int) -> float:
+    import gymnasium as gym
+
+    import colourgym  # noqa: F401
+
+    envs = gym.make_vec(
+        "colourgym/ColourQuery-v0",
+        num_envs=workers,
+        vectorization_mode="async",
+        obs_mode="image",
+        episode_length=100,
+    )
+    envs.reset(seed=0)
+    envs.action_space.seed(0)
+    for _ in range(5):  # workers start their renderers
+        envs.step(envs.action_space.sample())
+    start = time.perf_counter()
+    for _ in range(steps):
+        envs.step(envs.action_space.sample())
+    dt = time.perf_counter() - start
+    envs.close()
+    return workers * steps / dt
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--steps", type=int, default=5000)
+    parser.add_argument("--image-steps", type=int, default=500)
+    parser.add_argument("--json", action="store_true")
+    args = parser.parse_args()
+    out: dict = {"machine": platform.platform()}
+    out["cartpole_steps_per_s"] = round(_rate("CartPole-v1", args.steps))
+    out["features_steps_per_s"] = round(
+        _rate("colourgym/ColourQuery-v0", args.steps, obs_mode="features", episode_length=100)
+    )
+    out["ratio_cartpole_to_features"] = round(
+        out["cartpole_steps_per_s"] / out["features_steps_per_s"], 1
+    )
+    out["image_steps_per_s"] = round(
+        _rate("colourgym/ColourQuery-v0", args.image_steps, obs_mode="image", episode_length=100)
+    )
+    for workers in (1, 2):
+        out[f"image_vector_{workers}_workers_steps_per_s_wall"] = round(
+            _vector_rate(workers, args.image_steps // workers), 1
+        )
+    out["image_vector_scaling_2_to_1"] = round(
+        out["image_vector_2_workers_steps_per_s_wall"]
+        / out["image_vector_1_workers_steps_per_s_wall"],
+        2,
+    )
+    if args.json:
+        print(json.dumps(out, indent=2))
+        return
+    for k, v in out.items():
+        print(f"{k}: {v}")
+
+
+if __name__ == "__main__":
+    main()
