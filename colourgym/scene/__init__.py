@@ -5,11 +5,16 @@ from colourgym.scene._lighting import LAMPS, REGIMES, Regime, lamp_spd
 from colourgym.scene._robotx import (
     BUOY_PAINTS,
     DOCK_SHAPES,
+    LIGHT_CYCLE_S,
+    LIGHT_LIT_S,
     SIGNAL_COLOURS,
     BuoysConfig,
     DeliverConfig,
     DockConfig,
     LightBuoyConfig,
+    light_buoy_at,
+    light_sequences,
+    light_state,
 )
 from colourgym.scene._scenarios import Scenario, list_scenarios, make_scenario, scenario_regimes
 from colourgym.scene._scene import CameraPose, Light, Part, Scene, SceneObject, Surface
@@ -56,6 +61,11 @@ __all__ = [
     "DeliverConfig",
     "DockConfig",
     "LightBuoyConfig",
+    "LIGHT_CYCLE_S",
+    "LIGHT_LIT_S",
     "WebcamConfig",
+    "light_buoy_at",
+    "light_sequences",
+    "light_state",
     "sample_totems",
 ]

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass
 
@@ -141,19 +142,81 @@ class LightBuoyConfig(OutdoorConfig):
             raise ColourGymError(f"led_radiance must be within (0, 20], got {self.led_radiance}")
 
 
+#: The light buoy's cycle, seconds: three colours of 1 s each, then dark for the rest.
+LIGHT_CYCLE_S = 5.0
+
+#: How long the panel is lit in each cycle, seconds (1 s per colour).
+LIGHT_LIT_S = 3.0
+
+
+def light_sequences(colours: tuple[str, ...] = tuple(SIGNAL_COLOURS)) -> list[tuple[str, ...]]:
+    """Every sequence the light buoy can show: three of ``colours``, none twice in a row.
+
+    In ``itertools.product`` order (of ``colours``), so the list is the same in any process.
+    """
+    return [s for s in itertools.product(colours, repeat=3) if s[0] != s[1] and s[1] != s[2]]
+
+
+def light_state(sequence, time_s: float) -> str:
+    """The panel's colour at ``time_s`` of the cycle of ``sequence``, or ``"off"``."""
+    t = float(time_s) % LIGHT_CYCLE_S
+    return sequence[int(t)] if t < LIGHT_LIT_S else "off"
+
+
 def sample_light_buoy(
     rng: np.random.Generator, config: LightBuoyConfig = LightBuoyConfig()
 ) -> Scene:
     """Sample the light buoy at a random moment of its sequence."""
+    return light_buoy_at(rng, config)
+
+
+def light_buoy_at(
+    rng: np.random.Generator,
+    config: LightBuoyConfig = LightBuoyConfig(),
+    *,
+    sequence=None,
+    time_s: float | None = None,
+) -> Scene:
+    """The light buoy :func:`sample_light_buoy` draws from ``rng``, shown at a chosen moment.
+
+    The same draws are made whether or not ``sequence`` and ``time_s`` are given, so
+    generators in the same state give the same buoy, position and light, and only the panel
+    differs: a seed followed through the cycle is one buoy seen frame by frame.
+
+    Parameters
+    ----------
+    rng
+        The scene stream.
+    config
+        The scenario's settings.
+    sequence
+        Three colours of ``config.colours``, none twice in a row; ``None``: the drawn one.
+    time_s
+        Time within the cycle, seconds (taken modulo :data:`LIGHT_CYCLE_S`); ``None``: the
+        drawn one.
+    """
+    if sequence is not None:
+        sequence = tuple(sequence)
+        if sequence not in light_sequences(config.colours):
+            raise ColourGymError(
+                f"a light sequence is three of {', '.join(config.colours)} with no colour "
+                f"twice in a row, got {sequence!r}"
+            )
+    if time_s is not None and not math.isfinite(time_s):
+        raise ColourGymError(f"time_s must be a finite number of seconds, got {time_s!r}")
     light_rng, rng = rng.spawn(2)  # lighting never shifts the layout
     lights, conditions, fog, _ = sample_outdoor_light(light_rng, config.lighting())
-    sequence = [config.colours[int(rng.integers(len(config.colours)))]]
-    while len(sequence) < 3:
+    drawn = [config.colours[int(rng.integers(len(config.colours)))]]
+    while len(drawn) < 3:
         c = config.colours[int(rng.integers(len(config.colours)))]
-        if c != sequence[-1]:
-            sequence.append(c)
-    t = float(rng.uniform(0.0, 5.0))
-    state = sequence[int(t)] if t < 3.0 else "off"
+        if c != drawn[-1]:
+            drawn.append(c)
+    t = float(rng.uniform(0.0, LIGHT_CYCLE_S))
+    if sequence is not None:
+        drawn = list(sequence)
+    if time_s is not None:
+        t = float(time_s) % LIGHT_CYCLE_S
+    state = light_state(drawn, t)
     (x, y), *_ = place(rng, 1, config, config.distance, 1.0, spread=0.5)
     sun_white = lights[0].irradiance + lights[1].irradiance
     emission = (
@@ -164,7 +227,7 @@ def sample_light_buoy(
     body = Part("box", (0.5, 0.5, 1.6), (0.0, 0.0, 0.7), surface("light buoy black", BLACK_PAINT))
     yaw = math.atan2(x, y) * -1.0  # face the panel (on the body's -y side) to the camera
     obj = SceneObject(0, "light-buoy", (x, y, 0.0), yaw, (body, panel), {"state": state})
-    conditions = {**conditions, "sequence": sequence, "time_s": t, "state": state}
+    conditions = {**conditions, "sequence": drawn, "time_s": t, "state": state}
     return _sea_scene([obj], lights, conditions, fog, config)
 
 
