@@ -16,6 +16,42 @@ ENV_SPECS: dict[str, dict] = {
         "kwargs": {"scenario": "totems"},
         "max_episode_steps": None,
     },
+    "colourgym/ScanTheCode-v0": {
+        "entry_point": "colourgym.envs._scan_the_code:ScanTheCodeEnv",
+        "kwargs": {},
+        "max_episode_steps": None,
+    },
+    "colourgym/Dock-v0": {
+        "entry_point": "colourgym.envs._dock:DockEnv",
+        "kwargs": {},
+        "max_episode_steps": None,
+    },
+    "colourgym/DetectDeliver-v0": {
+        "entry_point": "colourgym.envs._deliver:DetectDeliverEnv",
+        "kwargs": {},
+        "max_episode_steps": None,
+    },
+    "colourgym/Totems-v0": {
+        "entry_point": "colourgym.envs._totems:TotemsEnv",
+        "kwargs": {"scenario": "totems"},
+        "max_episode_steps": None,
+    },
+}
+
+#: The RobotX task environments' ids.
+TASK_ENV_IDS = (
+    "colourgym/ScanTheCode-v0",
+    "colourgym/Dock-v0",
+    "colourgym/DetectDeliver-v0",
+    "colourgym/Totems-v0",
+)
+
+# Public names loaded on first use, and the private module that defines each.
+_LAZY = {
+    "ScanTheCodeEnv": "_scan_the_code",
+    "DockEnv": "_dock",
+    "DetectDeliverEnv": "_deliver",
+    "TotemsEnv": "_totems",
 }
 
 
@@ -48,14 +84,23 @@ def __getattr__(name: str):
         from colourgym.envs._colour_pool import ColourPoolEnv
 
         return ColourPoolEnv
+    if name in _LAZY:
+        import importlib
+
+        return getattr(importlib.import_module(f"colourgym.envs.{_LAZY[name]}"), name)
     raise AttributeError(f"module 'colourgym.envs' has no attribute {name!r}")
 
 
 __all__ = [
     "ENV_SPECS",
+    "TASK_ENV_IDS",
     "ColourPoolEnv",
     "ColourQueryEnv",
+    "DetectDeliverEnv",
+    "DockEnv",
     "InvalidAction",
     "LearnerPolicy",
+    "ScanTheCodeEnv",
+    "TotemsEnv",
     "register_envs",
 ]

@@ -10,6 +10,10 @@ from colourgym.utils import ColourGymError
 MODES = {
     "colourgym/ColourQuery-v0": ("image", "features", "both"),
     "colourgym/ColourPool-v0": ("features", "image"),
+    "colourgym/ScanTheCode-v0": ("image", "features", "both"),
+    "colourgym/Dock-v0": ("image", "features", "both"),
+    "colourgym/DetectDeliver-v0": ("image", "features", "both"),
+    "colourgym/Totems-v0": ("image", "features", "both"),
 }
 SMALL = {"colourgym/ColourPool-v0": {"pool_size": 20, "n_test": 20}}
 

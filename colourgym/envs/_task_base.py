@@ -1,0 +1,204 @@
+"""What the RobotX task environments share: options, seeding, observing objects, rendering."""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from colourgym.envs._colour_query import InvalidAction
+from colourgym.envs._objects import OBS_MODES, ObjectSource, SceneView
+from colourgym.scene._scenarios import Scenario, make_scenario
+from colourgym.utils._errors import ColourGymError
+from colourgym.utils._seeding import SeedStreams, spawn_streams
+
+#: Scenes drawn at most to find one that shows what a task needs, before giving up.
+MAX_DRAWS = 1000
+
+
+def check_multi_action(space: spaces.MultiDiscrete, action, what: str) -> np.ndarray:
+    """Return ``action`` as an int64 array if ``space`` contains it, else :class:`InvalidAction`.
+
+    Integers only (a list, tuple or integer array of the space's shape): bools, floats and
+    strings are refused, as :func:`check_action` refuses them for a ``Discrete`` space.
+    """
+    try:
+        a = np.asarray(action)
+    except (TypeError, ValueError):
+        a = np.asarray(None)
+    if a.dtype.kind not in "iu" or a.shape != space.shape or not space.contains(a.astype(np.int64)):
+        raise InvalidAction(f"invalid action {action!r}: {what}")
+    return a.astype(np.int64)
+
+
+def fresh(obs: dict[str, Any]) -> dict[str, Any]:
+    """A copy of ``obs`` that shares no array with it (users keep what they are given)."""
+    return {k: v.copy() if isinstance(v, np.ndarray) else v for k, v in obs.items()}
+
+
+class _SceneFeed:
+    """What an :class:`ObjectSource` samples from: a scenario, or a draw chosen per view.
+
+    The task environments keep one source (one renderer) for their life and change what it
+    samples per episode (a reset's ``regime``) or per frame (the light buoy's moment).
+    """
+
+    def __init__(self, scenario: Scenario) -> None:
+        self.use(scenario)
+
+    def use(self, scenario: Scenario, draw=None) -> None:
+        self.scenario = scenario
+        self.name = scenario.name
+        self.config = scenario.config
+        self.draw = scenario.sample if draw is None else draw
+
+    def sample(self, rng: np.random.Generator):
+        return self.draw(rng)
+
+
+def image_fields(height: int, width: int, n: int | None) -> dict[str, spaces.Space]:
+    """The ``image`` field and the named-surface ``mask`` (one) or ``masks`` (``n``) fields."""
+    fields: dict[str, spaces.Space] = {"image": spaces.Box(0, 255, (height, width, 3), np.uint8)}
+    if n is None:
+        fields["mask"] = spaces.Box(0, 1, (height, width), np.uint8)
+    else:
+        fields["masks"] = spaces.Box(0, 1, (n, height, width), np.uint8)
+    return fields
+
+
+class TaskEnv(gym.Env):
+    """Base of the RobotX task environments: one scenario, observed in one of the modes.
+
+    Subclasses set :attr:`scenarios` (the scenario names they accept) and implement
+    ``reset`` and ``step`` with :meth:`_begin`, :meth:`_draw_view` and :meth:`_slots`.
+    """
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 4}
+    #: Scenario names the task accepts; the first is the default.
+    scenarios: tuple[str, ...] = ()
+    #: Reset options beyond ``regime`` that the task accepts.
+    reset_options: tuple[str, ...] = ()
+
+    def __init__(
+        self,
+        scenario: str,
+        *,
+        scenario_options: dict | None,
+        obs_mode: str,
+        min_pixels: int,
+        render_mode: str | None,
+    ) -> None:
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ColourGymError(
+                f"unknown render_mode {render_mode!r}; valid: None, "
+                + ", ".join(self.metadata["render_modes"])
+            )
+        if obs_mode not in OBS_MODES:
+            raise ColourGymError(f"unknown obs_mode {obs_mode!r}; valid: {', '.join(OBS_MODES)}")
+        if scenario not in self.scenarios:
+            raise ColourGymError(
+                f"{type(self).__name__} takes scenario {', '.join(map(repr, self.scenarios))}, "
+                f"got {scenario!r}"
+            )
+        if not (isinstance(min_pixels, int) and min_pixels >= 1):
+            raise ColourGymError(f"min_pixels must be an int >= 1, got {min_pixels!r}")
+        if scenario_options is not None and not isinstance(scenario_options, dict):
+            raise ColourGymError(f"scenario_options must be a dict, got {scenario_options!r}")
+        self.scenario = make_scenario(scenario, **(scenario_options or {}))
+        self.obs_mode = obs_mode
+        self.render_mode = render_mode
+        self._feed = _SceneFeed(self.scenario)
+        self._source = ObjectSource(self._feed, obs_mode, min_pixels=min_pixels)
+        self._view: SceneView | None = None
+        self._done = True
+        self._streams: SeedStreams | None = None
+
+    @property
+    def regimes(self) -> tuple[str, ...]:
+        """The lighting regimes a reset's ``regime`` option may name."""
+        return self.scenario.regimes
+
+    @property
+    def _images(self) -> bool:
+        return self.obs_mode != "features"
+
+    def _begin(self, seed: int | None, options: dict[str, Any] | None) -> dict[str, Any]:
+        """Seed the episode and apply its options; returns the task's own options."""
+        super().reset(seed=seed)
+        options = dict(options or {})
+        valid = ("regime", *self.reset_options)
+        unknown = sorted(set(options) - set(valid))
+        if unknown:
+            raise ColourGymError(
+                f"unknown reset option(s) {', '.join(unknown)}; valid: {', '.join(valid)}"
+            )
+        scenario = self.scenario
+        if "regime" in options:
+            regime = options.pop("regime")
+            if regime not in self.regimes:
+                raise ColourGymError(
+                    f"unknown regime {regime!r} for scenario {scenario.name!r}; "
+                    f"valid: {', '.join(self.regimes)}"
+                )
+            scenario = Scenario(scenario.name, dataclasses.replace(scenario.config, regime=regime))
+        self._feed.use(scenario)
+        self._streams = spawn_streams(int(self.np_random.integers(2**63 - 1)))
+        self._done = False
+        return options
+
+    def _draw_view(self, ok, what: str, streams: SeedStreams | None = None) -> SceneView:
+        """Observe scenes until one satisfies ``ok(view)`` (at most :data:`MAX_DRAWS`)."""
+        streams = self._streams if streams is None else streams
+        for _ in range(MAX_DRAWS):
+            view = self._source.view(streams)
+            if ok(view):
+                return view
+        raise ColourGymError(
+            f"no scene of {MAX_DRAWS} showed {what}; check the scenario options "
+            f"(distance, width, height) and min_pixels"
+        )
+
+    def _slots(self, view: SceneView, objects, n: int) -> dict[str, np.ndarray]:
+        """The ``mean_rgb``, ``visible`` (and ``masks``) fields of ``n`` slots.
+
+        ``objects`` holds each slot's index into the scene's objects, ``-1`` for an empty one.
+        """
+        mean = np.zeros((n, 3), np.float32)
+        visible = np.zeros(n, np.int8)
+        row = {int(k): r for r, k in enumerate(view.visible)}
+        for slot, k in enumerate(objects):
+            if int(k) in row:
+                mean[slot] = view.features[row[int(k)]]
+                visible[slot] = 1
+        obs: dict[str, np.ndarray] = {"mean_rgb": mean, "visible": visible}
+        if self._images:
+            frame = view.frame
+            masks = np.zeros((n, *frame.image.shape[:2]), np.uint8)
+            for slot, k in enumerate(objects):
+                if visible[slot]:
+                    masks[slot] = frame.named_masks[int(k)]
+            obs["image"] = frame.image.copy()
+            obs["masks"] = masks
+        return obs
+
+    def _check_running(self) -> None:
+        if self._streams is None:
+            raise ColourGymError("call reset() before step()")
+        if self._done:
+            raise ColourGymError("the episode has ended; call reset() before step()")
+
+    def render(self):
+        """The current camera image (``rgb_array``), or ``None`` without a render mode."""
+        if self.render_mode != "rgb_array" or self._view is None:
+            return None
+        frame = self._view.frame
+        if frame is None:  # features mode renders only when asked to
+            frame = self._source.renderer.render(self._view.scene)
+        return frame.image.copy()
+
+    def close(self) -> None:
+        """Release the renderer's GL context, if one was opened."""
+        self._source.close()
