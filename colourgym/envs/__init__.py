@@ -52,6 +52,12 @@ _LAZY = {
     "DockEnv": "_dock",
     "DetectDeliverEnv": "_deliver",
     "TotemsEnv": "_totems",
+    "ScanTheCodePolicy": "_task_policies",
+    "DockPolicy": "_task_policies",
+    "DetectDeliverPolicy": "_task_policies",
+    "TotemsPolicy": "_task_policies",
+    "LearnerNames": "_task_policies",
+    "task_policy": "_task_policies",
 }
 
 
@@ -97,10 +103,16 @@ __all__ = [
     "ColourPoolEnv",
     "ColourQueryEnv",
     "DetectDeliverEnv",
+    "DetectDeliverPolicy",
     "DockEnv",
+    "DockPolicy",
     "InvalidAction",
+    "LearnerNames",
     "LearnerPolicy",
     "ScanTheCodeEnv",
+    "ScanTheCodePolicy",
     "TotemsEnv",
+    "TotemsPolicy",
     "register_envs",
+    "task_policy",
 ]
