@@ -28,26 +28,6 @@ RANDOM_AT_MOST = {
 }
 
 
-def fit_on_the_bench(env, n_pool=200, seed=0):
-    """A learner trained as the bench trains one: on the person's answers to a pool."""
-    from colourgym.envs._objects import ObjectSource
-
-    source = ObjectSource(env.unwrapped.scenario, "features")
-    data = make_dataset(source, make_oracle("person"), spawn_streams(seed), n_pool=n_pool,
-                        n_test=2)  # fmt: skip
-    return make_learner("paper-knn", random_state=0).fit(data.X_pool, data.answers_pool)
-
-
-@pytest.fixture(scope="module")
-def learners():
-    out = {}
-    for env_id in TASK_ENV_IDS:
-        env = gym.make(env_id, obs_mode="features")
-        out[env_id] = fit_on_the_bench(env)
-        env.close()
-    return out
-
-
 def score(env, act, episodes, seed):
     """Mean return over ``episodes`` (for Totems: the share of names right)."""
     obs, info = env.reset(seed=seed)
@@ -65,9 +45,9 @@ def score(env, act, episodes, seed):
 
 
 @pytest.mark.parametrize("env_id", TASK_ENV_IDS)
-def test_a_bench_learner_scores_clearly_above_a_random_agent(env_id, learners):
+def test_a_bench_learner_scores_clearly_above_a_random_agent(env_id, task_learners):
     env = gym.make(env_id, obs_mode="features")
-    policy = task_policy(env, learners[env_id])
+    policy = task_policy(env, task_learners[env_id])
     learned = score(env, policy, EPISODES, seed=100)
     random = score(env, lambda obs: env.action_space.sample(), EPISODES, seed=100)
     env.close()
@@ -75,9 +55,9 @@ def test_a_bench_learner_scores_clearly_above_a_random_agent(env_id, learners):
     assert random <= RANDOM_AT_MOST[env_id], (learned, random)
 
 
-def test_scan_the_code_policy_watches_a_whole_run_before_it_reports(learners):
+def test_scan_the_code_policy_watches_a_whole_run_before_it_reports(task_learners):
     env = gym.make("colourgym/ScanTheCode-v0", obs_mode="features")
-    policy = task_policy(env, learners["colourgym/ScanTheCode-v0"])
+    policy = task_policy(env, task_learners["colourgym/ScanTheCode-v0"])
     for seed in range(5):
         obs, _ = env.reset(seed=seed)
         lit = [bool(obs["lit"])]
@@ -91,9 +71,9 @@ def test_scan_the_code_policy_watches_a_whole_run_before_it_reports(learners):
     env.close()
 
 
-def test_scan_the_code_policy_guesses_on_the_last_frame(learners):
+def test_scan_the_code_policy_guesses_on_the_last_frame(task_learners):
     env = gym.make("colourgym/ScanTheCode-v0", obs_mode="features", max_frames=4)
-    policy = task_policy(env, learners["colourgym/ScanTheCode-v0"])
+    policy = task_policy(env, task_learners["colourgym/ScanTheCode-v0"])
     reports = 0
     for seed in range(8):
         obs, _ = env.reset(seed=seed)
@@ -109,9 +89,9 @@ def test_scan_the_code_policy_guesses_on_the_last_frame(learners):
     assert reports > 0
 
 
-def test_a_policy_from_an_id_and_from_index_classes(learners):
+def test_a_policy_from_an_id_and_from_index_classes(task_learners):
     env_id = "colourgym/DetectDeliver-v0"
-    fitted = learners[env_id]
+    fitted = task_learners[env_id]
     names = list(fitted.classes_)
     env = gym.make(env_id, obs_mode="features")
     data_policy = task_policy(env_id, fitted)
@@ -132,7 +112,7 @@ def test_a_policy_from_an_id_and_from_index_classes(learners):
     env.close()
 
 
-def test_policies_refuse_what_they_cannot_use(learners):
+def test_policies_refuse_what_they_cannot_use(task_learners):
     env = gym.make("colourgym/Dock-v0", obs_mode="features")
     with pytest.raises(ColourGymError, match="fitted learner"):
         task_policy(env, make_learner("paper-knn"))
@@ -142,7 +122,7 @@ def test_policies_refuse_what_they_cannot_use(learners):
     env.close()
     query = gym.make("colourgym/ColourQuery-v0", obs_mode="features")
     with pytest.raises(ColourGymError, match="no task policy for ColourQueryEnv"):
-        task_policy(query, learners["colourgym/Dock-v0"])
+        task_policy(query, task_learners["colourgym/Dock-v0"])
     query.close()
 
 
