@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import dataclasses
 import functools
-import math
 from typing import Any
 
 import numpy as np
@@ -12,7 +11,7 @@ from gymnasium import spaces
 
 from colourgym.envs._colour_query import check_action
 from colourgym.envs._task_base import MAX_DRAWS, TaskEnv, image_fields
-from colourgym.scene._robotx import LIGHT_CYCLE_S, light_buoy_at, light_sequences
+from colourgym.scene._robotx import light_buoy_at, light_sequences
 from colourgym.utils._errors import ColourGymError
 
 #: The action that watches one more frame; ``1 + i`` reports ``env.sequences[i]``.
@@ -188,12 +187,3 @@ class ScanTheCodeEnv(TaskEnv):
         info.update(sequence=self._sequence, reported=reported, correct=correct)
         self._done = True
         return self._obs(), self.correct_reward if correct else 0.0, True, False, info
-
-    @property
-    def cycle_frames(self) -> float:
-        """Frames in one cycle of the buoy."""
-        return LIGHT_CYCLE_S * self.frames_per_s
-
-    def frames_to_read(self) -> int:
-        """Frames that always hold one whole lit run with a dark frame either side."""
-        return int(math.ceil(2 * self.cycle_frames)) + 1

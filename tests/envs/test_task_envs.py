@@ -1,6 +1,7 @@
 import gymnasium as gym
 import numpy as np
 import pytest
+from gymnasium.utils.env_checker import check_env
 
 import colourgym  # noqa: F401  (registers the environments)
 from colourgym.envs import TASK_ENV_IDS, InvalidAction
@@ -281,6 +282,7 @@ def test_every_regime_by_option(env_id):
 @pytest.mark.parametrize("env_id", TASK_ENV_IDS)
 def test_render_returns_the_camera_image(env_id):
     env = _make(env_id, "image", render_mode="rgb_array")
+    check_env(env.unwrapped, skip_render_check=False)
     obs, _ = env.reset(seed=0)
     np.testing.assert_array_equal(env.render(), obs["image"])
     env.close()
@@ -294,7 +296,6 @@ def test_render_returns_the_camera_image(env_id):
 def test_vector_envs_sync_and_async(env_id):
     for mode in ("sync", "async"):
         envs = gym.make_vec(env_id, num_envs=2, vectorization_mode=mode,
-                            vector_kwargs={"autoreset_mode": gym.vector.AutoresetMode.NEXT_STEP},
                             obs_mode="features")  # fmt: skip
         obs, _ = envs.reset(seed=0)
         assert obs["mean_rgb"].shape[0] == 2
