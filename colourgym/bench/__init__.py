@@ -1,7 +1,19 @@
 """Bench stage: suites, runner, metrics, results and plots."""
 
 from colourgym.bench._dataset import Dataset, collect, make_dataset
-from colourgym.bench._metrics import accuracy_at, answers_to_reach, normalised_auc
+from colourgym.bench._metrics import (
+    accuracy_at,
+    answers_to_fraction_of_ceiling,
+    answers_to_reach,
+    bootstrap_ci,
+    censored_median,
+    confusion_matrix,
+    deficiency,
+    deficiency_ci,
+    normalised_auc,
+    paired_bootstrap_ci,
+)
+from colourgym.bench._metrics import summarise as summarise_runs
 from colourgym.bench._oracle_report import format_oracle_report, oracle_report
 from colourgym.bench._results import (
     format_table,
@@ -20,7 +32,13 @@ __all__ = [
     "RunKey",
     "Suite",
     "accuracy_at",
+    "answers_to_fraction_of_ceiling",
     "answers_to_reach",
+    "bootstrap_ci",
+    "censored_median",
+    "confusion_matrix",
+    "deficiency",
+    "deficiency_ci",
     "collect",
     "format_oracle_report",
     "format_table",
@@ -31,11 +49,13 @@ __all__ = [
     "make_suite",
     "manifest",
     "normalised_auc",
+    "paired_bootstrap_ci",
     "oracle_report",
     "plot_curves",
     "rows_to_csv",
     "run_curve",
     "run_suite",
     "summarise",
+    "summarise_runs",
     "write_results",
 ]
