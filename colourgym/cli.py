@@ -116,6 +116,21 @@ def build_parser() -> argparse.ArgumentParser:
     replicate.add_argument("--json", action="store_true", help="print the report as JSON")
     replicate.add_argument("--out", type=Path, help="also write paper.json and paper.txt here")
 
+    results_report = sub.add_parser(
+        "report", help="a Markdown report with figures of a results folder (bench --out DIR)"
+    )
+    results_report.add_argument("results", type=Path, help="folder with curves.csv")
+    results_report.add_argument(
+        "--out", type=Path, help="write report.md and its figures here (default: RESULTS)"
+    )
+    results_report.add_argument(
+        "--no-data-figures", action="store_true",
+        help="leave out Table I, Fig. 3 and the decision regions (they redo one run's objects)",
+    )  # fmt: skip
+    results_report.add_argument(
+        "--boot", type=_positive_int, default=2000, help="bootstrap resamples (default 2000)"
+    )
+
     sub.add_parser("list", help="the names of scenarios, learners, strategies, oracles, suites")
     return parser
 
@@ -292,6 +307,17 @@ def _replicate(args) -> int:
     return 0
 
 
+def _results_report(args) -> int:
+    from colourgym.bench._report import load_results, report_data_from_manifest, write_report
+
+    rows, meta = load_results(args.results)
+    data = None if args.no_data_figures else report_data_from_manifest(meta)
+    paths = write_report(rows, args.out or args.results, manifest=meta, data=data, n_boot=args.boot)
+    for path in paths.values():
+        print(f"wrote {path}")
+    return 0
+
+
 def _info(args) -> int:
     import os
     import platform as _platform
@@ -361,6 +387,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         commands = {
             "bench": _bench, "info": _info, "list": _list, "render": _render,
             "oracle-report": _oracle_report, "replicate": _replicate,
+            "report": _results_report,
         }  # fmt: skip
         return commands[args.command](args)
     except ColourGymError as exc:

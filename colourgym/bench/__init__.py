@@ -15,6 +15,7 @@ from colourgym.bench._metrics import (
 )
 from colourgym.bench._metrics import summarise as summarise_runs
 from colourgym.bench._oracle_report import format_oracle_report, oracle_report
+from colourgym.bench._report import ReportData, load_results, report_data, write_report
 from colourgym.bench._results import (
     format_table,
     manifest,
@@ -29,6 +30,7 @@ from colourgym.bench._suites import Suite, list_suites, load_suite, make_suite
 __all__ = [
     "COLUMNS",
     "Dataset",
+    "ReportData",
     "RunKey",
     "Suite",
     "accuracy_at",
@@ -44,6 +46,7 @@ __all__ = [
     "format_table",
     "iter_suite",
     "list_suites",
+    "load_results",
     "load_suite",
     "make_dataset",
     "make_suite",
@@ -52,10 +55,12 @@ __all__ = [
     "paired_bootstrap_ci",
     "oracle_report",
     "plot_curves",
+    "report_data",
     "rows_to_csv",
     "run_curve",
     "run_suite",
     "summarise",
     "summarise_runs",
+    "write_report",
     "write_results",
 ]
