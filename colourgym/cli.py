@@ -111,8 +111,18 @@ def build_parser() -> argparse.ArgumentParser:
     replicate.add_argument("paper", help="which paper: 'paper' (the seed paper's KNN protocol)")
     replicate.add_argument("--seed", type=_non_negative_int, default=0, help="seed (default 0)")
     replicate.add_argument(
-        "--paints", default="prototypes", help="'prototypes' (everyday objects) or 'uniform'"
+        "--paints",
+        help="only 'prototypes' (everyday objects) or only 'uniform' (the full colour range); "
+        "default: both",
     )
+    replicate.add_argument(
+        "--seeds", type=_non_negative_int, default=5,
+        help="seeds of the active strategies' runs (default 5; 0 skips them)",
+    )  # fmt: skip
+    replicate.add_argument(
+        "--obs-mode", default="features",
+        help="'features' (patch sampler, the default) or 'image' (pyrender frames)",
+    )  # fmt: skip
     replicate.add_argument("--json", action="store_true", help="print the report as JSON")
     replicate.add_argument("--out", type=Path, help="also write paper.json and paper.txt here")
 
@@ -293,16 +303,21 @@ def _oracle_report(args) -> int:
 def _replicate(args) -> int:
     if args.paper != "paper":
         raise ColourGymError(f"unknown paper {args.paper!r}; valid: paper")
-    if args.paints not in ("prototypes", "uniform"):
+    if args.paints not in (None, "prototypes", "uniform"):
         raise ColourGymError(f"unknown paints {args.paints!r}; valid: prototypes, uniform")
-    from colourgym.bench._replicate import format_paper_report, replicate_paper
+    if args.obs_mode not in ("features", "image"):
+        raise ColourGymError(f"unknown obs mode {args.obs_mode!r}; valid: features, image")
+    from colourgym.bench._replicate import DISTRIBUTIONS, format_study, replicate_study
 
-    report = replicate_paper(seed=args.seed, paints=args.paints)
-    text = format_paper_report(report)
-    print(json.dumps(report, indent=2) if args.json else text)
+    study = replicate_study(
+        seed=args.seed, distributions=(args.paints,) if args.paints else DISTRIBUTIONS,
+        n_seeds=args.seeds, obs_mode=args.obs_mode,
+    )  # fmt: skip
+    text = format_study(study)
+    print(json.dumps(study, indent=2) if args.json else text)
     if args.out is not None:
         args.out.mkdir(parents=True, exist_ok=True)
-        (args.out / "paper.json").write_text(json.dumps(report, indent=2) + "\n")
+        (args.out / "paper.json").write_text(json.dumps(study, indent=2) + "\n")
         (args.out / "paper.txt").write_text(text + "\n")
     return 0
 

@@ -1,26 +1,74 @@
-"""The seed paper's protocol in simulation: webcam cards, 614 answers, the K sweep, Table I."""
+"""The seed paper's protocol in simulation: webcam cards, 614 answers, the K sweep, Table I.
+
+Then the question the paper did not ask: had the robot chosen which of the 614 objects to ask
+about, how many answers would it have needed to reach the same accuracy? Both object
+distributions are run: ``prototypes`` (everyday objects near the nine colours' prototypes, as
+the paper's people showed) and ``uniform`` (cards over the whole colour range).
+"""
 
 from __future__ import annotations
 
 import numpy as np
+from sklearn.utils.validation import check_random_state
 
 from colourgym.bench._dataset import collect
+from colourgym.bench._metrics import TOLERANCE, confusion_matrix, summarise
 from colourgym.envs._objects import ObjectSource
+from colourgym.learners._incremental import RefitPool
 from colourgym.learners._knn import PaperKNN
 from colourgym.oracle._registry import make_oracle
 from colourgym.scene._scenarios import make_scenario
+from colourgym.strategies._strategies import make_strategy, teacher_order
 from colourgym.utils._errors import ColourGymError
 from colourgym.utils._seeding import spawn_streams
+
+#: The paper's nine classes in the order of its Table I.
+PAPER_CLASSES = ("grey", "blue", "brown", "green", "orange", "red", "violet", "white", "yellow")
+
+#: Table I as printed in the copy of the paper we have (rows actual, columns predicted): only
+#: 14 of its 30 test instances survive there (12 greys right, one orange called red, one red
+#: called brown); the rest of the diagonal is blank. Two errors in 30 is 93.3 %, consistent
+#: with the "above 90 %" the text reports.
+PAPER_TABLE_ONE = [[0] * 9 for _ in range(9)]
+PAPER_TABLE_ONE[0][0] = 12
+PAPER_TABLE_ONE[4][5] = 1
+PAPER_TABLE_ONE[5][2] = 1
 
 #: What the paper reports, for the side-by-side table.
 PAPER_FIGURES = {
     "n_train": 614,
-    "n_test": 30,
+    "n_classes": 9,
+    "split": "3:1, random",
+    "k_values": [1, 10],
     "best_k": 2,
     "used_k": 3,
     "validation_accuracy": "over 90 %",
+    "n_test": 30,
     "test_accuracy": "above 90 %",
+    "test_errors": 2,
+    "accuracy_target": 0.9,
+    "table_one_as_printed": PAPER_TABLE_ONE,
 }
+
+#: Object distributions the study runs: the paper's everyday objects, and the full range.
+DISTRIBUTIONS = ("prototypes", "uniform")
+_DESCRIBE = {
+    "prototypes": "everyday objects near the nine prototypes",
+    "uniform": "the full colour range",
+    "colorchecker": "ColorChecker patches",
+}
+
+
+def _observe(seed, paints, regime, oracle, obs_mode, counts):
+    """Objects shown, in order, from one seed: one (X, answers, names, confidence) per count."""
+    scenario = make_scenario("webcam", paints=paints, regime=regime)
+    person = make_oracle(oracle)
+    streams = spawn_streams(seed)
+    source = ObjectSource(scenario, obs_mode)
+    try:
+        return person, [collect(source, person, streams, n)[:4] if n else None for n in counts]
+    finally:
+        source.close()
 
 
 def replicate_paper(
@@ -31,6 +79,7 @@ def replicate_paper(
     oracle: str = "person",
     n_train: int = 614,
     n_test: int = 30,
+    obs_mode: str = "features",
 ) -> dict:
     """Run the paper's protocol on the simulated ``webcam`` scenario.
 
@@ -51,25 +100,19 @@ def replicate_paper(
         Who names the cards.
     n_train, n_test
         Instances for training and testing (the paper: 614 and 30).
+    obs_mode
+        ``"features"`` (the patch sampler: the card's mean RGB without rasterising, fast) or
+        ``"image"`` (pyrender frames, the mean RGB of the card's pixels).
     """
     if n_train < 8 or n_test < 1:
         raise ColourGymError(f"need n_train >= 8 and n_test >= 1, got {n_train}, {n_test}")
-    scenario = make_scenario("webcam", paints=paints, regime=regime)
-    person = make_oracle(oracle)
+    person, (train, test) = _observe(seed, paints, regime, oracle, obs_mode, (n_train, n_test))
     terms = list(person.vocabulary.terms)
-    streams = spawn_streams(seed)
-    source = ObjectSource(scenario, "image")
-    try:
-        X_train, y_train, _, _, _ = collect(source, person, streams, n_train)
-        X_test, y_test, truth_test, _, _ = collect(source, person, streams, n_test)
-    finally:
-        source.close()
-    model = PaperKNN(random_state=streams.int_seed("learner")).fit(X_train, y_train)
+    X_train, y_train, truth_train, _ = train
+    X_test, y_test, truth_test, _ = test
+    model = PaperKNN(random_state=spawn_streams(seed).int_seed("learner")).fit(X_train, y_train)
     pred = model.predict(X_test)
-    index = {t: i for i, t in enumerate(terms)}
-    confusion = np.zeros((len(terms), len(terms)), dtype=int)
-    for actual, predicted in zip(y_test, pred, strict=True):
-        confusion[index[actual], index[predicted]] += 1
+    confusion = confusion_matrix(y_test, pred, terms)
     best_k = max(model.k_scores_, key=lambda k: (model.k_scores_[k], -k))
     return {
         "parameters": {
@@ -79,17 +122,300 @@ def replicate_paper(
             "oracle": oracle,
             "n_train": n_train,
             "n_test": n_test,
+            "obs_mode": obs_mode,
         },  # fmt: skip
         "k_sweep": {int(k): float(v) for k, v in model.k_scores_.items()},
         "best_k": int(best_k),
         "used_k": int(model.k_),
+        "validation_accuracy": float(model.k_scores_[best_k]),
         "classes": terms,
         "confusion": confusion.tolist(),
+        "test_errors": int(confusion.sum() - np.trace(confusion)),
         "test_accuracy": float(np.mean(pred == y_test)),
         "test_accuracy_vs_noise_free_names": float(np.mean(pred == truth_test)),
+        "person_agreement": float(np.mean(y_train == truth_train)),
         "train_class_counts": {t: int(np.sum(y_train == t)) for t in terms},
         "paper": PAPER_FIGURES,
     }
+
+
+class PaperKNNPath(RefitPool):
+    """:class:`~colourgym.learners.PaperKNN` along an active-learning run, without sklearn refits.
+
+    The same model as refitting ``PaperKNN`` on the answers after each one (the same random
+    3:1 split from its ``random_state``, the K sweep, the odd K, the Euclidean vote with ties
+    to the first class in sorted order), computed from distance matrices made once per pool:
+    a 614-answer run takes a second or two instead of half a minute.
+
+    Parameters
+    ----------
+    learner
+        A :class:`PaperKNN` (its parameters are read, it is never fitted).
+    X_pool
+        Pool features, ``(n_pool, n_features)``.
+    X_eval
+        Held-out features the run is scored on.
+    """
+
+    def __init__(self, learner: PaperKNN, X_pool, X_eval) -> None:
+        super().__init__(learner, X_pool)
+        X_eval = np.asarray(X_eval, dtype=float)
+        self._d_pool = _sq_distances(self.X, self.X)
+        self._d_eval = _sq_distances(X_eval, self.X)
+        self._k: int | None = None
+        self.k_scores_: dict[int, float] = {}
+        # Each pool and held-out sample's nearest answered samples, nearest first: enough of
+        # them for any K the sweep can pick (k_max, made odd), kept up to date per answer.
+        self._m = learner.get_params()["k_max"] + 1
+        self._near = {
+            "pool": (np.zeros((len(self.X), 0)), np.zeros((len(self.X), 0), dtype=int)),
+            "eval": (np.zeros((len(X_eval), 0)), np.zeros((len(X_eval), 0), dtype=int)),
+        }
+
+    def add(self, index, label) -> None:
+        """Record the answer ``label`` for pool sample ``index``."""
+        super().add(index, label)
+        self._k = None
+        for which, d in (("pool", self._d_pool), ("eval", self._d_eval)):
+            dist, idx = self._near[which]
+            dist = np.hstack([dist, d[:, [int(index)]]])
+            idx = np.hstack([idx, np.full((len(d), 1), int(index))])
+            order = np.argsort(dist, axis=1, kind="stable")[:, : self._m]
+            self._near[which] = (
+                np.take_along_axis(dist, order, axis=1),
+                np.take_along_axis(idx, order, axis=1),
+            )
+
+    @property
+    def k_(self) -> int:
+        """The K PaperKNN would pick on the answers so far."""
+        if self._k is None:
+            self._k = self._select_k()
+        return self._k
+
+    def _select_k(self) -> int:
+        p = self.learner.get_params()
+        lab = np.flatnonzero(self.labelled_)
+        codes = self.codes_[lab]
+        n = len(lab)
+        self.k_scores_ = {}
+        if n < max(2, p["min_samples_for_selection"]):
+            return 1
+        rng = check_random_state(p["random_state"])
+        n_val = max(1, int(round(n * p["validation_fraction"])))
+        order = rng.permutation(n)
+        val, train = order[:n_val], order[n_val:]
+        k_max = min(p["k_max"], len(train))
+        d = self._d_pool[np.ix_(lab[val], lab[train])]
+        if k_max < len(train):
+            part = np.argpartition(d, k_max - 1, axis=1)[:, :k_max]
+            near = np.take_along_axis(
+                part, np.argsort(np.take_along_axis(d, part, axis=1), axis=1), axis=1
+            )
+        else:
+            near = np.argsort(d, axis=1, kind="stable")
+        votes = codes[train][near[:, :k_max]]
+        counts = np.zeros((n_val, len(self.classes_)))
+        rows = np.arange(n_val)
+        for k in range(1, k_max + 1):
+            counts[rows, votes[:, k - 1]] += 1
+            self.k_scores_[k] = float(np.mean(counts.argmax(axis=1) == codes[val]))
+        best = max(self.k_scores_, key=lambda k: (self.k_scores_[k], -k))
+        k = best + 1 if (p["make_odd"] and best % 2 == 0) else best
+        return int(min(k, n))
+
+    def _votes(self, which: str) -> np.ndarray:
+        """Neighbour votes per class, ``(n, n_classes)``, of the pool or held-out samples."""
+        codes = self.codes_[self._near[which][1][:, : self.k_]]
+        counts = np.zeros((len(codes), len(self.classes_)))
+        rows = np.arange(len(codes))
+        for column in codes.T:
+            counts[rows, column] += 1
+        return counts
+
+    def pool_proba(self) -> np.ndarray:
+        """Posteriors of every pool sample, ``(n_pool, n_classes)``: neighbour vote shares."""
+        if not self.labelled_.any():
+            raise ColourGymError("no answers yet; pool posteriors need at least one")
+        if self._cache is None:
+            self._cache = self._votes("pool") / self.k_
+        return self._cache
+
+    def predict_eval(self) -> np.ndarray:
+        """The model's names for the held-out objects."""
+        return self.classes_[self._votes("eval").argmax(axis=1)]
+
+
+def _sq_distances(A: np.ndarray, B: np.ndarray) -> np.ndarray:
+    return ((A[:, None, :] - B[None, :, :]) ** 2).sum(axis=-1)
+
+
+def active_curve(
+    X_pool, answers_pool, names_pool, confidence_pool, X_eval, names_eval, *,
+    strategy: str, seed: int, budget: int | None = None, stop_at: float | None = None,
+    min_answers: int = 0, answers_eval=None,
+) -> list[dict]:  # fmt: skip
+    """One run of the paper's k-NN asking about the pool with ``strategy``.
+
+    The streams, cold start and tie-breaks are those of the bench runner's runs of ``seed``.
+    Stops after ``budget`` answers (default: the whole pool), or as soon as accuracy reaches
+    ``stop_at`` with at least ``min_answers`` given.
+
+    Returns
+    -------
+    list of dict
+        One per answer: ``n_answers``, ``accuracy`` (against ``names_eval``),
+        ``accuracy_answers`` (against ``answers_eval``, if given), ``classes_discovered``, ``k``.
+    """
+    streams = spawn_streams(seed)
+    learner = PaperKNN(random_state=streams.int_seed("learner"))
+    options: dict = {"random_state": streams.strategy}
+    if strategy == "teacher":  # the person shows each colour's clearest example in turn
+        options["order"] = teacher_order(names_pool, confidence_pool)
+    picker = make_strategy(strategy, **options)
+    X = np.asarray(X_pool, dtype=float)
+    pool = PaperKNNPath(learner, X, X_eval)
+    y = np.full(len(X), np.nan, dtype=object)
+    names_eval = np.asarray(names_eval)
+    out = []
+    for n in range(1, (budget or len(X)) + 1):
+        (idx,) = picker.query(X, y, pool)
+        y[idx] = answers_pool[idx]
+        pool.add(idx, y[idx])
+        pred = pool.predict_eval()
+        row = {"n_answers": n, "accuracy": float(np.mean(pred == names_eval)),
+               "classes_discovered": len(pool.classes_), "k": pool.k_}  # fmt: skip
+        if answers_eval is not None:
+            row["accuracy_answers"] = float(np.mean(pred == np.asarray(answers_eval)))
+        out.append(row)
+        if stop_at is not None and n >= min_answers and row["accuracy"] >= stop_at - TOLERANCE:
+            break
+    return out
+
+
+def active_answers(
+    *,
+    seed: int = 0,
+    n_seeds: int = 5,
+    paints: str = "prototypes",
+    regime: str = "indoor",
+    oracle: str = "person",
+    strategies=("random", "margin", "entropy", "teacher"),
+    n_train: int = 614,
+    n_test: int = 30,
+    n_eval: int = 300,
+    target: float = 0.9,
+    checkpoints=(10, 30, 100),
+    obs_mode: str = "features",
+    n_boot: int = 2000,
+) -> dict:
+    """Answers the paper's k-NN needs, choosing what to ask, to reach the paper's accuracy.
+
+    For each of ``n_seeds`` seeds (``seed``, ``seed + 1``, ...), the person shows ``n_train``
+    objects as in :func:`replicate_paper` (the same objects for seed ``seed``), and the learner
+    may ask about any of them, one at a time, with each strategy. Scored on ``n_eval`` more
+    objects against the person's slip-free names. Three targets:
+
+    - ``target``: the accuracy the paper reports (90 %);
+    - ``protocol``: what the paper's protocol reaches on the same objects with all of them
+      answered (the ceiling of the pool: every run reaches it by the last answer);
+    - 95 % of it.
+
+    Runs stop once they reach the highest target (after ``max(checkpoints)`` answers at least),
+    so accuracy is reported at the checkpoints, not as an area under the curve.
+    """
+    if n_seeds < 1 or n_train < 8 or n_eval < 1:
+        raise ColourGymError(
+            f"need n_seeds >= 1, n_train >= 8, n_eval >= 1; got {n_seeds}, {n_train}, {n_eval}"
+        )
+    rows = []
+    for s in range(seed, seed + n_seeds):
+        counts = (n_train, n_test, n_eval)  # the protocol's test objects are skipped
+        _, (train, _, evals) = _observe(s, paints, regime, oracle, obs_mode, counts)
+        X, answers, names, conf = train
+        X_eval, answers_eval, names_eval, _ = evals
+        full = PaperKNNPath(PaperKNN(random_state=spawn_streams(s).int_seed("learner")), X, X_eval)
+        for i, a in enumerate(answers):
+            full.add(i, a)
+        ceiling = float(np.mean(full.predict_eval() == names_eval))
+        agreement = float(np.mean(answers == names))
+        for strategy in strategies:
+            curve = active_curve(
+                X, answers, names, conf, X_eval, names_eval, strategy=strategy, seed=s,
+                stop_at=max(target, ceiling), min_answers=max(checkpoints),
+                answers_eval=answers_eval,
+            )  # fmt: skip
+            base = {"suite": "paper", "scenario": "webcam", "regime": regime, "oracle": oracle,
+                    "learner": "paper-knn", "strategy": strategy, "seed": s,
+                    "ceiling": ceiling, "person_agreement": agreement}  # fmt: skip
+            rows += [{**base, **{k: v for k, v in r.items() if k != "k"}} for r in curve]
+    common = {"checkpoints": checkpoints, "targets": (target,), "n_boot": n_boot, "seed": seed}
+    same = summarise(rows, ceiling_fraction=1.0, **common)
+    near = summarise(rows, ceiling_fraction=0.95, **common)
+    pc = f"{100 * target:g}".replace(".", "_")
+    records = []
+    for a, b in zip(same, near, strict=True):
+        rec = {"strategy": a["strategy"], "runs": a["runs"]}
+        for c in checkpoints:
+            rec[f"accuracy_at_{c}"] = a[f"accuracy_at_{c}"]
+            rec[f"accuracy_at_{c}_ci"] = [a[f"accuracy_at_{c}_lo"], a[f"accuracy_at_{c}_hi"]]
+        rec["protocol_accuracy"] = a["ceiling"]
+        rec["protocol_accuracy_ci"] = [a["ceiling_lo"], a["ceiling_hi"]]
+        for name, src, key in (("paper", a, pc), ("protocol", a, "ceiling"),
+                               ("protocol_95", b, "ceiling")):  # fmt: skip
+            rec[f"answers_to_{name}"] = src[f"answers_to_{key}"]
+            rec[f"reached_{name}"] = src[f"reached_{key}"]
+            rec[f"answers_to_{name}_all"] = src[f"answers_to_{key}_all"]
+        rec["classes_discovered_at_end"] = a["classes_discovered"]
+        rec["person_agreement"] = a["person_agreement"]
+        records.append(rec)
+    return {
+        "parameters": {
+            "seed": seed,
+            "n_seeds": n_seeds,
+            "paints": paints,
+            "regime": regime,
+            "oracle": oracle,
+            "strategies": list(strategies),
+            "n_train": n_train,
+            "n_eval": n_eval,
+            "target": target,
+            "checkpoints": list(checkpoints),
+            "obs_mode": obs_mode,
+        },  # fmt: skip
+        "strategies": records,
+    }
+
+
+def replicate_study(
+    *,
+    seed: int = 0,
+    distributions=DISTRIBUTIONS,
+    regime: str = "indoor",
+    oracle: str = "person",
+    n_train: int = 614,
+    n_test: int = 30,
+    n_seeds: int = 5,
+    n_eval: int = 300,
+    strategies=("random", "margin", "entropy", "teacher"),
+    obs_mode: str = "features",
+    n_boot: int = 2000,
+) -> dict:
+    """The paper's protocol and the active strategies' answers, for each object distribution."""
+    out = {"paper": PAPER_FIGURES, "distributions": {}}
+    for paints in distributions:
+        protocol = replicate_paper(seed=seed, paints=paints, regime=regime, oracle=oracle,
+                                   n_train=n_train, n_test=n_test, obs_mode=obs_mode)  # fmt: skip
+        active = None
+        if n_seeds:
+            active = active_answers(
+                seed=seed, n_seeds=n_seeds, paints=paints, regime=regime, oracle=oracle,
+                strategies=strategies, n_train=n_train, n_test=n_test, n_eval=n_eval,
+                obs_mode=obs_mode,
+                n_boot=n_boot,
+            )  # fmt: skip
+        out["distributions"][paints] = {"protocol": protocol, "active": active}
+    return out
 
 
 def format_paper_report(report: dict) -> str:
@@ -123,4 +449,87 @@ def format_paper_report(report: dict) -> str:
         f"{'test accuracy':24s}{report['paper']['test_accuracy']:>14s}"
         f"{report['test_accuracy']:>14.1%}",
     ]
+    return "\n".join(lines)
+
+
+def _fmt3(value) -> str:
+    return "-" if value is None else f"{value:.3f}"
+
+
+def _share(rec: dict, name: str) -> str:
+    med, share = rec[f"answers_to_{name}"], rec[f"reached_{name}"]
+    k = round(share * rec["runs"]) if share is not None else 0
+    return f"{'-' if med is None else f'{med:g}'} ({k}/{rec['runs']})"
+
+
+def format_study(study: dict) -> str:
+    """The side-by-side of the paper and each distribution, then their sweeps, tables, answers."""
+    paper = study["paper"]
+    dists = study["distributions"]
+    cols = [("paper", None)] + [(_DESCRIBE.get(k, k)[:22], v["protocol"]) for k, v in dists.items()]
+    w0, w = 34, 24
+    head = f"{'':{w0}s}" + "".join(f"{name:>{w}s}" for name, _ in cols)
+
+    def line(label, paper_value, fn):
+        cells = [paper_value] + [fn(r) for _, r in cols[1:]]
+        return f"{label:{w0}s}" + "".join(f"{c:>{w}s}" for c in cells)
+
+    lines = [
+        "The seed paper's protocol in simulation (webcam, a person naming each object, the "
+        "paper's k-NN on mean RGB)",
+        "",
+        head,
+        line("instances named", str(paper["n_train"]), lambda r: str(r["parameters"]["n_train"])),
+        line("classes", str(paper["n_classes"]),
+             lambda r: str(sum(1 for v in r["train_class_counts"].values() if v))),
+        line("split for K", paper["split"], lambda r: "3:1, random"),
+        line("K swept", "1..10", lambda r: f"{min(r['k_sweep'])}..{max(r['k_sweep'])}"),
+        line("best K", str(paper["best_k"]), lambda r: str(r["best_k"])),
+        line("K used", str(paper["used_k"]), lambda r: str(r["used_k"])),
+        line("validation accuracy, best K", paper["validation_accuracy"],
+             lambda r: f"{r['validation_accuracy']:.1%}"),
+        line("test instances", str(paper["n_test"]), lambda r: str(r["parameters"]["n_test"])),
+        line("test accuracy (their answers)", paper["test_accuracy"],
+             lambda r: f"{r['test_accuracy']:.1%}"),
+        line("test accuracy (noise-free names)", "-",
+             lambda r: f"{r['test_accuracy_vs_noise_free_names']:.1%}"),
+        line("errors in the test", f"{paper['test_errors']} (Table I)",
+             lambda r: str(r["test_errors"])),
+        line("person agrees with own names", "-", lambda r: f"{r['person_agreement']:.1%}"),
+        "",
+        "Table I as printed has 14 of its 30 instances (12 greys right, one orange called red, "
+        "one red called brown); two errors in 30 is 93.3 %.",
+    ]  # fmt: skip
+    for paints, d in dists.items():
+        r = d["protocol"]
+        lines += ["", "=" * 78, f"{paints}: {_DESCRIBE.get(paints, paints)}", "",
+                  format_paper_report(r)]  # fmt: skip
+        a = d["active"]
+        if a is None:
+            continue
+        p = a["parameters"]
+        cps = p["checkpoints"]
+        lines += [
+            "",
+            f"Asking actively: the paper's k-NN chooses which of the {p['n_train']} objects to "
+            f"ask about ({p['n_seeds']} seeds from {p['seed']}, scored on {p['n_eval']} more "
+            "objects against the person's noise-free names). Answers to reach the paper's "
+            f"{p['target']:.0%}, the accuracy the protocol reaches with all {p['n_train']} "
+            "answered (its ceiling here), and 95 % of it: median over the runs that got "
+            "there (runs that did / runs).",
+            "",
+        ]
+        hw = 14
+        to_target = f"to {p['target']:.0%}"
+        head = (f"{'strategy':10s}" + "".join(f"{f'acc@{c}':>9s}" for c in cps)
+                + f"{'protocol':>10s}" + f"{to_target:>{hw}s}"
+                + f"{'to protocol':>{hw}s}" + f"{'to 95 % of it':>{hw}s}")  # fmt: skip
+        lines.append(head)
+        for rec in a["strategies"]:
+            accs = "".join(f"{_fmt3(rec[f'accuracy_at_{c}']):>9s}" for c in cps)
+            lines.append(
+                f"{rec['strategy']:10s}{accs}{rec['protocol_accuracy']:>10.3f}"
+                f"{_share(rec, 'paper'):>{hw}s}{_share(rec, 'protocol'):>{hw}s}"
+                f"{_share(rec, 'protocol_95'):>{hw}s}"
+            )
     return "\n".join(lines)

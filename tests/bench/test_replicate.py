@@ -43,3 +43,104 @@ def test_bad_input():
         replicate_paper(n_train=2)
     assert main(["replicate", "nature2020"]) == 2
     assert main(["replicate", "paper", "--paints", "neon"]) == 2
+
+
+def test_report_has_the_side_by_side_figures(report):
+    assert report["validation_accuracy"] == report["k_sweep"][report["best_k"]]
+    assert report["test_errors"] == 30 - np.trace(np.array(report["confusion"]))
+    assert 0.5 < report["person_agreement"] <= 1.0
+    assert report["paper"]["n_train"] == 614 and report["paper"]["used_k"] == 3
+    assert np.array(report["paper"]["table_one_as_printed"]).sum() == 14
+
+
+@pytest.fixture(scope="module")
+def pool():
+    from colourgym.bench._replicate import _observe
+
+    _, (train, evals) = _observe(4, "uniform", "indoor", "person", "features", (60, 40))
+    return train, evals
+
+
+def test_paper_knn_path_is_paper_knn_refitted(pool):
+    from colourgym.bench._replicate import PaperKNNPath
+    from colourgym.learners import PaperKNN
+
+    (X, answers, _, _), (X_eval, _, _, _) = pool
+    path = PaperKNNPath(PaperKNN(random_state=11), X, X_eval)
+    order = np.random.default_rng(0).permutation(len(X))
+    for n, i in enumerate(order, start=1):
+        path.add(i, answers[i])
+        lab = np.sort(order[:n])
+        ref = PaperKNN(random_state=11).fit(X[lab], answers[lab])
+        assert path.k_ == ref.k_, n
+        assert path.k_scores_ == ref.k_scores_, n
+        assert (path.predict_eval() == ref.predict(X_eval)).all(), n
+        assert np.allclose(path.pool_proba(), ref.predict_proba(X)), n
+
+
+@pytest.mark.parametrize("strategy", ["random", "margin", "teacher"])
+def test_active_curve_matches_the_bench_runner(pool, strategy):
+    from colourgym.bench import Dataset, run_curve
+    from colourgym.bench._replicate import active_curve
+
+    (X, answers, names, conf), (X_eval, _, names_eval, _) = pool
+    ds = Dataset(X, answers, X_eval, names_eval, 0, names, conf)
+    ref = [acc for _, acc, _ in run_curve(ds, "paper-knn", strategy, 5, 20)]
+    mine = active_curve(X, answers, names, conf, X_eval, names_eval, strategy=strategy, seed=5,
+                        budget=20)  # fmt: skip
+    assert [r["accuracy"] for r in mine] == ref
+    assert [r["n_answers"] for r in mine] == list(range(1, 21))
+
+
+def test_active_curve_stops_at_its_target(pool):
+    from colourgym.bench._replicate import active_curve
+
+    (X, answers, names, conf), (X_eval, _, names_eval, _) = pool
+    curve = active_curve(X, answers, names, conf, X_eval, names_eval, strategy="random",
+                         seed=5, stop_at=0.3, min_answers=8)  # fmt: skip
+    assert len(curve) >= 8 and curve[-1]["accuracy"] >= 0.3
+    assert all(r["accuracy"] < 0.3 for r in curve[7:-1])
+
+
+@pytest.fixture(scope="module")
+def study():
+    from colourgym.bench._replicate import replicate_study
+
+    return replicate_study(seed=2, n_train=60, n_test=10, n_seeds=2, n_eval=40,
+                           strategies=("random", "margin"), n_boot=100)  # fmt: skip
+
+
+def test_study_runs_both_distributions(study):
+    import json
+
+    assert list(study["distributions"]) == ["prototypes", "uniform"]
+    for d in study["distributions"].values():
+        recs = {r["strategy"]: r for r in d["active"]["strategies"]}
+        assert set(recs) == {"random", "margin"}
+        for r in recs.values():
+            assert r["runs"] == 2
+            # The pool's last answer gives the protocol's accuracy: every run gets there.
+            assert r["reached_protocol"] == 1.0 and 1 <= r["answers_to_protocol"] <= 60
+            assert 0 <= r["reached_paper"] <= 1
+    json.dumps(study)
+
+
+def test_study_text(study):
+    from colourgym.bench._replicate import format_study
+
+    text = format_study(study)
+    assert "everyday objects near" in text and "the full colour range" in text
+    assert text.count("Confusion matrix") == 2 and text.count("Asking actively") == 2
+    side = next(line for line in text.splitlines() if line.startswith("instances named"))
+    assert side.split()[2:] == ["614", "60", "60"]
+
+
+def test_cli_writes_both_distributions(tmp_path, capsys):
+    import json
+
+    assert main(["replicate", "paper", "--seeds", "0", "--json", "--out", str(tmp_path)]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert set(data["distributions"]) == {"prototypes", "uniform"}
+    assert json.loads((tmp_path / "paper.json").read_text()) == data
+    assert "Table I" in (tmp_path / "paper.txt").read_text()
+    assert main(["replicate", "paper", "--obs-mode", "pixels"]) == 2
