@@ -466,7 +466,8 @@ def format_study(study: dict) -> str:
     """The side-by-side of the paper and each distribution, then their sweeps, tables, answers."""
     paper = study["paper"]
     dists = study["distributions"]
-    cols = [("paper", None)] + [(_DESCRIBE.get(k, k)[:22], v["protocol"]) for k, v in dists.items()]
+    short = {"prototypes": "everyday objects", "uniform": "full colour range"}
+    cols = [("paper", None)] + [(short.get(k, k), v["protocol"]) for k, v in dists.items()]
     w0, w = 34, 24
     head = f"{'':{w0}s}" + "".join(f"{name:>{w}s}" for name, _ in cols)
 

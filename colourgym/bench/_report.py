@@ -603,11 +603,7 @@ def write_report(
     paths = {"report": out / "report.md", "summary": out / "report-summary.json",
              "curves": out / "learning-curves.png", "bars": out / "answers-to-90.png"}  # fmt: skip
     plot_learning_curves(rows, paths["curves"], n_boot=n_boot, seed=seed)
-    if any(r.get("accuracy_answers") is not None for r in rows) and any(
-        not math.isnan(float(r["accuracy_answers"]))
-        for r in rows
-        if r.get("accuracy_answers") not in (None, "")
-    ):
+    if any("accuracy_answers" not in rec["absent"] for rec in summary):
         paths["curves_answers"] = out / "learning-curves-answers.png"
         plot_learning_curves(rows, paths["curves_answers"], metric="accuracy_answers",
                              n_boot=n_boot, seed=seed)  # fmt: skip

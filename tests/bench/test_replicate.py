@@ -130,6 +130,7 @@ def test_study_text(study):
 
     text = format_study(study)
     assert "everyday objects near" in text and "the full colour range" in text
+    assert "full colour range" in text.splitlines()[2]
     assert text.count("Confusion matrix") == 2 and text.count("Asking actively") == 2
     side = next(line for line in text.splitlines() if line.startswith("instances named"))
     assert side.split()[2:] == ["614", "60", "60"]
