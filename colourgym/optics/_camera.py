@@ -216,11 +216,19 @@ class CameraPipeline:
             raise RuntimeError("JPEG encoding failed")
         return cv2.imdecode(buf, cv2.IMREAD_COLOR)[..., ::-1].copy()
 
-    def add_noise(self, raw: np.ndarray, rng: np.random.Generator) -> np.ndarray:
-        """Add read and shot noise from the render stream ``rng``."""
+    def add_noise(
+        self, raw: np.ndarray, rng: np.random.Generator, scale: np.ndarray | None = None
+    ) -> np.ndarray:
+        """Add read and shot noise from the render stream ``rng``.
+
+        ``scale`` multiplies the noise of each pixel (shape ``raw.shape[:-1]``): for a value
+        that averages several pixels, one over the square root of their number.
+        """
         sigma = np.sqrt(np.maximum(raw, 0.0))
         sigma *= self.model.shot_noise
         sigma += self.model.read_noise
+        if scale is not None:
+            sigma *= scale[..., None]
         noise = rng.standard_normal(raw.shape)
         noise *= sigma
         noise += raw

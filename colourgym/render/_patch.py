@@ -5,7 +5,8 @@ scene, the points are posed, those facing the camera and in its view are kept, a
 given the colour the renderer would give it: the same sun and sky shading terms (the sun's
 cosine, the sky's (1 + n_z) / 2), the same spectral response of its surface to each light,
 emission, fog and camera pipeline. A point stands for the pixels around it, weighted by its
-area's projection, foreshortening over distance squared. Shadows cast by other objects,
+area's projection, foreshortening over distance squared; its colour is their average, so its
+sensor noise is a pixel's over the square root of their number. Shadows cast by other objects,
 occlusion by other objects and specular highlights are not modelled.
 """
 
@@ -203,9 +204,8 @@ class PatchSampler:
         w = np.where((cos_view > 0) & inside, area * cos_view / dist**2, 0.0)
         # Pixels a point stands for: its share of the unit area, as solid angle, over a pixel's.
         focal = height / 2 / np.tan(yfov / 2)
-        pixels = np.bincount(
-            g, w.sum(axis=1) * area_all[shape_of] * focal[scene_of] ** 2, minlength=first
-        )
+        point_pixels = w * (area_all[shape_of] * focal[scene_of] ** 2)[:, None]
+        pixels = np.bincount(g, point_pixels.sum(axis=1), minlength=first)
 
         # Colour: the renderer's shading terms and spectral responses.
         refl = np.array(refl)
@@ -234,7 +234,9 @@ class PatchSampler:
             raw = weights @ (basis * exposure[scene_of][:, None, None])
             for i, emission in emitters:
                 raw[i] += trans[i][:, None] * (emission @ sens) * exposure[scene_of[i]]
-            raw = pipe.add_noise(raw, rng)
+            # A point's colour is the average of the pixels it stands for: their sensor
+            # noise, averaged, shrinks with the square root of their number.
+            raw = pipe.add_noise(raw, rng, scale=1.0 / np.sqrt(np.maximum(point_pixels, 1.0)))
             colour = raw @ (gains[:, :, None] * pipe.correction.T[None])[scene_of]
         colour = pipe.encode8(colour, float)
         return _observations(colour, w, g, pixels, np.cumsum([0, *n_objects]))
