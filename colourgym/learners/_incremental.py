@@ -137,10 +137,14 @@ class IncrementalKNN(_PoolBase):
         super().__init__(learner, X_pool)
         k = int(learner.n_neighbors)
         self.k = k
-        self.dist_ = np.full((len(self.X), k), np.inf)
-        self.nbr_codes_ = np.full((len(self.X), k), -1, dtype=np.intp)
+        # Neighbour j of every pool sample: its squared distance and label code, one
+        # contiguous array per j (nearest first); empty places are inf and -1.
+        self.dist_ = np.full((k, len(self.X)), np.inf)
+        self.nbr_codes_ = np.full((k, len(self.X)), -1, dtype=np.intp)
         self.counts_ = np.zeros((len(self.X), 0), order="F")
         self._k_eff = 0
+        self._n_answers = 0
+        self._columns = np.ascontiguousarray(self.X.T)
 
     def add(self, index, label) -> None:
         """Record the answer ``label`` for pool sample ``index`` and update the posteriors."""
@@ -152,22 +156,39 @@ class IncrementalKNN(_PoolBase):
             self.counts_ = np.asfortranarray(np.insert(self.counts_, code, 0.0, axis=1))
         self.labelled_[i] = True
         self.codes_[i] = code
-        diff = self.X - self.X[i]
-        d = np.einsum("ij,ij->i", diff, diff)
-        rows = np.flatnonzero(d < self.dist_[:, -1])
+        self._n_answers += 1
+        # Squared distances column by column: (x0 - a)^2 + (x1 - b)^2 + ..., summed in the
+        # order einsum sums them, on the pool's contiguous columns.
+        d = (self._columns[0] - self.X[i, 0]) ** 2
+        for c in range(1, self.X.shape[1]):
+            d += (self._columns[c] - self.X[i, c]) ** 2
+        k = self.k
+        rows = np.flatnonzero(d < self.dist_[k - 1])
         if len(rows):
-            dropped = self.nbr_codes_[rows, -1]
-            dist = np.concatenate([self.dist_[rows], d[rows, None]], axis=1)
-            codes = np.concatenate(
-                [self.nbr_codes_[rows], np.full((len(rows), 1), code, np.intp)], axis=1
-            )
-            order = np.argsort(dist, axis=1, kind="stable")[:, : self.k]
-            self.dist_[rows] = np.take_along_axis(dist, order, axis=1)
-            self.nbr_codes_[rows] = np.take_along_axis(codes, order, axis=1)
+            new_d = d[rows]
+            old_d = [self.dist_[j, rows] for j in range(k)]
+            old_c = [self.nbr_codes_[j, rows] for j in range(k)]
+            dropped = old_c[-1]
+            # Each row is sorted: the answer goes after the neighbours at most as far (the
+            # earlier answer wins a tie), the ones beyond move down and the farthest drops.
+            pos = np.zeros(len(rows), dtype=np.intp)
+            for j in range(k - 1):
+                pos += old_d[j] <= new_d
+            for j in range(k):
+                here = pos == j
+                if j == 0:
+                    dist_j = np.where(here, new_d, old_d[0])
+                    code_j = np.where(here, code, old_c[0])
+                else:
+                    before = pos > j
+                    dist_j = np.where(before, old_d[j], np.where(here, new_d, old_d[j - 1]))
+                    code_j = np.where(before, old_c[j], np.where(here, code, old_c[j - 1]))
+                self.dist_[j, rows] = dist_j
+                self.nbr_codes_[j, rows] = code_j
             full = dropped >= 0
-            np.subtract.at(self.counts_, (rows[full], dropped[full]), 1.0)
+            self.counts_[rows[full], dropped[full]] -= 1.0  # rows are distinct
             self.counts_[rows, code] += 1.0
-        k_eff = min(self.k, int(self.labelled_.sum()))
+        k_eff = min(k, self._n_answers)
         if self._cache is None or remap is not None or k_eff != self._k_eff:
             self._cache = self.counts_ / k_eff
         elif len(rows):
