@@ -115,7 +115,7 @@ class PatchSampler:
         # One row per named part: its shape, surface, pose and the index of its object.
         shape_of, refl, params, emitters, obj_of = [], [], [], [], []
         # One row per scene: its camera, fog and lights.
-        views, sun_spd, sky_spd, sky_radiance, n_objects = [], [], [], [], []
+        views, sun_spd, sky_spd, irradiance, sky_radiance, n_objects = [], [], [], [], [], []
         first = 0
         for scene in scenes:
             sun = sky = None
@@ -129,8 +129,9 @@ class PatchSampler:
             cam = scene.camera
             views.append((*cam.position, *cam.target, cam.yfov, cam.width, cam.height,
                           scene.fog_density, *sun.direction))  # fmt: skip
-            sun_spd.append(sun.irradiance * sun.spd)
-            sky_spd.append(sky.irradiance * sky.spd)
+            sun_spd.append(sun.spd)
+            sky_spd.append(sky.spd)
+            irradiance.append((sun.irradiance, sky.irradiance))
             sky_radiance.append(scene.sky_radiance)
             for k, obj in enumerate(scene.objects):
                 yaw, pos = obj.yaw, obj.position
@@ -161,7 +162,9 @@ class PatchSampler:
         cam_rots = _camera_rotations(cam_pos, views[:, 3:6])
         aspect = width / height
         sun_dir = views[:, 10:13]
-        sun_spd, sky_spd = np.array(sun_spd), np.array(sky_spd)
+        irradiance = np.array(irradiance)
+        sun_spd = np.array(sun_spd) * irradiance[:, 0:1]
+        sky_spd = np.array(sky_spd) * irradiance[:, 1:2]
         if self.pipeline.model.exposure_mode == "auto":
             exposure = pipe.model.exposure / ((sun_spd + sky_spd) @ sens[:, 1])
         else:
@@ -415,10 +418,18 @@ def _statistics(
 def _camera_rotations(position: np.ndarray, target: np.ndarray) -> np.ndarray:
     """Camera-to-world rotations of many cameras (``render._geometry.look_at``, vectorised)."""
     forward = target - position
-    forward /= np.linalg.norm(forward, axis=1, keepdims=True)
-    right = np.cross(forward, (0.0, 0.0, 1.0))
-    right /= np.linalg.norm(right, axis=1, keepdims=True)
-    true_up = np.cross(right, forward)
+    forward /= np.sqrt((forward * forward).sum(axis=1))[:, None]
+    # right = forward x up and true up = right x forward, with up = +z, written out.
+    right = np.stack([forward[:, 1], -forward[:, 0], np.zeros(len(forward))], axis=1)
+    right /= np.sqrt((right * right).sum(axis=1))[:, None]
+    true_up = np.stack(
+        [
+            right[:, 1] * forward[:, 2],
+            -right[:, 0] * forward[:, 2],
+            right[:, 0] * forward[:, 1] - right[:, 1] * forward[:, 0],
+        ],
+        axis=1,
+    )
     return np.stack([right, true_up, -forward], axis=2)
 
 
