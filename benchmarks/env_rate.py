@@ -49,6 +49,8 @@ def _vector_rate(workers: int, steps: int) -> float:
         vectorization_mode="async",
         obs_mode="image",
         episode_length=100,
+        # This process has a GL context open already: forked workers would inherit it.
+        vector_kwargs={"context": "spawn"},
     )
     envs.reset(seed=0)
     envs.action_space.seed(0)
