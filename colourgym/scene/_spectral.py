@@ -73,14 +73,25 @@ def reflectance_from_srgb(srgb: np.ndarray) -> np.ndarray:
     numpy.ndarray
         Reflectances on :data:`WAVELENGTHS`, shape ``(..., 81)``.
     """
-    colour = _colour()
     srgb = np.asarray(srgb, dtype=float)
     if srgb.shape[-1:] != (3,):
         raise ColourGymError(f"sRGB values need a last axis of 3, got shape {srgb.shape}")
-    if np.any(~np.isfinite(srgb)) or np.any(srgb < 0) or np.any(srgb > 1):
+    if not ((srgb >= 0.0) & (srgb <= 1.0)).all():  # nan fails both comparisons
         raise ColourGymError("sRGB values must be finite and within [0, 1]")
-    linear = colour.models.eotf_sRGB(srgb)
+    levels, linear = _srgb_decoding_table()
+    linear = np.interp(srgb, levels, linear)
     return np.clip(linear @ _mallett2019_basis().T, 0.0, 1.0)
+
+
+@lru_cache(maxsize=1)
+def _srgb_decoding_table() -> tuple[np.ndarray, np.ndarray]:
+    """colour-science's sRGB decoding (``eotf_sRGB``) on 65,537 levels, for interpolation.
+
+    Linear interpolation of the table is within 5e-9 of the function everywhere, and costs
+    a fraction of a call to it: scenes decode a few paints each, thousands of times.
+    """
+    levels = np.linspace(0.0, 1.0, 65537)
+    return levels, np.asarray(_colour().models.eotf_sRGB(levels), dtype=float)
 
 
 def daylight_spd(cct: float) -> np.ndarray:
