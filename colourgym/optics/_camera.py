@@ -90,6 +90,8 @@ class CameraPipeline:
         preset = daylight_spd(model.white_balance_cct)
         white_raw = preset @ self.sensitivities
         self._norm = float(white_raw[1])
+        #: Sensitivities in raw units: the raw RGB of light ``spd`` is ``spd @ response``.
+        self.response = self.sensitivities / self._norm
         self.white_balance = white_raw[1] / white_raw
         self.preset = preset
 

@@ -111,7 +111,7 @@ class PatchSampler:
     ) -> list[PatchObservation]:
         pipe = self.pipeline
         n = self.n_points
-        sens = pipe.sensitivities / pipe._norm
+        sens = pipe.response
         # One row per named part: its shape, surface, pose and the index of its object.
         shape_of, refl, params, emitters, obj_of = [], [], [], [], []
         # One row per scene: its camera, fog and lights.
@@ -165,10 +165,10 @@ class PatchSampler:
         irradiance = np.array(irradiance)
         sun_spd = np.array(sun_spd) * irradiance[:, 0:1]
         sky_spd = np.array(sky_spd) * irradiance[:, 1:2]
-        if self.pipeline.model.exposure_mode == "auto":
+        if pipe.model.exposure_mode == "auto":
             exposure = pipe.model.exposure / ((sun_spd + sky_spd) @ sens[:, 1])
         else:
-            exposure = np.full(len(scenes), pipe.exposure_scale(sun, sky))
+            exposure = np.full(len(scenes), pipe.exposure_scale(sun, sky))  # the same for all
         if pipe.model.white_balance == "scene":
             white = np.array([sc.illuminant() for sc in scenes]) @ sens
             gains = white[:, 1:2] / white
