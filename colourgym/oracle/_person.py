@@ -105,6 +105,13 @@ class Persona:
         )  # fmt: skip
 
 
+def _seconds(median, margin, z):
+    """Response time: ``median`` near a prototype, twice it at a boundary, log-normal spread."""
+    if np.ndim(z) == 0:
+        return median * math.exp(0.3 * z) * (2.0 - margin)
+    return median * np.exp(0.3 * np.asarray(z)) * (2.0 - np.asarray(margin))
+
+
 class SimulatedPerson(Oracle):
     """A person who looks at an object's surface in the scene and says its colour name.
 
@@ -279,7 +286,7 @@ class SimulatedPerson(Oracle):
         order = np.argsort(-pv, kind="stable")
         best = int(order[0])
         margin = float(pv[best] - (pv[order[1]] if n > 1 else 0.0))
-        rt = p.response_time * math.exp(0.3 * rt_z) * (2.0 - margin)
+        rt = _seconds(p.response_time, margin, rt_z)
         if u[0] < p.lapse:
             return self.vocabulary.terms[slip_term], rt, best
         if margin < p.abstain_margin:
@@ -302,6 +309,24 @@ class SimulatedPerson(Oracle):
         if self.vocabulary.read(text).index != best:
             text = word
         return text, rt, best
+
+    def response_times(self, lab: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+        """Seconds the person takes to name percepts ``lab`` (CIELAB, shape ``(n, 3)``).
+
+        The persona's median ``response_time`` near a prototype, up to twice that where the
+        top two names are equally likely, with a log-normal spread (one standard normal draw
+        per percept from ``rng``), as in :meth:`ask`. Draw them from a stream of their own
+        (``timing``) so that timing answers never changes what is answered.
+        """
+        lab = np.atleast_2d(np.asarray(lab, dtype=float))
+        pb = self.basic_probabilities(lab)
+        pv = np.zeros((len(lab), len(self.vocabulary)))
+        for basic, cls in enumerate(self._class_of_basic):
+            pv[:, cls] += pb[:, basic]
+        top = np.sort(pv, axis=1)
+        margin = top[:, -1] - (top[:, -2] if pv.shape[1] > 1 else 0.0)
+        z = rng.standard_normal(len(lab))
+        return _seconds(self.persona.response_time, margin, z)
 
     def respond(self, lab: np.ndarray, rng: np.random.Generator) -> Answer:
         """Answer one question about a percept ``lab`` (CIELAB, shape ``(3,)``); counted."""

@@ -8,7 +8,7 @@ import numpy as np
 
 #: The stages that draw random numbers, in a fixed order. Appending a new stream at the end
 #: never changes the existing ones, because each is a separate child of the run's SeedSequence.
-STREAMS = ("scene", "render", "oracle", "strategy", "learner", "split")
+STREAMS = ("scene", "render", "oracle", "strategy", "learner", "split", "timing")
 
 
 @dataclass(frozen=True)
@@ -19,8 +19,9 @@ class SeedStreams:
     ----------
     seed
         The run's seed.
-    scene, render, oracle, strategy, learner, split
-        Child generators spawned from ``np.random.SeedSequence(seed)``.
+    scene, render, oracle, strategy, learner, split, timing
+        Child generators spawned from ``np.random.SeedSequence(seed)``; ``timing`` draws how
+        long a simulated person takes to answer, apart from what they answer.
     """
 
     seed: int
@@ -30,6 +31,7 @@ class SeedStreams:
     strategy: np.random.Generator
     learner: np.random.Generator
     split: np.random.Generator
+    timing: np.random.Generator
 
     def int_seed(self, stream: str) -> int:
         """Draw a non-negative int from ``stream`` for APIs (scikit-learn) that need an int."""
