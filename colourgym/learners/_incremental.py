@@ -88,6 +88,10 @@ class RefitPool(_PoolBase):
         Pool features, ``(n_pool, n_features)``.
     """
 
+    def __init__(self, learner, X_pool) -> None:
+        super().__init__(learner, X_pool)
+        self._model = None
+
     def add(self, index, label) -> None:
         """Record the answer ``label`` for pool sample ``index``."""
         i = self._check_index(index)
@@ -95,11 +99,17 @@ class RefitPool(_PoolBase):
         self.labelled_[i] = True
         self.codes_[i] = code
         self._cache = None
+        self._model = None
 
     def fitted(self):
-        """A clone of the learner fitted on the answers so far."""
-        lab = self.labelled_
-        return clone(self.learner).fit(self.X[lab], self.classes_[self.codes_[lab]])
+        """A clone of the learner fitted on the answers so far (one fit per answer: kept).
+
+        Callers must not refit it; clone it to fit something else.
+        """
+        if self._model is None:
+            lab = self.labelled_
+            self._model = clone(self.learner).fit(self.X[lab], self.classes_[self.codes_[lab]])
+        return self._model
 
     def pool_proba(self) -> np.ndarray:
         """Posteriors of every pool sample, ``(n_pool, n_classes)``."""
