@@ -58,11 +58,17 @@ def build_parser() -> argparse.ArgumentParser:
         "--suite", default="quick", help="suite name (see `colourgym list`) or a TOML file"
     )
     bench.add_argument("--seed", type=_non_negative_int, default=0, help="base seed (default 0)")
-    bench.add_argument("--out", type=Path, help="write curves.csv, curves.png, summary.json here")
+    bench.add_argument(
+        "--out", type=Path,
+        help="write curves.csv, curves.parquet, summary.csv/.json, curves.png here",
+    )  # fmt: skip
     bench.add_argument("--json", action="store_true", help="print the summary as JSON on stdout")
     bench.add_argument(
         "--resume", action="store_true", help="continue an interrupted run in --out DIR"
     )
+    bench.add_argument("--scenarios", type=_names, help="comma-separated scenarios to run")
+    bench.add_argument("--regimes", type=_names, help="comma-separated lighting regimes")
+    bench.add_argument("--oracles", type=_names, help="comma-separated oracles (who answers)")
     bench.add_argument("--learners", type=_names, help="comma-separated learners to run")
     bench.add_argument("--strategies", type=_names, help="comma-separated strategies to run")
     bench.add_argument("--seeds", type=_positive_int, help="number of seeds per combination")
@@ -70,6 +76,20 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument(
         "--obs-mode", help="'image' (pyrender, the default) or 'features' (patch sampler, no GL)"
     )
+    bench.add_argument(
+        "--backend", choices=("local", "dask", "ray"), default="local",
+        help="where runs execute: local processes (joblib, the default), a dask cluster or "
+        "a Ray cluster (pip install 'colourgym[cluster]'); the results are the same",
+    )  # fmt: skip
+    bench.add_argument(
+        "--workers", type=_non_negative_int, default=1,
+        help="processes to run on (default 1; 0: one per core); for dask and Ray without "
+        "--address, the size of the local cluster started",
+    )  # fmt: skip
+    bench.add_argument(
+        "--address", help="a running cluster: tcp://HOST:8786 (dask), HOST:6379 or auto (Ray)"
+    )
+    bench.add_argument("--quiet", action="store_true", help="no progress bar")
 
     info = sub.add_parser("info", help="version and the headless GL backend found")
     info.add_argument("--json", action="store_true", help="print as JSON")
@@ -121,75 +141,84 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _bench(args) -> int:
-    from colourgym.bench import (
-        format_table,
-        make_suite,
-        manifest,
-        run_suite,
-        summarise,
-        write_results,
-    )
+    from colourgym.bench import format_table, manifest, run_suite, summarise, write_results
+    from colourgym.bench._execute import check_backend, resolve_workers
+    from colourgym.bench._suites import load_suite, make_suite, replace_fields
 
+    check_backend(args.backend, args.address)
+    if args.resume and args.out is None:
+        raise ColourGymError("--resume continues the run in --out DIR; give --out")
     overrides = {}
-    if args.learners:
-        overrides["learners"] = args.learners
-    if args.strategies:
-        overrides["strategies"] = args.strategies
-    if args.seeds:
-        overrides["n_seeds"] = args.seeds
-    if args.obs_mode:
-        overrides["obs_mode"] = args.obs_mode
-    if args.budget:
-        overrides["budget"] = args.budget
-        overrides["checkpoints"] = tuple(c for c in (5, 10, 20, 40) if c <= args.budget) or (
-            args.budget,
-        )
-    if args.suite.endswith(".toml"):
-        from colourgym.bench._suites import load_suite
-
+    for field, value in (
+        ("scenarios", args.scenarios), ("regimes", args.regimes), ("oracles", args.oracles),
+        ("learners", args.learners), ("strategies", args.strategies),
+        ("n_seeds", args.seeds), ("obs_mode", args.obs_mode),
+    ):  # fmt: skip
+        if value:
+            overrides[field] = value
+    if args.suite.endswith(".toml") or Path(args.suite).is_file():
         suite = load_suite(args.suite, **overrides)
     else:
         suite = make_suite(args.suite, **overrides)
-    n_runs = suite.n_seeds * len(suite.learners) * len(suite.strategies)
-    bar = None
-    if sys.stdout.isatty():
-        from tqdm import tqdm
+    if args.budget:
+        kept = tuple(c for c in suite.checkpoints if c <= args.budget) or (args.budget,)
+        suite = replace_fields(suite, budget=args.budget, checkpoints=kept)
+    workers = resolve_workers(args.workers)
+    execution = {"backend": args.backend, "workers": workers, "address": args.address}
+    from tqdm import tqdm
 
-        bar = tqdm(total=n_runs, desc=f"{suite.name} suite", unit="run", file=sys.stderr)
-    on_run = (lambda key: bar.update()) if bar else None
-    if args.resume and args.out is None:
-        raise ColourGymError("--resume continues the run in --out DIR; give --out")
+    # On stderr, and only on a terminal unless asked otherwise; never with --json or --quiet.
+    bar = tqdm(
+        total=suite.n_runs, desc=f"{suite.name} suite", unit="run", file=sys.stderr,
+        disable=True if (args.quiet or args.json) else None, smoothing=0.1,
+    )  # fmt: skip
+
+    def on_unit(unit) -> None:
+        bar.update(suite.runs_per_unit)
+
     resumed = 0
-    if args.out is not None:
-        # Each finished run goes to disk at once, so an interrupted suite can resume.
-        from colourgym.bench._journal import finish, run_suite_resumable
+    try:
+        if args.out is not None:
+            # Each finished unit goes to disk at once, so an interrupted suite can resume.
+            from colourgym.bench._journal import finish, run_suite_resumable
 
-        rows, wall, resumed = run_suite_resumable(
-            suite, args.seed, args.out, resume=args.resume, on_run=on_run
-        )
-    else:
-        rows, wall = run_suite(suite, args.seed, on_run=on_run)
-    if bar is not None:
+            rows, wall, resumed = run_suite_resumable(
+                suite, args.seed, args.out, resume=args.resume, on_unit=on_unit,
+                backend=args.backend, workers=workers, address=args.address,
+            )  # fmt: skip
+        else:
+            rows, wall = run_suite(
+                suite, args.seed, on_unit=on_unit, backend=args.backend, workers=workers,
+                address=args.address,
+            )  # fmt: skip
+    finally:
         bar.close()
     summary = summarise(rows, suite)
-    meta = manifest(suite, args.seed, wall, {"resumed_runs": resumed} if resumed else None)
+    extra = {"execution": execution, **({"resumed_runs": resumed} if resumed else {})}
+    meta = manifest(suite, args.seed, wall, extra)
     paths = {}
     if args.out is not None:
         paths = write_results(args.out, rows, suite, summary, meta)
         finish(args.out)
     if args.json:
         payload = {"suite": suite.name, "base_seed": args.seed, "wall_time_s": round(wall, 3),
-                   "summary": summary, "files": {k: str(v) for k, v in paths.items()}}  # fmt: skip
+                   "runs": suite.n_runs, "summary": summary,
+                   "files": {k: str(v) for k, v in paths.items()}}  # fmt: skip
         print(json.dumps(payload, indent=2))
     else:
+        cells = suite.cells()
+        regimes = sorted({c.regime for c in cells})
+        tests = sorted({c.test_regime for c in cells})
+        light = ", ".join(regimes) + (f" (scored under {', '.join(tests)})" if tests != regimes
+                                      else "")  # fmt: skip
         print(
-            f"{suite.name} suite on {suite.scenario}: {_count(suite.learners, 'learner')} x "
-            f"{_count(suite.strategies, 'strateg')} x {_count(range(suite.n_seeds), 'seed')} "
-            f"(base seed {args.seed}), "
-            f"{suite.budget} answers each, {suite.n_test} held-out objects"
+            f"{suite.name} suite on {suite.scenario} in {light}, answered by {suite.oracle}: "
+            f"{_count(suite.learners, 'learner')} x {_count(suite.strategies, 'strateg')} x "
+            f"{_count(range(suite.n_seeds), 'seed')} (base seed {args.seed}), "
+            f"{suite.budget} answers each, {suite.n_test} held-out objects: {suite.n_runs} runs"
         )
         print(format_table(summary, suite))
-        print(f"wall time {wall:.1f} s")
+        print(f"wall time {wall:.1f} s ({args.backend}, {_count(range(workers), 'worker')})")
         for path in paths.values():
             print(f"wrote {path}")
     return 0

@@ -12,13 +12,20 @@ SMALL = ["--seeds", "1", "--budget", "6", "--learners", "spheres", "--strategies
 @pytest.mark.parametrize(
     "argv, match",
     [
-        (["bench", "--suite", "nope"], "unknown suite 'nope'; valid suites: quick"),
+        (
+            ["bench", "--suite", "nope"],
+            "unknown suite 'nope'; valid suites: persona-shift, quick, shift, standard",
+        ),
         (["bench", "--learners", "knn-x"], "unknown learner 'knn-x'"),
         (["bench", "--learners", "knn-x"], "paper-knn"),
         (["bench", "--strategies", "guess"], "unknown strategy 'guess'"),
         (["bench", "--strategies", "guess"], "margin"),
         (["bench", "--seed", "x"], "--seed: expected a non-negative integer"),
         (["bench", "--budget", "0"], "--budget: expected a positive integer"),
+        (["bench", "--backend", "spark"], "invalid choice: 'spark'"),
+        (["bench", "--address", "tcp://127.0.0.1:1"], "add --backend"),
+        (["bench", "--regimes", "night"], "valid regimes: daylight, noon"),
+        (["bench", "--oracles", "nobody"], "valid oracles"),
         (["frob"], "invalid choice: 'frob'"),
     ],
 )
@@ -33,9 +40,11 @@ def test_bench_json_and_out(tmp_path, capsys):
     assert main(["bench", *SMALL, "--json", "--out", str(tmp_path / "r")]) == 0
     payload = json.loads(capsys.readouterr().out)
     assert payload["summary"][0]["learner"] == "spheres"
-    assert set(payload["files"]) == {"csv", "png", "summary", "manifest"}
+    assert set(payload["files"]) == {"csv", "parquet", "png", "summary", "summary_csv",
+                                     "manifest"}  # fmt: skip
     manifest = json.loads((tmp_path / "r" / "manifest.json").read_text())
     assert manifest["seeds"] == [0] and "colour-science" in manifest["versions"]
+    assert manifest["suite"]["learners"] == ["spheres"] and "pyarrow" in manifest["versions"]
 
 
 def test_bench_csv_is_byte_identical_for_the_same_seed(tmp_path, capsys):

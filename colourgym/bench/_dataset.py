@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
 
 from colourgym.envs._objects import ObjectSource
 from colourgym.oracle._person import SimulatedPerson
-from colourgym.utils._seeding import SeedStreams
+from colourgym.utils._seeding import SeedStreams, spawn_streams
 
 
 @dataclass(frozen=True, eq=False)
@@ -30,6 +31,10 @@ class Dataset:
     names_pool, confidence_pool
         The person's slip-free name for each pool object and its probability: what a person
         who teaches (the ``teacher`` strategy) chooses by.
+    answers_test
+        What the person answers about each held-out object (with their slips).
+    seconds_pool
+        Seconds the person takes to answer about each pool object.
     """
 
     X_pool: np.ndarray
@@ -39,6 +44,92 @@ class Dataset:
     n_frames: int
     names_pool: np.ndarray | None = None
     confidence_pool: np.ndarray | None = None
+    answers_test: np.ndarray | None = None
+    seconds_pool: np.ndarray | None = None
+
+
+@dataclass(frozen=True, eq=False)
+class Observed:
+    """Objects shown by a run of frames, before anyone names them.
+
+    Attributes
+    ----------
+    views
+        The frames' scenes with the objects each shows, in order.
+    X
+        Features of the first ``n`` objects shown.
+    n
+        Objects kept (the last frame may show more; they are named, then dropped, so that
+        the oracle stream moves on as it would had they been kept).
+    frames
+        Frames rendered.
+    """
+
+    views: list
+    X: np.ndarray
+    n: int
+    frames: int
+
+
+@dataclass(frozen=True, eq=False)
+class Named:
+    """What one person says about observed objects (first ``n`` only)."""
+
+    answers: np.ndarray
+    names: np.ndarray
+    confidence: np.ndarray
+    seconds: np.ndarray | None
+
+
+def observe(
+    source: ObjectSource, streams: SeedStreams, n_objects: int, *, max_frames: int = 100_000
+) -> Observed:
+    """Sample and observe scenes until ``n_objects`` objects have been shown."""
+    views, feats, count, frames = [], [], 0, 0
+    while count < n_objects:
+        if frames >= max_frames:
+            raise RuntimeError(
+                f"only {count} of {n_objects} objects were visible in {frames} frames"
+            )
+        view = source.view(streams)
+        frames += 1
+        if not len(view.visible):
+            continue
+        objects = [view.scene.objects[i] for i in view.visible]
+        views.append((view.scene, objects))
+        feats.append(view.features)
+        count += len(objects)
+    return Observed(views, np.vstack(feats)[:n_objects], n_objects, frames)
+
+
+def name(
+    observed: Observed,
+    person: SimulatedPerson,
+    rng: np.random.Generator,
+    timing: np.random.Generator | None = None,
+    *,
+    people: list[SimulatedPerson] | None = None,
+) -> Named:
+    """The person's answers (from ``rng``), slip-free names, their probability and timing.
+
+    With ``people``, the frames are named by each of them in turn (the first frame by
+    ``people[0]``, the next by ``people[1]``...) and ``person`` is ignored.
+    """
+    answers, names, confidence, seconds = [], [], [], []
+    for i, (scene, objects) in enumerate(observed.views):
+        who = person if people is None else people[i % len(people)]
+        lab = who.percept(scene, objects)
+        proba = who.name_probabilities(lab)
+        names.extend(who.vocabulary.terms[j] for j in proba.argmax(axis=1))
+        confidence.extend(proba.max(axis=1).tolist())
+        answers.extend(who.answer(scene, objects, rng))
+        if timing is not None:
+            seconds.extend(who.response_times(lab, timing).tolist())
+    k = observed.n
+    return Named(
+        np.array(answers[:k]), np.array(names[:k]), np.array(confidence[:k]),
+        np.array(seconds[:k]) if timing is not None else None,
+    )  # fmt: skip
 
 
 def collect(
@@ -55,26 +146,9 @@ def collect(
     stream), their slip-free names, the probability of those names, and the number of frames
     rendered.
     """
-    feats, answers, truth, confidence = [], [], [], []
-    frames = 0
-    while len(truth) < n_objects:
-        if frames >= max_frames:
-            raise RuntimeError(
-                f"only {len(truth)} of {n_objects} objects were visible in {frames} frames"
-            )
-        view = source.view(streams)
-        frames += 1
-        if not len(view.visible):
-            continue
-        objects = [view.scene.objects[i] for i in view.visible]
-        feats.append(view.features)
-        truth.extend(person.true_names(view.scene, objects))
-        proba = person.name_probabilities(person.percept(view.scene, objects))
-        confidence.extend(proba.max(axis=1).tolist())
-        answers.extend(person.answer(view.scene, objects, streams.oracle))
-    X = np.vstack(feats)[:n_objects]
-    k = n_objects
-    return X, np.array(answers[:k]), np.array(truth[:k]), np.array(confidence[:k]), frames
+    seen = observe(source, streams, n_objects, max_frames=max_frames)
+    said = name(seen, person, streams.oracle)
+    return seen.X, said.answers, said.names, said.confidence, seen.frames
 
 
 def make_dataset(
@@ -84,8 +158,43 @@ def make_dataset(
     *,
     n_pool: int,
     n_test: int,
+    test_source: ObjectSource | None = None,
 ) -> Dataset:
-    """Draw the pool, then the held-out set, from the run's streams."""
-    X_pool, answers, names, confidence, f1 = collect(source, person, streams, n_pool)
-    X_test, _, y_test, _, f2 = collect(source, person, streams, n_test)
-    return Dataset(X_pool, answers, X_test, y_test, f1 + f2, names, confidence)
+    """Draw the pool, then the held-out set (from ``test_source`` if given), from the streams."""
+    pool = observe(source, streams, n_pool)
+    test = observe(test_source or source, streams, n_test)
+    return _dataset(pool, test, person, streams.oracle, streams.timing)
+
+
+def _dataset(pool, test, person, rng, timing) -> Dataset:
+    p = name(pool, person, rng, timing)
+    t = name(test, person, rng)
+    return Dataset(
+        pool.X, p.answers, test.X, t.names, pool.frames + test.frames, p.names, p.confidence,
+        t.answers, p.seconds,
+    )  # fmt: skip
+
+
+def make_datasets(
+    source: ObjectSource,
+    people: Mapping[str, SimulatedPerson],
+    seed: int,
+    *,
+    n_pool: int,
+    n_test: int,
+    test_source: ObjectSource | None = None,
+) -> dict[str, Dataset]:
+    """One set of objects for ``seed``, named by each person: paired datasets.
+
+    The objects come from the seed's scene and render streams; each person answers from a
+    fresh copy of the seed's oracle (and timing) stream, as if they were the only one asked,
+    so each dataset equals :func:`make_dataset` with that person alone.
+    """
+    streams = spawn_streams(seed)
+    pool = observe(source, streams, n_pool)
+    test = observe(test_source or source, streams, n_test)
+    out = {}
+    for key, person in people.items():
+        fresh = spawn_streams(seed)
+        out[key] = _dataset(pool, test, person, fresh.oracle, fresh.timing)
+    return out

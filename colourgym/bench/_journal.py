@@ -1,10 +1,10 @@
 """Results written as runs finish, so that an interrupted suite resumes with nothing lost.
 
-Each finished run's rows are appended to ``runs.partial.csv`` in the output folder and
-flushed to disk; ``suite.json`` beside it records the suite and the base seed. Resuming reads
-the finished runs back (a run whose rows were cut off is dropped and run again), runs the
-rest, and writes the table in the suite's order, byte for byte what an uninterrupted run
-writes.
+Each finished unit's rows (one seed in one cell: every oracle x learner x strategy of it) are
+appended to ``runs.partial.csv`` in the output folder and flushed to disk, whatever backend
+ran it; ``suite.json`` beside it records the suite and the base seed. Resuming reads the
+finished units back (a unit whose rows were cut off is dropped and run again), runs the rest,
+and returns the table in the suite's order: what an uninterrupted run returns.
 """
 
 from __future__ import annotations
@@ -16,38 +16,74 @@ import time
 from collections.abc import Callable
 from pathlib import Path
 
-from colourgym.bench._runner import COLUMNS, RunKey, iter_runs, run_keys
+from colourgym.bench._runner import (
+    COLUMNS,
+    FLOAT_COLUMNS,
+    INT_COLUMNS,
+    Unit,
+    iter_runs,
+    order_rows,
+    unit_keys,
+    units,
+)
 from colourgym.bench._suites import Suite
 from colourgym.utils._errors import ColourGymError
 
 PARTIAL = "runs.partial.csv"
 SUITE_FILE = "suite.json"
 
-_TYPES = {"seed": int, "n_answers": int, "accuracy": float, "balanced_accuracy": float}
-
 
 def _identity(suite: Suite, base_seed: int) -> dict:
     return {"suite": suite.to_dict(), "base_seed": base_seed}
 
 
-def _read_partial(path: Path, suite: Suite) -> dict[RunKey, list[dict]]:
-    done: dict[RunKey, list[dict]] = {}
+def _parse(raw: dict) -> dict:
+    return {
+        k: int(v) if k in INT_COLUMNS else float(v) if k in FLOAT_COLUMNS else v
+        for k, v in raw.items()
+    }
+
+
+def _read_partial(path: Path, suite: Suite, base_seed: int) -> dict[Unit, list[dict]]:
+    grouped: dict[Unit, list[dict]] = {}
     with path.open(newline="") as f:
-        reader = csv.DictReader(f)
-        for raw in reader:
+        for raw in csv.DictReader(f):
             if None in raw.values() or set(raw) != set(COLUMNS):
                 continue  # a row cut off by the interruption
             try:
-                row = {k: _TYPES.get(k, str)(v) for k, v in raw.items()}
+                row = _parse(raw)
             except ValueError:
                 continue
-            key = RunKey(row["learner"], row["strategy"], row["seed"])
-            done.setdefault(key, []).append(row)
-    # A run counts only when all its rows are there, in order.
-    return {
-        k: rows for k, rows in done.items()
-        if [r["n_answers"] for r in rows] == list(range(1, suite.budget + 1))
-    }  # fmt: skip
+            unit = Unit(row["scenario"], row["regime"], row["test_regime"], row["seed"])
+            grouped.setdefault(unit, []).append(row)
+    # A unit counts only when all its runs' rows are there, in order.
+    steps = list(range(1, suite.budget + 1))
+    done = {}
+    for unit in units(suite, base_seed):
+        rows = grouped.get(unit)
+        if not rows:
+            continue
+        want = [tuple(k) for k in unit_keys(suite, unit) for _ in steps]
+        have = [
+            (
+                r["scenario"],
+                r["regime"],
+                r["test_regime"],
+                r["oracle"],
+                r["learner"],
+                r["strategy"],
+                r["seed"],
+            )  # fmt: skip
+            for r in rows
+        ]
+        if have == want and [r["n_answers"] for r in rows] == steps * (len(rows) // len(steps)):
+            done[unit] = rows
+    return done
+
+
+def _journal_row(row: dict) -> dict:
+    # repr() writes a float exactly, so rows read back equal the rows written.
+    return {k: repr(v) if isinstance(v, float) else v for k, v in row.items()}
 
 
 def run_suite_resumable(
@@ -56,9 +92,12 @@ def run_suite_resumable(
     out: Path,
     *,
     resume: bool = False,
-    on_run: Callable[[RunKey], None] | None = None,
+    on_unit: Callable[[Unit], None] | None = None,
+    backend: str = "local",
+    workers: int | None = 1,
+    address: str | None = None,
 ) -> tuple[list[dict], float, int]:
-    """Run ``suite`` writing each finished run to ``out``; continue a previous one if asked.
+    """Run ``suite`` writing each finished unit to ``out``; continue a previous one if asked.
 
     Returns
     -------
@@ -79,7 +118,7 @@ def run_suite_resumable(
     out.mkdir(parents=True, exist_ok=True)
     partial, ident_path = out / PARTIAL, out / SUITE_FILE
     ident = _identity(suite, base_seed)
-    done: dict[RunKey, list[dict]] = {}
+    done: dict[Unit, list[dict]] = {}
     if partial.exists():
         if not resume:
             raise ColourGymError(
@@ -92,33 +131,37 @@ def run_suite_resumable(
                 f"the unfinished run in {out} is of another suite or base seed; rerun it with "
                 "the same options, or choose another --out"
             )
-        done = _read_partial(partial, suite)
-        # Rewrite the journal with the complete runs only, so a cut-off row cannot linger.
-        with partial.open("w", newline="") as f:
+        done = _read_partial(partial, suite, base_seed)
+        # Rewrite the journal with the complete units only, so a cut-off row cannot linger.
+        tmp = partial.with_suffix(".tmp")
+        with tmp.open("w", newline="") as f:
             writer = csv.DictWriter(f, fieldnames=COLUMNS, lineterminator="\n")
             writer.writeheader()
             for rows in done.values():
-                writer.writerows(rows)
+                writer.writerows(_journal_row(r) for r in rows)
+            f.flush()
+            os.fsync(f.fileno())
+        tmp.replace(partial)
     else:
         ident_path.write_text(json.dumps(ident, indent=2) + "\n")
         with partial.open("w", newline="") as f:
             csv.DictWriter(f, fieldnames=COLUMNS, lineterminator="\n").writeheader()
-    resumed = len(done)
-    if on_run is not None:
-        for key in done:
-            on_run(key)
+    resumed = len(done) * suite.runs_per_unit
+    if on_unit is not None:
+        for unit in done:
+            on_unit(unit)
     with partial.open("a", newline="") as f:
         writer = csv.DictWriter(f, fieldnames=COLUMNS, lineterminator="\n")
-        for key, rows in iter_runs(suite, base_seed, skip=set(done)):
-            writer.writerows({k: repr(v) if isinstance(v, float) else v for k, v in r.items()}
-                             for r in rows)  # fmt: skip
+        for unit, rows in iter_runs(
+            suite, base_seed, skip=set(done), backend=backend, workers=workers, address=address
+        ):
+            writer.writerows(_journal_row(r) for r in rows)
             f.flush()
             os.fsync(f.fileno())
-            done[key] = rows
-            if on_run is not None:
-                on_run(key)
-    rows = [r for key in run_keys(suite, base_seed) for r in done[key]]
-    return rows, time.perf_counter() - start, resumed
+            done[unit] = rows
+            if on_unit is not None:
+                on_unit(unit)
+    return order_rows(suite, base_seed, done), time.perf_counter() - start, resumed
 
 
 def finish(out: Path) -> None:

@@ -1,4 +1,4 @@
-"""Summaries, tables, CSV files and plots of suite results."""
+"""Summaries, tables, CSV and Parquet files and plots of suite results."""
 
 from __future__ import annotations
 
@@ -13,60 +13,100 @@ import numpy as np
 
 from colourgym._version import __version__
 from colourgym.bench._metrics import accuracy_at, answers_to_reach, normalised_auc
-from colourgym.bench._runner import COLUMNS
+from colourgym.bench._runner import COLUMNS, FLOAT_COLUMNS, INT_COLUMNS, RUN_FIELDS
 from colourgym.bench._suites import Suite
 
+#: What a summary record is grouped by: a run's fields less its seed.
+GROUP_FIELDS = tuple(f for f in RUN_FIELDS if f != "seed")
 
-def _curves(rows: list[dict]) -> dict[tuple[str, str], dict[int, tuple[np.ndarray, np.ndarray]]]:
-    """Group rows into learning curves: (learner, strategy) -> seed -> (n_answers, accuracy)."""
-    grouped: dict[tuple[str, str], dict[int, list]] = {}
+#: Key of the manifest in a Parquet file's metadata.
+PARQUET_MANIFEST_KEY = b"colourgym.manifest"
+
+
+def _runs(rows: list[dict]) -> dict[tuple, dict[int, list[dict]]]:
+    """Rows grouped by run: group fields -> seed -> rows in answer order."""
+    grouped: dict[tuple, dict[int, list[dict]]] = {}
     for r in rows:
-        grouped.setdefault((r["learner"], r["strategy"]), {}).setdefault(r["seed"], []).append(
-            (r["n_answers"], r["accuracy"])
-        )
-    out = {}
-    for key, seeds in grouped.items():
-        out[key] = {}
-        for seed, pts in seeds.items():
-            pts.sort()
-            out[key][seed] = (np.array([p[0] for p in pts]), np.array([p[1] for p in pts]))
-    return out
+        key = tuple(r[f] for f in GROUP_FIELDS)
+        grouped.setdefault(key, {}).setdefault(r["seed"], []).append(r)
+    for seeds in grouped.values():
+        for run in seeds.values():
+            run.sort(key=lambda r: r["n_answers"])
+    return grouped
+
+
+def _curves(rows: list[dict]) -> dict[tuple, dict[int, tuple[np.ndarray, np.ndarray]]]:
+    """Learning curves: group fields -> seed -> (n_answers, accuracy)."""
+    return {
+        key: {
+            seed: (np.array([r["n_answers"] for r in run]), np.array([r["accuracy"] for r in run]))
+            for seed, run in seeds.items()
+        }
+        for key, seeds in _runs(rows).items()
+    }
 
 
 def summarise(rows: list[dict], suite: Suite) -> list[dict]:
-    """One summary record per learner x strategy: accuracy at checkpoints, answers to target.
+    """One record per cell x oracle x learner x strategy, over its seeds.
 
-    ``answers_to_target`` is the median over the runs that reached the target; ``reached`` is
-    how many of the runs did (the rest are censored at the budget).
+    Accuracy at the checkpoints and its normalised area, answers to the target
+    (``answers_to_target`` is the median over the runs that reached it; ``reached`` is how many
+    did, the rest are censored at the budget), the mean ceiling, the person's agreement with
+    their own slip-free names, and the person's seconds over the whole budget.
     """
     out = []
-    for (learner, strategy), seeds in _curves(rows).items():
-        rec: dict = {"learner": learner, "strategy": strategy, "runs": len(seeds)}
+    for key, seeds in _runs(rows).items():
+        rec: dict = dict(zip(GROUP_FIELDS, key, strict=True))
+        rec["runs"] = len(seeds)
+        curves = {
+            s: (np.array([r["n_answers"] for r in run]), np.array([r["accuracy"] for r in run]))
+            for s, run in seeds.items()
+        }
         for c in suite.checkpoints:
             rec[f"accuracy_at_{c}"] = float(
-                np.mean([accuracy_at(n, a, c) for n, a in seeds.values()])
+                np.mean([accuracy_at(n, a, c) for n, a in curves.values()])
             )
-        hits = [answers_to_reach(n, a, suite.target) for n, a in seeds.values()]
+        hits = [answers_to_reach(n, a, suite.target) for n, a in curves.values()]
         reached = [h for h in hits if not math.isnan(h)]
         rec["target"] = suite.target
         rec["answers_to_target"] = float(np.median(reached)) if reached else None
         rec["reached"] = len(reached)
-        rec["auc"] = float(np.mean([normalised_auc(n, a) for n, a in seeds.values()]))
+        rec["auc"] = float(np.mean([normalised_auc(n, a) for n, a in curves.values()]))
+        rec["ceiling"] = float(np.mean([run[0]["ceiling"] for run in seeds.values()]))
+        rec["person_agreement"] = float(
+            np.mean([run[0]["person_agreement"] for run in seeds.values()])
+        )
+        rec["person_seconds"] = float(
+            np.mean([run[-1]["person_seconds"] for run in seeds.values()])
+        )
         out.append(rec)
     return out
 
 
+def _varying(summary: list[dict]) -> list[str]:
+    """Group fields that take more than one value (learner and strategy always shown)."""
+    return [
+        f for f in GROUP_FIELDS
+        if f in ("learner", "strategy") or len({rec[f] for rec in summary}) > 1
+    ]  # fmt: skip
+
+
 def format_table(summary: list[dict], suite: Suite) -> str:
     """A plain-text table of :func:`summarise`'s records."""
-    head = ["learner", "strategy"] + [f"acc@{c}" for c in suite.checkpoints]
-    head += [f"answers to {suite.target:.0%}", "runs reaching"]
+    fields = _varying(summary) if summary else ["learner", "strategy"]
+    head = [f.replace("_", " ") for f in fields] + [f"acc@{c}" for c in suite.checkpoints]
+    head += [f"answers to {suite.target:.0%}", "runs reaching", "ceiling"]
     lines = [head]
     for rec in summary:
         to = rec["answers_to_target"]
         lines.append(
-            [rec["learner"], rec["strategy"]]
+            [str(rec[f]) for f in fields]
             + [f"{rec[f'accuracy_at_{c}']:.3f}" for c in suite.checkpoints]
-            + [("-" if to is None else f"{to:g}"), f"{rec['reached']}/{rec['runs']}"]
+            + [
+                ("-" if to is None else f"{to:g}"),
+                f"{rec['reached']}/{rec['runs']}",
+                f"{rec['ceiling']:.3f}",
+            ]  # fmt: skip
         )
     widths = [max(len(row[i]) for row in lines) for i in range(len(head))]
     text = ["  ".join(cell.ljust(w) for cell, w in zip(row, widths, strict=True)) for row in lines]
@@ -74,64 +114,123 @@ def format_table(summary: list[dict], suite: Suite) -> str:
     return "\n".join(text)
 
 
+def _cell(value) -> str:
+    if value is None:
+        return ""
+    if isinstance(value, float):
+        return f"{value:.6f}"
+    return str(value)
+
+
 def rows_to_csv(rows: list[dict]) -> str:
     """Rows as CSV text with fixed column order and number formatting (byte-stable)."""
+    return _csv(rows, COLUMNS)
+
+
+def summary_to_csv(summary: list[dict]) -> str:
+    """Summary records as CSV text, columns in record order (byte-stable)."""
+    return _csv(summary, list(summary[0]) if summary else list(GROUP_FIELDS))
+
+
+def _csv(records: list[dict], columns) -> str:
     buf = io.StringIO()
     writer = csv.writer(buf, lineterminator="\n")
-    writer.writerow(COLUMNS)
-    for r in rows:
-        writer.writerow([f"{r[c]:.6f}" if isinstance(r[c], float) else r[c] for c in COLUMNS])
+    writer.writerow(columns)
+    for r in records:
+        writer.writerow([_cell(r[c]) for c in columns])
     return buf.getvalue()
 
 
+def rows_to_arrow(rows: list[dict], meta: dict | None = None):
+    """Rows as a ``pyarrow.Table`` of :data:`COLUMNS`, the manifest in its metadata."""
+    import pyarrow as pa
+
+    types = {c: pa.int64() if c in INT_COLUMNS else pa.float64() if c in FLOAT_COLUMNS
+             else pa.string() for c in COLUMNS}  # fmt: skip
+    schema = pa.schema([pa.field(c, types[c]) for c in COLUMNS])
+    if meta is not None:
+        schema = schema.with_metadata({PARQUET_MANIFEST_KEY: json.dumps(meta, sort_keys=True)})
+    return pa.Table.from_pydict({c: [r[c] for r in rows] for c in COLUMNS}, schema=schema)
+
+
+def write_parquet(path: Path, rows: list[dict], meta: dict) -> None:
+    """Write the tidy table to ``path`` as Parquet, the manifest in the file's metadata."""
+    import pyarrow.parquet as pq
+
+    pq.write_table(rows_to_arrow(rows, meta), path)
+
+
+def read_parquet(path: Path) -> tuple[list[dict], dict]:
+    """The rows and the manifest of a Parquet table written by :func:`write_parquet`."""
+    import pyarrow.parquet as pq
+
+    table = pq.read_table(path)
+    meta = table.schema.metadata or {}
+    manifest_ = json.loads(meta[PARQUET_MANIFEST_KEY]) if PARQUET_MANIFEST_KEY in meta else {}
+    return table.to_pylist(), manifest_
+
+
 def plot_curves(rows: list[dict], suite: Suite, path: Path) -> None:
-    """Learning curves (mean and range over seeds) of every learner x strategy, as a PNG."""
+    """Learning curves of every learner x strategy (mean and range over runs), as a PNG.
+
+    Over every cell and oracle of the suite: one line per learner x strategy.
+    """
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    grouped: dict[tuple[str, str], list[np.ndarray]] = {}
+    n_of: dict[tuple[str, str], np.ndarray] = {}
+    for key, seeds in _curves(rows).items():
+        ls = (key[GROUP_FIELDS.index("learner")], key[GROUP_FIELDS.index("strategy")])
+        for n, acc in seeds.values():
+            grouped.setdefault(ls, []).append(acc)
+            n_of[ls] = n
     fig, ax = plt.subplots(figsize=(6.4, 4.2), dpi=100)
-    for (learner, strategy), seeds in sorted(_curves(rows).items()):
-        n = next(iter(seeds.values()))[0]
-        accs = np.vstack([a for _, a in seeds.values()])
-        mean = accs.mean(axis=0)
-        (line,) = ax.plot(n, mean, label=f"{learner} / {strategy}")
+    for (learner, strategy), accs in sorted(grouped.items()):
+        accs = np.vstack(accs)
+        n = n_of[(learner, strategy)]
+        (line,) = ax.plot(n, accs.mean(axis=0), label=f"{learner} / {strategy}")
         ax.fill_between(n, accs.min(axis=0), accs.max(axis=0), color=line.get_color(), alpha=0.12)
     ax.axhline(suite.target, color="grey", lw=0.8, ls="--")
     ax.set_xlabel("answers from the person")
     ax.set_ylabel("accuracy on held-out objects")
     ax.set_ylim(0, 1.02)
-    ax.set_title(
-        f"{suite.name} suite on {suite.scenario}: mean and range over {suite.n_seeds} seeds"
-    )
-    ax.legend(loc="lower right", fontsize="small")
+    cells = len(suite.cells()) * len(suite.oracles)
+    over = f"{suite.n_seeds} seeds" + (f" x {cells} cells and oracles" if cells > 1 else "")
+    ax.set_title(f"{suite.name} suite on {suite.scenario}: mean and range over {over}",
+                 fontsize="medium")  # fmt: skip
+    ax.legend(loc="lower right", fontsize="x-small" if len(grouped) > 8 else "small",
+              ncol=2 if len(grouped) > 12 else 1)  # fmt: skip
     ax.grid(alpha=0.3)
     fig.tight_layout()
     fig.savefig(path, metadata={"Software": None})
     plt.close(fig)
 
 
+def _versions() -> dict[str, str]:
+    from importlib.metadata import PackageNotFoundError, version
+
+    out = {"colourgym": __version__}
+    for dist in ("numpy", "scipy", "scikit-learn", "colour-science", "joblib", "pyarrow",
+                 "pyrender-maintained"):  # fmt: skip
+        try:
+            out[dist] = version(dist)
+        except PackageNotFoundError:  # pragma: no cover
+            pass
+    return out
+
+
 def manifest(suite: Suite, base_seed: int, wall_time: float, extra: dict | None = None) -> dict:
     """What a result file needs to be reproduced: versions, seeds, the suite definition."""
-    import sklearn
-
-    versions = {
-        "colourgym": __version__,
-        "numpy": np.__version__,
-        "scikit-learn": sklearn.__version__,
-    }
-    try:
-        import colour
-
-        versions["colour-science"] = colour.__version__
-    except ImportError:  # pragma: no cover
-        pass
     return {
         "suite": suite.to_dict(),
         "base_seed": base_seed,
         "seeds": [base_seed + i for i in range(suite.n_seeds)],
-        "versions": versions,
+        "runs": suite.n_runs,
+        "columns": list(COLUMNS),
+        "versions": _versions(),
         "python": platform.python_version(),
         "machine": platform.platform(),
         "wall_time_s": round(wall_time, 3),
@@ -140,16 +239,25 @@ def manifest(suite: Suite, base_seed: int, wall_time: float, extra: dict | None 
 
 
 def write_results(out: Path, rows, suite: Suite, summary, meta: dict) -> dict[str, Path]:
-    """Write ``curves.csv``, ``curves.png``, ``summary.json`` and ``manifest.json`` to ``out``."""
+    """Write the tidy table, the summary, the plot and the manifest to ``out``.
+
+    ``curves.csv`` and ``curves.parquet`` (one row per run x answer; the manifest in the
+    Parquet file's metadata), ``summary.csv`` and ``summary.json``, ``curves.png`` and
+    ``manifest.json`` (the CSV files' manifest).
+    """
     out.mkdir(parents=True, exist_ok=True)
     paths = {
         "csv": out / "curves.csv",
-        "png": out / "curves.png",
+        "parquet": out / "curves.parquet",
         "summary": out / "summary.json",
+        "summary_csv": out / "summary.csv",
+        "png": out / "curves.png",
         "manifest": out / "manifest.json",
     }
     paths["csv"].write_text(rows_to_csv(rows))
-    plot_curves(rows, suite, paths["png"])
+    write_parquet(paths["parquet"], rows, meta)
     paths["summary"].write_text(json.dumps(summary, indent=2) + "\n")
+    paths["summary_csv"].write_text(summary_to_csv(summary))
+    plot_curves(rows, suite, paths["png"])
     paths["manifest"].write_text(json.dumps(meta, indent=2) + "\n")
     return paths

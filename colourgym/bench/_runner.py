@@ -1,18 +1,24 @@
-"""Run a suite: for each seed, one dataset shared by every learner x strategy."""
+"""Run a suite: for each seed and cell, one set of objects shared by every run.
+
+The unit of work is one seed in one cell (:class:`Unit`): :func:`run_unit` draws its objects,
+has each oracle name them, runs every learner x strategy on each oracle's answers and returns
+the rows. A unit depends on the suite and its seed alone, so units run in any order, in any
+process, on any backend (:mod:`colourgym.bench._execute`), and give the same rows.
+"""
 
 from __future__ import annotations
 
 import time
-from collections.abc import Callable, Iterator
-from dataclasses import dataclass
+from collections.abc import Callable, Iterable, Iterator
+from typing import NamedTuple
 
 import numpy as np
 from sklearn.base import clone
 
-from colourgym.bench._dataset import Dataset, make_dataset
-from colourgym.bench._suites import Suite
+from colourgym.bench._dataset import Dataset, make_datasets, name, observe
+from colourgym.bench._suites import Cell, Suite
 from colourgym.envs._objects import ObjectSource
-from colourgym.learners._incremental import pool_posteriors
+from colourgym.learners._incremental import RefitPool, pool_posteriors
 from colourgym.learners._registry import make_learner
 from colourgym.oracle._registry import make_oracle
 from colourgym.scene._scenarios import make_scenario
@@ -22,139 +28,298 @@ from colourgym.utils._seeding import spawn_streams
 #: Learners fitted on the whole pool, answered or not.
 SEMI_SUPERVISED = frozenset({"label-spreading"})
 
+#: The fields that name a run, in the order rows are sorted.
+RUN_FIELDS = ("scenario", "regime", "test_regime", "oracle", "learner", "strategy", "seed")
+
 #: Columns of a results table, one row per run x answer.
 COLUMNS = (
-    "suite", "scenario", "oracle", "learner", "strategy", "seed", "n_answers", "accuracy",
-    "balanced_accuracy",
+    "suite", "scenario", "regime", "test_regime", "oracle", "learner", "strategy", "seed",
+    "n_answers", "accuracy", "accuracy_answers", "balanced_accuracy", "classes_discovered",
+    "person_seconds", "ceiling", "person_agreement",
 )  # fmt: skip
 
+#: Column types (the rest are strings).
+INT_COLUMNS = frozenset({"seed", "n_answers", "classes_discovered"})
+FLOAT_COLUMNS = frozenset({
+    "accuracy", "accuracy_answers", "balanced_accuracy", "person_seconds", "ceiling",
+    "person_agreement",
+})  # fmt: skip
 
-@dataclass(frozen=True)
-class RunKey:
+#: Spawn key of the prior pool's seed stream: apart from every stream of the run's seed.
+PRIOR_STREAM = 1_000
+
+
+class RunKey(NamedTuple):
     """Identifies one run of a suite."""
 
+    scenario: str
+    regime: str
+    test_regime: str
+    oracle: str
     learner: str
     strategy: str
     seed: int
 
 
+class Unit(NamedTuple):
+    """One seed in one cell: the runs that share a set of objects."""
+
+    scenario: str
+    regime: str
+    test_regime: str
+    seed: int
+
+    @property
+    def cell(self) -> Cell:
+        """The unit's cell."""
+        return Cell(self.scenario, self.regime, self.test_regime)
+
+
+class Step(NamedTuple):
+    """Scores after one answer of a run."""
+
+    n_answers: int
+    accuracy: float
+    accuracy_answers: float
+    balanced_accuracy: float
+    classes_discovered: int
+    person_seconds: float
+
+
+def _scores(model, dataset: Dataset) -> tuple[float, float, float]:
+    y_test = dataset.y_test
+    pred = model.predict(dataset.X_test)
+    correct = pred == y_test
+    recall = [correct[y_test == c].mean() for c in np.unique(y_test)]
+    said = dataset.answers_test
+    acc_answers = float(np.mean(pred == said)) if said is not None else float("nan")
+    return float(correct.mean()), acc_answers, float(np.mean(recall))
+
+
+def _learner(learner_name: str, seed: int, params: dict | None):
+    learner = make_learner(learner_name, **(params or {}))
+    if "random_state" in learner.get_params():
+        learner.set_params(random_state=spawn_streams(seed).int_seed("learner"))
+    return learner
+
+
 def run_curve(
-    dataset: Dataset, learner_name: str, strategy_name: str, seed: int, budget: int
-) -> list[tuple[int, float, float]]:
+    dataset: Dataset,
+    learner_name: str,
+    strategy_name: str,
+    seed: int,
+    budget: int,
+    *,
+    params: dict | None = None,
+) -> list[Step]:
     """One active-learning run: ask, refit, score on the held-out set, ``budget`` times.
 
     Every learner x strategy of a seed starts from the same streams, so runs are paired: the
     first query (made before any answer) is the same random pick for every strategy.
 
+    Parameters
+    ----------
+    dataset
+        The objects and one person's answers.
+    learner_name, strategy_name
+        Registered names.
+    seed
+        The run's seed (its strategy and learner streams).
+    budget
+        Answers.
+    params
+        The learner's hyperparameters.
+
     Returns
     -------
-    list of (n_answers, accuracy, balanced_accuracy)
+    list of Step
+        One per answer.
     """
     streams = spawn_streams(seed)
-    learner = make_learner(learner_name)
-    if "random_state" in learner.get_params():
-        learner.set_params(random_state=streams.int_seed("learner"))
+    learner = _learner(learner_name, seed, params)
     options = {"random_state": streams.strategy}
     if strategy_name == "teacher":  # the person shows each colour's clearest example in turn
         options["order"] = teacher_order(dataset.names_pool, dataset.confidence_pool)
     strategy = make_strategy(strategy_name, **options)
     X = dataset.X_pool
     y = np.full(len(X), np.nan, dtype=object)
-    y_test = dataset.y_test
-    classes = np.unique(y_test)
-    # Pool posteriors the strategies read: updated exactly per answer for k-NN, refitted
-    # otherwise; answered samples are tracked by the pool's mask.
+    seconds = dataset.seconds_pool
+    # Pool posteriors the strategies read: updated exactly per answer for k-NN and Parzen,
+    # refitted otherwise; answered samples are tracked by the pool's mask. A refitted pool's
+    # model is the model scored, so each answer costs one fit.
     pool = pool_posteriors(learner, X)
     semi_supervised = learner_name in SEMI_SUPERVISED
-    curve = []
+    curve, said, elapsed = [], set(), 0.0
     for n in range(1, budget + 1):
         (idx,) = strategy.query(X, y, pool)
         y[idx] = dataset.answers_pool[idx]
+        said.add(y[idx])
+        if seconds is not None:
+            elapsed += float(seconds[idx])
         pool.add(idx, y[idx])
         if semi_supervised:  # learns from the unanswered pool too (nan = unanswered)
             model = clone(learner).fit(X, y)
+        elif isinstance(pool, RefitPool):
+            model = pool.fitted()
         else:
             lab = pool.labelled_
             model = clone(learner).fit(X[lab], y[lab].astype(str))
-        pred = model.predict(dataset.X_test)
-        correct = pred == y_test
-        recall = [correct[y_test == c].mean() for c in classes]
-        curve.append((n, float(correct.mean()), float(np.mean(recall))))
+        acc, acc_answers, bal = _scores(model, dataset)
+        curve.append(Step(n, acc, acc_answers, bal, len(said), elapsed))
     return curve
 
 
-def run_keys(suite: Suite, base_seed: int = 0) -> list[RunKey]:
-    """Every run of ``suite``, in the order results are reported."""
+def ceiling(dataset: Dataset, learner_name: str, seed: int, params: dict | None = None) -> float:
+    """Accuracy of the learner fitted on every pool object answered: what more answers buy."""
+    learner = _learner(learner_name, seed, params)
+    model = clone(learner).fit(dataset.X_pool, dataset.answers_pool.astype(str))
+    return _scores(model, dataset)[0]
+
+
+def units(suite: Suite, base_seed: int = 0) -> list[Unit]:
+    """Every unit of ``suite``, in the order results are reported: seed, then cell."""
+    return [Unit(*cell, base_seed + i) for i in range(suite.n_seeds) for cell in suite.cells()]
+
+
+def unit_keys(suite: Suite, unit: Unit) -> list[RunKey]:
+    """The runs of ``unit``, in the order of its rows."""
     return [
-        RunKey(learner, strategy, base_seed + i)
-        for i in range(suite.n_seeds)
+        RunKey(
+            unit.scenario, unit.regime, unit.test_regime, oracle, learner, strategy, unit.seed
+        )  # fmt: skip
+        for oracle in suite.oracles
         for learner in suite.learners
         for strategy in suite.strategies
     ]
 
 
-def iter_runs(
-    suite: Suite, base_seed: int = 0, *, skip: set[RunKey] | frozenset = frozenset()
-) -> Iterator[tuple[RunKey, list[dict]]]:
-    """Run every run of ``suite`` not in ``skip``; yield each one's key and rows as it ends.
+def run_keys(suite: Suite, base_seed: int = 0) -> list[RunKey]:
+    """Every run of ``suite``, in the order results are reported."""
+    return [key for unit in units(suite, base_seed) for key in unit_keys(suite, unit)]
 
-    A seed's dataset is only made when one of its runs is still to do, and every run depends
-    on its seed, learner and strategy alone, so skipping runs changes no other run's rows.
+
+def _source(suite: Suite, scenario: str, regime: str) -> ObjectSource:
+    options = suite.scenario_for(scenario, regime)
+    return ObjectSource(make_scenario(scenario, **options), suite.obs_mode)
+
+
+def _person(name_: str, options: dict):
+    return make_oracle(name_, **options)
+
+
+def prior_data(suite: Suite, unit: Unit, source: ObjectSource) -> tuple[np.ndarray, np.ndarray]:
+    """The prior pool of ``unit``: objects of its cell named by the suite's prior people.
+
+    Drawn from a seed stream of its own (spawn key :data:`PRIOR_STREAM` of the unit's seed),
+    so the prior never shares a draw with the run it pre-trains for.
     """
-    scenario = make_scenario(suite.scenario, **suite.scenario_options)
-    person = make_oracle(suite.oracle, **suite.oracle_options)
-    source = ObjectSource(scenario, suite.obs_mode)
+    spec = suite.prior
+    streams = spawn_streams(np.random.SeedSequence(unit.seed, spawn_key=(PRIOR_STREAM,)))
+    seen = observe(source, streams, spec.n_pool)
+    people = [_person(spec.oracle, options) for options in spec.oracles()]
+    said = name(seen, people[0], streams.oracle, people=people)
+    return seen.X, said.answers.astype(str)
+
+
+def run_unit(suite: Suite, unit: Unit) -> list[dict]:
+    """Every run of one seed in one cell; rows in :func:`unit_keys` order, one per answer.
+
+    BLAS and OpenMP use one thread here: the fits are small, and on a shared machine threads
+    cost more than they save (a logistic regression's fit took 8x longer with two).
+    """
+    from threadpoolctl import threadpool_limits
+
+    with threadpool_limits(limits=1):
+        return _run_unit(suite, unit)
+
+
+def _run_unit(suite: Suite, unit: Unit) -> list[dict]:
+    source = _source(suite, unit.scenario, unit.regime)
+    test_source = None
+    if unit.test_regime != unit.regime:
+        test_source = _source(suite, unit.scenario, unit.test_regime)
     try:
-        for i in range(suite.n_seeds):
-            seed = base_seed + i
-            todo = [
-                RunKey(learner, strategy, seed)
-                for learner in suite.learners
-                for strategy in suite.strategies
-                if RunKey(learner, strategy, seed) not in skip
-            ]
-            if not todo:
-                continue
-            dataset = make_dataset(
-                source, person, spawn_streams(seed),
-                n_pool=suite.n_pool, n_test=suite.n_test,
-            )  # fmt: skip
-            for key in todo:
-                curve = run_curve(dataset, key.learner, key.strategy, seed, suite.budget)
-                rows = [
-                    {
-                        "suite": suite.name,
-                        "scenario": suite.scenario,
-                        "oracle": suite.oracle,
-                        "learner": key.learner,
-                        "strategy": key.strategy,
-                        "seed": seed,
-                        "n_answers": n,
-                        "accuracy": acc,
-                        "balanced_accuracy": bal,
-                    }  # fmt: skip
-                    for n, acc, bal in curve
-                ]
-                yield key, rows
+        people = {o: _person(o, suite.oracle_options.get(o, {})) for o in suite.oracles}
+        data = make_datasets(
+            source, people, unit.seed, n_pool=suite.n_pool, n_test=suite.n_test,
+            test_source=test_source,
+        )  # fmt: skip
+        prior = prior_data(suite, unit, source) if "prior" in suite.learners else None
     finally:
         source.close()
+        if test_source is not None:
+            test_source.close()
+    rows = []
+    for oracle in suite.oracles:
+        dataset = data[oracle]
+        agreement = float(np.mean(dataset.answers_pool == dataset.names_pool))
+        for learner in suite.learners:
+            params = dict(suite.learner_options.get(learner, {}))
+            if learner == "prior":
+                params.update(prior_X=prior[0], prior_y=prior[1])
+            top = ceiling(dataset, learner, unit.seed, params)
+            for strategy in suite.strategies:
+                curve = run_curve(
+                    dataset, learner, strategy, unit.seed, suite.budget, params=params
+                )
+                head = {
+                    "suite": suite.name, "scenario": unit.scenario, "regime": unit.regime,
+                    "test_regime": unit.test_regime, "oracle": oracle, "learner": learner,
+                    "strategy": strategy, "seed": unit.seed,
+                }  # fmt: skip
+                rows.extend(
+                    {**head, **step._asdict(), "ceiling": top, "person_agreement": agreement}
+                    for step in curve
+                )
+    return rows
 
 
-def iter_suite(
+def order_rows(suite: Suite, base_seed: int, done: dict[Unit, list[dict]]) -> list[dict]:
+    """The rows of finished units in the suite's order, whatever order they finished in."""
+    return [row for unit in units(suite, base_seed) for row in done[unit]]
+
+
+def iter_runs(
     suite: Suite,
     base_seed: int = 0,
     *,
-    on_run: Callable[[RunKey], None] | None = None,
-) -> Iterator[dict]:
-    """Yield result rows of every run of ``suite`` (one row per answer), in a fixed order."""
-    for key, rows in iter_runs(suite, base_seed):
-        yield from rows
-        if on_run is not None:
-            on_run(key)
+    skip: Iterable[Unit] = (),
+    backend: str = "local",
+    workers: int = 1,
+    address: str | None = None,
+) -> Iterator[tuple[Unit, list[dict]]]:
+    """Run every unit of ``suite`` not in ``skip``; yield each one's rows as it finishes.
+
+    Units finish in any order on parallel backends; :func:`order_rows` puts them back.
+    """
+    from colourgym.bench._execute import map_units
+
+    skip = set(skip)
+    todo = [u for u in units(suite, base_seed) if u not in skip]
+    yield from map_units(suite, todo, backend=backend, workers=workers, address=address)
 
 
-def run_suite(suite: Suite, base_seed: int = 0, *, on_run=None) -> tuple[list[dict], float]:
-    """All rows of ``suite`` and the wall time it took, seconds."""
+def run_suite(
+    suite: Suite,
+    base_seed: int = 0,
+    *,
+    on_unit: Callable[[Unit], None] | None = None,
+    backend: str = "local",
+    workers: int = 1,
+    address: str | None = None,
+) -> tuple[list[dict], float]:
+    """All rows of ``suite`` in a fixed order, and the wall time it took, seconds."""
     start = time.perf_counter()
-    rows = list(iter_suite(suite, base_seed, on_run=on_run))
-    return rows, time.perf_counter() - start
+    done = {}
+    for unit, rows in iter_runs(
+        suite, base_seed, backend=backend, workers=workers, address=address
+    ):
+        done[unit] = rows
+        if on_unit is not None:
+            on_unit(unit)
+    return order_rows(suite, base_seed, done), time.perf_counter() - start
+
+
+def iter_suite(suite: Suite, base_seed: int = 0, **options) -> Iterator[dict]:
+    """Yield result rows of every run of ``suite`` (one row per answer), in a fixed order."""
+    yield from run_suite(suite, base_seed, **options)[0]

@@ -1,17 +1,125 @@
-"""Benchmark suites: named grids of scenario x learner x strategy x seeds."""
+"""Benchmark suites: grids of scenario x regime x oracle x learner x strategy x seed.
+
+A suite's runs are grouped in *cells*: one scenario lit by one regime, scored on a held-out
+set drawn under one test regime (the same regime, unless the suite tests a shift). For each
+seed and cell one set of objects is drawn; every oracle names those same objects and every
+learner x strategy learns from that oracle's answers, so runs are paired.
+
+Regimes are applied as the scenario option ``regime``. Outdoor scenarios take the daylight
+regimes (:data:`colourgym.scene.REGIMES`); ``webcam`` is indoors and takes lamps, so a suite's
+``noon`` means its ``window`` lamp (daylight through a window) there and ``dusk`` its ``A``
+lamp (incandescent), see :data:`INDOOR_LAMPS`; webcam's own regime names work too.
+"""
 
 from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, NamedTuple
 
-from colourgym.learners._registry import LEARNERS
+from colourgym.learners._registry import LEARNERS, make_learner
 from colourgym.oracle._registry import ORACLES
-from colourgym.scene._scenarios import SCENARIOS
+from colourgym.scene._scenarios import SCENARIOS, make_scenario
 from colourgym.strategies._strategies import STRATEGIES, list_strategies
 from colourgym.utils._errors import ColourGymError
 from colourgym.utils._registry import Registry
+
+#: The lamp an indoor scenario (``webcam``) uses for a suite's daylight regime.
+INDOOR_LAMPS = {"noon": "window", "dusk": "A"}
+
+#: Scenarios that are indoors: their ``regime`` option is a lamp.
+INDOOR_SCENARIOS = frozenset({"webcam"})
+
+
+class Cell(NamedTuple):
+    """One scenario lit by one regime, scored under ``test_regime``.
+
+    The regimes are the suite's names (the table's ``regime`` and ``test_regime``); see
+    :meth:`Suite.scenario_for` for the scenario options they become.
+    """
+
+    scenario: str
+    regime: str
+    test_regime: str
+
+
+@dataclass(frozen=True)
+class PriorSpec:
+    """Simulated pre-training data for the ``prior`` learner.
+
+    For each seed and cell, ``n_pool`` objects are drawn in the cell's scenario and regime from
+    a seed stream of their own (never the run's), and named by ``people`` members of a
+    population: the frames in turn, member 0 naming the first frame's objects, member 1 the
+    next, and so on. The ``prior`` learner starts from those answers and adapts to the run's
+    person.
+
+    Attributes
+    ----------
+    oracle
+        Who names the prior pool: ``population`` (each member an ``oracle`` of that name with
+        ``member=i``) or another oracle (``people`` must then be 1).
+    options
+        Options of that oracle (``{"seed": 0, "cvd_rate": 0.04}``); ``member`` and ``size``
+        are set by ``people``.
+    n_pool
+        Objects in the prior pool.
+    people
+        Members of the population who name it.
+    """
+
+    oracle: str = "population"
+    options: dict = dataclasses.field(default_factory=dict)
+    n_pool: int = 300
+    people: int = 20
+
+    def __post_init__(self) -> None:
+        ORACLES.check_name(self.oracle)
+        if not isinstance(self.options, dict):
+            raise ColourGymError("prior options must be a table of oracle options")
+        if self.n_pool < 1 or self.people < 1:
+            raise ColourGymError(
+                f"prior n_pool and people must be >= 1, got {self.n_pool} and {self.people}"
+            )
+        if self.oracle != "population" and self.people != 1:
+            raise ColourGymError(
+                f"a prior named by {self.oracle!r} has one person: set people = 1, or use "
+                "oracle = 'population'"
+            )
+        taken = sorted({"member", "size"} & set(self.options))
+        if self.oracle == "population" and taken:
+            raise ColourGymError(f"prior options {', '.join(taken)} are set by people; remove them")
+        for oracle in self.oracles():
+            oracle_check(self.oracle, oracle)
+
+    def oracles(self) -> list[dict]:
+        """Options of each person who names the prior pool, in turn."""
+        if self.oracle != "population":
+            return [dict(self.options)]
+        return [{**self.options, "member": i, "size": self.people} for i in range(self.people)]
+
+
+def oracle_check(name: str, options: dict) -> None:
+    """Build oracle ``name`` once, so that bad options fail listing the valid ones."""
+    oracle = ORACLES.make(name, **options)
+    from colourgym.oracle._person import ScreenPerson, SimulatedPerson
+
+    if not isinstance(oracle, SimulatedPerson) or isinstance(oracle, ScreenPerson):
+        raise ColourGymError(
+            f"oracle {name!r} cannot answer a suite: suites need a simulated person who looks "
+            "at the scene (person, noiseless, perfect, population, protan, deutan, tritan)"
+        )
+
+
+def _names(value, what: str) -> tuple[str, ...]:
+    if isinstance(value, str):
+        return (value,)
+    try:
+        names = tuple(value)
+    except TypeError:
+        raise ColourGymError(f"{what} must be a list of names, got {value!r}") from None
+    if not all(isinstance(n, str) for n in names):
+        raise ColourGymError(f"{what} must be a list of names, got {value!r}")
+    return names
 
 
 @dataclass(frozen=True)
@@ -22,18 +130,24 @@ class Suite:
     ----------
     name
         Registry name.
-    scenario
-        Scenario of every run.
+    scenarios
+        Scenarios crossed with the regimes.
+    regimes
+        Lighting regimes every scenario is learned in (see the module's docstring for indoor
+        scenarios); empty for each scenario's default regime.
+    test_regimes
+        Regimes the held-out sets are drawn under, crossed with ``regimes``: learn in one
+        regime, be scored in another. Empty to score in the regime learned in.
+    oracles
+        Who answers; each names the same objects.
     learners, strategies
-        Names crossed with each other and with the seeds.
+        Names crossed with each other, the cells, the oracles and the seeds.
     n_seeds
-        Runs per learner x strategy; seed ``i`` of a suite run is ``base_seed + i``.
+        Runs per combination; seed ``i`` of a suite run is ``base_seed + i``.
     budget
         Answers per run.
     n_pool, n_test
         Objects the learner may ask about, and held-out objects it is scored on.
-    oracle
-        Who answers.
     checkpoints
         Answer counts reported in the summary table.
     target
@@ -41,33 +155,68 @@ class Suite:
     obs_mode
         How objects are observed: ``"image"`` (pyrender images, the mean RGB of the named
         part's pixels) or ``"features"`` (the analytic patch sampler, no GL, faster).
-    scenario_options, oracle_options
-        Options of the scenario (``{"regime": "dusk"}``) and of the oracle.
+    scenario_options, oracle_options, learner_options
+        Options per name: ``{"webcam": {"paints": "prototypes"}}``,
+        ``{"deutan": {"severity": 0.6}}``, ``{"rf": {"n_estimators": 20}}``. A scenario's
+        ``regime`` comes from ``regimes``, not from here.
+    prior
+        Simulated pre-training data for the ``prior`` learner, or ``None``.
     """
 
     name: str
-    scenario: str = "totems"
+    scenarios: tuple[str, ...] = ("totems",)
+    regimes: tuple[str, ...] = ()
+    test_regimes: tuple[str, ...] = ()
+    oracles: tuple[str, ...] = ("person",)
     learners: tuple[str, ...] = ("paper-knn", "spheres")
     strategies: tuple[str, ...] = ("random", "margin")
     n_seeds: int = 5
     budget: int = 40
     n_pool: int = 150
     n_test: int = 200
-    oracle: str = "person"
     checkpoints: tuple[int, ...] = (5, 10, 20, 40)
     target: float = 0.9
     obs_mode: str = "image"
     scenario_options: dict = dataclasses.field(default_factory=dict)
     oracle_options: dict = dataclasses.field(default_factory=dict)
+    learner_options: dict = dataclasses.field(default_factory=dict)
+    prior: PriorSpec | None = None
 
     def __post_init__(self) -> None:
-        SCENARIOS.check_name(self.scenario)
-        ORACLES.check_name(self.oracle)
-        # Build them once, so that bad options fail here, with the valid ones listed.
-        SCENARIOS.make(self.scenario, **self.scenario_options)
-        ORACLES.make(self.oracle, **self.oracle_options)
+        for name in ("scenarios", "regimes", "test_regimes", "oracles", "learners",
+                     "strategies"):  # fmt: skip
+            object.__setattr__(self, name, _names(getattr(self, name), name))
+        object.__setattr__(self, "checkpoints", tuple(int(c) for c in self.checkpoints))
+        if isinstance(self.prior, dict):
+            object.__setattr__(self, "prior", _prior(self.prior))
+        for field in ("scenarios", "oracles", "learners", "strategies"):
+            if not getattr(self, field):
+                raise ColourGymError(f"a suite needs at least one of {field}")
+            if len(set(getattr(self, field))) != len(getattr(self, field)):
+                raise ColourGymError(f"{field} repeats a name: {', '.join(getattr(self, field))}")
+        for name in self.scenarios:
+            SCENARIOS.check_name(name)
+        self._check_options("scenario_options", self.scenarios)
+        self._check_options("oracle_options", self.oracles)
+        self._check_options("learner_options", self.learners)
+        # Build each once, so that bad options fail here, with the valid ones listed.
+        for cell in self.cells():
+            for regime in {cell.regime, cell.test_regime}:
+                make_scenario(cell.scenario, **self.scenario_for(cell.scenario, regime))
+        for name in self.oracles:
+            ORACLES.check_name(name)
+            oracle_check(name, self.oracle_options.get(name, {}))
         for name in self.learners:
             LEARNERS.check_name(name)
+            options = self.learner_options.get(name, {})
+            if "random_state" in options:
+                raise ColourGymError(
+                    f"learner_options.{name}.random_state: each run seeds its learner from "
+                    "its own seed; remove it"
+                )
+            if name == "prior" and {"prior_X", "prior_y"} & set(options):
+                raise ColourGymError("the prior learner's data come from [suite.prior]")
+            make_learner(name, **options)
         pool_strategies = list_strategies("pool")
         for name in self.strategies:
             STRATEGIES.check_name(name)
@@ -76,9 +225,10 @@ class Suite:
                     f"strategy {name!r} decides whether to ask about a stream; a suite picks "
                     f"from a pool: use one of {', '.join(pool_strategies)}"
                 )
-        if "prior" in self.learners:
+        if "prior" in self.learners and self.prior is None:
             raise ColourGymError(
-                "learner 'prior' needs simulated pre-training data, which suites do not make yet"
+                "learner 'prior' needs simulated pre-training data: give the suite a prior "
+                "([suite.prior] in a suite file: oracle, options, n_pool, people)"
             )
         if self.n_seeds < 1:
             raise ColourGymError(f"n_seeds must be >= 1, got {self.n_seeds}")
@@ -93,30 +243,195 @@ class Suite:
         if not (0.0 < self.target <= 1.0):
             raise ColourGymError(f"target must be within (0, 1], got {self.target}")
 
+    def _check_options(self, field: str, names: tuple[str, ...]) -> None:
+        table = getattr(self, field)
+        if not isinstance(table, dict) or not all(isinstance(v, dict) for v in table.values()):
+            raise ColourGymError(
+                f"{field} is a table per name ({{'{names[0]}': {{...}}}}; in a suite file "
+                f"[suite.{field}.{names[0]}])"
+            )
+        unknown = sorted(set(table) - set(names))
+        if unknown:
+            raise ColourGymError(
+                f"{field} for {', '.join(unknown)}, which the suite does not run; "
+                f"its {field.split('_')[0]}s: {', '.join(names)}"
+            )
+        if field == "scenario_options":
+            for name, options in table.items():
+                if "regime" in options:
+                    raise ColourGymError(
+                        f"scenario_options.{name}.regime: a suite's regimes are its regimes "
+                        "field (regimes = ['dusk'])"
+                    )
+
+    @property
+    def scenario(self) -> str:
+        """The scenarios, comma-separated, for titles."""
+        return ", ".join(self.scenarios)
+
+    @property
+    def oracle(self) -> str:
+        """The oracles, comma-separated, for titles."""
+        return ", ".join(self.oracles)
+
+    def regimes_of(self, scenario: str) -> tuple[str, ...]:
+        """The regimes ``scenario`` is learned in: the suite's, or the scenario's default."""
+        if self.regimes:
+            return self.regimes
+        config = make_scenario(scenario, **self.scenario_options.get(scenario, {})).config
+        return (config.regime,)
+
+    def cells(self) -> list[Cell]:
+        """Every scenario x regime x test regime, in the order results are reported."""
+        return [
+            Cell(scenario, regime, test)
+            for scenario in self.scenarios
+            for regime in self.regimes_of(scenario)
+            for test in (self.test_regimes or (regime,))
+        ]
+
+    def scenario_for(self, scenario: str, regime: str) -> dict:
+        """Options that build ``scenario`` lit by the suite's ``regime``."""
+        options = dict(self.scenario_options.get(scenario, {}))
+        if scenario in INDOOR_SCENARIOS:
+            options["regime"] = INDOOR_LAMPS.get(regime, regime)
+        else:
+            options["regime"] = regime
+        return options
+
+    @property
+    def runs_per_unit(self) -> int:
+        """Runs of one seed in one cell: oracles x learners x strategies."""
+        return len(self.oracles) * len(self.learners) * len(self.strategies)
+
+    @property
+    def n_runs(self) -> int:
+        """Runs in the whole suite."""
+        return self.n_seeds * len(self.cells()) * self.runs_per_unit
+
     def to_dict(self) -> dict[str, Any]:
         """The suite as plain data, for result files."""
         return dataclasses.asdict(self)
 
 
+def _prior(table) -> PriorSpec:
+    if not isinstance(table, dict):
+        raise ColourGymError("prior must be a table: oracle, options, n_pool, people")
+    fields = {f.name for f in dataclasses.fields(PriorSpec)}
+    unknown = sorted(set(table) - fields)
+    if unknown:
+        raise ColourGymError(
+            f"unknown prior field(s) {', '.join(unknown)}; "
+            f"valid fields: {', '.join(sorted(fields))}"
+        )
+    return PriorSpec(**table)
+
+
+#: Fields of the first suite files (one scenario, one oracle), read as the grid's fields.
+LEGACY_FIELDS = ("scenario", "oracle")
+
+
+def _upgrade(values: dict) -> dict:
+    """Read the single-scenario fields (``scenario``, ``oracle``, flat options) as a grid's.
+
+    ``scenario = "totems"`` is ``scenarios = ["totems"]``; a flat ``scenario_options`` table is
+    that scenario's options, its ``regime`` the suite's ``regimes``; likewise for the oracle.
+    """
+    values = dict(values)
+    for old, new in (("scenario", "scenarios"), ("oracle", "oracles")):
+        if old in values:
+            if new in values:
+                raise ColourGymError(f"give {new} or {old}, not both")
+            values[new] = (values.pop(old),)
+    scenarios = _names(values.get("scenarios", Suite.scenarios), "scenarios")
+    oracles = _names(values.get("oracles", Suite.oracles), "oracles")
+    opts = values.get("scenario_options")
+    if isinstance(opts, dict) and opts and not all(isinstance(v, dict) for v in opts.values()):
+        if len(scenarios) != 1:
+            raise ColourGymError(
+                "scenario_options is a table per scenario: [suite.scenario_options.NAME]"
+            )
+        opts = dict(opts)
+        if "regime" in opts:
+            if values.get("regimes"):
+                raise ColourGymError("give regimes or scenario_options.regime, not both")
+            values["regimes"] = (opts.pop("regime"),)
+        values["scenario_options"] = {scenarios[0]: opts} if opts else {}
+    opts = values.get("oracle_options")
+    if isinstance(opts, dict) and opts and not all(isinstance(v, dict) for v in opts.values()):
+        if len(oracles) != 1:
+            raise ColourGymError(
+                "oracle_options is a table per oracle: [suite.oracle_options.NAME]"
+            )
+        values["oracle_options"] = {oracles[0]: dict(opts)}
+    return values
+
+
+def _fields() -> set[str]:
+    return {f.name for f in dataclasses.fields(Suite)}
+
+
+def _build(values: dict, where: str = "") -> Suite:
+    fields = _fields() | set(LEGACY_FIELDS)
+    unknown = sorted(set(values) - fields)
+    if unknown:
+        raise ColourGymError(
+            f"unknown suite field(s) {', '.join(unknown)}{where}; "
+            f"valid fields: {', '.join(sorted(_fields()))}"
+        )
+    values = _upgrade(_tuples(values))
+    try:
+        return Suite(**values)
+    except TypeError as exc:
+        raise ColourGymError(f"bad suite{where}: {exc}") from None
+
+
+def _replace(suite: Suite, overrides: dict, where: str = "") -> Suite:
+    if not overrides:
+        return suite
+    if "name" in overrides and not where:
+        raise ColourGymError("a registered suite keeps its name; copy it to a suite file")
+    data = {f.name: getattr(suite, f.name) for f in dataclasses.fields(Suite)}
+    for old, new in (("scenario", "scenarios"), ("oracle", "oracles")):
+        if old in overrides:
+            data.pop(new)
+    merged = _upgrade({**data, **_tuples(overrides)})
+    # Options of names the suite no longer runs would be refused; keep those that still apply.
+    for options, names in (("scenario_options", "scenarios"), ("oracle_options", "oracles"),
+                           ("learner_options", "learners")):  # fmt: skip
+        if options not in overrides and isinstance(merged.get(options), dict):
+            keep = set(_names(merged[names], names))
+            merged[options] = {k: v for k, v in merged[options].items() if k in keep}
+    return _build(merged, where)
+
+
+def _tuples(values: dict) -> dict:
+    return {k: tuple(v) if isinstance(v, list) else v for k, v in values.items()}
+
+
 SUITES: Registry[Suite] = Registry("suite")
-SUITES.add(
-    "quick",
-    lambda: Suite("quick"),
-    doc="Two learners x random and margin x 5 seeds on totems, 40 answers: about a minute.",
-)
+
+
+def _builtin(name: str) -> Suite:
+    from importlib.resources import files
+
+    return load_suite(files("colourgym.bench").joinpath("suites", f"{name}.toml"))
+
+
+for _name, _doc in {
+    "quick": "Two learners x random and margin x 5 seeds on totems, 40 answers: the README's.",
+    "standard": "Every learner x random and margin x 30 seeds on totems, dock, light-buoy and "
+    "webcam at noon and dusk, for a person and a colour-blind one (features mode).",
+    "shift": "Learn at noon or at dusk and be scored under each: the cost of a lighting shift.",
+    "persona-shift": "Pre-train on a population's answers, adapt to one person (or a "
+    "colour-blind one); the same learners without the prior beside them.",
+}.items():
+    SUITES.add(_name, (lambda n=_name: _builtin(n)), doc=_doc)
 
 
 def make_suite(name: str, **overrides: Any) -> Suite:
     """A registered suite, with fields replaced by ``overrides`` (e.g. ``n_seeds=3``)."""
-    suite = SUITES.make(name)
-    fields = {f.name for f in dataclasses.fields(Suite)} - {"name"}
-    unknown = sorted(set(overrides) - fields)
-    if unknown:
-        raise ColourGymError(
-            f"unknown suite field(s) {', '.join(unknown)}; "
-            f"valid fields: {', '.join(sorted(fields))}"
-        )
-    return dataclasses.replace(suite, **overrides) if overrides else suite
+    return _replace(SUITES.make(name), overrides)
 
 
 def load_suite(path, **overrides: Any) -> Suite:
@@ -126,18 +441,23 @@ def load_suite(path, **overrides: Any) -> Suite:
 
         [suite]
         name = "dusk-knn"
-        scenario = "totems"
+        scenarios = ["totems", "dock"]
+        regimes = ["dusk"]
+        oracles = ["person", "deutan"]
         learners = ["paper-knn", "knn"]
         strategies = ["random", "margin"]
         n_seeds = 10
         budget = 60
-        [suite.scenario_options]
-        regime = "dusk"
+        [suite.learner_options.knn]
+        n_neighbors = 3
+
+    The first suite files' single ``scenario`` and ``oracle`` (with flat
+    ``scenario_options`` holding the regime) are read as one-element grids.
     """
     import tomllib
     from pathlib import Path
 
-    path = Path(path)
+    path = Path(str(path))
     try:
         data = tomllib.loads(path.read_text())
     except FileNotFoundError:
@@ -147,22 +467,17 @@ def load_suite(path, **overrides: Any) -> Suite:
     table = data.get("suite")
     if not isinstance(table, dict):
         raise ColourGymError(f"{path} needs a [suite] table of suite fields")
-    fields = {f.name for f in dataclasses.fields(Suite)}
-    unknown = sorted(set(table) - fields)
-    if unknown:
-        raise ColourGymError(
-            f"unknown suite field(s) {', '.join(unknown)} in {path}; "
-            f"valid fields: {', '.join(sorted(fields))}"
-        )
-    values = {k: tuple(v) if isinstance(v, list) else v for k, v in table.items()}
-    values.setdefault("name", path.stem)
-    try:
-        suite = Suite(**values)
-    except TypeError as exc:
-        raise ColourGymError(f"bad suite in {path}: {exc}") from None
-    return dataclasses.replace(suite, **overrides) if overrides else suite
+    table = dict(table)
+    table.setdefault("name", path.stem)
+    suite = _build(table, f" in {path.name}")
+    return _replace(suite, overrides, f" in {path.name}")
 
 
 def list_suites() -> list[str]:
     """Names of the registered suites."""
     return SUITES.names()
+
+
+def replace_fields(suite: Suite, **overrides: Any) -> Suite:
+    """``suite`` with fields replaced, validated as a new suite (its name may change too)."""
+    return _replace(suite, overrides, " (overrides)")

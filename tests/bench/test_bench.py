@@ -4,10 +4,12 @@ import numpy as np
 import pytest
 
 from colourgym.bench import (
+    COLUMNS,
     accuracy_at,
     answers_to_reach,
     format_table,
     make_suite,
+    read_parquet,
     rows_to_csv,
     run_suite,
     summarise,
@@ -76,8 +78,11 @@ def test_summary_and_table(small, rows):
 
 def test_write_results(tmp_path, small, rows):
     paths = write_results(tmp_path, rows, small, summarise(rows, small), {"x": 1})
-    assert paths["csv"].read_text().startswith("suite,scenario,oracle,learner")
+    assert paths["csv"].read_text().startswith(",".join(COLUMNS) + "\n")
     assert paths["png"].read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    back, meta = read_parquet(paths["parquet"])
+    assert meta == {"x": 1} and rows_to_csv(back) == rows_to_csv(rows)
+    assert paths["summary_csv"].read_text().startswith("scenario,regime,test_regime,oracle,")
 
 
 @pytest.mark.parametrize(
@@ -98,10 +103,10 @@ def test_other_learners_run_in_a_suite(learner):
     assert len(rows) == 2 * 6 and all(0 <= r["accuracy"] <= 1 for r in rows)
 
 
-def test_stream_strategies_and_prior_are_refused_in_pool_suites():
+def test_stream_strategies_and_a_prior_without_data_are_refused():
     with pytest.raises(ColourGymError, match="stream"):
         make_suite("quick", strategies=("stream-random",))
-    with pytest.raises(ColourGymError, match="prior"):
+    with pytest.raises(ColourGymError, match=r"suite.prior"):
         make_suite("quick", learners=("prior",))
 
 

@@ -25,12 +25,13 @@ regime = "dusk"
 def test_a_toml_suite_is_the_suite_it_says(tmp_path):
     path = tmp_path / "dusk.toml"
     path.write_text(TOML)
-    suite = load_suite(path)
-    assert suite.name == "dusk-spheres" and suite.scenario_options == {"regime": "dusk"}
+    suite = load_suite(path)  # the single-scenario fields of the first suite files
+    assert suite.name == "dusk-spheres" and suite.regimes == ("dusk",)
+    assert suite.scenarios == ("totems",) and suite.scenario_options == {}
     same = Suite(name="dusk-spheres", learners=("spheres",),
                       strategies=("random", "margin"), n_seeds=1, budget=5, n_pool=20,
                       n_test=20, checkpoints=(5,), obs_mode="features",
-                      scenario_options={"regime": "dusk"})  # fmt: skip
+                      regimes=("dusk",))  # fmt: skip
     assert rows_to_csv(run_suite(suite)[0]) == rows_to_csv(run_suite(same)[0])
 
 
@@ -42,9 +43,9 @@ def test_the_regime_reaches_the_scenes():
     from colourgym.utils import spawn_streams
 
     def features(regime):
-        suite = Suite(name="x", n_seeds=1, budget=5, n_pool=20, n_test=5,
-                      scenario_options={"regime": regime})  # fmt: skip
-        source = ObjectSource(make_scenario(suite.scenario, **suite.scenario_options), "features")
+        suite = Suite(name="x", n_seeds=1, budget=5, n_pool=20, n_test=5, regimes=(regime,))
+        options = suite.scenario_for("totems", regime)
+        source = ObjectSource(make_scenario("totems", **options), "features")
         data = make_dataset(source, make_oracle("person"), spawn_streams(0), n_pool=20, n_test=5)
         return data.X_pool
 
@@ -58,7 +59,17 @@ def test_the_regime_reaches_the_scenes():
     "text, match",
     [("[suite]\nlearners = ['knn-x']", "unknown learner"), ("[suite]\ncolour = 1", "valid fields"),
      ("nonsense = [", "not valid TOML"), ("[other]\nx = 1", r"\[suite\] table"),
-     ("[suite]\n[suite.scenario_options]\nregime = 'night'", "valid regimes")],
+     ("[suite]\n[suite.scenario_options]\nregime = 'night'", "valid regimes"),
+     ("[suite]\nregimes = ['night']", "valid regimes"),
+     ("[suite]\nscenarios = ['webcam']\nregimes = ['fog']", "valid regimes: indoor, A"),
+     ("[suite]\nscenarios = ['totems']\n[suite.scenario_options.dock]\nn = 1", "does not run"),
+     ("[suite]\n[suite.scenario_options.totems]\nregime = 'dusk'", "regimes field"),
+     ("[suite]\n[suite.learner_options.knn]\nk = 1", "valid learners|does not run"),
+     ("[suite]\nlearners = ['knn']\n[suite.learner_options.knn]\nk = 1", "valid options"),
+     ("[suite]\noracles = ['screen']", "cannot answer a suite"),
+     ("[suite]\nlearners = ['prior']\n[suite.prior]\npeople = 0", "people must be >= 1"),
+     ("[suite]\nlearners = ['prior']\n[suite.prior]\ncrowd = 3", "valid fields: n_pool"),
+     ("[suite]\nscenario = 'totems'\nscenarios = ['dock']", "not both")],
 )  # fmt: skip
 def test_bad_suite_files_fail_clearly(tmp_path, text, match):
     path = tmp_path / "bad.toml"

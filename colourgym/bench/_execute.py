@@ -1,0 +1,177 @@
+"""Where a suite's units run: local processes (joblib), a dask cluster or a Ray cluster.
+
+One mechanism for all three: :func:`map_units` hands :func:`~colourgym.bench._runner.run_unit`
+and one unit to each task and yields ``(unit, rows)`` as tasks finish. A unit's rows depend on
+the suite and the unit alone (its seed streams, one BLAS thread), so every backend and every
+worker count gives the same rows; the caller puts them in the suite's order.
+"""
+
+from __future__ import annotations
+
+import os
+import socket
+import warnings
+from collections.abc import Iterator, Sequence
+from urllib.parse import urlsplit
+
+from colourgym.bench._runner import Unit, run_unit
+from colourgym.bench._suites import Suite
+from colourgym.utils._errors import ColourGymError, require
+
+#: Execution backends, by name.
+BACKENDS = ("local", "dask", "ray")
+
+#: Seconds to wait for a cluster's scheduler to answer.
+CONNECT_TIMEOUT = 10.0
+
+
+def _task(suite: Suite, unit: Unit) -> tuple[Unit, list[dict]]:
+    return unit, run_unit(suite, unit)
+
+
+def resolve_workers(workers: int | None) -> int:
+    """Worker processes for ``workers``: ``0`` or ``None`` is one per core."""
+    if workers is None or workers == 0:
+        return os.cpu_count() or 1
+    if workers < 0:
+        raise ColourGymError(f"workers must be >= 0 (0: one per core), got {workers}")
+    return int(workers)
+
+
+def check_backend(backend: str, address: str | None = None) -> None:
+    """Fail on an unknown backend, or an address given to the local one."""
+    if backend not in BACKENDS:
+        raise ColourGymError(f"unknown backend {backend!r}; valid backends: {', '.join(BACKENDS)}")
+    if address is not None and backend == "local":
+        raise ColourGymError("--address is the address of a dask or Ray cluster: add --backend")
+
+
+def map_units(
+    suite: Suite,
+    units: Sequence[Unit],
+    *,
+    backend: str = "local",
+    workers: int | None = 1,
+    address: str | None = None,
+) -> Iterator[tuple[Unit, list[dict]]]:
+    """Run ``units`` of ``suite``; yield ``(unit, rows)`` as each finishes, in any order.
+
+    Parameters
+    ----------
+    suite
+        The suite.
+    units
+        Its units to run.
+    backend
+        ``"local"``: joblib processes on this machine (one worker runs in this process);
+        ``"dask"``: a dask.distributed scheduler at ``address``, or a LocalCluster of
+        ``workers`` processes; ``"ray"``: a Ray cluster at ``address``, or a local Ray of
+        ``workers`` CPUs.
+    workers
+        Processes (CPUs for Ray) when the backend starts them; ``0`` for one per core.
+    address
+        A running cluster's address (``tcp://host:8786`` for dask; ``host:6379``,
+        ``ray://host:10001`` or ``auto`` for Ray).
+    """
+    check_backend(backend, address)
+    units = list(units)
+    if not units:
+        return
+    n = resolve_workers(workers)
+    if backend == "local":
+        yield from _local(suite, units, n)
+    elif backend == "dask":
+        yield from _dask(suite, units, n, address)
+    else:
+        yield from _ray(suite, units, n, address)
+
+
+def _local(suite, units, n):
+    if n == 1 or len(units) == 1:
+        for unit in units:
+            yield _task(suite, unit)
+        return
+    from joblib import Parallel, delayed
+
+    parallel = Parallel(n_jobs=min(n, len(units)), return_as="generator_unordered")
+    with warnings.catch_warnings():
+        # Stopping early (an interrupted sweep) cancels the tasks in flight, as it should.
+        warnings.filterwarnings("ignore", message=".*tasks which were still being processed")
+        yield from parallel(delayed(_task)(suite, unit) for unit in units)
+
+
+def check_reachable(address: str, default_port: int) -> None:
+    """Fail with a clear message when nothing listens at ``address`` (``host:port``)."""
+    parts = urlsplit(address if "://" in address else f"tcp://{address}")
+    try:
+        host, port = parts.hostname, parts.port or default_port
+    except ValueError:
+        raise ColourGymError(f"bad cluster address {address!r}; expected host:port") from None
+    if not host:
+        raise ColourGymError(f"bad cluster address {address!r}; expected host:port")
+    try:
+        socket.create_connection((host, port), timeout=CONNECT_TIMEOUT).close()
+    except OSError as exc:
+        raise ColourGymError(f"cannot reach a scheduler at {address!r}: {exc}") from None
+
+
+def _dask(suite, units, n, address):
+    require("distributed", "colourgym[cluster]")
+    from distributed import Client, LocalCluster, as_completed
+
+    cluster = None
+    if address is None:
+        cluster = LocalCluster(
+            n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
+            worker_dashboard_address=None,
+        )  # fmt: skip
+        client = Client(cluster)
+    else:
+        check_reachable(address, 8786)
+        try:
+            client = Client(address, timeout=CONNECT_TIMEOUT)
+        except OSError as exc:
+            raise ColourGymError(f"cannot reach a dask scheduler at {address!r}: {exc}") from None
+    futures = []
+    try:
+        futures = [client.submit(_task, suite, unit, pure=False) for unit in units]
+        for future in as_completed(futures):
+            yield future.result()
+    finally:
+        if futures:
+            client.cancel(futures)
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+def _ray(suite, units, n, address):
+    ray = require("ray", "colourgym[cluster]")
+
+    started = False
+    if not ray.is_initialized():
+        if address is not None and address != "auto":
+            check_reachable(address.removeprefix("ray://"), 6379)
+        options = {"include_dashboard": False, "log_to_driver": False,
+                   "configure_logging": False}  # fmt: skip
+        if address is None:
+            options["num_cpus"] = n
+        try:
+            ray.init(address=address, **options)
+        except ConnectionError as exc:
+            raise ColourGymError(f"cannot reach a Ray cluster at {address!r}: {exc}") from None
+        started = True
+    task = ray.remote(num_cpus=1)(_task)
+    pending = []
+    try:
+        suite_ref = ray.put(suite)
+        pending = [task.remote(suite_ref, unit) for unit in units]
+        while pending:
+            done, pending = ray.wait(pending, num_returns=1)
+            for ref in done:
+                yield ray.get(ref)
+    finally:
+        for ref in pending:
+            ray.cancel(ref, force=True)
+        if started:
+            ray.shutdown()
