@@ -1,0 +1,142 @@
+"""Suites as grids: cells, paired oracles, lighting shifts, a population's prior, the table."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from colourgym.bench import (
+    COLUMNS,
+    Unit,
+    load_suite,
+    make_dataset,
+    make_datasets,
+    make_suite,
+    run_suite,
+    run_unit,
+)
+from colourgym.bench._runner import prior_data
+from colourgym.envs._objects import ObjectSource
+from colourgym.oracle import make_oracle
+from colourgym.scene import make_scenario
+from colourgym.utils import spawn_streams
+
+ROOT = Path(__file__).parents[2]
+SMALL = dict(n_seeds=2, budget=8, n_pool=30, n_test=30, checkpoints=(5,), obs_mode="features")
+
+
+def test_builtin_suites():
+    standard = make_suite("standard")
+    assert len(standard.cells()) == 8 and standard.n_seeds == 30
+    assert {c.regime for c in standard.cells()} == {"noon", "dusk"}
+    assert standard.oracles == ("person", "deutan") and len(standard.learners) == 12
+    shift = make_suite("shift")
+    assert {(c.regime, c.test_regime) for c in shift.cells()} == {
+        ("noon", "noon"), ("noon", "dusk"), ("dusk", "noon"), ("dusk", "dusk"),
+    }  # fmt: skip
+    persona = make_suite("persona-shift")
+    assert persona.prior.oracle == "population" and "prior" in persona.learners
+    quick = make_suite("quick")
+    assert quick.cells() == [("totems", "daylight", "daylight")] and quick.n_runs == 20
+
+
+def test_the_first_suite_files_still_load():
+    suite = load_suite(ROOT / "benchmarks" / "suites" / "dusk-totems.toml")
+    assert suite.scenarios == ("totems",) and suite.regimes == ("dusk",)
+    assert suite.oracles == ("person",) and suite.n_runs == 10 * 4 * 4
+
+
+def test_webcam_takes_lamps_for_the_daylight_regimes():
+    suite = make_suite("quick", scenarios=("webcam", "totems"), regimes=("noon", "dusk"))
+    assert suite.scenario_for("webcam", "noon")["regime"] == "window"
+    assert suite.scenario_for("webcam", "dusk")["regime"] == "A"
+    assert suite.scenario_for("totems", "dusk")["regime"] == "dusk"
+    assert make_suite("quick", scenarios=("webcam",), regimes=("FL11",)).cells()[0].regime == "FL11"
+
+
+def test_every_oracle_names_the_same_objects():
+    source = ObjectSource(make_scenario("totems", regime="dusk"), "features")
+    people = {"person": make_oracle("person"), "deutan": make_oracle("deutan")}
+    both = make_datasets(source, people, 5, n_pool=30, n_test=20)
+    np.testing.assert_array_equal(both["person"].X_pool, both["deutan"].X_pool)
+    assert (both["person"].names_pool != both["deutan"].names_pool).any()
+    alone = make_dataset(source, make_oracle("deutan"), spawn_streams(5), n_pool=30, n_test=20)
+    for field in ("X_pool", "answers_pool", "X_test", "y_test", "answers_test", "seconds_pool"):
+        np.testing.assert_array_equal(getattr(alone, field), getattr(both["deutan"], field))
+
+
+@pytest.fixture(scope="module")
+def grid_rows():
+    suite = make_suite(
+        "quick", **SMALL, regimes=("noon", "dusk"), test_regimes=("noon", "dusk"),
+        oracles=("person", "perfect"), learners=("spheres", "knn"),
+    )  # fmt: skip
+    return suite, run_suite(suite, base_seed=4)[0]
+
+
+def _runs(rows):
+    out = {}
+    for r in rows:
+        key = tuple(r[c] for c in COLUMNS[1:8])
+        out.setdefault(key, []).append(r)
+    return out
+
+
+def test_the_table_columns(grid_rows):
+    suite, rows = grid_rows
+    assert all(list(r) == list(COLUMNS) for r in rows)
+    assert len(rows) == suite.n_runs * suite.budget
+    for run in _runs(rows).values():
+        assert [r["n_answers"] for r in run] == list(range(1, suite.budget + 1))
+        assert (
+            len({r["ceiling"] for r in run}) == 1 and len({r["person_agreement"] for r in run}) == 1
+        )
+        found = [r["classes_discovered"] for r in run]
+        assert found == sorted(found) and all(
+            1 <= f <= r["n_answers"] for f, r in zip(found, run, strict=True)
+        )
+        for r in run:
+            for c in ("accuracy", "accuracy_answers", "balanced_accuracy", "ceiling"):
+                assert 0.0 <= r[c] <= 1.0
+        secs = [r["person_seconds"] for r in run]
+        if run[0]["oracle"] == "perfect":  # answers instantly, never slips
+            assert secs == [0.0] * len(run) and run[0]["person_agreement"] == 1.0
+            assert all(r["accuracy"] == r["accuracy_answers"] for r in run)
+        else:
+            assert all(b > a for a, b in zip(secs, secs[1:], strict=False))
+
+
+def test_a_shifted_test_set_keeps_the_pool(grid_rows):
+    _, rows = grid_rows
+    runs = _runs(rows)
+    same = runs[("totems", "noon", "noon", "person", "knn", "margin", 4)]
+    shifted = runs[("totems", "noon", "dusk", "person", "knn", "margin", 4)]
+    # The same pool and answers (so the same queries), scored on the held-out set at dusk.
+    for col in ("classes_discovered", "person_seconds"):
+        assert [r[col] for r in same] == [r[col] for r in shifted]
+    assert [r["accuracy"] for r in same] != [r["accuracy"] for r in shifted]
+
+
+def test_a_unit_alone_gives_its_rows_of_the_suite(grid_rows):
+    suite, rows = grid_rows
+    unit = Unit("totems", "dusk", "noon", 5)
+    mine = [r for r in rows if (r["regime"], r["test_regime"], r["seed"]) == ("dusk", "noon", 5)]
+    assert run_unit(suite, unit) == mine
+
+
+def test_persona_shift_prior_pretrains():
+    suite = make_suite("persona-shift", n_seeds=2, budget=5, n_pool=30, n_test=40,
+                       checkpoints=(1, 5), strategies=("random",))  # fmt: skip
+    rows = run_suite(suite, base_seed=0)[0]
+    first = {}
+    for r in rows:
+        if r["n_answers"] == 1:
+            first.setdefault(r["learner"], []).append(r["accuracy"])
+    # One answer names one colour; the prior names the rest as the population does.
+    assert np.mean(first["prior"]) > np.mean(first["parzen"]) + 0.3
+    unit = Unit("totems", "noon", "noon", 0)
+    source = ObjectSource(make_scenario("totems", regime="noon"), "features")
+    X, y = prior_data(suite, unit, source)
+    assert X.shape == (suite.prior.n_pool, 3) and len(set(y)) > 3
+    pool = make_dataset(source, make_oracle("person"), spawn_streams(0), n_pool=30, n_test=5)
+    assert not np.isin(pool.X_pool, X).all(axis=1).any()  # its own objects, not the run's
