@@ -226,10 +226,14 @@ def run_unit(suite: Suite, unit: Unit) -> list[dict]:
 
     BLAS and OpenMP use one thread here: the fits are small, and on a shared machine threads
     cost more than they save (a logistic regression's fit took 8x longer with two).
+    scikit-learn's warnings about fits on one or two answers per class are not shown.
     """
+    import warnings
+
     from threadpoolctl import threadpool_limits
 
-    with threadpool_limits(limits=1):
+    with threadpool_limits(limits=1), warnings.catch_warnings():
+        warnings.filterwarnings("ignore", module=r"sklearn\.")
         return _run_unit(suite, unit)
 
 
