@@ -429,12 +429,12 @@ for _name, _doc in {
     SUITES.add(_name, (lambda n=_name: _builtin(n)), doc=_doc)
 
 
-def make_suite(name: str, **overrides: Any) -> Suite:
+def make_suite(name: str, /, **overrides: Any) -> Suite:
     """A registered suite, with fields replaced by ``overrides`` (e.g. ``n_seeds=3``)."""
     return _replace(SUITES.make(name), overrides)
 
 
-def load_suite(path, **overrides: Any) -> Suite:
+def load_suite(path, /, **overrides: Any) -> Suite:
     """A suite from a TOML file: a ``[suite]`` table of :class:`Suite` fields.
 
     Example::
