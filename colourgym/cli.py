@@ -167,14 +167,19 @@ def _bench(args) -> int:
     execution = {"backend": args.backend, "workers": workers, "address": args.address}
     from tqdm import tqdm
 
-    # On stderr, and only on a terminal unless asked otherwise; never with --json or --quiet.
-    bar = tqdm(
-        total=suite.n_runs, desc=f"{suite.name} suite", unit="run", file=sys.stderr,
-        disable=True if (args.quiet or args.json) else None, smoothing=0.1,
-    )  # fmt: skip
+    bars = []
+
+    def on_start(resumed_units: int) -> None:
+        # On stderr, and only on a terminal; never with --json or --quiet. Runs read back
+        # count from the start, so that the ETA is the rate of the runs still to do.
+        bars.append(tqdm(
+            total=suite.n_runs, initial=resumed_units * suite.runs_per_unit,
+            desc=f"{suite.name} suite", unit="run", file=sys.stderr, smoothing=0.1,
+            disable=True if (args.quiet or args.json) else None,
+        ))  # fmt: skip
 
     def on_unit(unit) -> None:
-        bar.update(suite.runs_per_unit)
+        bars[0].update(suite.runs_per_unit)
 
     resumed = 0
     try:
@@ -184,15 +189,17 @@ def _bench(args) -> int:
 
             rows, wall, resumed = run_suite_resumable(
                 suite, args.seed, args.out, resume=args.resume, on_unit=on_unit,
-                backend=args.backend, workers=workers, address=args.address,
+                on_start=on_start, backend=args.backend, workers=workers, address=args.address,
             )  # fmt: skip
         else:
+            on_start(0)
             rows, wall = run_suite(
                 suite, args.seed, on_unit=on_unit, backend=args.backend, workers=workers,
                 address=args.address,
             )  # fmt: skip
     finally:
-        bar.close()
+        for bar in bars:
+            bar.close()
     summary = summarise(rows, suite)
     extra = {"execution": execution, **({"resumed_runs": resumed} if resumed else {})}
     meta = manifest(suite, args.seed, wall, extra)

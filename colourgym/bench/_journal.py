@@ -34,7 +34,9 @@ SUITE_FILE = "suite.json"
 
 
 def _identity(suite: Suite, base_seed: int) -> dict:
-    return {"suite": suite.to_dict(), "base_seed": base_seed}
+    from colourgym.bench._results import versions
+
+    return {"suite": suite.to_dict(), "base_seed": base_seed, "versions": versions()}
 
 
 def _parse(raw: dict) -> dict:
@@ -93,11 +95,15 @@ def run_suite_resumable(
     *,
     resume: bool = False,
     on_unit: Callable[[Unit], None] | None = None,
+    on_start: Callable[[int], None] | None = None,
     backend: str = "local",
     workers: int | None = 1,
     address: str | None = None,
 ) -> tuple[list[dict], float, int]:
     """Run ``suite`` writing each finished unit to ``out``; continue a previous one if asked.
+
+    ``on_start`` is called with the number of units read back, before any unit runs;
+    ``on_unit`` with each unit run, as it finishes.
 
     Returns
     -------
@@ -125,11 +131,23 @@ def run_suite_resumable(
                 f"{out} holds an unfinished run ({PARTIAL}); pass --resume to continue it, "
                 "or choose another --out"
             )
-        old = json.loads(ident_path.read_text()) if ident_path.exists() else None
-        if old != json.loads(json.dumps(ident)):
+        old = json.loads(ident_path.read_text()) if ident_path.exists() else {}
+        ident = json.loads(json.dumps(ident))
+        if {k: old.get(k) for k in ("suite", "base_seed")} != {
+            k: ident[k] for k in ("suite", "base_seed")
+        }:
             raise ColourGymError(
                 f"the unfinished run in {out} is of another suite or base seed; rerun it with "
                 "the same options, or choose another --out"
+            )
+        if old.get("versions") != ident["versions"]:
+            changed = sorted(
+                k for k in set(old.get("versions") or {}) | set(ident["versions"])
+                if (old.get("versions") or {}).get(k) != ident["versions"].get(k)
+            )  # fmt: skip
+            raise ColourGymError(
+                f"the unfinished run in {out} was made with other versions of "
+                f"{', '.join(changed)}; its rows would not match new ones: choose another --out"
             )
         done = _read_partial(partial, suite, base_seed)
         # Rewrite the journal with the complete units only, so a cut-off row cannot linger.
@@ -147,9 +165,8 @@ def run_suite_resumable(
         with partial.open("w", newline="") as f:
             csv.DictWriter(f, fieldnames=COLUMNS, lineterminator="\n").writeheader()
     resumed = len(done) * suite.runs_per_unit
-    if on_unit is not None:
-        for unit in done:
-            on_unit(unit)
+    if on_start is not None:
+        on_start(len(done))
     with partial.open("a", newline="") as f:
         writer = csv.DictWriter(f, fieldnames=COLUMNS, lineterminator="\n")
         for unit, rows in iter_runs(

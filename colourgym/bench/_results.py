@@ -209,7 +209,8 @@ def plot_curves(rows: list[dict], suite: Suite, path: Path) -> None:
     plt.close(fig)
 
 
-def _versions() -> dict[str, str]:
+def versions() -> dict[str, str]:
+    """Versions of colourgym and of the packages its results depend on."""
     from importlib.metadata import PackageNotFoundError, version
 
     out = {"colourgym": __version__}
@@ -230,7 +231,7 @@ def manifest(suite: Suite, base_seed: int, wall_time: float, extra: dict | None 
         "seeds": [base_seed + i for i in range(suite.n_seeds)],
         "runs": suite.n_runs,
         "columns": list(COLUMNS),
-        "versions": _versions(),
+        "versions": versions(),
         "python": platform.python_version(),
         "machine": platform.platform(),
         "wall_time_s": round(wall_time, 3),

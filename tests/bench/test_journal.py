@@ -1,5 +1,6 @@
 """An interrupted suite resumes with nothing lost and nothing duplicated."""
 
+import json
 import os
 import signal
 import subprocess
@@ -72,6 +73,11 @@ def test_an_unfinished_run_is_not_overwritten_or_mixed(tmp_path):
         run_suite_resumable(suite, 0, tmp_path)
     with pytest.raises(ColourGymError, match="another suite or base seed"):
         run_suite_resumable(suite, 1, tmp_path, resume=True)
+    ident = json.loads((tmp_path / SUITE_FILE).read_text())
+    ident["versions"]["scikit-learn"] = "0.1"
+    (tmp_path / SUITE_FILE).write_text(json.dumps(ident))
+    with pytest.raises(ColourGymError, match="other versions of scikit-learn"):
+        run_suite_resumable(suite, 0, tmp_path, resume=True)
 
 
 def test_cli_resume_writes_the_same_csv(tmp_path, capsys):
