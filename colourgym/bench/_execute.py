@@ -103,6 +103,8 @@ def _local(suite, units, n):
 def check_reachable(address: str, default_port: int) -> None:
     """Fail with a clear message when nothing listens at ``address`` (``host:port``)."""
     parts = urlsplit(address if "://" in address else f"tcp://{address}")
+    if parts.scheme not in ("tcp", "tls", "ray"):
+        return  # in-process and other transports: their client says what is wrong
     try:
         host, port = parts.hostname, parts.port or default_port
     except ValueError:

@@ -85,3 +85,16 @@ def test_dask_local_cluster_gives_the_same_table(suite, local, tmp_path, capsys)
     assert (tmp_path / "curves.csv").read_text() == local
     assert main(["bench", "--backend", "dask", "--address", "tcp://127.0.0.1:1"]) == 2
     assert "cannot reach a scheduler" in capsys.readouterr().err
+
+
+def test_dask_at_an_address_gives_the_same_table(suite, local):
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(
+        n_workers=1,
+        threads_per_worker=1,
+        processes=False,
+        protocol="tcp://",
+        dashboard_address=None,
+    ) as cluster:
+        rows, _ = run_suite(suite, base_seed=11, backend="dask", address=cluster.scheduler_address)
+    assert rows_to_csv(rows) == local
