@@ -85,7 +85,7 @@ def test_active_curve_matches_the_bench_runner(pool, strategy):
 
     (X, answers, names, conf), (X_eval, _, names_eval, _) = pool
     ds = Dataset(X, answers, X_eval, names_eval, 0, names, conf)
-    ref = [acc for _, acc, _ in run_curve(ds, "paper-knn", strategy, 5, 20)]
+    ref = [step.accuracy for step in run_curve(ds, "paper-knn", strategy, 5, 20)]
     mine = active_curve(X, answers, names, conf, X_eval, names_eval, strategy=strategy, seed=5,
                         budget=20)  # fmt: skip
     assert [r["accuracy"] for r in mine] == ref
