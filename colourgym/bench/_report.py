@@ -144,23 +144,31 @@ def report_data(
 
 
 def report_data_from_manifest(manifest: dict, *, seed: int = 0) -> ReportData | None:
-    """:func:`report_data` for the suite a results manifest records; ``None`` if it has none.
+    """:func:`report_data` for the first cell of the suite a results manifest records.
 
-    Reads only plain fields (``scenario``, ``scenario_options``, ``oracle``,
-    ``oracle_options``, ``obs_mode``, ``n_pool``, ``n_test``) with defaults, so it keeps
-    working as suites gain fields.
+    The suite is rebuilt from the manifest (single-scenario suites of older files are read as
+    one-cell grids); the data come from its first scenario and regime and its first oracle.
+    ``None`` if the manifest has no suite that can be rebuilt.
     """
-    suite = manifest.get("suite") if isinstance(manifest, dict) else None
-    if not isinstance(suite, dict) or "scenario" not in suite:
+    from colourgym.bench._suites import _build
+
+    table = manifest.get("suite") if isinstance(manifest, dict) else None
+    if not isinstance(table, dict):
         return None
+    try:
+        suite = _build(dict(table), " in the manifest")
+    except ColourGymError:
+        return None
+    cell = suite.cells()[0]
+    oracle = suite.oracles[0]
     return report_data(
-        suite["scenario"],
-        scenario_options=suite.get("scenario_options") or {},
-        oracle=suite.get("oracle", "person"),
-        oracle_options=suite.get("oracle_options") or {},
-        obs_mode=suite.get("obs_mode", "features"),
-        n_train=int(suite.get("n_pool", 150)),
-        n_test=int(suite.get("n_test", 200)),
+        cell.scenario,
+        scenario_options=suite.scenario_for(cell.scenario, cell.regime),
+        oracle=oracle,
+        oracle_options=suite.oracle_options.get(oracle, {}),
+        obs_mode=suite.obs_mode,
+        n_train=suite.n_pool,
+        n_test=suite.n_test,
         seed=seed,
     )
 
@@ -616,7 +624,8 @@ def write_report(
     lines = [f"# {heading}", ""]
     facts = []
     if suite:
-        facts.append(f"suite `{suite.get('name')}` on `{suite.get('scenario')}`")
+        scenarios = suite.get("scenarios") or [suite.get("scenario")]
+        facts.append(f"suite `{suite.get('name')}` on {', '.join(f'`{s}`' for s in scenarios)}")
         for k in ("n_pool", "n_test", "budget", "obs_mode"):
             if k in suite:
                 facts.append(f"{k.replace('_', ' ')} {suite[k]}")

@@ -44,8 +44,9 @@ def test_report_has_the_summary_and_every_figure(report):
     table = [line for line in text.splitlines() if line.startswith("| random")]
     assert len(table) == 2  # the accuracy table and the questions table
     assert "| margin" in text and "deficiency" in text
-    # Today's bench table has no ceiling, answers, classes or person columns: said, not crashed.
-    assert "Not in this results table" in text and "person_agreement" in text
+    # The bench table has every column the metrics read: nothing is reported absent.
+    assert "Not in this results table" not in text
+    assert "ceiling" in text and "person" in text
 
 
 def test_report_confusion_matrix_in_table_one_layout(report):
