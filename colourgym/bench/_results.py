@@ -5,14 +5,14 @@ from __future__ import annotations
 import csv
 import io
 import json
-import math
 import platform
 from pathlib import Path
 
 import numpy as np
 
 from colourgym._version import __version__
-from colourgym.bench._metrics import accuracy_at, answers_to_reach, normalised_auc
+from colourgym.bench._metrics import _pc
+from colourgym.bench._metrics import summarise as summarise_runs
 from colourgym.bench._runner import COLUMNS, FLOAT_COLUMNS, INT_COLUMNS, RUN_FIELDS
 from colourgym.bench._suites import Suite
 
@@ -47,39 +47,24 @@ def _curves(rows: list[dict]) -> dict[tuple, dict[int, tuple[np.ndarray, np.ndar
 
 
 def summarise(rows: list[dict], suite: Suite) -> list[dict]:
-    """One record per cell x oracle x learner x strategy, over its seeds.
+    """One record per cell x oracle x learner x strategy: the metrics module's summary.
 
-    Accuracy at the checkpoints and its normalised area, answers to the target
-    (``answers_to_target`` is the median over the runs that reached it; ``reached`` is how many
-    did, the rest are censored at the budget), the mean ceiling, the person's agreement with
-    their own slip-free names, and the person's seconds over the whole budget.
+    The records of :func:`colourgym.bench.summarise_runs` (means with bootstrap intervals
+    over the seeds, answers to 95 % of the ceiling and to the suite's target, deficiency
+    against random, the person's agreement and time) at the suite's checkpoints, with the
+    suite's target under plain names: ``target``, ``answers_to_target`` (the median over the
+    runs that reached it) and ``reached`` (how many did; the rest are censored at the budget).
     """
+    name = _pc(suite.target)
     out = []
-    for key, seeds in _runs(rows).items():
-        rec: dict = dict(zip(GROUP_FIELDS, key, strict=True))
-        rec["runs"] = len(seeds)
-        curves = {
-            s: (np.array([r["n_answers"] for r in run]), np.array([r["accuracy"] for r in run]))
-            for s, run in seeds.items()
-        }
-        for c in suite.checkpoints:
-            rec[f"accuracy_at_{c}"] = float(
-                np.mean([accuracy_at(n, a, c) for n, a in curves.values()])
-            )
-        hits = [answers_to_reach(n, a, suite.target) for n, a in curves.values()]
-        reached = [h for h in hits if not math.isnan(h)]
-        rec["target"] = suite.target
-        rec["answers_to_target"] = float(np.median(reached)) if reached else None
-        rec["reached"] = len(reached)
-        rec["auc"] = float(np.mean([normalised_auc(n, a) for n, a in curves.values()]))
-        rec["ceiling"] = float(np.mean([run[0]["ceiling"] for run in seeds.values()]))
-        rec["person_agreement"] = float(
-            np.mean([run[0]["person_agreement"] for run in seeds.values()])
-        )
-        rec["person_seconds"] = float(
-            np.mean([run[-1]["person_seconds"] for run in seeds.values()])
-        )
-        out.append(rec)
+    for rec in summarise_runs(rows, checkpoints=suite.checkpoints, targets=(suite.target,)):
+        share = rec.get(f"reached_{name}")
+        out.append({
+            **rec,
+            "target": suite.target,
+            "answers_to_target": rec.get(f"answers_to_{name}"),
+            "reached": 0 if share is None else round(share * rec["runs"]),
+        })  # fmt: skip
     return out
 
 
