@@ -360,12 +360,20 @@ def plot_learning_curves(
         )
         ax.set_ylim(0, 1.02)
         ax.grid(alpha=0.3)
-        ax.legend(loc="lower right", fontsize="x-small")
+        if n == 1:
+            ax.legend(loc="lower right", fontsize="x-small")
     for ax in axes.ravel()[n:]:
         ax.set_visible(False)
     fig.suptitle("Learning curves: mean over seeds, 95 % bootstrap band; dashed: ceiling",
                  fontsize="medium")  # fmt: skip
-    fig.tight_layout()
+    if n == 1:
+        fig.tight_layout()
+    else:  # every panel has the same series: one legend under them all
+        handles, labels = axes.ravel()[0].get_legend_handles_labels()
+        height_px = fig.get_size_inches()[1] * fig.dpi
+        bottom = (20 + 18 * ((len(labels) + 3) // 4)) / height_px
+        fig.tight_layout(rect=(0, bottom, 1, 1 - 30 / height_px))
+        fig.legend(handles, labels, loc="lower center", ncol=4, fontsize="small")
     fig.savefig(path, metadata=_PNG)
     plt.close(fig)
 
