@@ -9,7 +9,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from colourgym.envs._objects import OBS_MODES, ObjectSource
+from colourgym.envs._objects import ObjectSource, check_modes
 from colourgym.names._vocabulary import make_vocabulary
 from colourgym.oracle._person import SimulatedPerson
 from colourgym.oracle._registry import make_oracle
@@ -127,13 +127,7 @@ class ColourQueryEnv(gym.Env):
         min_pixels: int = 20,
         render_mode: str | None = None,
     ) -> None:
-        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ColourGymError(
-                f"unknown render_mode {render_mode!r}; valid: None, "
-                + ", ".join(self.metadata["render_modes"])
-            )
-        if obs_mode not in OBS_MODES:
-            raise ColourGymError(f"unknown obs_mode {obs_mode!r}; valid: {', '.join(OBS_MODES)}")
+        check_modes(self.metadata, render_mode, obs_mode)
         if not (isinstance(episode_length, int) and episode_length >= 1):
             raise ColourGymError(f"episode_length must be an int >= 1, got {episode_length!r}")
         if question_budget is not None and not (

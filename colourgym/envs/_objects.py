@@ -20,6 +20,17 @@ from colourgym.utils._seeding import SeedStreams
 OBS_MODES = ("image", "features", "both")
 
 
+def check_modes(metadata: dict, render_mode: str | None, obs_mode: str) -> None:
+    """Refuse a render mode an env's ``metadata`` does not list, or an unknown obs mode."""
+    if render_mode is not None and render_mode not in metadata["render_modes"]:
+        raise ColourGymError(
+            f"unknown render_mode {render_mode!r}; valid: None, "
+            + ", ".join(metadata["render_modes"])
+        )
+    if obs_mode not in OBS_MODES:
+        raise ColourGymError(f"unknown obs_mode {obs_mode!r}; valid: {', '.join(OBS_MODES)}")
+
+
 @dataclass(frozen=True, eq=False)
 class SceneView:
     """One sampled scene and what the camera shows of it.

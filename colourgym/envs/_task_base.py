@@ -10,7 +10,7 @@ import numpy as np
 from gymnasium import spaces
 
 from colourgym.envs._colour_query import InvalidAction
-from colourgym.envs._objects import OBS_MODES, ObjectSource, SceneView
+from colourgym.envs._objects import ObjectSource, SceneView, check_modes
 from colourgym.scene._scenarios import Scenario, make_scenario
 from colourgym.utils._errors import ColourGymError
 from colourgym.utils._seeding import SeedStreams, spawn_streams
@@ -91,13 +91,7 @@ class TaskEnv(gym.Env):
         min_pixels: int,
         render_mode: str | None,
     ) -> None:
-        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ColourGymError(
-                f"unknown render_mode {render_mode!r}; valid: None, "
-                + ", ".join(self.metadata["render_modes"])
-            )
-        if obs_mode not in OBS_MODES:
-            raise ColourGymError(f"unknown obs_mode {obs_mode!r}; valid: {', '.join(OBS_MODES)}")
+        check_modes(self.metadata, render_mode, obs_mode)
         if scenario not in self.scenarios:
             raise ColourGymError(
                 f"{type(self).__name__} takes scenario {', '.join(map(repr, self.scenarios))}, "
