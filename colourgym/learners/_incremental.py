@@ -112,14 +112,19 @@ class RefitPool(_PoolBase):
         return self._model
 
     def pool_proba(self) -> np.ndarray:
-        """Posteriors of every pool sample, ``(n_pool, n_classes)``."""
+        """Posteriors of every pool sample, ``(n_pool, n_classes)``.
+
+        The classes are the answers' and any more the model knows (a prior model names
+        classes nobody has answered yet), in sorted order.
+        """
         if not self.labelled_.any():
             raise ColourGymError("no answers yet; pool posteriors need at least one")
         if self._cache is None:
             model = self.fitted()
             p = model.predict_proba(self.X)
-            full = np.zeros((len(self.X), len(self.classes_)))
-            full[:, np.searchsorted(self.classes_, model.classes_)] = p
+            classes = np.union1d(self.classes_, model.classes_)
+            full = np.zeros((len(self.X), len(classes)))
+            full[:, np.searchsorted(classes, model.classes_)] = p
             self._cache = full
         return self._cache
 

@@ -77,3 +77,21 @@ def test_pool_posteriors_refuse_bad_use():
         pool.add(10, "red")
     with pytest.raises(ColourGymError, match="weights='uniform'"):
         IncrementalKNN(KNNClassifier(weights="distance"), X)
+
+
+def test_refit_pool_of_a_prior_model_has_the_classes_nobody_answered_yet():
+    from colourgym.learners import make_learner
+    from colourgym.strategies import make_strategy
+
+    rng = np.random.default_rng(0)
+    prior_X = rng.uniform(0, 255, (40, 3))
+    prior_y = np.array(["red", "green", "blue", "grey"] * 10)
+    learner = make_learner("prior", prior_X=prior_X, prior_y=prior_y)
+    X = rng.uniform(0, 255, (30, 3))
+    pool = pool_posteriors(learner, X)
+    pool.add(0, "red")
+    proba = pool.pool_proba()
+    assert proba.shape == (30, 4)  # blue, green, grey, red: the prior's classes too
+    np.testing.assert_allclose(proba.sum(axis=1), 1.0)
+    (i,) = make_strategy("margin", random_state=0).query(X, np.r_[["red"], [np.nan] * 29], pool)
+    assert 1 <= i < 30
