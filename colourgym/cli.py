@@ -82,9 +82,9 @@ def build_parser() -> argparse.ArgumentParser:
         "a Ray cluster (pip install 'colourgym[cluster]'); the results are the same",
     )  # fmt: skip
     bench.add_argument(
-        "--workers", type=_non_negative_int, default=1,
-        help="processes to run on (default 1; 0: one per core); for dask and Ray without "
-        "--address, the size of the local cluster started",
+        "--workers", type=_non_negative_int, default=0,
+        help="processes to run on (default 0: one per core; 1: in this process); for dask "
+        "and Ray without --address, the size of the local cluster started",
     )  # fmt: skip
     bench.add_argument(
         "--address", help="a running cluster: tcp://HOST:8786 (dask), HOST:6379 or auto (Ray)"

@@ -30,8 +30,10 @@ def _task(suite: Suite, unit: Unit) -> tuple[Unit, list[dict]]:
 
 
 def resolve_workers(workers: int | None) -> int:
-    """Worker processes for ``workers``: ``0`` or ``None`` is one per core."""
+    """Worker processes for ``workers``: ``0`` or ``None`` is one per core this process may use."""
     if workers is None or workers == 0:
+        if hasattr(os, "sched_getaffinity"):
+            return len(os.sched_getaffinity(0)) or 1
         return os.cpu_count() or 1
     if workers < 0:
         raise ColourGymError(f"workers must be >= 0 (0: one per core), got {workers}")
