@@ -25,6 +25,11 @@ def _cat_matrix(transform: str) -> np.ndarray:
     return np.asarray(colour.CHROMATIC_ADAPTATION_TRANSFORMS[transform])
 
 
+@lru_cache(maxsize=8)
+def _cat_inverse(transform: str) -> np.ndarray:
+    return np.linalg.inv(_cat_matrix(transform))
+
+
 def adapt(
     xyz: np.ndarray,
     white: np.ndarray,
@@ -59,7 +64,7 @@ def adapt(
     lms_w = m @ np.asarray(white, dtype=float)
     lms_wr = m @ np.asarray(white_reference, dtype=float)
     gain = degree * lms_wr / lms_w + (1.0 - degree)
-    matrix = np.linalg.inv(m) @ np.diag(gain) @ m
+    matrix = _cat_inverse(transform) @ (gain[:, None] * m)
     return np.asarray(xyz) @ matrix.T
 
 
