@@ -99,12 +99,10 @@ class ObjectSource:
 
     def view(self, streams: SeedStreams) -> SceneView:
         """Sample a scene from ``streams.scene``, observe it (noise from ``streams.render``)."""
+        if self._sampler is not None:
+            return self.views(streams, 1)[0]
         scene = self.scenario.sample(streams.scene)
         self.frames += 1
-        if self._sampler is not None:
-            obs = self._sampler.observe(scene, streams.render)
-            visible = np.flatnonzero(obs.visible & (obs.pixels >= self.min_pixels))
-            return SceneView(scene, visible, obs.mean[visible], None)
         frame = self.renderer.render(scene, streams.render)
         visible = np.flatnonzero(frame.visible_pixels() >= self.min_pixels)
         features = mean_rgb(frame.image, frame.named_masks[visible]) if len(visible) else (
@@ -118,7 +116,7 @@ class ObjectSource:
         In ``features`` mode the ``n`` scenes are observed at once (render noise drawn for all
         of them together), which is much faster per scene than one at a time.
         """
-        if self._sampler is None or n == 1:
+        if self._sampler is None:
             return [self.view(streams) for _ in range(n)]
         scenes = [self.scenario.sample(streams.scene) for _ in range(n)]
         self.frames += n

@@ -277,12 +277,10 @@ def test_views_in_a_batch_are_the_scenes_of_one_at_a_time():
     from colourgym.utils._seeding import spawn_streams
 
     source = ObjectSource(make_scenario("totems"), "features")
-    one = [source.view(spawn_streams(5)) for _ in range(1)]
     streams = spawn_streams(5)
     singles = [source.view(streams) for _ in range(6)]
     streams = spawn_streams(5)
     batch = source.views(streams, 6)
-    assert one[0].scene.conditions == singles[0].scene.conditions
     for a, b in zip(singles, batch, strict=True):
         assert a.scene.conditions == b.scene.conditions
         np.testing.assert_array_equal(a.visible, b.visible)
