@@ -8,7 +8,8 @@ Cases (each over the same pre-sampled totems scenes):
   simulator that multiplies RGB light by RGB material pays per frame;
 - frame: PyrenderRenderer.render (one shading pass with the sun's shadow map and the sky,
   segmentation, spectral compositing, camera pipeline, sensor noise);
-- patch sampler: PatchSampler.observe_many over the same scenes (objects observed per s of
+- patch sampler: PatchSampler.observe_many over the same scenes, and observe_batch over them
+  sampled as arrays (objects observed per s of
   CPU time, one core), against the image path (render, then each mask's mean colour);
 - scene sampling: make_scenario("totems").sample alone.
 The ratio frame / baseline is what the spectral pipeline costs; it is comparable across
@@ -78,24 +79,37 @@ def patch_rate(n_scenes: int = 2000, repeats: int = 5) -> dict:
     from colourgym.scene import make_scenario
 
     scenario = make_scenario("totems")
+    scenario.sample_batch(np.random.default_rng(1), n_scenes)  # daylight spectra cached
+    start = time.perf_counter()
+    scenario.sample_batch(np.random.default_rng(0), n_scenes)
+    t_batch = (time.perf_counter() - start) / n_scenes
     rng = np.random.default_rng(0)
     start = time.perf_counter()
     scenes = [scenario.sample(rng) for _ in range(n_scenes)]
     t_sample = (time.perf_counter() - start) / n_scenes
+    batch = scenario.sample_batch(np.random.default_rng(0), n_scenes)  # the same scenes
     n_obj = sum(len(s.objects) for s in scenes)
-    out = {"scene_sampling_ms": round(t_sample * 1e3, 3), "objects": n_obj}
+    out = {
+        "scene_sampling_ms": round(t_sample * 1e3, 3),
+        "scene_sampling_in_a_batch_ms": round(t_batch * 1e3, 4),
+        "objects": n_obj,
+    }
     for n_points in (32, 96):
         sampler = PatchSampler(n_points=n_points)
         sampler.observe_many(scenes[:128])  # tables and caches
-        for noise in (False, True):
-            rates = []
-            for _ in range(repeats):
-                start = time.process_time()
-                sampler.observe_many(scenes, np.random.default_rng(1) if noise else None)
-                rates.append(n_obj / (time.process_time() - start))
-            key = f"patch_{n_points}pts{'_with_noise' if noise else ''}"
-            out[f"{key}_best"] = round(max(rates))
-            out[f"{key}_median"] = round(float(np.median(rates)))
+        # Scene objects (gathered into arrays first), and scenes sampled as arrays.
+        paths = {"": lambda r: sampler.observe_many(scenes, r),
+                 "_batch": lambda r: sampler.observe_batch(batch, r)}  # fmt: skip
+        for path, observe in paths.items():
+            for noise in (False, True):
+                rates = []
+                for _ in range(repeats):
+                    start = time.process_time()
+                    observe(np.random.default_rng(1) if noise else None)
+                    rates.append(n_obj / (time.process_time() - start))
+                key = f"patch_{n_points}pts{path}{'_with_noise' if noise else ''}"
+                out[f"{key}_best"] = round(max(rates))
+                out[f"{key}_median"] = round(float(np.median(rates)))
     renderer = PyrenderRenderer(160, 120)
     try:
         some = scenes[:100]

@@ -34,9 +34,10 @@ def check_action(space: spaces.Discrete, action, what) -> int:
     ok = isinstance(action, int | np.integer) or (
         isinstance(action, np.ndarray) and action.shape == () and action.dtype.kind in "iu"
     )
-    if not ok or isinstance(action, bool) or not space.contains(int(action)):
-        raise InvalidAction(f"invalid action {action!r}: {what() if callable(what) else what}")
-    return int(action)
+    # What Discrete.contains checks, for the int types accepted above.
+    if ok and not isinstance(action, bool) and space.start <= action < space.start + space.n:
+        return int(action)
+    raise InvalidAction(f"invalid action {action!r}: {what() if callable(what) else what}")
 
 
 def _observation_space(mode: str, height: int, width: int, n_names: int) -> spaces.Dict:
@@ -155,36 +156,46 @@ class ColourQueryEnv(gym.Env):
         self.action_space = spaces.Discrete(len(self.names) + 1)
         self._source = ObjectSource(self.scenario, obs_mode, min_pixels=min_pixels)
         # Scenes observed per refill of the queue: in features mode many at once is faster,
-        # 4, 8 and then 16 after each reset (an episode often ends before it needs them all).
-        self._max_batch = 16 if obs_mode == "features" else 1
-        self._batch = 1
+        # as many as the rest of the episode is likely to show (a batch sees what its scenes
+        # one at a time would, so its size changes nothing but the speed).
+        self._max_batch = 64 if obs_mode == "features" else 1
+        self._seen = [1, 1]  # objects shown, scenes sampled: the running rate
         self._queue: deque = deque()
         self._current = None
 
     def _next_object(self) -> None:
         while not self._queue:
-            shown = [
-                (view, [view.scene.objects[int(i)] for i in view.visible])
-                for view in self._source.views(self._streams, self._batch)
-                if len(view.visible)
-            ]
-            self._batch = min(2 * self._batch, self._max_batch)
+            left = self.episode_length - self._steps
+            n = min(self._max_batch, max(1, -(-left * self._seen[1] // self._seen[0])))
+            views = self._source.views(self._streams, n)
+            shown = [v for v in views if len(v.visible)]
+            self._seen[0] += sum(len(v.visible) for v in shown)
+            self._seen[1] += n
             if not shown:
                 continue
-            # What the person sees and calls each shown object, once per scene.
+            # What the person sees and calls each shown object, for the whole batch at once.
             if isinstance(self.person, SimulatedPerson):
-                labs = self.person.percepts([(view.scene, objects) for view, objects in shown])
-                names = self.person.names_of(np.concatenate(labs))
+                labs = self.person.batch_percepts(
+                    shown[0].batch, np.concatenate([v.objects for v in shown])
+                )
+                names = self.person.names_of(labs)
             else:
-                labs = [[None] * len(objects) for _, objects in shown]
+                labs = [None] * sum(len(v.visible) for v in shown)
                 names = [
-                    n for view, objs in shown for n in self.person.true_names(view.scene, objs)
+                    n
+                    for v in shown
+                    for n in self.person.true_names(
+                        v.scene, [v.scene.objects[int(i)] for i in v.visible]
+                    )
                 ]
-            flat = iter(names)
             self._queue.extend(
-                (view, j, next(flat), lab[j])
-                for (view, objects), lab in zip(shown, labs, strict=True)
-                for j in range(len(objects))
+                zip(
+                    (v for v in shown for _ in range(len(v.visible))),
+                    (j for v in shown for j in range(len(v.visible))),
+                    names,
+                    labs,
+                    strict=True,
+                )
             )
         self._current = self._queue.popleft()
 
@@ -214,7 +225,6 @@ class ColourQueryEnv(gym.Env):
         self._budget = budget
         self._streams = spawn_streams(int(self.np_random.integers(2**63 - 1)))
         self._queue = deque()
-        self._batch = min(4, self._max_batch)
         self._steps = 0
         self._answers = 0
         self._next_object()
@@ -233,17 +243,16 @@ class ColourQueryEnv(gym.Env):
                 f"{self.ask_action} to ask the person"
             ),
         )
-        scene, obj = self._object()
         info: dict[str, Any] = {"asked": action == self.ask_action}
         answer_index = self.ask_action
         if action == self.ask_action:
             if self._budget is not None and self._answers >= self._budget:
                 raise InvalidAction(f"the question budget of {self._budget} is spent")
-            lab = self._current[3]
+            _, _, name, lab = self._current
             if lab is None:
-                answer = self.person.answer(scene, obj, self._streams.oracle)[0]
-            else:  # the percept is known from naming the scene
-                answer = self.person.answer_percepts(lab, self._streams.oracle)[0]
+                answer = self.person.answer(*self._object(), self._streams.oracle)[0]
+            else:  # the percept and the slip-free name are known from naming the batch
+                answer = self.person.answer_percepts(lab, self._streams.oracle, names=[name])[0]
             self._answers += 1
             reward = -self.query_cost
             answer_index = self.vocabulary.index(answer)

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
@@ -12,7 +11,9 @@ from colourgym.optics._camera import CameraModel
 from colourgym.render._frame import Frame
 from colourgym.render._patch import PatchSampler
 from colourgym.render._pyrender import PyrenderRenderer
+from colourgym.scene._batch import SceneBatch
 from colourgym.scene._scenarios import Scenario
+from colourgym.scene._scene import Scene
 from colourgym.utils._errors import ColourGymError
 from colourgym.utils._seeding import SeedStreams
 
@@ -31,14 +32,13 @@ def check_modes(metadata: dict, render_mode: str | None, obs_mode: str) -> None:
         raise ColourGymError(f"unknown obs_mode {obs_mode!r}; valid: {', '.join(OBS_MODES)}")
 
 
-@dataclass(frozen=True, eq=False)
 class SceneView:
     """One sampled scene and what the camera shows of it.
 
     Attributes
     ----------
-    scene
-        The scene (ground truth; for the person, never for learners).
+    batch, index
+        The batch of scenes sampled together and this scene's place in it.
     visible
         Indices of the objects shown (enough visible named pixels).
     features
@@ -48,10 +48,27 @@ class SceneView:
         The rendered frame, or ``None`` in ``features`` mode.
     """
 
-    scene: object
-    visible: np.ndarray
-    features: np.ndarray
-    frame: Frame | None
+    __slots__ = ("batch", "index", "visible", "features", "frame")
+
+    def __init__(
+        self, batch: SceneBatch, index: int, visible: np.ndarray, features: np.ndarray,
+        frame: Frame | None,
+    ) -> None:  # fmt: skip
+        self.batch = batch
+        self.index = index
+        self.visible = visible
+        self.features = features
+        self.frame = frame
+
+    @property
+    def scene(self) -> Scene:
+        """The scene (ground truth; for the person, never for learners), built on first use."""
+        return self.batch.scene(self.index)
+
+    @property
+    def objects(self) -> np.ndarray:
+        """Indices of the shown objects over the batch (:meth:`SimulatedPerson.batch_percepts`)."""
+        return self.batch.offsets[self.index] + self.visible
 
 
 class ObjectSource:
@@ -99,32 +116,30 @@ class ObjectSource:
 
     def view(self, streams: SeedStreams) -> SceneView:
         """Sample a scene from ``streams.scene``, observe it (noise from ``streams.render``)."""
-        if self._sampler is not None:
-            return self.views(streams, 1)[0]
-        scene = self.scenario.sample(streams.scene)
-        self.frames += 1
-        frame = self.renderer.render(scene, streams.render)
-        visible = np.flatnonzero(frame.visible_pixels() >= self.min_pixels)
-        features = mean_rgb(frame.image, frame.named_masks[visible]) if len(visible) else (
-            np.zeros((0, 3))
-        )  # fmt: skip
-        return SceneView(scene, visible, features, frame)
+        return self.views(streams, 1)[0]
 
     def views(self, streams: SeedStreams, n: int) -> list[SceneView]:
-        """The next ``n`` :meth:`view` s: the same scenes, in the same order.
+        """The next ``n`` :meth:`view` s, sampled as one batch: the same scenes, in order.
 
-        In ``features`` mode the ``n`` scenes are observed at once (render noise drawn for all
-        of them together), which is much faster per scene than one at a time.
+        In ``features`` mode the ``n`` scenes are observed at once, which is much faster per
+        scene than one at a time, and sees the same (noise included).
         """
-        if self._sampler is None:
-            return [self.view(streams) for _ in range(n)]
-        scenes = [self.scenario.sample(streams.scene) for _ in range(n)]
+        batch = self.scenario.sample_batch(streams.scene, n)
         self.frames += n
+        if self._sampler is not None:
+            out = []
+            for i, obs in enumerate(self._sampler.observe_batch(batch, streams.render)):
+                visible = np.flatnonzero(obs.visible & (obs.pixels >= self.min_pixels))
+                out.append(SceneView(batch, i, visible, obs.mean[visible], None))
+            return out
         out = []
-        for scene, obs in zip(scenes, self._sampler.observe_many(scenes, streams.render),
-                              strict=True):  # fmt: skip
-            visible = np.flatnonzero(obs.visible & (obs.pixels >= self.min_pixels))
-            out.append(SceneView(scene, visible, obs.mean[visible], None))
+        for i in range(n):
+            frame = self.renderer.render(batch.scene(i), streams.render)
+            visible = np.flatnonzero(frame.visible_pixels() >= self.min_pixels)
+            features = mean_rgb(frame.image, frame.named_masks[visible]) if len(visible) else (
+                np.zeros((0, 3))
+            )  # fmt: skip
+            out.append(SceneView(batch, i, visible, features, frame))
         return out
 
     def close(self) -> None:

@@ -11,6 +11,7 @@ from gymnasium import spaces
 
 from colourgym.envs._colour_query import InvalidAction
 from colourgym.envs._objects import ObjectSource, SceneView, check_modes
+from colourgym.scene._batch import SceneBatch
 from colourgym.scene._scenarios import Scenario, make_scenario
 from colourgym.utils._errors import ColourGymError
 from colourgym.utils._seeding import SeedStreams, spawn_streams
@@ -53,10 +54,15 @@ class _SceneFeed:
         self.scenario = scenario
         self.name = scenario.name
         self.config = scenario.config
-        self.draw = scenario.sample if draw is None else draw
+        self.draw = draw
 
     def sample(self, rng: np.random.Generator):
-        return self.draw(rng)
+        return self.scenario.sample(rng) if self.draw is None else self.draw(rng)
+
+    def sample_batch(self, rng: np.random.Generator, n: int) -> SceneBatch:
+        if self.draw is None:
+            return self.scenario.sample_batch(rng, n)
+        return SceneBatch.from_scenes([self.draw(rng) for _ in range(n)])
 
 
 def image_fields(height: int, width: int, n: int | None) -> dict[str, spaces.Space]:

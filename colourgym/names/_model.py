@@ -18,9 +18,16 @@ from colourgym.names._xkcd import NamingData, xkcd_naming_data
 from colourgym.utils._errors import ColourGymError
 
 
+def naming_tree(sample_lab: np.ndarray):
+    """A k-d tree of named samples (CIELAB), for :func:`soft_naming` 's ``tree``."""
+    from scipy.spatial import cKDTree
+
+    return cKDTree(np.asarray(sample_lab, dtype=float))
+
+
 def soft_naming(
     lab: np.ndarray, sample_lab: np.ndarray, sample_labels: np.ndarray, n_terms: int, *,
-    k: int = 12, kernel: float = 6.0,
+    k: int = 12, kernel: float = 6.0, tree=None,
 ) -> np.ndarray:  # fmt: skip
     """Probability of each term for colours, by a Gaussian-weighted k nearest neighbours.
 
@@ -36,6 +43,9 @@ def soft_naming(
         Neighbours that vote.
     kernel
         Standard deviation of the Gaussian weight, CIELAB units.
+    tree
+        :func:`naming_tree` of ``sample_lab``: the neighbours are found in it, which for
+        more than a few colours is much faster than comparing with every sample.
 
     Returns
     -------
@@ -43,16 +53,21 @@ def soft_naming(
         Shape ``(n, n_terms)``, rows summing to 1.
     """
     lab = np.atleast_2d(lab)
-    # Squared distances channel by channel: the sum over the last axis of (lab - sample)^2,
-    # without the (n, samples, 3) temporary.
-    d2 = (lab[:, 0:1] - sample_lab[None, :, 0]) ** 2
-    d2 += (lab[:, 1:2] - sample_lab[None, :, 1]) ** 2
-    d2 += (lab[:, 2:3] - sample_lab[None, :, 2]) ** 2
     k = min(k, len(sample_lab))
-    nearest = np.argpartition(d2, k - 1, axis=1)[:, :k]
     rows = np.arange(len(lab))[:, None]
+    if tree is not None:
+        dist, nearest = tree.query(lab, k=k)
+        nearest = np.asarray(nearest).reshape(len(lab), k)
+        dn = np.asarray(dist).reshape(len(lab), k) ** 2
+    else:
+        # Squared distances channel by channel: the sum over the last axis of
+        # (lab - sample)^2, without the (n, samples, 3) temporary.
+        d2 = (lab[:, 0:1] - sample_lab[None, :, 0]) ** 2
+        d2 += (lab[:, 1:2] - sample_lab[None, :, 1]) ** 2
+        d2 += (lab[:, 2:3] - sample_lab[None, :, 2]) ** 2
+        nearest = np.argpartition(d2, k - 1, axis=1)[:, :k]
+        dn = d2[rows, nearest]
     # Weights relative to the nearest neighbour keep far-away colours from underflowing.
-    dn = d2[rows, nearest]
     w = np.exp(-(dn - dn.min(axis=1, keepdims=True)) / (2.0 * kernel**2))
     cells = (rows * n_terms + sample_labels[nearest]).ravel()
     proba = np.bincount(cells, w.ravel(), minlength=len(lab) * n_terms).reshape(-1, n_terms)

@@ -14,9 +14,15 @@ ADAPTATION_TRANSFORMS = ("CAT02", "CAT16", "Bradford", "Von Kries")
 
 
 def surface_xyz(reflectance: np.ndarray, spd: np.ndarray) -> np.ndarray:
-    """CIE XYZ (1931 2 degree) of surfaces under a light, scaled so a perfect white has Y = 1."""
+    """CIE XYZ (1931 2 degree) of surfaces under a light, scaled so a perfect white has Y = 1.
+
+    ``spd`` is one light, ``(81,)``, or one per surface, ``(n, 81)``.
+    """
     cmfs = observer_cmfs()
-    return (np.asarray(reflectance) * spd) @ cmfs / float(spd @ cmfs[:, 1])
+    spd = np.asarray(spd)
+    if spd.ndim == 1:
+        return (np.asarray(reflectance) * spd) @ cmfs / float(spd @ cmfs[:, 1])
+    return (np.asarray(reflectance) * spd) @ cmfs / (spd @ cmfs[:, 1])[:, None]
 
 
 @lru_cache(maxsize=8)
@@ -48,9 +54,10 @@ def adapt(
     xyz
         Colours to adapt, shape ``(..., 3)``.
     white, white_reference
-        XYZ of the adapting (test) and reference whites, same luminance.
+        XYZ of the adapting (test) and reference whites, same luminance. ``white`` may be
+        one per colour, ``(n, 3)`` for ``xyz`` of ``(n, 3)``.
     degree
-        Degree of adaptation in [0, 1].
+        Degree of adaptation in [0, 1]; one per colour (``(n,)``) with ``white`` per colour.
     transform
         One of :data:`ADAPTATION_TRANSFORMS`.
     """
@@ -58,14 +65,21 @@ def adapt(
         raise ColourGymError(
             f"unknown adaptation transform {transform!r}; valid: {', '.join(ADAPTATION_TRANSFORMS)}"
         )
-    if not (0.0 <= degree <= 1.0):
+    if not np.all((np.asarray(degree) >= 0.0) & (np.asarray(degree) <= 1.0)):
         raise ColourGymError(f"degree of adaptation must be within [0, 1], got {degree}")
     m = _cat_matrix(transform)
-    lms_w = m @ np.asarray(white, dtype=float)
+    white = np.asarray(white, dtype=float)
     lms_wr = m @ np.asarray(white_reference, dtype=float)
-    gain = degree * lms_wr / lms_w + (1.0 - degree)
-    matrix = _cat_inverse(transform) @ (gain[:, None] * m)
-    return np.asarray(xyz) @ matrix.T
+    if white.ndim == 1:
+        lms_w = m @ white
+        gain = degree * lms_wr / lms_w + (1.0 - degree)
+        matrix = _cat_inverse(transform) @ (gain[:, None] * m)
+        return np.asarray(xyz) @ matrix.T
+    # One white (and degree) per colour: a matrix per colour.
+    degree = np.broadcast_to(np.asarray(degree, dtype=float), white.shape[:1])[:, None]
+    gain = degree * lms_wr / (white @ m.T) + (1.0 - degree)
+    matrix = _cat_inverse(transform) @ (gain[:, :, None] * m)
+    return np.einsum("nij,nj->ni", matrix, np.asarray(xyz))
 
 
 def adapted_xyz(
@@ -75,9 +89,12 @@ def adapted_xyz(
     degree: float = 1.0,
     transform: str = "CAT02",
 ) -> np.ndarray:
-    """CIE XYZ of surfaces under ``spd``, adapted from the light's white to D65's white."""
+    """CIE XYZ of surfaces under ``spd``, adapted from the light's white to D65's white.
+
+    ``spd`` is one light, or one per surface (``(n, 81)``, with ``degree`` one per surface).
+    """
     xyz = surface_xyz(reflectance, spd)
-    white = surface_xyz(np.ones_like(spd), spd)
+    white = surface_xyz(np.ones(np.shape(spd)[-1]), spd)
     return adapt(xyz, white, _d65_white()[0], degree=degree, transform=transform)
 
 

@@ -62,26 +62,33 @@ class ViewingConditions:
                 f"illuminance_at_unit must be > 0 lux, got {self.illuminance_at_unit}"
             )
 
-    def luminance(self, spd: np.ndarray) -> float:
-        """Adapting luminance, cd/m2, under the light ``spd`` (in scene irradiance units)."""
-        if self.adapting_luminance is not None:
-            return float(self.adapting_luminance)
-        d65 = illuminant_d65()
-        y = observer_cmfs()[:, 1]
-        relative = float(np.asarray(spd) @ y) / float(d65 @ y)
-        return max(relative * self.illuminance_at_unit * 0.2 / np.pi, 1e-6)
+    def luminance(self, spd: np.ndarray) -> float | np.ndarray:
+        """Adapting luminance, cd/m2, under the light ``spd`` (in scene irradiance units).
 
-    def degree(self, spd: np.ndarray) -> float:
+        One light, ``(81,)``, gives a float; lights ``(n, 81)`` give ``(n,)``.
+        """
+        spd = np.asarray(spd)
+        if self.adapting_luminance is not None:
+            value = np.full(spd.shape[:-1], float(self.adapting_luminance))
+        else:
+            d65 = illuminant_d65()
+            y = observer_cmfs()[:, 1]
+            relative = (spd @ y) / float(d65 @ y)
+            value = np.maximum(relative * self.illuminance_at_unit * 0.2 / np.pi, 1e-6)
+        return float(value) if spd.ndim == 1 else value
+
+    def degree(self, spd: np.ndarray) -> float | np.ndarray:
         """Degree of adaptation ``D`` under the light ``spd``, CIECAM02's formula, in [0, 1].
 
         ``colour.appearance.ciecam02.degree_of_adaptation(F, L_A)``: about 0.86 at
-        20 cd/m2, 1.0 outdoors by day.
+        20 cd/m2, 1.0 outdoors by day. Lights ``(n, 81)`` give ``(n,)``.
         """
         require("colour", "colour-science")
         from colour.appearance.ciecam02 import degree_of_adaptation
 
         value = degree_of_adaptation(SURROUNDS[self.surround], self.luminance(spd))
-        return float(np.clip(value, 0.0, 1.0))
+        value = np.clip(value, 0.0, 1.0)
+        return float(value) if np.ndim(spd) == 1 else np.asarray(value, dtype=float)
 
 
 @lru_cache(maxsize=2)
@@ -160,12 +167,15 @@ def effective_reflectance(part, spd: np.ndarray) -> np.ndarray:
     """
     if part.emission is None:
         return part.surface.reflectance
-    from colourgym.scene._spectral import observer_cmfs
+    return emitter_reflectance(part.emission, spd)
 
+
+def emitter_reflectance(emission: np.ndarray, spd: np.ndarray) -> np.ndarray:
+    """:func:`effective_reflectance` of emitters: ``emission`` and ``spd`` ``(81,)`` or rows."""
     ybar = observer_cmfs()[:, 1]
     light = np.maximum(spd, 1e-9)
-    k = EMITTER_LUMINANCE * float(light @ ybar) / max(float(part.emission @ ybar), 1e-12)
-    return part.emission / light * k
+    k = EMITTER_LUMINANCE * (light @ ybar) / np.maximum(emission @ ybar, 1e-12)
+    return emission / light * np.expand_dims(k, -1)
 
 
 def perceive_surfaces(

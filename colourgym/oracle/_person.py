@@ -7,7 +7,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from colourgym.names._model import soft_naming
+from colourgym.names._model import naming_tree, soft_naming
 from colourgym.names._vocabulary import BASIC_TERMS, Vocabulary
 from colourgym.names._xkcd import xkcd_naming_data
 from colourgym.optics._human import (
@@ -21,9 +21,11 @@ from colourgym.oracle._perception import (
     ViewingConditions,
     check_deficiency,
     effective_reflectance,
+    emitter_reflectance,
     perceive_pixels,
     perceive_surfaces,
 )
+from colourgym.scene._batch import SceneBatch
 from colourgym.scene._scene import Scene, SceneObject
 from colourgym.utils._errors import ColourGymError
 
@@ -212,6 +214,7 @@ class SimulatedPerson(Oracle):
         if self.persona.centre_shift:
             lab = lab + np.asarray(self.persona.centre_shift)[basic]
         self._sample_lab = lab
+        self._tree = naming_tree(lab)
         self._sample_basic = basic
         self._sample_labels = np.array([self.vocabulary.index(t) for t in data.terms])
         self._class_of_basic = np.array([self.vocabulary.index(t) for t in BASIC_TERMS])
@@ -253,22 +256,70 @@ class SimulatedPerson(Oracle):
     def percepts(self, views: list[tuple[Scene, list[SceneObject]]]) -> list[np.ndarray]:
         """:meth:`percept` of the objects of many scenes, one ``(n, 3)`` array per scene.
 
-        The same numbers as one :meth:`percept` per scene; for a person with normal colour
-        vision, CIELAB of all scenes is computed in one call.
+        The same numbers as one :meth:`percept` per scene, computed for all scenes at once
+        (:meth:`batch_percepts`).
         """
-        if type(self).percept is not SimulatedPerson.percept or self.persona.deficiency:
-            return [self.percept(scene, objects) for scene, objects in views]
-        xyz = []
-        for scene, objects in views:
-            light = scene.illuminant()
-            refl = np.stack([effective_reflectance(o.named_part, light) for o in objects])
-            xyz.append(
-                adapted_xyz(refl, light, degree=self.degree(light), transform=self.transform)
-            )
-        if not xyz:
+        if not views:
             return []
-        lab = lab_of_adapted(np.concatenate(xyz))
-        return np.split(lab, np.cumsum([len(x) for x in xyz])[:-1])
+        if type(self).percept is not SimulatedPerson.percept:
+            return [self.percept(scene, objects) for scene, objects in views]
+        batch = SceneBatch.from_scenes([scene for scene, _ in views])
+        firsts = batch.offsets[:-1].tolist()
+        index = np.array(
+            [first + o.index for first, (_, objects) in zip(firsts, views, strict=True)
+             for o in objects], dtype=np.int64,
+        )  # fmt: skip
+        lab = self.batch_percepts(batch, index)
+        return np.split(lab, np.cumsum([len(objects) for _, objects in views])[:-1])
+
+    def batch_percepts(self, batch: SceneBatch, objects: np.ndarray | None = None) -> np.ndarray:
+        """CIELAB of objects of a :class:`~colourgym.scene.SceneBatch` as the person sees them.
+
+        Parameters
+        ----------
+        batch
+            The scenes.
+        objects
+            Indices of objects over the batch (all of them if not given).
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape ``(len(objects), 3)``: :meth:`percept` of each object in its scene.
+        """
+        if objects is None:
+            objects = np.arange(int(batch.offsets[-1]))
+        objects = np.asarray(objects, dtype=np.int64)
+        if type(self).percept is not SimulatedPerson.percept:  # a person who sees otherwise
+            scenes = batch.scene_of_object[objects]
+            out = np.empty((len(objects), 3))
+            for s in np.unique(scenes):
+                rows = np.flatnonzero(scenes == s)
+                scene = batch.scene(int(s))
+                local = objects[rows] - batch.offsets[s]
+                out[rows] = self.percept(scene, [scene.objects[int(i)] for i in local])
+            return out
+        scene_of = batch.scene_of_object[objects]
+        light = batch.illuminant[scene_of]
+        part = batch.object_part[objects]
+        refl = batch.part_reflectance[part]
+        emits = batch.part_emits[part]
+        if emits.any():
+            refl = refl.copy()
+            refl[emits] = emitter_reflectance(batch.part_emission[part[emits]], light[emits])
+        if self.adaptation_degree is not None:
+            degree = np.full(len(objects), self.adaptation_degree)
+        else:
+            degree = np.asarray(self.viewing.degree(batch.illuminant))[scene_of]
+        p = self.persona
+        if p.deficiency is None:
+            return lab_of_adapted(
+                adapted_xyz(refl, light, degree=degree, transform=self.transform)
+            ).reshape(-1, 3)
+        return perceive_surfaces(
+            refl, light, degree=degree, transform=self.transform,
+            deficiency=p.deficiency, severity=p.severity,
+        ).reshape(-1, 3)  # fmt: skip
 
     # -- naming -----------------------------------------------------------------------------
 
@@ -276,14 +327,14 @@ class SimulatedPerson(Oracle):
         """Probability of each vocabulary term for percepts ``lab``, shape ``(n, terms)``."""
         return soft_naming(
             lab, self._sample_lab, self._sample_labels, len(self.vocabulary),
-            k=self.k, kernel=self.kernel,
+            k=self.k, kernel=self.kernel, tree=self._tree,
         )  # fmt: skip
 
     def basic_probabilities(self, lab: np.ndarray) -> np.ndarray:
         """Probability of each basic term for percepts ``lab``, shape ``(n, 11)``."""
         return soft_naming(
             lab, self._sample_lab, self._sample_basic, len(BASIC_TERMS),
-            k=self.k, kernel=self.kernel,
+            k=self.k, kernel=self.kernel, tree=self._tree,
         )  # fmt: skip
 
     def names_of(self, lab: np.ndarray) -> list[str]:
@@ -383,12 +434,20 @@ class SimulatedPerson(Oracle):
         objects = list(scene.objects) if objects is None else objects
         return self.answer_percepts(self.percept(scene, objects), rng)
 
-    def answer_percepts(self, lab: np.ndarray, rng: np.random.Generator) -> list[str]:
-        """:meth:`answer` for objects whose percepts (:meth:`percept`) are known already."""
+    def answer_percepts(
+        self, lab: np.ndarray, rng: np.random.Generator, *, names: list[str] | None = None
+    ) -> list[str]:
+        """:meth:`answer` for objects whose percepts (:meth:`percept`) are known already.
+
+        ``names``, if given, are :meth:`names_of` ``lab``, known already as well.
+        """
         lab = np.atleast_2d(lab)
         if self.persona.plain and self.persona.fatigue == 0:
             self._next_question(len(lab))
-            names = self.names_of(lab)
+            if names is None:
+                names = self.names_of(lab)
+            elif len(names) != len(lab):
+                raise ColourGymError(f"{len(names)} names for {len(lab)} percepts")
             slips = rng.random(len(names)) < self.lapse
             random_terms = rng.integers(len(self.vocabulary), size=len(names))
             return [

@@ -18,6 +18,7 @@ import numpy as np
 
 from colourgym.optics._camera import CameraModel, CameraPipeline
 from colourgym.render._geometry import unit_mesh
+from colourgym.scene._batch import PART_SHAPES, SceneBatch
 from colourgym.scene._scene import Scene
 from colourgym.utils._errors import ColourGymError
 
@@ -97,83 +98,59 @@ class PatchSampler:
     def observe_many(
         self, scenes: list[Scene], rng: np.random.Generator | None = None
     ) -> list[PatchObservation]:
-        """:meth:`observe` for many scenes at once, vectorised over chunks of scenes.
+        """:meth:`observe` for many scenes at once (:meth:`observe_batch` of their batch)."""
+        return self.observe_batch(SceneBatch.from_scenes(scenes), rng)
 
-        Chunks keep the working arrays small enough to stay in the processor's cache.
+    def observe_batch(
+        self, batch: SceneBatch, rng: np.random.Generator | None = None
+    ) -> list[PatchObservation]:
+        """The observation of each scene of ``batch``, vectorised over chunks of scenes.
+
+        Chunks keep the working arrays small enough to stay in the processor's cache. The
+        noise is drawn scene after scene, so a batch sees what its scenes one at a time do.
         """
+        batch.check_lit("the patch sampler")
         out: list[PatchObservation] = []
-        for start in range(0, len(scenes), _CHUNK):
-            out.extend(self._observe_chunk(scenes[start : start + _CHUNK], rng))
+        for start in range(0, len(batch), _CHUNK):
+            stop = min(start + _CHUNK, len(batch))
+            chunk = batch if (start, stop) == (0, len(batch)) else batch.chunk(start, stop)
+            out.extend(self._observe_chunk(chunk, rng))
         return out
 
     def _observe_chunk(
-        self, scenes: list[Scene], rng: np.random.Generator | None
+        self, batch: SceneBatch, rng: np.random.Generator | None
     ) -> list[PatchObservation]:
         pipe = self.pipeline
         n = self.n_points
         sens = pipe.response
-        # One row per named part: its shape, surface, pose and the index of its object.
-        shape_of, refl, params, emitters, obj_of = [], [], [], [], []
-        # One row per scene: its camera, fog and lights.
-        views, sun_spd, sky_spd, irradiance, sky_radiance, n_objects = [], [], [], [], [], []
-        first = 0
-        for scene in scenes:
-            sun = sky = None
-            for light in scene.lights:
-                if light.kind == "sun" and sun is None:
-                    sun = light
-                elif light.kind == "sky" and sky is None:
-                    sky = light
-            if sun is None or sky is None:
-                raise ColourGymError("the patch sampler needs a scene lit by a sun and a sky")
-            cam = scene.camera
-            views.append((*cam.position, *cam.target, cam.yfov, cam.width, cam.height,
-                          scene.fog_density, *sun.direction))  # fmt: skip
-            sun_spd.append(sun.spd)
-            sky_spd.append(sky.spd)
-            irradiance.append((sun.irradiance, sky.irradiance))
-            sky_radiance.append(scene.sky_radiance)
-            for k, obj in enumerate(scene.objects):
-                yaw, pos = obj.yaw, obj.position
-                for part in obj.parts:
-                    if part.named:
-                        if part.emission is not None:
-                            emitters.append((len(obj_of), part.emission))
-                        shape_of.append(_SHAPE_INDEX[part.shape])
-                        refl.append(part.surface.reflectance)
-                        params.append((*part.size, *part.offset, *part.rotation, yaw, *pos))
-                        obj_of.append(first + k)
-            n_objects.append(len(scene.objects))
-            first += len(scene.objects)
-        if not obj_of:
+        n_objects = batch.n_objects
+        g = batch.part_object
+        if not len(g):
             return [
                 _statistics(np.full((m, 0, 3), np.nan), np.zeros((m, 0)), np.zeros(m))
-                for m in n_objects
+                for m in n_objects.tolist()
             ]
-        g = np.array(obj_of)
-        scene_index = np.repeat(np.arange(len(scenes)), n_objects)
-        scene_of = scene_index[g]
-        shape_of = np.array(shape_of)
+        scene_of = batch.scene_of_object[g]
+        shape_of = batch.part_shape
         P_all, N_all, area_all = _unit_tables(n)
         # Per-scene camera and light terms, vectorised over the chunk's scenes.
-        views = np.array(views)
-        cam_pos, yfov, width, height, fog = (views[:, 0:3], views[:, 6], views[:, 7],
-                                             views[:, 8], views[:, 9])  # fmt: skip
+        views = batch.camera
+        cam_pos, yfov, width, height = views[:, 0:3], views[:, 6], views[:, 7], views[:, 8]
+        fog = batch.fog_density
         cam_rots = _camera_rotations(cam_pos, views[:, 3:6])
         aspect = width / height
-        sun_dir = views[:, 10:13]
-        irradiance = np.array(irradiance)
-        sun_spd = np.array(sun_spd) * irradiance[:, 0:1]
-        sky_spd = np.array(sky_spd) * irradiance[:, 1:2]
+        sun_dir = batch.sun_direction
+        sun_spd = batch.sun_spd * batch.sun_irradiance[:, None]
+        sky_spd = batch.sky_spd * batch.sky_irradiance[:, None]
         if pipe.model.exposure_mode == "auto":
             exposure = pipe.model.exposure / ((sun_spd + sky_spd) @ sens[:, 1])
         else:
-            exposure = np.full(len(scenes), pipe.exposure_scale(sun, sky))  # the same for all
+            exposure = np.full(len(batch), pipe.exposure_scale(None, None))  # whatever the light
         if pipe.model.white_balance == "scene":
-            white = np.array([sc.illuminant() for sc in scenes]) @ sens
+            white = batch.illuminant @ sens
             gains = white[:, 1:2] / white
         else:
-            gains = np.broadcast_to(pipe.white_balance, (len(scenes), 3))
+            gains = np.broadcast_to(pipe.white_balance, (len(batch), 3))
         # Everything after the light's arrival is linear up to the clip: fold white balance,
         # colour correction and exposure into one 3x3 map per scene.
         to_linear = (gains * exposure[:, None])[:, :, None] * pipe.correction.T[None]
@@ -181,7 +158,7 @@ class PatchSampler:
         # Work in each part's own frame: with its map R @ diag(size) + t, a point p's offset to
         # the camera is R @ (size * (c - p)), c the camera in the frame divided by size, and
         # a unit normal n turns into R @ (n / size), up to length; R keeps lengths and angles.
-        params = np.array(params, dtype=float)
+        params = batch.part_pose
         R, t = _poses(params)
         size = params[:, 0:3]
         cam = ((cam_pos[scene_of] - t)[:, None, :] @ R)[:, 0] / size
@@ -208,10 +185,11 @@ class PatchSampler:
         # Pixels a point stands for: its share of the unit area, as solid angle, over a pixel's.
         focal = height / 2 / np.tan(yfov / 2)
         point_pixels = w * (area_all[shape_of] * focal[scene_of] ** 2)[:, None]
+        first = int(batch.offsets[-1])
         pixels = np.bincount(g, point_pixels.sum(axis=1), minlength=first)
 
         # Colour: the renderer's shading terms and spectral responses.
-        refl = np.array(refl)
+        refl = batch.part_reflectance
         sun_cos = np.clip(-cosines[..., 0], 0.0, None)
         sky_term = 0.5 + 0.5 * np.clip(cosines[..., 1], 0.0, None)
         trans = np.exp(-fog[scene_of][:, None] * dist)
@@ -225,28 +203,31 @@ class PatchSampler:
         basis = np.empty((len(g), 3, 3))
         basis[:, 0] = (refl * sun_spd[scene_of]) @ sens
         basis[:, 1] = (refl * sky_spd[scene_of]) @ sens
-        basis[:, 2] = (np.array(sky_radiance) @ sens)[scene_of]
+        basis[:, 2] = (batch.sky_radiance @ sens)[scene_of]
+        emitters = np.flatnonzero(batch.part_emits)
+        # Emitted light passes the fog like reflected light.
+        emitted = (batch.part_emission[emitters] @ sens)[:, None, :]
         if rng is None:
             # Straight to linear sRGB: each part's basis mapped once.
             to_part = to_linear[scene_of]
             colour = weights @ (basis @ to_part)
-            for i, emission in emitters:  # emitted light passes the fog like reflected light
-                colour[i] += trans[i][:, None] * (emission @ sens @ to_part[i])
+            if len(emitters):
+                colour[emitters] += trans[emitters][..., None] * (emitted @ to_part[emitters])
         else:
             # Noise is added to the raw signal, so go through it.
             raw = weights @ (basis * exposure[scene_of][:, None, None])
-            for i, emission in emitters:
-                raw[i] += trans[i][:, None] * (emission @ sens) * exposure[scene_of[i]]
+            if len(emitters):
+                raw[emitters] += (trans[emitters][..., None] * emitted
+                                  * exposure[scene_of[emitters]][:, None, None])  # fmt: skip
             # A point's colour is the average of the pixels it stands for: their sensor
             # noise, averaged, shrinks with the square root of their number.
             raw = pipe.add_noise(raw, rng, scale=1.0 / np.sqrt(np.maximum(point_pixels, 1.0)))
             colour = raw @ (gains[:, :, None] * pipe.correction.T[None])[scene_of]
         colour = pipe.encode8(colour, float)
-        return _observations(colour, w, g, pixels, np.cumsum([0, *n_objects]))
+        return _observations(colour, w, g, pixels, batch.offsets)
 
 
-_SHAPES = ("box", "cone", "cylinder", "sphere", "triangle")
-_SHAPE_INDEX = {shape: i for i, shape in enumerate(_SHAPES)}
+_SHAPES = PART_SHAPES
 
 
 @lru_cache(maxsize=16)

@@ -89,18 +89,126 @@ def check_regime(name: str, valid: tuple[str, ...] | None = None) -> str:
 MIRED_STEP = 1.0
 
 
-def _mired_uniform(rng: np.random.Generator, lo: float, hi: float) -> float:
-    """A colour temperature uniform in mired between ``lo`` and ``hi`` kelvin, on the steps."""
+def _mired_uniform(u: np.ndarray, lo: float, hi: float) -> np.ndarray:
+    """Colour temperatures uniform in mired between ``lo`` and ``hi`` kelvin, on the steps.
+
+    ``u`` are uniform draws in [0, 1), one per temperature.
+    """
     if hi <= lo:
-        return float(lo)
-    mired = round(rng.uniform(1e6 / hi, 1e6 / lo) / MIRED_STEP) * MIRED_STEP
-    return min(max(1e6 / mired, float(lo)), float(hi))
+        return np.full(np.shape(u), float(lo))
+    a, b = 1e6 / hi, 1e6 / lo
+    mired = np.round((a + (b - a) * u) / MIRED_STEP) * MIRED_STEP
+    return np.clip(1e6 / mired, float(lo), float(hi))
+
+
+#: Uniform draws per scene that :func:`outdoor_lights` may use.
+LIGHT_DRAWS = 6
+
+
+@dataclass(frozen=True, eq=False)
+class OutdoorLights:
+    """Sun and sky of many scenes, as arrays (one row per scene).
+
+    Attributes
+    ----------
+    cct, sky_cct
+        Colour temperatures of the sun and the sky, kelvin.
+    elevation, azimuth
+        The sun's position, radians.
+    sun_direction
+        ``(n, 3)`` unit vectors the sunlight travels along.
+    fog_density
+        Per metre.
+    gloss
+        The paints' specular share.
+    regime
+        The regime they were drawn for.
+    """
+
+    cct: np.ndarray
+    sky_cct: np.ndarray
+    elevation: np.ndarray
+    azimuth: np.ndarray
+    sun_direction: np.ndarray
+    fog_density: np.ndarray
+    gloss: np.ndarray
+    regime: Regime
+
+    @property
+    def sun_spd(self) -> np.ndarray:
+        """``(n, 81)`` the sun's relative spectral power."""
+        return np.array([daylight_spd(t) for t in self.cct.tolist()])
+
+    @property
+    def sky_spd(self) -> np.ndarray:
+        """``(n, 81)`` the sky's relative spectral power."""
+        return np.array([daylight_spd(t) for t in self.sky_cct.tolist()])
+
+    def lights(self, i: int) -> tuple[Light, ...]:
+        """Scene ``i``'s sun (directional) and sky (diffuse)."""
+        r = self.regime
+        return (
+            Light("sun", daylight_spd(float(self.cct[i])), r.sun_irradiance,
+                  tuple(float(v) for v in self.sun_direction[i])),
+            Light("sky", daylight_spd(float(self.sky_cct[i])), r.sky_irradiance,
+                  (0.0, 0.0, -1.0)),
+        )  # fmt: skip
+
+    def conditions(self, i: int) -> dict:
+        """What was sampled for scene ``i``, for records."""
+        return {
+            "regime": self.regime.name,
+            "cct": float(self.cct[i]),
+            "sky_cct": float(self.sky_cct[i]),
+            "sun_elevation_deg": math.degrees(float(self.elevation[i])),
+            "sun_azimuth_deg": math.degrees(float(self.azimuth[i])),
+            "fog_density": float(self.fog_density[i]),
+            "gloss": float(self.gloss[i]),
+        }
+
+
+def outdoor_lights(
+    u: np.ndarray, regime: Regime, view_azimuth: float = math.pi / 2
+) -> OutdoorLights:
+    """Sun and sky for ``regime`` of many scenes from uniform draws ``u``, ``(n, LIGHT_DRAWS)``.
+
+    Each quantity the regime varies takes the next column, in the order temperature,
+    elevation, azimuth, sky temperature, fog, gloss: the values ``rng.uniform`` would give,
+    drawn one after another.
+    """
+    u = np.asarray(u, dtype=float).reshape(-1, LIGHT_DRAWS)
+    columns = iter(range(LIGHT_DRAWS))
+
+    def draw(lo: float, hi: float) -> np.ndarray:
+        return lo + (hi - lo) * u[:, next(columns)]
+
+    lo, hi = regime.cct
+    cct = _mired_uniform(u[:, next(columns)] if hi > lo else u[:, 0], lo, hi)
+    elevation = np.radians(draw(*regime.elevation_deg))
+    if regime.sun_behind:
+        azimuth = view_azimuth + math.pi + draw(-math.radians(50), math.radians(50))
+    else:
+        azimuth = draw(-math.pi, math.pi)
+    # The light travels from the sun at (azimuth, elevation) into the scene.
+    sun_direction = np.stack(
+        [-np.cos(elevation) * np.cos(azimuth), -np.cos(elevation) * np.sin(azimuth),
+         -np.sin(elevation)], axis=1,
+    )  # fmt: skip
+    if regime.sky_cct is None:
+        sky_cct = np.minimum(25000.0, cct * 1.5)
+    else:
+        lo, hi = regime.sky_cct
+        sky_cct = _mired_uniform(u[:, next(columns)] if hi > lo else u[:, 0], lo, hi)
+    zero = np.zeros(len(u))
+    fog = draw(*regime.fog_density) if regime.fog_density[1] > 0 else zero
+    gloss = draw(*regime.gloss) if regime.gloss[1] > 0 else zero
+    return OutdoorLights(cct, sky_cct, elevation, azimuth, sun_direction, fog, gloss, regime)
 
 
 def sample_outdoor_light(
     rng: np.random.Generator, regime: Regime, view_azimuth: float = math.pi / 2
 ) -> tuple[tuple[Light, ...], dict, float, float]:
-    """Sample sun and sky for ``regime``.
+    """Sample sun and sky of one scene for ``regime`` (:func:`outdoor_lights` of one).
 
     Returns
     -------
@@ -113,38 +221,9 @@ def sample_outdoor_light(
     gloss : float
         The paints' specular share.
     """
-    cct = _mired_uniform(rng, *regime.cct)
-    elevation = math.radians(rng.uniform(*regime.elevation_deg))
-    if regime.sun_behind:
-        azimuth = view_azimuth + math.pi + rng.uniform(-math.radians(50), math.radians(50))
-    else:
-        azimuth = rng.uniform(-math.pi, math.pi)
-    # The light travels from the sun at (azimuth, elevation) into the scene.
-    sun_dir = (
-        -math.cos(elevation) * math.cos(azimuth),
-        -math.cos(elevation) * math.sin(azimuth),
-        -math.sin(elevation),
-    )
-    if regime.sky_cct is None:
-        sky_cct = min(25000.0, cct * 1.5)
-    else:
-        sky_cct = _mired_uniform(rng, *regime.sky_cct)
-    fog = float(rng.uniform(*regime.fog_density)) if regime.fog_density[1] > 0 else 0.0
-    gloss = float(rng.uniform(*regime.gloss)) if regime.gloss[1] > 0 else 0.0
-    lights = (
-        Light("sun", daylight_spd(cct), regime.sun_irradiance, sun_dir),
-        Light("sky", daylight_spd(sky_cct), regime.sky_irradiance, (0.0, 0.0, -1.0)),
-    )
-    conditions = {
-        "regime": regime.name,
-        "cct": float(cct),
-        "sky_cct": float(sky_cct),
-        "sun_elevation_deg": math.degrees(elevation),
-        "sun_azimuth_deg": math.degrees(azimuth),
-        "fog_density": fog,
-        "gloss": gloss,
-    }
-    return lights, conditions, fog, gloss
+    drawn = outdoor_lights(rng.random(LIGHT_DRAWS), regime, view_azimuth)
+    return (drawn.lights(0), drawn.conditions(0), float(drawn.fog_density[0]),
+            float(drawn.gloss[0]))  # fmt: skip
 
 
 #: Indoor lamps: CIE illuminants from colour-science, and window daylight.

@@ -102,13 +102,17 @@ def boat_camera(config: ViewConfig, height: float = 1.6, look_at_y: float = 8.0)
     )
 
 
+#: How much brighter the sky near the horizon, where the camera sees it, is than the average.
+SKY_HORIZON = 1.5
+
+
 def sky_radiance(sky) -> np.ndarray:
     """Radiance of the sky near the horizon, in the units of a white surface under irradiance 1.
 
     A uniform sky of irradiance E has radiance E in these units; the sky near the horizon,
-    where the camera sees it, is brighter than the average, by a factor of 1.5 here.
+    where the camera sees it, is brighter than the average, by :data:`SKY_HORIZON`.
     """
-    return sky.spd * sky.irradiance * 1.5
+    return sky.spd * sky.irradiance * SKY_HORIZON
 
 
 def jittered(rng: np.random.Generator, srgb, jitter: float) -> tuple[float, float, float]:
@@ -150,8 +154,7 @@ def place(
     spread: float = 0.8,
 ) -> list[tuple[float, float]]:
     """Up to ``n`` ground positions in view, ``distance`` ahead, at least ``min_gap`` apart."""
-    aspect = config.width / config.height
-    half_h = math.atan(math.tan(math.radians(config.yfov_deg) / 2) * aspect)
+    half_h = _half_width(config)
     positions: list[tuple[float, float]] = []
     tries = 0
     while len(positions) < n and tries < 1000:
@@ -161,3 +164,46 @@ def place(
         if all(math.hypot(x - px, y - py) > min_gap for px, py in positions):
             positions.append((x, y))
     return positions
+
+
+def _half_width(config: ViewConfig) -> float:
+    """Half the horizontal field of view, radians."""
+    aspect = config.width / config.height
+    return math.atan(math.tan(math.radians(config.yfov_deg) / 2) * aspect)
+
+
+def candidate_places(
+    u: np.ndarray, config: ViewConfig, distance: tuple[float, float], *, spread: float = 0.8
+) -> np.ndarray:
+    """Ground positions in view from uniform draws ``u`` (``(n, 2 m)``): ``(n, m, 2)``.
+
+    Each pair of draws is a distance ahead within ``distance`` and a place across the view,
+    as :func:`place` draws them.
+    """
+    u = np.asarray(u, dtype=float).reshape(len(u), -1, 2)
+    y = distance[0] + (distance[1] - distance[0]) * u[..., 0]
+    x = (-spread + 2 * spread * u[..., 1]) * math.tan(_half_width(config)) * y
+    return np.stack([x, y], axis=-1)
+
+
+def keep_apart(places: np.ndarray, wanted: np.ndarray, min_gap: float) -> np.ndarray:
+    """Which of each row's candidate ``places`` (``(n, m, 2)``) to keep: ``(n, m)`` bool.
+
+    Candidates are taken in order, each kept if it is more than ``min_gap`` from all kept
+    before it, until ``wanted`` (per row) are kept, as :func:`place` does with its draws.
+    """
+    n, m = places.shape[:2]
+    x, y = places[..., 0], places[..., 1]
+    keep = np.zeros((n, m), dtype=bool)
+    have = np.zeros(n, dtype=np.int64)
+    gap2 = min_gap**2
+    for c in range(m):
+        ok = have < wanted
+        if c:
+            dx, dy = x[:, :c] - x[:, c : c + 1], y[:, :c] - y[:, c : c + 1]
+            ok &= ~((dx * dx + dy * dy <= gap2) & keep[:, :c]).any(axis=1)
+        keep[:, c] = ok
+        have += ok
+        if (have >= wanted).all():
+            break
+    return keep

@@ -8,6 +8,7 @@ from typing import Any
 
 import numpy as np
 
+from colourgym.scene._batch import SceneBatch
 from colourgym.scene._robotx import (
     BuoysConfig,
     DeliverConfig,
@@ -19,7 +20,7 @@ from colourgym.scene._robotx import (
     sample_light_buoy,
 )
 from colourgym.scene._scene import Scene
-from colourgym.scene._totems import TotemsConfig, sample_totems
+from colourgym.scene._totems import TotemsConfig, sample_totems, sample_totems_batch
 from colourgym.scene._webcam import WebcamConfig, sample_webcam
 from colourgym.utils._errors import ColourGymError
 from colourgym.utils._registry import Registry
@@ -44,6 +45,17 @@ class Scenario:
         """Draw one scene from the scene stream ``rng``."""
         return _SAMPLERS[self.name](rng, self.config)
 
+    def sample_batch(self, rng: np.random.Generator, n: int) -> SceneBatch:
+        """Draw ``n`` scenes from ``rng`` as a :class:`SceneBatch`: those of ``n`` :meth:`sample` s.
+
+        Vectorised where the scenario has a batch sampler (``totems``); otherwise the
+        scenes are drawn one at a time and gathered.
+        """
+        batch_sampler = _BATCH_SAMPLERS.get(self.name)
+        if batch_sampler is not None:
+            return batch_sampler(rng, n, self.config)
+        return SceneBatch.from_scenes([self.sample(rng) for _ in range(n)])
+
     @property
     def regimes(self) -> tuple[str, ...]:
         """The lighting regimes this scenario offers."""
@@ -65,6 +77,8 @@ _SAMPLERS = {
     "dock": sample_dock,
     "deliver": sample_deliver,
 }
+#: Scenarios whose scenes are drawn as arrays, many at once (:meth:`Scenario.sample_batch`).
+_BATCH_SAMPLERS = {"totems": sample_totems_batch}
 _CONFIGS = {
     "webcam": WebcamConfig,
     "totems": TotemsConfig,

@@ -109,12 +109,16 @@ def test_the_table_columns(grid_rows):
 def test_a_shifted_test_set_keeps_the_pool(grid_rows):
     _, rows = grid_rows
     runs = _runs(rows)
-    same = runs[("totems", "noon", "noon", "person", "knn", "margin", 4)]
-    shifted = runs[("totems", "noon", "dusk", "person", "knn", "margin", 4)]
-    # The same pool and answers (so the same queries), scored on the held-out set at dusk.
-    for col in ("classes_discovered", "person_seconds"):
-        assert [r[col] for r in same] == [r[col] for r in shifted]
-    assert [r["accuracy"] for r in same] != [r["accuracy"] for r in shifted]
+    accuracy = {}
+    for seed in (4, 5):
+        same = runs[("totems", "noon", "noon", "person", "knn", "margin", seed)]
+        shifted = runs[("totems", "noon", "dusk", "person", "knn", "margin", seed)]
+        # The same pool and answers (so the same queries), scored on the held-out set at dusk.
+        for col in ("classes_discovered", "person_seconds"):
+            assert [r[col] for r in same] == [r[col] for r in shifted]
+        accuracy[seed] = ([r["accuracy"] for r in same], [r["accuracy"] for r in shifted])
+    # Another test set: the scores differ (for a seed at least: 30 objects may score alike).
+    assert any(a != b for a, b in accuracy.values())
 
 
 def test_a_unit_alone_gives_its_rows_of_the_suite(grid_rows):

@@ -289,3 +289,24 @@ def test_views_in_a_batch_are_the_scenes_of_one_at_a_time():
     again = source.views(spawn_streams(5), 6)
     for a, b in zip(batch, again, strict=True):
         np.testing.assert_array_equal(a.features, b.features)
+
+
+def test_how_many_scenes_are_drawn_at_once_changes_no_episode():
+    import gymnasium as gym
+
+    envs = [gym.make("colourgym/ColourQuery-v0", obs_mode="features") for _ in range(2)]
+    envs[1].unwrapped._max_batch = 1  # one scene at a time
+    rollouts = []
+    for env in envs:
+        obs, _ = env.reset(seed=21)
+        env.action_space.seed(3)
+        steps = [obs["mean_rgb"]]
+        for _ in range(250):
+            obs, reward, term, trunc, info = env.step(env.action_space.sample())
+            steps.append((obs["mean_rgb"], obs["answer"], reward, info.get("answer")))
+            if term or trunc:
+                obs, _ = env.reset()
+        rollouts.append(steps)
+    for a, b in zip(*rollouts, strict=True):
+        for x, y in zip(a, b, strict=True):
+            np.testing.assert_array_equal(x, y)

@@ -36,3 +36,18 @@ def test_soft_naming_rows_sum_to_one_and_pick_the_near_term():
     p = soft_naming(np.array([[52.0, 55.0, 38.0], [200.0, 0.0, 0.0]]), samples, labels, 2, k=2)
     np.testing.assert_allclose(p.sum(axis=1), 1.0)
     assert p[0, 0] > 0.99
+
+
+def test_neighbours_from_the_tree_vote_as_those_found_by_comparing_all():
+    from colourgym.names._model import naming_tree
+    from colourgym.names._xkcd import xkcd_naming_data
+
+    data = xkcd_naming_data()
+    labels = np.array([BASIC_TERMS.index(t) for t in data.terms])
+    lab = np.random.default_rng(0).uniform([0, -90, -90], [100, 90, 90], (500, 3))
+    tree = naming_tree(data.lab)
+    for k in (1, 12):
+        brute = soft_naming(lab, data.lab, labels, len(BASIC_TERMS), k=k)
+        fast = soft_naming(lab, data.lab, labels, len(BASIC_TERMS), k=k, tree=tree)
+        np.testing.assert_allclose(fast, brute, rtol=0, atol=1e-9)
+        assert (fast.argmax(axis=1) == brute.argmax(axis=1)).all()

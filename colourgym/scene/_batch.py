@@ -1,0 +1,207 @@
+"""Many scenes as arrays: what their colours are made of, for observers that vectorise.
+
+The patch sampler and a simulated person look at a scene's named surfaces, its lights and its
+camera, never at the rest. A :class:`SceneBatch` holds exactly that for many scenes at once,
+as arrays, and builds the full :class:`~colourgym.scene.Scene` objects only when asked (to
+render one, to describe it). A scenario with a vectorised sampler fills the arrays directly;
+any list of scenes can be turned into a batch with :meth:`SceneBatch.from_scenes`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from functools import cached_property
+
+import numpy as np
+
+from colourgym.scene._scene import SHAPES, Scene
+from colourgym.utils._errors import ColourGymError
+
+#: Part shapes by index, as :attr:`SceneBatch.part_shape` numbers them.
+PART_SHAPES = tuple(sorted(SHAPES))
+_SHAPE_INDEX = {shape: i for i, shape in enumerate(PART_SHAPES)}
+
+
+@dataclass(frozen=True, eq=False)
+class SceneBatch:
+    """Scenes as arrays: per scene, its camera and lights; per named part, what it is made of.
+
+    Objects are numbered over the whole batch, scene after scene, in each scene's mask
+    order; named parts are listed object by object. All arrays are read-only.
+
+    Attributes
+    ----------
+    n_objects
+        ``(S,)`` objects in each scene.
+    camera
+        ``(S, 9)`` camera position (3), target (3), vertical field of view (radians), image
+        width and height.
+    fog_density
+        ``(S,)`` per metre.
+    sun_spd, sky_spd
+        ``(S, 81)`` relative spectral power of the sun and of the sky.
+    sun_irradiance, sky_irradiance
+        ``(S,)``.
+    sun_direction
+        ``(S, 3)`` the direction the sunlight travels.
+    sky_radiance
+        ``(S, 81)`` radiance of the sky background (:attr:`Scene.sky_radiance`).
+    illuminant
+        ``(S, 81)`` the light a person adapts to (:meth:`Scene.illuminant`).
+    part_object
+        ``(P,)`` the object (over the batch) each named part belongs to, non-decreasing.
+    part_shape
+        ``(P,)`` index of the part's shape in :data:`PART_SHAPES`.
+    part_pose
+        ``(P, 13)`` size (3), offset (3), rotation about x, y, z, the object's yaw and
+        position (3): what places the part in the world.
+    part_reflectance
+        ``(P, 81)``.
+    part_emission
+        ``(P, 81)`` emitted spectral radiance; zero for parts that emit nothing.
+    part_emits
+        ``(P,)`` whether the part emits light (an LED panel).
+    lit
+        ``(S,)`` whether the scene has a sun and a sky (the first of each is in the arrays).
+    """
+
+    n_objects: np.ndarray
+    camera: np.ndarray
+    fog_density: np.ndarray
+    sun_spd: np.ndarray
+    sun_irradiance: np.ndarray
+    sun_direction: np.ndarray
+    sky_spd: np.ndarray
+    sky_irradiance: np.ndarray
+    sky_radiance: np.ndarray
+    illuminant: np.ndarray
+    part_object: np.ndarray
+    part_shape: np.ndarray
+    part_pose: np.ndarray
+    part_reflectance: np.ndarray
+    part_emission: np.ndarray
+    part_emits: np.ndarray
+    lit: np.ndarray
+    build: Callable[[int], Scene] = field(repr=False)
+
+    def __post_init__(self) -> None:
+        for f in self.__dataclass_fields__:
+            value = getattr(self, f)
+            if isinstance(value, np.ndarray):
+                value.setflags(write=False)
+        object.__setattr__(self, "_scenes", {})
+
+    def __len__(self) -> int:
+        return len(self.n_objects)
+
+    def scene(self, i: int) -> Scene:
+        """Scene ``i`` of the batch, built on first use and kept."""
+        scenes = self._scenes  # type: ignore[attr-defined]
+        if i not in scenes:
+            if not 0 <= i < len(self):
+                raise IndexError(f"scene {i} of a batch of {len(self)}")
+            scenes[i] = self.build(i)
+        return scenes[i]
+
+    @cached_property
+    def offsets(self) -> np.ndarray:
+        """``(S + 1,)`` the first object of each scene over the batch, then the total."""
+        return np.concatenate([[0], np.cumsum(self.n_objects)])
+
+    @cached_property
+    def scene_of_object(self) -> np.ndarray:
+        """``(O,)`` the scene of each object."""
+        return np.repeat(np.arange(len(self)), self.n_objects)
+
+    @cached_property
+    def object_part(self) -> np.ndarray:
+        """``(O,)`` each object's first named part: the one a person names it by."""
+        return np.searchsorted(self.part_object, np.arange(int(self.offsets[-1])))
+
+    def chunk(self, start: int, stop: int) -> SceneBatch:
+        """Scenes ``start`` to ``stop`` (a slice) as a batch of their own (array views)."""
+        first, last = int(self.offsets[start]), int(self.offsets[stop])
+        p0, p1 = np.searchsorted(self.part_object, [first, last])
+        per_scene = {
+            f: getattr(self, f)[start:stop]
+            for f in ("n_objects", "camera", "fog_density", "sun_spd", "sun_irradiance",
+                      "sun_direction", "sky_spd", "sky_irradiance", "sky_radiance",
+                      "illuminant", "lit")
+        }  # fmt: skip
+        per_part = {
+            f: getattr(self, f)[p0:p1]
+            for f in ("part_shape", "part_pose", "part_reflectance", "part_emission",
+                      "part_emits")
+        }  # fmt: skip
+        return SceneBatch(
+            **per_scene, **per_part, part_object=self.part_object[p0:p1] - first,
+            build=lambda i: self.scene(start + i),
+        )  # fmt: skip
+
+    @classmethod
+    def from_scenes(cls, scenes: Sequence[Scene]) -> SceneBatch:
+        """The batch of scenes made already (by a scenario without a vectorised sampler)."""
+        scenes = list(scenes)
+        n_scenes = len(scenes)
+        grid = scenes[0].sky_radiance.shape[0] if scenes else 81
+        camera = np.zeros((n_scenes, 9))
+        fog = np.zeros(n_scenes)
+        spd = np.zeros((2, n_scenes, grid))
+        irradiance = np.zeros((2, n_scenes))
+        sun_direction = np.zeros((n_scenes, 3))
+        sun_direction[:, 2] = -1.0
+        lit = np.zeros(n_scenes, dtype=bool)
+        part_object, part_shape, pose, refl, emission, emits = [], [], [], [], [], []
+        first = 0
+        for s, scene in enumerate(scenes):
+            cam = scene.camera
+            camera[s] = (*cam.position, *cam.target, cam.yfov, cam.width, cam.height)
+            fog[s] = scene.fog_density
+            found = {}
+            for light in scene.lights:
+                found.setdefault(light.kind, light)
+            for row, kind in enumerate(("sun", "sky")):
+                if kind in found:
+                    spd[row, s] = found[kind].spd
+                    irradiance[row, s] = found[kind].irradiance
+            if "sun" in found:
+                sun_direction[s] = found["sun"].direction
+            lit[s] = "sun" in found and "sky" in found
+            for k, obj in enumerate(scene.objects):
+                for part in obj.parts:
+                    if not part.named:
+                        continue
+                    part_object.append(first + k)
+                    part_shape.append(_SHAPE_INDEX[part.shape])
+                    pose.append((*part.size, *part.offset, *part.rotation, obj.yaw,
+                                 *obj.position))  # fmt: skip
+                    refl.append(part.surface.reflectance)
+                    emits.append(part.emission is not None)
+                    emission.append(np.zeros(grid) if part.emission is None else part.emission)
+            first += len(scene.objects)
+        return cls(
+            n_objects=np.array([len(sc.objects) for sc in scenes], dtype=np.int64),
+            camera=camera,
+            fog_density=fog,
+            sun_spd=spd[0],
+            sun_irradiance=irradiance[0],
+            sun_direction=sun_direction,
+            sky_spd=spd[1],
+            sky_irradiance=irradiance[1],
+            sky_radiance=np.array([sc.sky_radiance for sc in scenes]).reshape(n_scenes, grid),
+            illuminant=np.array([sc.illuminant() for sc in scenes]).reshape(n_scenes, grid),
+            part_object=np.array(part_object, dtype=np.int64),
+            part_shape=np.array(part_shape, dtype=np.int64),
+            part_pose=np.array(pose, dtype=float).reshape(-1, 13),
+            part_reflectance=np.array(refl, dtype=float).reshape(-1, grid),
+            part_emission=np.array(emission, dtype=float).reshape(-1, grid),
+            part_emits=np.array(emits, dtype=bool),
+            lit=lit,
+            build=scenes.__getitem__,
+        )
+
+    def check_lit(self, who: str) -> None:
+        """Refuse a batch with a scene that lacks a sun or a sky, for ``who`` needs both."""
+        if not self.lit.all():
+            raise ColourGymError(f"{who} needs a scene lit by a sun and a sky")

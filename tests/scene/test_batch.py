@@ -1,0 +1,109 @@
+"""Scenes as arrays: a batch is its scenes, drawn together or one at a time."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from colourgym.scene import list_scenarios, make_scenario
+from colourgym.scene._batch import SceneBatch
+from colourgym.scene._lighting import LIGHT_DRAWS, REGIMES, outdoor_lights, sample_outdoor_light
+from colourgym.scene._outdoor import keep_apart
+
+ARRAYS = [f.name for f in dataclasses.fields(SceneBatch) if f.name != "build"]
+
+
+def _equal(a: SceneBatch, b: SceneBatch) -> None:
+    for name in ARRAYS:
+        np.testing.assert_array_equal(getattr(a, name), getattr(b, name), err_msg=name)
+
+
+@pytest.mark.parametrize("regime", ["daylight", "dusk", "fog", "glare"])
+def test_totems_drawn_together_are_the_scenes_drawn_one_at_a_time(regime):
+    scenario = make_scenario("totems", regime=regime)
+    together = scenario.sample_batch(np.random.default_rng(3), 7)
+    rng = np.random.default_rng(3)
+    alone = [scenario.sample(rng) for _ in range(7)]
+    _equal(together, SceneBatch.from_scenes(alone))
+    for i, scene in enumerate(alone):
+        built = together.scene(i)
+        assert built.conditions == scene.conditions
+        assert [o.position for o in built.objects] == [o.position for o in scene.objects]
+        assert [o.attributes for o in built.objects] == [o.attributes for o in scene.objects]
+        np.testing.assert_array_equal(built.illuminant(), scene.illuminant())
+    assert together.scene(2) is together.scene(2)  # built once
+
+
+def test_the_regime_never_moves_the_totems():
+    batches = [
+        make_scenario("totems", regime=r).sample_batch(np.random.default_rng(11), 5)
+        for r in REGIMES
+    ]
+    for b in batches[1:]:
+        np.testing.assert_array_equal(b.part_pose, batches[0].part_pose)
+        np.testing.assert_array_equal(b.part_reflectance, batches[0].part_reflectance)
+    assert len({float(b.sun_spd[0, 0]) for b in batches}) > 1
+
+
+@pytest.mark.parametrize("name", list_scenarios())
+def test_a_batch_of_any_scenario_holds_its_scenes(name):
+    scenario = make_scenario(name)
+    batch = scenario.sample_batch(np.random.default_rng(5), 4)
+    assert len(batch) == 4 and batch.offsets[-1] == batch.n_objects.sum()
+    for i in range(4):
+        scene = batch.scene(i)
+        assert batch.n_objects[i] == len(scene.objects)
+        np.testing.assert_allclose(batch.illuminant[i], scene.illuminant(), rtol=1e-15)
+        first = batch.offsets[i]
+        for k, obj in enumerate(scene.objects):
+            part = batch.object_part[first + k]
+            np.testing.assert_array_equal(
+                batch.part_reflectance[part], obj.named_part.surface.reflectance
+            )
+            assert bool(batch.part_emits[part]) == (obj.named_part.emission is not None)
+    # A chunk is its scenes' rows, numbered from its own first object.
+    chunk = batch.chunk(1, 3)
+    assert len(chunk) == 2 and chunk.scene(0) is batch.scene(1)
+    np.testing.assert_array_equal(chunk.n_objects, batch.n_objects[1:3])
+    assert chunk.part_object.min(initial=0) == 0
+    with pytest.raises(IndexError):
+        batch.scene(4)
+    assert not batch.part_reflectance.flags.writeable
+
+
+def test_one_light_is_a_row_of_many():
+    for regime in REGIMES.values():
+        u = np.random.default_rng(2).random((5, LIGHT_DRAWS))
+        many = outdoor_lights(u, regime)
+
+        class Replay:  # hands out the same draws, one row at a time
+            def __init__(self, row):
+                self.row = row
+
+            def random(self, n):
+                return self.row[:n]
+
+        for i in range(5):
+            lights, conditions, fog, gloss = sample_outdoor_light(Replay(u[i]), regime)
+            assert conditions == many.conditions(i) and fog == many.fog_density[i]
+            assert gloss == many.gloss[i]
+            lo, hi = regime.cct
+            assert lo <= conditions["cct"] <= hi
+            np.testing.assert_array_equal(lights[0].spd, many.sun_spd[i])
+
+
+def test_places_are_kept_apart_in_order():
+    rng = np.random.default_rng(0)
+    places = rng.uniform(0, 3, (50, 20, 2))
+    wanted = rng.integers(1, 8, 50)
+    keep = keep_apart(places, wanted, 0.9)
+    for row, k, n in zip(places, keep, wanted, strict=True):
+        kept = row[k]
+        assert k[0] and len(kept) <= n
+        d = np.linalg.norm(kept[:, None] - kept[None], axis=-1) + np.eye(len(kept)) * 99
+        assert d.min() > 0.9
+        # Greedy: a dropped candidate before the last kept one is too close to one kept.
+        last = np.flatnonzero(k)[-1]
+        for c in np.flatnonzero(~k[:last]):
+            earlier = row[:c][k[:c]]
+            assert (np.linalg.norm(earlier - row[c], axis=1) <= 0.9).any()
