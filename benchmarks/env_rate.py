@@ -1,9 +1,9 @@
 """Steps per second of ColourQuery-v0 through gymnasium.make, against CartPole-v1.
 
-    python benchmarks/env_rate.py [--steps 5000] [--image-steps 500] [--json]
+    python benchmarks/env_rate.py [--steps 10000] [--image-steps 500] [--json]
 
 Random actions, episodes of 100 steps. Rates are in CPU time of this process (one core; the
-machine is shared), best of three runs; CartPole-v1 in the same run is the named baseline,
+machine is shared), best of five runs; CartPole-v1 in the same run is the named baseline,
 the cost of Gymnasium's own wrappers around a trivial env. Then the image mode in a vector env
 (AsyncVectorEnv) with 1 and 2 workers, in wall time, for its scaling.
 """
@@ -16,7 +16,7 @@ import platform
 import time
 
 
-def _rate(env_id: str, steps: int, repeats: int = 3, **kwargs) -> float:
+def _rate(env_id: str, steps: int, repeats: int = 5, **kwargs) -> float:
     import gymnasium as gym
 
     import colourgym  # noqa: F401
@@ -66,7 +66,7 @@ def _vector_rate(workers: int, steps: int) -> float:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--steps", type=int, default=5000)
+    parser.add_argument("--steps", type=int, default=10000)
     parser.add_argument("--image-steps", type=int, default=500)
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args()

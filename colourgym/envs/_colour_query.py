@@ -141,6 +141,7 @@ class ColourQueryEnv(gym.Env):
         self.vocabulary = make_vocabulary(vocabulary)
         self.person = make_oracle(oracle, vocabulary=self.vocabulary, **(oracle_options or {}))
         self.names = self.vocabulary.terms
+        self._index_of = {term: i for i, term in enumerate(self.names)}
         self.ask_action = len(self.names)
         self.obs_mode = obs_mode
         self.episode_length = episode_length
@@ -188,12 +189,16 @@ class ColourQueryEnv(gym.Env):
                         v.scene, [v.scene.objects[int(i)] for i in v.visible]
                     )
                 ]
+            # Each shown object: its scene's view, its place there, its name, its percept and
+            # its features as the observation gives them.
+            features = np.concatenate([v.features for v in shown]).astype(np.float32)
             self._queue.extend(
                 zip(
                     (v for v in shown for _ in range(len(v.visible))),
                     (j for v in shown for j in range(len(v.visible))),
                     names,
                     labs,
+                    features,
                     strict=True,
                 )
             )
@@ -205,7 +210,7 @@ class ColourQueryEnv(gym.Env):
         if view.frame is not None and self.obs_mode != "features":
             obs["image"] = view.frame.image.copy()
             obs["mask"] = view.frame.named_masks[view.visible[j]].astype(np.uint8)
-        obs["mean_rgb"] = view.features[j].astype(np.float32)
+        obs["mean_rgb"] = self._current[4].copy()
         obs["answer"] = int(answer)
         return obs
 
@@ -248,14 +253,16 @@ class ColourQueryEnv(gym.Env):
         if action == self.ask_action:
             if self._budget is not None and self._answers >= self._budget:
                 raise InvalidAction(f"the question budget of {self._budget} is spent")
-            _, _, name, lab = self._current
+            _, _, name, lab, _ = self._current
             if lab is None:
                 answer = self.person.answer(*self._object(), self._streams.oracle)[0]
             else:  # the percept and the slip-free name are known from naming the batch
                 answer = self.person.answer_percepts(lab, self._streams.oracle, names=[name])[0]
             self._answers += 1
             reward = -self.query_cost
-            answer_index = self.vocabulary.index(answer)
+            answer_index = self._index_of.get(answer)
+            if answer_index is None:  # an answer in another form of a term
+                answer_index = self.vocabulary.index(answer)
             info.update(answer=answer, answer_index=answer_index)
         else:
             correct = self.names[action] == self._current[2]
