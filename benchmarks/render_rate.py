@@ -98,8 +98,8 @@ def patch_rate(n_scenes: int = 2000, repeats: int = 5) -> dict:
         sampler = PatchSampler(n_points=n_points)
         sampler.observe_many(scenes[:128])  # tables and caches
         # Scene objects (gathered into arrays first), and scenes sampled as arrays.
-        paths = {"": lambda r: sampler.observe_many(scenes, r),
-                 "_batch": lambda r: sampler.observe_batch(batch, r)}  # fmt: skip
+        paths = {"": lambda r, s=sampler: s.observe_many(scenes, r),
+                 "_batch": lambda r, s=sampler: s.observe_batch(batch, r)}  # fmt: skip
         for path, observe in paths.items():
             for noise in (False, True):
                 rates = []
