@@ -1,10 +1,12 @@
 """Steps per second of ColourQuery-v0 through gymnasium.make, against CartPole-v1.
 
-    python benchmarks/env_rate.py [--steps 10000] [--image-steps 500] [--json]
+    python benchmarks/env_rate.py [--steps 5000] [--repeats 10] [--image-steps 500] [--json]
 
 Random actions, episodes of 100 steps. Rates are in CPU time of this process (one core; the
-machine is shared), best of five runs; CartPole-v1 in the same run is the named baseline,
-the cost of Gymnasium's own wrappers around a trivial env. Then the image mode in a vector env
+machine is shared): the best and the median of ``--repeats`` runs of ``--steps`` steps, the
+features mode and CartPole-v1 taking turns so that both meet the same moments of load from
+elsewhere. CartPole-v1 is the named baseline, the cost of Gymnasium's own wrappers around a
+trivial env; the image mode is the best of five runs. Then the image mode in a vector env
 (AsyncVectorEnv) with 1 and 2 workers, in wall time, for its scaling.
 """
 
@@ -16,26 +18,45 @@ import platform
 import time
 
 
-def _rate(env_id: str, steps: int, repeats: int = 5, **kwargs) -> float:
-    import gymnasium as gym
+class _Timed:
+    """One env through gymnasium.make, stepped with fixed random actions in timed runs."""
 
-    import colourgym  # noqa: F401
+    def __init__(self, env_id: str, steps: int, **kwargs) -> None:
+        import gymnasium as gym
 
-    env = gym.make(env_id, **kwargs)
-    env.reset(seed=0)
-    env.action_space.seed(0)
-    actions = [env.action_space.sample() for _ in range(steps)]
-    best = 0.0
-    for _ in range(repeats):
+        import colourgym  # noqa: F401
+
+        self.env = gym.make(env_id, **kwargs)
+        self.env.reset(seed=0)
+        self.env.action_space.seed(0)
+        self.actions = [self.env.action_space.sample() for _ in range(steps)]
+        self.rates: list[float] = []
+
+    def run(self) -> None:
+        """One run from a seeded reset: steps per second of CPU time."""
+        env = self.env
         env.reset(seed=0)
         start = time.process_time()
-        for a in actions:
+        for a in self.actions:
             _, _, term, trunc, _ = env.step(a)
             if term or trunc:
                 env.reset()
-        best = max(best, steps / (time.process_time() - start))
-    env.close()
-    return best
+        self.rates.append(len(self.actions) / (time.process_time() - start))
+
+
+def _rates(timed: list[_Timed], repeats: int) -> None:
+    """Run each env ``repeats`` times, taking turns, so both see the same moments of load."""
+    for _ in range(repeats):
+        for t in timed:
+            t.run()
+    for t in timed:
+        t.env.close()
+
+
+def _rate(env_id: str, steps: int, repeats: int = 5, **kwargs) -> float:
+    timed = _Timed(env_id, steps, **kwargs)
+    _rates([timed], repeats)
+    return max(timed.rates)
 
 
 def _vector_rate(workers: int, steps: int) -> float:
@@ -66,15 +87,20 @@ def _vector_rate(workers: int, steps: int) -> float:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--steps", type=int, default=10000)
+    parser.add_argument("--steps", type=int, default=5000, help="steps per timed run")
+    parser.add_argument("--repeats", type=int, default=10, help="timed runs of each env")
     parser.add_argument("--image-steps", type=int, default=500)
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args()
     out: dict = {"machine": platform.platform()}
-    out["cartpole_steps_per_s"] = round(_rate("CartPole-v1", args.steps))
-    out["features_steps_per_s"] = round(
-        _rate("colourgym/ColourQuery-v0", args.steps, obs_mode="features", episode_length=100)
+    cartpole = _Timed("CartPole-v1", args.steps)
+    features = _Timed(
+        "colourgym/ColourQuery-v0", args.steps, obs_mode="features", episode_length=100
     )
+    _rates([cartpole, features], args.repeats)
+    for key, t in (("cartpole", cartpole), ("features", features)):
+        out[f"{key}_steps_per_s"] = round(max(t.rates))
+        out[f"{key}_steps_per_s_median"] = round(sorted(t.rates)[len(t.rates) // 2])
     out["ratio_cartpole_to_features"] = round(
         out["cartpole_steps_per_s"] / out["features_steps_per_s"], 1
     )
