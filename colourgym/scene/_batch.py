@@ -145,29 +145,27 @@ class SceneBatch:
         scenes = list(scenes)
         n_scenes = len(scenes)
         grid = scenes[0].sky_radiance.shape[0] if scenes else 81
-        camera = np.zeros((n_scenes, 9))
-        fog = np.zeros(n_scenes)
-        spd = np.zeros((2, n_scenes, grid))
-        irradiance = np.zeros((2, n_scenes))
-        sun_direction = np.zeros((n_scenes, 3))
-        sun_direction[:, 2] = -1.0
-        lit = np.zeros(n_scenes, dtype=bool)
+        none = np.zeros(grid)
+        down = (0.0, 0.0, -1.0)
+        camera, fog, spds, irradiance, sun_direction, lit = [], [], [], [], [], []
         part_object, part_shape, pose, refl, emission, emits = [], [], [], [], [], []
         first = 0
-        for s, scene in enumerate(scenes):
+        for scene in scenes:
             cam = scene.camera
-            camera[s] = (*cam.position, *cam.target, cam.yfov, cam.width, cam.height)
-            fog[s] = scene.fog_density
-            found = {}
+            camera.append((*cam.position, *cam.target, cam.yfov, cam.width, cam.height))
+            fog.append(scene.fog_density)
+            sun = sky = None
             for light in scene.lights:
-                found.setdefault(light.kind, light)
-            for row, kind in enumerate(("sun", "sky")):
-                if kind in found:
-                    spd[row, s] = found[kind].spd
-                    irradiance[row, s] = found[kind].irradiance
-            if "sun" in found:
-                sun_direction[s] = found["sun"].direction
-            lit[s] = "sun" in found and "sky" in found
+                if light.kind == "sun" and sun is None:
+                    sun = light
+                elif light.kind == "sky" and sky is None:
+                    sky = light
+            spds.append(none if sun is None else sun.spd)
+            spds.append(none if sky is None else sky.spd)
+            irradiance.append((0.0 if sun is None else sun.irradiance,
+                               0.0 if sky is None else sky.irradiance))  # fmt: skip
+            sun_direction.append(down if sun is None else sun.direction)
+            lit.append(sun is not None and sky is not None)
             for k, obj in enumerate(scene.objects):
                 for part in obj.parts:
                     if not part.named:
@@ -178,17 +176,19 @@ class SceneBatch:
                                  *obj.position))  # fmt: skip
                     refl.append(part.surface.reflectance)
                     emits.append(part.emission is not None)
-                    emission.append(np.zeros(grid) if part.emission is None else part.emission)
+                    emission.append(none if part.emission is None else part.emission)
             first += len(scene.objects)
+        spd = np.array(spds, dtype=float).reshape(n_scenes, 2, grid)
+        irradiance = np.array(irradiance, dtype=float).reshape(n_scenes, 2)
         return cls(
             n_objects=np.array([len(sc.objects) for sc in scenes], dtype=np.int64),
-            camera=camera,
-            fog_density=fog,
-            sun_spd=spd[0],
-            sun_irradiance=irradiance[0],
-            sun_direction=sun_direction,
-            sky_spd=spd[1],
-            sky_irradiance=irradiance[1],
+            camera=np.array(camera, dtype=float).reshape(n_scenes, 9),
+            fog_density=np.array(fog, dtype=float),
+            sun_spd=spd[:, 0],
+            sun_irradiance=irradiance[:, 0],
+            sun_direction=np.array(sun_direction, dtype=float).reshape(n_scenes, 3),
+            sky_spd=spd[:, 1],
+            sky_irradiance=irradiance[:, 1],
             sky_radiance=np.array([sc.sky_radiance for sc in scenes]).reshape(n_scenes, grid),
             illuminant=np.array([sc.illuminant() for sc in scenes]).reshape(n_scenes, grid),
             part_object=np.array(part_object, dtype=np.int64),
@@ -197,7 +197,7 @@ class SceneBatch:
             part_reflectance=np.array(refl, dtype=float).reshape(-1, grid),
             part_emission=np.array(emission, dtype=float).reshape(-1, grid),
             part_emits=np.array(emits, dtype=bool),
-            lit=lit,
+            lit=np.array(lit, dtype=bool),
             build=scenes.__getitem__,
         )
 
