@@ -114,7 +114,10 @@ def sample_totems_batch(
     pose = np.zeros((len(scene_of), 13))
     pose[:, 0:6] = COVER_SIZE + COVER_OFFSET
     pose[:, 10:12] = positions
+    sky_radiance = sky_spd * sky_irradiance[:, None] * SKY_HORIZON
 
+    # Builds scene i from the arrays; it must not refer to the batch, or each batch would be
+    # a reference cycle that only the garbage collector's rare full passes free.
     def build(i: int) -> Scene:
         a, b = int(offsets[i]), int(offsets[i + 1])
         white = surface("totem white", WHITE_PAINT)
@@ -134,12 +137,12 @@ def sample_totems_batch(
             lights=light.lights(i),
             camera=camera,
             water=surface("water", WATER_PAINT),
-            sky_radiance=batch.sky_radiance[i],
+            sky_radiance=sky_radiance[i],
             conditions=light.conditions(i),
             fog_density=float(light.fog_density[i]),
         )
 
-    batch = SceneBatch(
+    return SceneBatch(
         n_objects=n_objects,
         camera=np.tile(
             [*camera.position, *camera.target, camera.yfov, camera.width, camera.height], (n, 1)
@@ -150,7 +153,7 @@ def sample_totems_batch(
         sun_direction=light.sun_direction,
         sky_spd=sky_spd,
         sky_irradiance=sky_irradiance,
-        sky_radiance=sky_spd * sky_irradiance[:, None] * SKY_HORIZON,
+        sky_radiance=sky_radiance,
         # Scene.illuminant: the sun on a horizontal surface, then the sky.
         illuminant=(sun_irradiance * sun_cos)[:, None] * sun_spd
         + sky_irradiance[:, None] * sky_spd,
@@ -163,7 +166,6 @@ def sample_totems_batch(
         lit=np.ones(n, dtype=bool),
         build=build,
     )
-    return batch
 
 
 #: The totem's coloured cover: radius, radius, height; its base above the anchor.

@@ -1,10 +1,10 @@
 """Long runs: a random agent and a learner-driven policy, with no error and flat memory.
 
-Each run takes ``COLOURGYM_SOAK_STEPS`` steps (1,000 by default, to keep CI short; set it
-to 10000 for the full soak, which benchmarks/env_soak.py also runs) in features mode. The
-resident memory after the first fifth of the steps may grow by at most
-:data:`GROWTH_MIB` by the end: keeping one 160x120 frame (56 KiB) or one scene a step would
-exceed it within 800 steps.
+Each run takes ``COLOURGYM_SOAK_STEPS`` steps (10,000 by default, about 2.5 minutes for all
+of them on 2 cores; set it lower for a quick check) in features mode;
+benchmarks/env_soak.py runs the same in image mode too. The resident memory after the first
+fifth of the steps may grow by at most :data:`GROWTH_MIB` by the end: keeping one 160x120
+frame (56 KiB) or one scene a step would exceed it within 800 steps.
 """
 
 import os
@@ -17,7 +17,7 @@ import colourgym  # noqa: F401  (registers the environments)
 from colourgym.envs import TASK_ENV_IDS, LearnerPolicy, task_policy
 from colourgym.learners import make_learner
 
-STEPS = int(os.environ.get("COLOURGYM_SOAK_STEPS", "1000"))
+STEPS = int(os.environ.get("COLOURGYM_SOAK_STEPS", "10000"))
 GROWTH_MIB = 8.0
 QUERY = "colourgym/ColourQuery-v0"
 

@@ -107,3 +107,19 @@ def test_places_are_kept_apart_in_order():
         for c in np.flatnonzero(~k[:last]):
             earlier = row[:c][k[:c]]
             assert (np.linalg.norm(earlier - row[c], axis=1) <= 0.9).any()
+
+
+@pytest.mark.parametrize("name", list_scenarios())
+def test_a_batch_is_freed_as_soon_as_it_is_dropped(name):
+    import gc
+    import weakref
+
+    batch = make_scenario(name).sample_batch(np.random.default_rng(0), 3)
+    batch.scene(1)
+    ref = weakref.ref(batch)
+    gc.disable()  # no reference cycle: freed without the collector
+    try:
+        del batch
+        assert ref() is None
+    finally:
+        gc.enable()
