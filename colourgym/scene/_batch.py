@@ -148,7 +148,9 @@ class SceneBatch:
         none = np.zeros(grid)
         down = (0.0, 0.0, -1.0)
         camera, fog, spds, irradiance, sun_direction, lit = [], [], [], [], [], []
-        part_object, part_shape, pose, refl, emission, emits = [], [], [], [], [], []
+        part_object, part_shape, pose, refl, emitters = [], [], [], [], []
+        # Scenes lit by other lights than one sun and one sky add up their own illuminant.
+        other_lights, indoors = [], []
         first = 0
         for scene in scenes:
             cam = scene.camera
@@ -166,6 +168,9 @@ class SceneBatch:
                                0.0 if sky is None else sky.irradiance))  # fmt: skip
             sun_direction.append(down if sun is None else sun.direction)
             lit.append(sun is not None and sky is not None)
+            indoors.append(scene.environment == "room")
+            if not lit[-1] or len(scene.lights) != 2:
+                other_lights.append(len(lit) - 1)
             for k, obj in enumerate(scene.objects):
                 for part in obj.parts:
                     if not part.named:
@@ -175,28 +180,40 @@ class SceneBatch:
                     pose.append((*part.size, *part.offset, *part.rotation, obj.yaw,
                                  *obj.position))  # fmt: skip
                     refl.append(part.surface.reflectance)
-                    emits.append(part.emission is not None)
-                    emission.append(none if part.emission is None else part.emission)
+                    if part.emission is not None:
+                        emitters.append((len(refl) - 1, part.emission))
             first += len(scene.objects)
         spd = np.array(spds, dtype=float).reshape(n_scenes, 2, grid)
         irradiance = np.array(irradiance, dtype=float).reshape(n_scenes, 2)
+        sun_direction = np.array(sun_direction, dtype=float).reshape(n_scenes, 3)
+        # Scene.illuminant(): the sun on a horizontal surface (indoors the lamp whole), then
+        # the sky; the same sums in the same order.
+        cos = np.where(indoors, 1.0, np.maximum(0.0, -sun_direction[:, 2]))
+        illuminant = (irradiance[:, 0] * cos)[:, None] * spd[:, 0] + irradiance[:, 1:2] * spd[:, 1]
+        for s in other_lights:
+            illuminant[s] = scenes[s].illuminant()
+        emission = np.zeros((len(refl), grid))
+        for row, values in emitters:
+            emission[row] = values
+        emits = np.zeros(len(refl), dtype=bool)
+        emits[[row for row, _ in emitters]] = True
         return cls(
             n_objects=np.array([len(sc.objects) for sc in scenes], dtype=np.int64),
             camera=np.array(camera, dtype=float).reshape(n_scenes, 9),
             fog_density=np.array(fog, dtype=float),
             sun_spd=spd[:, 0],
             sun_irradiance=irradiance[:, 0],
-            sun_direction=np.array(sun_direction, dtype=float).reshape(n_scenes, 3),
+            sun_direction=sun_direction,
             sky_spd=spd[:, 1],
             sky_irradiance=irradiance[:, 1],
             sky_radiance=np.array([sc.sky_radiance for sc in scenes]).reshape(n_scenes, grid),
-            illuminant=np.array([sc.illuminant() for sc in scenes]).reshape(n_scenes, grid),
+            illuminant=illuminant,
             part_object=np.array(part_object, dtype=np.int64),
             part_shape=np.array(part_shape, dtype=np.int64),
             part_pose=np.array(pose, dtype=float).reshape(-1, 13),
             part_reflectance=np.array(refl, dtype=float).reshape(-1, grid),
-            part_emission=np.array(emission, dtype=float).reshape(-1, grid),
-            part_emits=np.array(emits, dtype=bool),
+            part_emission=emission,
+            part_emits=emits,
             lit=np.array(lit, dtype=bool),
             build=scenes.__getitem__,
         )
