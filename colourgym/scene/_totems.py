@@ -41,7 +41,9 @@ class TotemsConfig(OutdoorConfig):
     Attributes
     ----------
     n_totems
-        Inclusive range of the number of totems per scene (1-12).
+        Inclusive range of the number of totems per scene (1-12). Totems stand at least 0.9 m
+        apart, at the first of 48 tried places that are; at 12 a scene in about 150 has room
+        for only 10 or 11.
     colours
         Cover paints to draw from (keys of :data:`TOTEM_PAINTS`).
     """
