@@ -1,5 +1,6 @@
 """Scene stage: surfaces (reflectance spectra), lights (spectra), camera, layouts and samplers."""
 
+from colourgym.scene._batch import SceneBatch
 from colourgym.scene._describe import scene_to_dict
 from colourgym.scene._lighting import LAMPS, REGIMES, Regime, lamp_spd
 from colourgym.scene._robotx import (
@@ -37,6 +38,7 @@ __all__ = [
     "Part",
     "Scenario",
     "Scene",
+    "SceneBatch",
     "SceneObject",
     "Surface",
     "TotemsConfig",
