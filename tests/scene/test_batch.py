@@ -5,8 +5,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from colourgym.scene import list_scenarios, make_scenario
-from colourgym.scene import SceneBatch
+from colourgym.scene import SceneBatch, list_scenarios, make_scenario
 from colourgym.scene._lighting import LIGHT_DRAWS, REGIMES, outdoor_lights, sample_outdoor_light
 from colourgym.scene._outdoor import keep_apart
 
