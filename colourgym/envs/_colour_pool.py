@@ -10,7 +10,7 @@ from gymnasium import spaces
 from sklearn.base import clone
 
 from colourgym.envs._colour_query import InvalidAction, check_action
-from colourgym.envs._objects import OBS_MODES, ObjectSource
+from colourgym.envs._objects import OBS_MODES, ObjectSource, check_scene_oracle
 from colourgym.learners._registry import make_learner
 from colourgym.names._vocabulary import make_vocabulary
 from colourgym.oracle._registry import make_oracle
@@ -103,6 +103,7 @@ class ColourPoolEnv(gym.Env):
         self.scenario = make_scenario(scenario, **(scenario_options or {}))
         self.vocabulary = make_vocabulary(vocabulary)
         self.person = make_oracle(oracle, vocabulary=self.vocabulary)
+        check_scene_oracle(self.person, oracle)
         self.evaluator = make_learner(evaluator)
         self.names = self.vocabulary.terms
         self.pool_size, self.n_test = pool_size, n_test

@@ -9,7 +9,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from colourgym.envs._objects import ObjectSource, check_modes
+from colourgym.envs._objects import ObjectSource, check_modes, check_scene_oracle
 from colourgym.names._vocabulary import make_vocabulary
 from colourgym.oracle._person import SimulatedPerson
 from colourgym.oracle._registry import make_oracle
@@ -140,6 +140,7 @@ class ColourQueryEnv(gym.Env):
         self.scenario = make_scenario(scenario, **(scenario_options or {}))
         self.vocabulary = make_vocabulary(vocabulary)
         self.person = make_oracle(oracle, vocabulary=self.vocabulary, **(oracle_options or {}))
+        check_scene_oracle(self.person, oracle)
         self.names = self.vocabulary.terms
         self._index_of = {term: i for i, term in enumerate(self.names)}
         self.ask_action = len(self.names)

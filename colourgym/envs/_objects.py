@@ -21,6 +21,19 @@ from colourgym.utils._seeding import SeedStreams
 OBS_MODES = ("image", "features", "both")
 
 
+def check_scene_oracle(person, name: str) -> None:
+    """Refuse an oracle that cannot be asked about a scene (it names pixels on a screen)."""
+    from colourgym.oracle._person import ScreenPerson
+    from colourgym.oracle._registry import list_oracles
+
+    if isinstance(person, ScreenPerson):
+        valid = [o for o in list_oracles() if o != name and o != "screen"]
+        raise ColourGymError(
+            f"oracle {name!r} names pixels shown on a screen, and this environment asks "
+            f"about objects in the scene; use one of: {', '.join(valid)}"
+        )
+
+
 def check_modes(metadata: dict, render_mode: str | None, obs_mode: str) -> None:
     """Refuse a render mode an env's ``metadata`` does not list, or an unknown obs mode."""
     if render_mode is not None and render_mode not in metadata["render_modes"]:

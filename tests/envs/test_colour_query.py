@@ -310,3 +310,15 @@ def test_how_many_scenes_are_drawn_at_once_changes_no_episode():
     for a, b in zip(*rollouts, strict=True):
         for x, y in zip(a, b, strict=True):
             np.testing.assert_array_equal(x, y)
+
+
+@pytest.mark.parametrize("env_id", ["colourgym/ColourQuery-v0", "colourgym/ColourPool-v0"])
+def test_an_oracle_of_screen_pixels_is_refused_when_the_env_is_made(env_id):
+    import gymnasium as gym
+
+    from colourgym.utils import ColourGymError
+
+    with pytest.raises(
+        ColourGymError, match="names pixels shown on a screen.*use one of: .*person"
+    ):
+        gym.make(env_id, oracle="screen", obs_mode="features")
