@@ -84,6 +84,11 @@ class BuoysConfig(OutdoorConfig):
     n_buoys: tuple[int, int] = (3, 6)
     kinds: tuple[str, ...] = tuple(BUOY_PAINTS)
 
+    @property
+    def max_objects(self) -> int:
+        """The most objects a scene can hold (fewer may be visible)."""
+        return self.n_buoys[1]
+
     def __post_init__(self) -> None:
         super().__post_init__()
         if not (1 <= self.n_buoys[0] <= self.n_buoys[1] <= 12):
@@ -132,6 +137,11 @@ class LightBuoyConfig(OutdoorConfig):
     colours: tuple[str, ...] = tuple(SIGNAL_COLOURS)
     led_radiance: float = 1.5
     distance: tuple[float, float] = (5.0, 10.0)
+
+    @property
+    def max_objects(self) -> int:
+        """The most objects a scene can hold (fewer may be visible)."""
+        return 1
 
     def __post_init__(self) -> None:
         super().__post_init__()
@@ -247,6 +257,11 @@ class DockConfig(OutdoorConfig):
     shapes: tuple[str, ...] = DOCK_SHAPES
     distance: tuple[float, float] = (6.0, 9.0)
 
+    @property
+    def max_objects(self) -> int:
+        """The most objects a scene can hold (fewer may be visible)."""
+        return 3
+
     def __post_init__(self) -> None:
         super().__post_init__()
         _check_colours(self.colours, tuple(SIGNAL_COLOURS), "symbol colour(s)")
@@ -317,6 +332,11 @@ class DeliverConfig(OutdoorConfig):
 
     colours: tuple[str, ...] = tuple(SIGNAL_COLOURS)
     distance: tuple[float, float] = (6.0, 10.0)
+
+    @property
+    def max_objects(self) -> int:
+        """The most objects a scene can hold (fewer may be visible)."""
+        return 4
 
     def __post_init__(self) -> None:
         super().__post_init__()

@@ -51,6 +51,11 @@ class TotemsConfig(OutdoorConfig):
     n_totems: tuple[int, int] = (3, 6)
     colours: tuple[str, ...] = tuple(TOTEM_PAINTS)
 
+    @property
+    def max_objects(self) -> int:
+        """The most objects a scene can hold (fewer may be visible)."""
+        return self.n_totems[1]
+
     def __post_init__(self) -> None:
         super().__post_init__()
         lo, hi = self.n_totems

@@ -69,6 +69,11 @@ class WebcamConfig(ViewConfig):
     distance: tuple[float, float] = (0.35, 0.5)
     yfov_deg: float = 45.0
 
+    @property
+    def max_objects(self) -> int:
+        """The most objects a scene can hold (fewer may be visible)."""
+        return 1
+
     def __post_init__(self) -> None:
         super().__post_init__()
         valid = ("indoor", *LAMPS)

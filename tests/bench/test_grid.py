@@ -144,3 +144,23 @@ def test_persona_shift_prior_pretrains():
     assert X.shape == (suite.prior.n_pool, 3) and len(set(y)) > 3
     pool = make_dataset(source, make_oracle("person"), spawn_streams(0), n_pool=30, n_test=5)
     assert not np.isin(pool.X_pool, X).all(axis=1).any()  # its own objects, not the run's
+
+
+@pytest.mark.parametrize("name", ["totems", "webcam", "dock"])
+def test_objects_observed_in_batches_are_those_observed_one_scene_at_a_time(name):
+    from colourgym.bench._dataset import observe
+
+    source = ObjectSource(make_scenario(name), "features")
+    streams = spawn_streams(3)
+    got = observe(source, streams, 37)
+    one = spawn_streams(3)
+    X, frames, count = [], 0, 0
+    while count < 37:
+        view = source.view(one)
+        frames += 1
+        X.append(view.features)
+        count += len(view.visible)
+    np.testing.assert_array_equal(got.X, np.vstack(X)[:37])
+    assert got.frames == frames
+    # The streams are where one scene at a time leaves them: the next scenes agree too.
+    np.testing.assert_array_equal(source.view(streams).features, source.view(one).features)

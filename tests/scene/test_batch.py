@@ -122,3 +122,10 @@ def test_a_batch_is_freed_as_soon_as_it_is_dropped(name):
         assert ref() is None
     finally:
         gc.enable()
+
+
+@pytest.mark.parametrize("name", list_scenarios())
+def test_no_scene_holds_more_objects_than_its_config_says(name):
+    scenario = make_scenario(name)
+    batch = scenario.sample_batch(np.random.default_rng(8), 300)
+    assert batch.n_objects.max() == scenario.config.max_objects
