@@ -86,26 +86,21 @@ def observe(
 ) -> Observed:
     """Sample and observe scenes until ``n_objects`` objects have been shown.
 
-    Scenes are drawn in batches (:meth:`ObjectSource.views`) no larger than could show the
-    objects still wanted, so the scenes drawn, and the streams after them, are those of
-    drawing them one at a time.
+    Scenes are drawn in batches (:meth:`ObjectSource.views_showing`), as one at a time.
     """
-    most = getattr(getattr(source.scenario, "config", None), "max_objects", None)
     views, feats, count, frames = [], [], 0, 0
-    while count < n_objects:
+    for view in source.views_showing(streams, n_objects):
         if frames >= max_frames:
             raise RuntimeError(
                 f"only {count} of {n_objects} objects were visible in {frames} frames"
             )
-        n = 1 if most is None else max(1, (n_objects - count) // most)
-        for view in source.views(streams, min(n, max_frames - frames)):
-            frames += 1
-            if not len(view.visible):
-                continue
-            objects = [view.scene.objects[i] for i in view.visible]
-            views.append((view.scene, objects))
-            feats.append(view.features)
-            count += len(objects)
+        frames += 1
+        if not len(view.visible):
+            continue
+        objects = [view.scene.objects[i] for i in view.visible]
+        views.append((view.scene, objects))
+        feats.append(view.features)
+        count += len(objects)
     return Observed(views, np.vstack(feats)[:n_objects], n_objects, frames)
 
 

@@ -124,8 +124,7 @@ class ColourPoolEnv(gym.Env):
 
     def _draw(self, count: int):
         feats, answers, truth = [], [], []
-        while len(truth) < count:
-            view = self._source.view(self._streams)
+        for view in self._source.views_showing(self._streams, count):
             if not len(view.visible):
                 continue
             objects = [view.scene.objects[i] for i in view.visible]

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from typing import Literal
 
 import numpy as np
@@ -154,6 +155,21 @@ class ObjectSource:
             )  # fmt: skip
             out.append(SceneView(batch, i, visible, features, frame))
         return out
+
+    def views_showing(self, streams: SeedStreams, n_objects: int) -> Iterator[SceneView]:
+        """:meth:`view` s until they have shown ``n_objects`` objects, drawn in batches.
+
+        Each batch is no larger than could show the objects still wanted (the scenario's
+        ``max_objects`` a scene), so the scenes drawn, and the streams after them, are
+        those of drawing one at a time. Every view is yielded, those showing nothing too.
+        """
+        most = getattr(getattr(self.scenario, "config", None), "max_objects", None)
+        count = 0
+        while count < n_objects:
+            n = 1 if most is None else max(1, (n_objects - count) // most)
+            for view in self.views(streams, n):
+                count += len(view.visible)
+                yield view
 
     def close(self) -> None:
         """Release the renderer's GL context, if one was opened."""
