@@ -8,7 +8,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from colourgym.scene._lighting import sample_outdoor_light
+from colourgym.scene._batch import PART_SHAPES, SceneBatch
+from colourgym.scene._lighting import LIGHT_DRAWS, outdoor_lights, sample_outdoor_light
 from colourgym.scene._outdoor import (
     BLACK_PAINT,
     WATER_PAINT,
@@ -21,7 +22,16 @@ from colourgym.scene._outdoor import (
     sky_radiance,
     surface,
 )
-from colourgym.scene._scene import Part, Scene, SceneObject
+from colourgym.scene._scene import Part, Scene, SceneObject, Surface
+from colourgym.scene._sea_batch import (
+    LAYOUT_DRAWS,
+    MAX_OBJECTS,
+    jittered_paints,
+    lay_out,
+    pick,
+    reflectances,
+    sea_batch,
+)
 from colourgym.scene._spectral import led_spd
 from colourgym.utils._errors import ColourGymError
 
@@ -96,27 +106,67 @@ class BuoysConfig(OutdoorConfig):
         _check_colours(self.kinds, tuple(BUOY_PAINTS), "buoy kind(s)")
 
 
+#: Each buoy kind's (named) body: shape, size, offset of its base or centre.
+BUOY_BODIES: dict[str, tuple[str, tuple[float, float, float], tuple[float, float, float]]] = {
+    "marker": ("cylinder", (0.16, 0.16, 1.1), (0.0, 0.0, -0.1)),
+    "round": ("sphere", (0.3, 0.3, 0.3), (0.0, 0.0, 0.15)),
+    "can": ("cylinder", (0.25, 0.25, 0.6), (0.0, 0.0, -0.1)),
+}
+
+#: Uniform draws per ``buoys`` scene: the lights, the layout, then a kind, a colour and three
+#: jitters per buoy (see :mod:`colourgym.scene._sea_batch`).
+BUOY_DRAWS = LIGHT_DRAWS + LAYOUT_DRAWS + 5 * MAX_OBJECTS
+
+
+def sample_buoys_batch(
+    rng: np.random.Generator, n: int, config: BuoysConfig = BuoysConfig()
+) -> SceneBatch:
+    """Sample ``n`` ``buoys`` scenes, vectorised: the scenes of ``n`` calls with one."""
+    u = rng.random((n, BUOY_DRAWS))
+    light = outdoor_lights(u[:, :LIGHT_DRAWS], config.lighting())
+    layout = lay_out(u[:, LIGHT_DRAWS:], config.n_buoys, config, 0.9)
+    kinds = config.kinds
+    kind = pick(layout.draws(0)[:, 0], len(kinds))
+    names = [list(BUOY_PAINTS[k]) for k in kinds]
+    colour = pick(layout.draws(MAX_OBJECTS)[:, 0], np.array([len(c) for c in names])[kind])
+    table = np.zeros((len(kinds), max(len(c) for c in names), 3))
+    for i, k in enumerate(kinds):
+        for j, c in enumerate(names[i]):
+            table[i, j] = linear_to_srgb(BUOY_PAINTS[k][c])
+    paint = jittered_paints(
+        table[kind, colour], layout.draws(2 * MAX_OBJECTS, 3), config.paint_jitter
+    )
+    refl = reflectances(paint)
+    bodies = [BUOY_BODIES[k] for k in kinds]
+    shape = np.array([PART_SHAPES.index(b[0]) for b in bodies], dtype=np.int64)[kind]
+    pose = np.zeros((len(kind), 13))
+    pose[:, 0:6] = np.array([(*b[1], *b[2]) for b in bodies]).reshape(-1, 6)[kind]
+    pose[:, 10:12] = layout.positions
+    offsets = layout.offsets
+
+    def objects_of(i: int) -> list[SceneObject]:
+        gloss = float(light.gloss[i])
+        objects = []
+        for index, k in enumerate(range(int(offsets[i]), int(offsets[i + 1]))):
+            name = kinds[int(kind[k])]
+            paint_name = names[int(kind[k])][int(colour[k])]
+            shape_name, size, offset = BUOY_BODIES[name]
+            skin = Surface(f"{name} buoy {paint_name}", tuple(float(v) for v in paint[k]),
+                           refl[k])  # fmt: skip
+            parts = (Part(shape_name, size, offset, skin, True, gloss=gloss),)
+            x, y = (float(v) for v in layout.positions[k])
+            attrs = {"paint": paint_name, "buoy": name}
+            objects.append(SceneObject(index, f"{name}-buoy", (x, y, 0.0), 0.0, parts, attrs))
+        return objects
+
+    return sea_batch(
+        light, config, layout, shape=shape, pose=pose, reflectance=refl, objects_of=objects_of
+    )
+
+
 def sample_buoys(rng: np.random.Generator, config: BuoysConfig = BuoysConfig()) -> Scene:
     """Sample one ``buoys`` scene."""
-    light_rng, rng = rng.spawn(2)  # lighting never shifts the layout
-    lights, conditions, fog, gloss = sample_outdoor_light(light_rng, config.lighting())
-    n = int(rng.integers(config.n_buoys[0], config.n_buoys[1] + 1))
-    objects = []
-    for index, (x, y) in enumerate(place(rng, n, config, config.distance, 0.9)):
-        kind = config.kinds[int(rng.integers(len(config.kinds)))]
-        paints = BUOY_PAINTS[kind]
-        colour = list(paints)[int(rng.integers(len(paints)))]
-        paint = jittered(rng, linear_to_srgb(paints[colour]), config.paint_jitter)
-        skin = surface(f"{kind} buoy {colour}", paint)
-        if kind == "marker":
-            parts = (Part("cylinder", (0.16, 0.16, 1.1), (0, 0, -0.1), skin, True, gloss=gloss),)
-        elif kind == "round":
-            parts = (Part("sphere", (0.3, 0.3, 0.3), (0, 0, 0.15), skin, True, gloss=gloss),)
-        else:
-            parts = (Part("cylinder", (0.25, 0.25, 0.6), (0, 0, -0.1), skin, True, gloss=gloss),)
-        attrs = {"paint": colour, "buoy": kind}
-        objects.append(SceneObject(index, f"{kind}-buoy", (x, y, 0.0), 0.0, parts, attrs))
-    return _sea_scene(objects, lights, conditions, fog, config)
+    return sample_buoys_batch(rng, 1, config).scene(0)
 
 
 @dataclass(frozen=True)

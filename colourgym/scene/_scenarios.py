@@ -15,6 +15,7 @@ from colourgym.scene._robotx import (
     DockConfig,
     LightBuoyConfig,
     sample_buoys,
+    sample_buoys_batch,
     sample_deliver,
     sample_dock,
     sample_light_buoy,
@@ -48,7 +49,7 @@ class Scenario:
     def sample_batch(self, rng: np.random.Generator, n: int) -> SceneBatch:
         """Draw ``n`` scenes from ``rng`` as a :class:`SceneBatch`: those of ``n`` :meth:`sample` s.
 
-        Vectorised where the scenario has a batch sampler (``totems``); otherwise the
+        Vectorised where the scenario has a batch sampler (``totems``, ``buoys``); otherwise the
         scenes are drawn one at a time and gathered.
         """
         batch_sampler = _BATCH_SAMPLERS.get(self.name)
@@ -78,7 +79,7 @@ _SAMPLERS = {
     "deliver": sample_deliver,
 }
 #: Scenarios whose scenes are drawn as arrays, many at once (:meth:`Scenario.sample_batch`).
-_BATCH_SAMPLERS = {"totems": sample_totems_batch}
+_BATCH_SAMPLERS = {"totems": sample_totems_batch, "buoys": sample_buoys_batch}
 _CONFIGS = {
     "webcam": WebcamConfig,
     "totems": TotemsConfig,

@@ -8,19 +8,17 @@ import numpy as np
 
 from colourgym.scene._batch import PART_SHAPES, SceneBatch
 from colourgym.scene._lighting import LIGHT_DRAWS, outdoor_lights
-from colourgym.scene._outdoor import (
-    BLACK_PAINT,
-    SKY_HORIZON,
-    WATER_PAINT,
-    WHITE_PAINT,
-    OutdoorConfig,
-    boat_camera,
-    candidate_places,
-    keep_apart,
-    surface,
-)
+from colourgym.scene._outdoor import BLACK_PAINT, WHITE_PAINT, OutdoorConfig, surface
 from colourgym.scene._scene import Part, Scene, SceneObject, Surface
-from colourgym.scene._spectral import WAVELENGTHS, reflectance_from_srgb
+from colourgym.scene._sea_batch import (
+    LAYOUT_DRAWS,
+    MAX_OBJECTS,
+    jittered_paints,
+    lay_out,
+    pick,
+    reflectances,
+    sea_batch,
+)
 from colourgym.utils._errors import ColourGymError
 
 #: Totem cover paints as the RobotX simulator (VRX) models them: pure primaries, and black.
@@ -70,15 +68,10 @@ class TotemsConfig(OutdoorConfig):
             )
 
 
-#: Most totems a scene can have (:attr:`TotemsConfig.n_totems`).
-MAX_TOTEMS = 12
-#: Places tried per scene, in order, keeping each that is far enough from those kept.
-_CANDIDATES = 4 * MAX_TOTEMS
-_MIN_GAP = 0.9
-#: Uniform draws per scene: the lights, then the number of totems, the places tried, a colour
-#: and three jitters per totem. A fixed number, whatever the config: a batch of scenes is the
-#: scenes drawn one at a time, and the lighting regime never shifts the layout.
-DRAWS = LIGHT_DRAWS + 1 + 2 * _CANDIDATES + 4 * MAX_TOTEMS
+#: Uniform draws per scene: the lights, the layout, then a colour and three jitters per totem.
+#: A fixed number, whatever the config: a batch of scenes is the scenes drawn one at a time,
+#: and the lighting regime never shifts the layout.
+DRAWS = LIGHT_DRAWS + LAYOUT_DRAWS + 4 * MAX_OBJECTS
 
 
 def sample_totems_batch(
@@ -91,46 +84,23 @@ def sample_totems_batch(
     """
     u = rng.random((n, DRAWS))
     light = outdoor_lights(u[:, :LIGHT_DRAWS], config.lighting())
-    u = u[:, LIGHT_DRAWS:]
-    lo, hi = config.n_totems
-    wanted = lo + np.minimum((u[:, 0] * (hi - lo + 1)).astype(np.int64), hi - lo)
-    xy = candidate_places(u[:, 1 : 1 + 2 * _CANDIDATES], config, config.distance)
-    keep = keep_apart(xy, wanted, _MIN_GAP)
-    scene_of, candidate = np.nonzero(keep)
-    n_objects = keep.sum(axis=1)
-    offsets = np.concatenate([[0], np.cumsum(n_objects)])
-    slot = np.arange(len(scene_of)) - offsets[scene_of]
+    layout = lay_out(u[:, LIGHT_DRAWS:], config.n_totems, config, 0.9)
     colours = config.colours
-    at = 1 + 2 * _CANDIDATES
-    colour = np.minimum((u[scene_of, at + slot] * len(colours)).astype(np.int64),
-                        len(colours) - 1)  # fmt: skip
-    at += MAX_TOTEMS
-    jitter = u[scene_of[:, None], at + 3 * slot[:, None] + np.arange(3)]
-    j = config.paint_jitter
+    colour = pick(layout.draws(0)[:, 0], len(colours))
     base = np.array([TOTEM_PAINTS[c] for c in colours])[colour]
-    paint = np.clip(base + (-j + 2 * j * jitter), 0.02, 0.98)
-    refl = reflectance_from_srgb(paint) if len(paint) else np.zeros((0, len(WAVELENGTHS)))
-    positions = xy[scene_of, candidate]
-
-    r = light.regime
-    sun_spd, sky_spd = light.sun_spd.reshape(n, -1), light.sky_spd.reshape(n, -1)
-    sun_irradiance = np.full(n, r.sun_irradiance)
-    sky_irradiance = np.full(n, r.sky_irradiance)
-    sun_cos = np.maximum(0.0, -light.sun_direction[:, 2])
-    camera = boat_camera(config)
-    pose = np.zeros((len(scene_of), 13))
+    paint = jittered_paints(base, layout.draws(MAX_OBJECTS, 3), config.paint_jitter)
+    refl = reflectances(paint)
+    positions = layout.positions
+    pose = np.zeros((len(colour), 13))
     pose[:, 0:6] = COVER_SIZE + COVER_OFFSET
     pose[:, 10:12] = positions
-    sky_radiance = sky_spd * sky_irradiance[:, None] * SKY_HORIZON
+    offsets = layout.offsets
 
-    # Builds scene i from the arrays; it must not refer to the batch, or each batch would be
-    # a reference cycle that only the garbage collector's rare full passes free.
-    def build(i: int) -> Scene:
-        a, b = int(offsets[i]), int(offsets[i + 1])
+    def objects_of(i: int) -> list[SceneObject]:
         white = surface("totem white", WHITE_PAINT)
         gloss = float(light.gloss[i])
         objects = []
-        for index, k in enumerate(range(a, b)):
+        for index, k in enumerate(range(int(offsets[i]), int(offsets[i + 1]))):
             name = colours[int(colour[k])]
             cover = Surface(f"totem {name}", tuple(float(v) for v in paint[k]), refl[k])
             parts = (
@@ -139,40 +109,12 @@ def sample_totems_batch(
             )
             x, y = (float(v) for v in positions[k])
             objects.append(SceneObject(index, "totem", (x, y, 0.0), 0.0, parts, {"paint": name}))
-        return Scene(
-            objects=tuple(objects),
-            lights=light.lights(i),
-            camera=camera,
-            water=surface("water", WATER_PAINT),
-            sky_radiance=sky_radiance[i],
-            conditions=light.conditions(i),
-            fog_density=float(light.fog_density[i]),
-        )
+        return objects
 
-    return SceneBatch(
-        n_objects=n_objects,
-        camera=np.tile(
-            [*camera.position, *camera.target, camera.yfov, camera.width, camera.height], (n, 1)
-        ),
-        fog_density=light.fog_density,
-        sun_spd=sun_spd,
-        sun_irradiance=sun_irradiance,
-        sun_direction=light.sun_direction,
-        sky_spd=sky_spd,
-        sky_irradiance=sky_irradiance,
-        sky_radiance=sky_radiance,
-        # Scene.illuminant: the sun on a horizontal surface, then the sky.
-        illuminant=(sun_irradiance * sun_cos)[:, None] * sun_spd
-        + sky_irradiance[:, None] * sky_spd,
-        part_object=np.arange(len(scene_of)),
-        part_shape=np.full(len(scene_of), PART_SHAPES.index("cylinder")),
-        part_pose=pose,
-        part_reflectance=refl,
-        part_emission=np.zeros_like(refl),
-        part_emits=np.zeros(len(scene_of), dtype=bool),
-        lit=np.ones(n, dtype=bool),
-        build=build,
-    )
+    return sea_batch(
+        light, config, layout, shape=np.full(len(colour), PART_SHAPES.index("cylinder")),
+        pose=pose, reflectance=refl, objects_of=objects_of,
+    )  # fmt: skip
 
 
 #: The totem's coloured cover: radius, radius, height; its base above the anchor.

@@ -18,8 +18,9 @@ def _equal(a: SceneBatch, b: SceneBatch) -> None:
 
 
 @pytest.mark.parametrize("regime", ["daylight", "dusk", "fog", "glare"])
-def test_totems_drawn_together_are_the_scenes_drawn_one_at_a_time(regime):
-    scenario = make_scenario("totems", regime=regime)
+@pytest.mark.parametrize("name", ["totems", "buoys"])
+def test_scenes_drawn_together_are_the_scenes_drawn_one_at_a_time(name, regime):
+    scenario = make_scenario(name, regime=regime)
     together = scenario.sample_batch(np.random.default_rng(3), 7)
     rng = np.random.default_rng(3)
     alone = [scenario.sample(rng) for _ in range(7)]
@@ -33,10 +34,10 @@ def test_totems_drawn_together_are_the_scenes_drawn_one_at_a_time(regime):
     assert together.scene(2) is together.scene(2)  # built once
 
 
-def test_the_regime_never_moves_the_totems():
+@pytest.mark.parametrize("name", ["totems", "buoys"])
+def test_the_regime_never_moves_the_objects(name):
     batches = [
-        make_scenario("totems", regime=r).sample_batch(np.random.default_rng(11), 5)
-        for r in REGIMES
+        make_scenario(name, regime=r).sample_batch(np.random.default_rng(11), 5) for r in REGIMES
     ]
     for b in batches[1:]:
         np.testing.assert_array_equal(b.part_pose, batches[0].part_pose)

@@ -1,0 +1,168 @@
+"""Scenes on the water drawn as arrays: objects placed apart in view, one named part each.
+
+A scenario that samples this way takes a fixed number of uniform draws per scene: first the
+lights' (:data:`~colourgym.scene._lighting.LIGHT_DRAWS`), then the layout's
+(:data:`LAYOUT_DRAWS`: how many objects, the places tried), then its own per object. A batch
+of scenes is then exactly the scenes drawn one at a time, and the lighting regime never moves
+the layout.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from colourgym.scene._batch import PART_SHAPES, SceneBatch  # noqa: F401 (PART_SHAPES: docs)
+from colourgym.scene._lighting import OutdoorLights
+from colourgym.scene._outdoor import (
+    SKY_HORIZON,
+    WATER_PAINT,
+    OutdoorConfig,
+    boat_camera,
+    candidate_places,
+    keep_apart,
+    surface,
+)
+from colourgym.scene._scene import Scene, SceneObject
+from colourgym.scene._spectral import WAVELENGTHS, reflectance_from_srgb
+
+#: Most objects a scene can have.
+MAX_OBJECTS = 12
+#: Places tried per scene, in order, keeping each that is far enough from those kept.
+CANDIDATES = 4 * MAX_OBJECTS
+#: Uniform draws of the layout: the number of objects, then two per place tried.
+LAYOUT_DRAWS = 1 + 2 * CANDIDATES
+
+
+@dataclass(frozen=True, eq=False)
+class Layout:
+    """Where the objects of many scenes stand, and their own draws.
+
+    Attributes
+    ----------
+    scene_of, slot
+        ``(O,)`` each object's scene and its place among that scene's objects.
+    n_objects
+        ``(S,)`` objects per scene.
+    offsets
+        ``(S + 1,)`` the first object of each scene, then the total.
+    positions
+        ``(O, 2)`` ground positions (x across, y ahead), metres.
+    """
+
+    scene_of: np.ndarray
+    slot: np.ndarray
+    n_objects: np.ndarray
+    offsets: np.ndarray
+    positions: np.ndarray
+    own: np.ndarray
+
+    def draws(self, at: int, k: int = 1) -> np.ndarray:
+        """Each object's ``k`` draws of the block that starts ``at`` after the layout's.
+
+        Blocks hold :data:`MAX_OBJECTS` times ``k`` draws, ``k`` per object slot.
+        """
+        cols = at + k * self.slot[:, None] + np.arange(k)
+        return self.own[self.scene_of[:, None], cols]
+
+
+def pick(u: np.ndarray, n) -> np.ndarray:
+    """Indices below ``n`` (an int, or one per draw) from uniform draws ``u``."""
+    return np.minimum((u * n).astype(np.int64), np.asarray(n) - 1)
+
+
+def lay_out(u: np.ndarray, count: tuple[int, int], config: OutdoorConfig, min_gap: float) -> Layout:
+    """The layout of each scene from its draws after the lights' (``(S, >= LAYOUT_DRAWS)``).
+
+    The number of objects is uniform within ``count``; they stand at the first places tried
+    that are more than ``min_gap`` apart (:func:`keep_apart`).
+    """
+    lo, hi = count
+    wanted = lo + pick(u[:, 0], hi - lo + 1)
+    xy = candidate_places(u[:, 1:LAYOUT_DRAWS], config, config.distance)
+    keep = keep_apart(xy, wanted, min_gap)
+    scene_of, candidate = np.nonzero(keep)
+    n_objects = keep.sum(axis=1)
+    offsets = np.concatenate([[0], np.cumsum(n_objects)])
+    slot = np.arange(len(scene_of)) - offsets[scene_of]
+    return Layout(scene_of, slot, n_objects, offsets, xy[scene_of, candidate], u[:, LAYOUT_DRAWS:])
+
+
+def jittered_paints(base: np.ndarray, u: np.ndarray, jitter: float) -> np.ndarray:
+    """Paints ``base`` varied uniformly by up to ``jitter`` per channel from draws ``u``.
+
+    Kept within [0.02, 0.98], as :func:`~colourgym.scene._outdoor.jittered`.
+    """
+    return np.clip(base + (-jitter + 2 * jitter * u), 0.02, 0.98)
+
+
+def reflectances(paints: np.ndarray) -> np.ndarray:
+    """:func:`reflectance_from_srgb` of ``(O, 3)`` paints, none too."""
+    return reflectance_from_srgb(paints) if len(paints) else np.zeros((0, len(WAVELENGTHS)))
+
+
+def sea_batch(
+    light: OutdoorLights,
+    config: OutdoorConfig,
+    layout: Layout,
+    *,
+    shape: np.ndarray,
+    pose: np.ndarray,
+    reflectance: np.ndarray,
+    objects_of: Callable[[int], list[SceneObject]],
+) -> SceneBatch:
+    """The batch of scenes on the water with these lights and objects (one named part each).
+
+    ``shape`` (indices into :data:`PART_SHAPES`), ``pose`` and ``reflectance`` describe each
+    object's named part;
+    ``objects_of(i)`` makes scene ``i``'s objects when its :class:`Scene` is built.
+    """
+    n = len(layout.n_objects)
+    r = light.regime
+    sun_spd, sky_spd = light.sun_spd.reshape(n, -1), light.sky_spd.reshape(n, -1)
+    sun_irradiance = np.full(n, r.sun_irradiance)
+    sky_irradiance = np.full(n, r.sky_irradiance)
+    sun_cos = np.maximum(0.0, -light.sun_direction[:, 2])
+    camera = boat_camera(config)
+    sky_radiance = sky_spd * sky_irradiance[:, None] * SKY_HORIZON
+
+    # Builds scene i; it must not refer to the batch, or each batch would be a reference
+    # cycle that only the garbage collector's rare full passes free.
+    def build(i: int) -> Scene:
+        return Scene(
+            objects=tuple(objects_of(i)),
+            lights=light.lights(i),
+            camera=camera,
+            water=surface("water", WATER_PAINT),
+            sky_radiance=sky_radiance[i],
+            conditions=light.conditions(i),
+            fog_density=float(light.fog_density[i]),
+        )
+
+    n_parts = len(layout.scene_of)
+    return SceneBatch(
+        n_objects=layout.n_objects,
+        camera=np.tile(
+            [*camera.position, *camera.target, camera.yfov, camera.width, camera.height], (n, 1)
+        ),
+        fog_density=light.fog_density,
+        sun_spd=sun_spd,
+        sun_irradiance=sun_irradiance,
+        sun_direction=light.sun_direction,
+        sky_spd=sky_spd,
+        sky_irradiance=sky_irradiance,
+        sky_radiance=sky_radiance,
+        # Scene.illuminant: the sun on a horizontal surface, then the sky.
+        illuminant=(sun_irradiance * sun_cos)[:, None] * sun_spd
+        + sky_irradiance[:, None] * sky_spd,
+        part_object=np.arange(n_parts),
+        part_shape=np.asarray(shape, dtype=np.int64),
+        part_pose=pose,
+        part_reflectance=reflectance,
+        part_emission=np.zeros_like(reflectance),
+        part_emits=np.zeros(n_parts, dtype=bool),
+        lit=np.ones(n, dtype=bool),
+        build=build,
+    )
