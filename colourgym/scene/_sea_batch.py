@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from colourgym.scene._batch import PART_SHAPES, SceneBatch  # noqa: F401 (PART_SHAPES: docs)
+from colourgym.scene._batch import SceneBatch
 from colourgym.scene._lighting import OutdoorLights
 from colourgym.scene._outdoor import (
     SKY_HORIZON,
@@ -50,6 +50,8 @@ class Layout:
         ``(S + 1,)`` the first object of each scene, then the total.
     positions
         ``(O, 2)`` ground positions (x across, y ahead), metres.
+    own
+        ``(S, k)`` each scene's draws after the layout's, for its objects (:meth:`draws`).
     """
 
     scene_of: np.ndarray
@@ -115,8 +117,8 @@ def sea_batch(
 ) -> SceneBatch:
     """The batch of scenes on the water with these lights and objects (one named part each).
 
-    ``shape`` (indices into :data:`PART_SHAPES`), ``pose`` and ``reflectance`` describe each
-    object's named part;
+    ``shape`` (indices into ``PART_SHAPES`` of ``scene._batch``), ``pose`` and
+    ``reflectance`` describe each object's named part;
     ``objects_of(i)`` makes scene ``i``'s objects when its :class:`Scene` is built.
     """
     n = len(layout.n_objects)
