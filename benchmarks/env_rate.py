@@ -1,6 +1,7 @@
 """Steps per second of ColourQuery-v0 through gymnasium.make, against CartPole-v1.
 
-    python benchmarks/env_rate.py [--steps 5000] [--repeats 10] [--image-steps 500] [--json]
+    python benchmarks/env_rate.py [--steps 5000] [--repeats 10] [--image-steps 500]
+                                  [--scenarios all|NAME,...] [--json]
 
 Random actions, episodes of 100 steps. Rates are in CPU time of this process (one core; the
 machine is shared): the best and the median of ``--repeats`` runs of ``--steps`` steps, the
@@ -89,6 +90,10 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--steps", type=int, default=5000, help="steps per timed run")
     parser.add_argument("--repeats", type=int, default=10, help="timed runs of each env")
+    parser.add_argument(
+        "--scenarios", default="",
+        help="also the features mode on these scenarios (comma-separated, or 'all'): best of 3",
+    )  # fmt: skip
     parser.add_argument("--image-steps", type=int, default=500)
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args()
@@ -104,6 +109,16 @@ def main() -> None:
     out["ratio_cartpole_to_features"] = round(
         out["cartpole_steps_per_s"] / out["features_steps_per_s"], 1
     )
+    names = args.scenarios.split(",") if args.scenarios else []
+    if names == ["all"]:
+        from colourgym.scene import list_scenarios
+
+        names = list_scenarios()
+    for name in names:
+        out[f"features_{name}_steps_per_s"] = round(
+            _rate("colourgym/ColourQuery-v0", args.steps, repeats=3, scenario=name,
+                  obs_mode="features", episode_length=100)
+        )  # fmt: skip
     out["image_steps_per_s"] = round(
         _rate("colourgym/ColourQuery-v0", args.image_steps, obs_mode="image", episode_length=100)
     )
