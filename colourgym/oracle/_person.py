@@ -261,8 +261,6 @@ class SimulatedPerson(Oracle):
         """
         if not views:
             return []
-        if type(self).percept is not SimulatedPerson.percept:
-            return [self.percept(scene, objects) for scene, objects in views]
         batch = SceneBatch.from_scenes([scene for scene, _ in views])
         firsts = batch.offsets[:-1].tolist()
         index = np.array(

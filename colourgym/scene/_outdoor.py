@@ -117,8 +117,17 @@ def sky_radiance(sky) -> np.ndarray:
 
 def jittered(rng: np.random.Generator, srgb, jitter: float) -> tuple[float, float, float]:
     """A paint varied uniformly by up to ``jitter`` per sRGB channel, kept within [0.02, 0.98]."""
-    value = np.clip(np.asarray(srgb, dtype=float) + rng.uniform(-jitter, jitter, 3), 0.02, 0.98)
+    value = jittered_paints(np.asarray(srgb, dtype=float), rng.random(3), jitter)
     return (float(value[0]), float(value[1]), float(value[2]))
+
+
+def jittered_paints(base: np.ndarray, u: np.ndarray, jitter: float) -> np.ndarray:
+    """Paints ``base`` varied uniformly by up to ``jitter`` per channel, from draws ``u`` in [0, 1).
+
+    Kept within [0.02, 0.98]; ``-jitter + 2 jitter u`` is what ``rng.uniform(-jitter, jitter)``
+    computes from the same draw.
+    """
+    return np.clip(base + (-jitter + 2 * jitter * u), 0.02, 0.98)
 
 
 def surface(name: str, srgb) -> Surface:

@@ -17,6 +17,7 @@ from colourgym.scene._outdoor import (
     OutdoorConfig,
     boat_camera,
     jittered,
+    jittered_paints,
     linear_to_srgb,
     place,
     sky_radiance,
@@ -26,7 +27,6 @@ from colourgym.scene._scene import Part, Scene, SceneObject, Surface
 from colourgym.scene._sea_batch import (
     LAYOUT_DRAWS,
     MAX_OBJECTS,
-    jittered_paints,
     lay_out,
     pick,
     reflectances,

@@ -92,14 +92,6 @@ def lay_out(u: np.ndarray, count: tuple[int, int], config: OutdoorConfig, min_ga
     return Layout(scene_of, slot, n_objects, offsets, xy[scene_of, candidate], u[:, LAYOUT_DRAWS:])
 
 
-def jittered_paints(base: np.ndarray, u: np.ndarray, jitter: float) -> np.ndarray:
-    """Paints ``base`` varied uniformly by up to ``jitter`` per channel from draws ``u``.
-
-    Kept within [0.02, 0.98], as :func:`~colourgym.scene._outdoor.jittered`.
-    """
-    return np.clip(base + (-jitter + 2 * jitter * u), 0.02, 0.98)
-
-
 def reflectances(paints: np.ndarray) -> np.ndarray:
     """:func:`reflectance_from_srgb` of ``(O, 3)`` paints, none too."""
     return reflectance_from_srgb(paints) if len(paints) else np.zeros((0, len(WAVELENGTHS)))

@@ -8,12 +8,17 @@ import numpy as np
 
 from colourgym.scene._batch import PART_SHAPES, SceneBatch
 from colourgym.scene._lighting import LIGHT_DRAWS, outdoor_lights
-from colourgym.scene._outdoor import BLACK_PAINT, WHITE_PAINT, OutdoorConfig, surface
+from colourgym.scene._outdoor import (
+    BLACK_PAINT,
+    WHITE_PAINT,
+    OutdoorConfig,
+    jittered_paints,
+    surface,
+)
 from colourgym.scene._scene import Part, Scene, SceneObject, Surface
 from colourgym.scene._sea_batch import (
     LAYOUT_DRAWS,
     MAX_OBJECTS,
-    jittered_paints,
     lay_out,
     pick,
     reflectances,

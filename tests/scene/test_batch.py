@@ -71,25 +71,39 @@ def test_a_batch_of_any_scenario_holds_its_scenes(name):
     assert not batch.part_reflectance.flags.writeable
 
 
-def test_one_light_is_a_row_of_many():
-    for regime in REGIMES.values():
-        u = np.random.default_rng(2).random((5, LIGHT_DRAWS))
-        many = outdoor_lights(u, regime)
+def _drawn_in_turn(rng, regime):
+    """The regime's quantities as rng.uniform gives them one after another (the old way)."""
+    import math
 
-        class Replay:  # hands out the same draws, one row at a time
-            def __init__(self, row):
-                self.row = row
+    def mired(lo, hi):
+        return 1e6 / round(rng.uniform(1e6 / hi, 1e6 / lo)) if hi > lo else lo
 
-            def random(self, n):
-                return self.row[:n]
+    cct = mired(*regime.cct)
+    elevation = rng.uniform(*regime.elevation_deg)
+    if regime.sun_behind:
+        azimuth = math.pi / 2 + math.pi + rng.uniform(-math.radians(50), math.radians(50))
+    else:
+        azimuth = rng.uniform(-math.pi, math.pi)
+    sky = min(25000.0, cct * 1.5) if regime.sky_cct is None else mired(*regime.sky_cct)
+    fog = rng.uniform(*regime.fog_density) if regime.fog_density[1] > 0 else 0.0
+    gloss = rng.uniform(*regime.gloss) if regime.gloss[1] > 0 else 0.0
+    return cct, elevation, math.degrees(azimuth), sky, fog, gloss
 
-        for i in range(5):
-            lights, conditions, fog, gloss = sample_outdoor_light(Replay(u[i]), regime)
-            assert conditions == many.conditions(i) and fog == many.fog_density[i]
-            assert gloss == many.gloss[i]
-            lo, hi = regime.cct
-            assert lo <= conditions["cct"] <= hi
-            np.testing.assert_array_equal(lights[0].spd, many.sun_spd[i])
+
+@pytest.mark.parametrize("regime", list(REGIMES.values()), ids=list(REGIMES))
+def test_lights_take_the_draws_in_turn(regime):
+    for seed in range(5):
+        _, c, fog, gloss = sample_outdoor_light(np.random.default_rng(seed), regime)
+        want = _drawn_in_turn(np.random.default_rng(seed), regime)
+        got = (c["cct"], c["sun_elevation_deg"], c["sun_azimuth_deg"], c["sky_cct"], fog, gloss)
+        np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-12)
+    # Many scenes at once: each row of draws is one scene's.
+    u = np.random.default_rng(2).random((5, LIGHT_DRAWS))
+    many = outdoor_lights(u, regime)
+    for i in range(5):
+        one = outdoor_lights(u[i : i + 1], regime)
+        assert one.conditions(0) == many.conditions(i)
+        np.testing.assert_array_equal(one.sun_spd[0], many.sun_spd[i])
 
 
 def test_places_are_kept_apart_in_order():
