@@ -373,7 +373,7 @@ def _info(args) -> int:
     import os
     import platform as _platform
 
-    from colourgym.render._gl import probe_backends
+    from colourgym.render._gl import egl_device_index, is_software, probe_backends
 
     probes = probe_backends()
     # The platform rendering will use: PYOPENGL_PLATFORM if set, else EGL (see render._gl).
@@ -392,6 +392,25 @@ def _info(args) -> int:
         "gl_version": probes[found]["version"] if found else None,
         "probes": probes,
     }
+    devices = probes.get("egl", {}).get("devices", [])
+    if selected == "egl":
+        data["egl_device"] = egl_device_index()
+        data["egl_devices"] = devices
+        if "Invalid device ID" in probes["egl"].get("error", ""):
+            probes["egl"]["error"] = (
+                f"EGL_DEVICE_ID={data['egl_device']} is not a device here; "
+                f"EGL lists {len(devices)}, below"
+            )
+    # A CPU rasteriser in use while this machine has a GPU that EGL can open.
+    hint = None
+    if found == "egl" and is_software(data["gl_renderer"] or ""):
+        gpus = [i for i, d in enumerate(devices) if d.get("ok") and not is_software(d["renderer"])]
+        if gpus:
+            hint = (
+                f"EGL device {data['egl_device']} draws on the CPU, but device {gpus[0]} is "
+                f"{devices[gpus[0]]['renderer']}: set EGL_DEVICE_ID={gpus[0]} to render on it"
+            )
+    data["hint"] = hint
     if args.json:
         print(json.dumps(data, indent=2))
     else:
@@ -402,6 +421,15 @@ def _info(args) -> int:
         for name, p in probes.items():
             state = p["renderer"] if p.get("ok") else f"unavailable: {p.get('error')}"
             print(f"  {name}: {state}")
+        if "egl_devices" in data:
+            print(f"EGL devices (EGL_DEVICE_ID, in use: {data['egl_device']}):")
+            for i, d in enumerate(devices):
+                state = d["renderer"] if d.get("ok") else f"unusable: {d.get('error')}"
+                print(f"  {i}: {state}")
+            if not devices:
+                print(f"  none listed ({probes['egl'].get('devices_error', 'EGL lists none')})")
+        if hint:
+            print(f"note: {hint}")
     if args.require_gl and not found:
         works = [n for n, p in probes.items() if p.get("ok")]
         hint = f"; working: {', '.join(works)}" if works else " (tried EGL and OSMesa)"

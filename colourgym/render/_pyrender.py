@@ -17,7 +17,7 @@ import numpy as np
 from colourgym.optics._camera import CameraModel, CameraPipeline
 from colourgym.render._frame import Frame
 from colourgym.render._geometry import camera_rays, look_at, scene_parts, unit_mesh
-from colourgym.render._gl import select_platform
+from colourgym.render._gl import egl_device_index, gl_open_error, select_platform
 from colourgym.scene._scene import CameraPose, Scene
 from colourgym.utils._errors import require
 
@@ -304,7 +304,12 @@ class PyrenderRenderer:
         return f / np.linalg.norm(f)
 
     def _open(self) -> None:
-        self._renderer = self._pyrender.OffscreenRenderer(self.width, self.height)
+        if self.platform == "egl":
+            egl_device_index()  # a malformed EGL_DEVICE_ID fails here, saying what is valid
+        try:
+            self._renderer = self._pyrender.OffscreenRenderer(self.width, self.height)
+        except Exception as exc:
+            raise gl_open_error(self.platform, exc) from exc
         _stable_program_cache(self._renderer)
 
     def close(self) -> None:
