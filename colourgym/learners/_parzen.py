@@ -138,6 +138,15 @@ class PriorParzen(ParzenClassifier):
     they are dense and the prior still names colours nobody has been asked about. Classes are
     the union of the prior's and the answers'.
 
+    With ``adapt_weight`` (the default) ``prior_weight`` is the most a prior sample weighs:
+    at each fit the weight is the one under which the answers best predict each other
+    (:func:`loo_prior_weight`). A person who names colours as the prior does keeps it whole;
+    one who differs (a colour-blind person, a real camera unlike the simulated one) turns it
+    down, so the prior no longer outvotes them where they have said little. On the
+    ``persona-shift`` suite (BENCHMARKS.md) this keeps the population's accuracy and lifts a
+    deuteranope's: at weight 0.2 the area under the curve goes from 0.62 to 0.84 with random
+    sampling.
+
     Without a prior it is a :class:`ParzenClassifier`. :meth:`fit_prior` fits on the prior
     alone, for naming with no answers at all.
 
@@ -148,18 +157,27 @@ class PriorParzen(ParzenClassifier):
     prior_y
         Prior labels, ``(n_prior,)``.
     prior_weight
-        Weight of each prior sample relative to an answer.
+        Weight of each prior sample relative to an answer (with ``adapt_weight``, the most).
     bandwidth
         Kernel standard deviation, in feature units.
+    adapt_weight
+        Choose the prior's weight at each fit from the answers (leave-one-out likelihood).
+
+    Attributes
+    ----------
+    prior_weight_ : float
+        The weight of each prior sample in the fitted model (``prior_weight`` or less).
     """
 
     def __init__(
-        self, *, prior_X=None, prior_y=None, prior_weight: float = 0.2, bandwidth: float = 10.0
-    ) -> None:
+        self, *, prior_X=None, prior_y=None, prior_weight: float = 0.2, bandwidth: float = 10.0,
+        adapt_weight: bool = True,
+    ) -> None:  # fmt: skip
         self.prior_X = prior_X
         self.prior_y = prior_y
         self.prior_weight = prior_weight
         self.bandwidth = bandwidth
+        self.adapt_weight = adapt_weight
 
     def _prior(self, n_features):
         if self.prior_X is None:
@@ -172,6 +190,8 @@ class PriorParzen(ParzenClassifier):
             raise ValueError(f"prior_X has {pX.shape[1]} features but X has {n_features}")
         if not self.prior_weight > 0:
             raise ValueError(f"prior_weight must be > 0, got {self.prior_weight!r}")
+        if not isinstance(self.adapt_weight, (bool, np.bool_)):
+            raise ValueError(f"adapt_weight must be True or False, got {self.adapt_weight!r}")
         return pX, py
 
     def _centres(self, X, y):
@@ -182,7 +202,11 @@ class PriorParzen(ParzenClassifier):
         yc = np.concatenate([py.astype(object), y.astype(object)])
         if all(isinstance(v, str) for v in yc):
             yc = yc.astype(str)
-        lw = np.concatenate([np.full(len(pX), np.log(self.prior_weight)), np.zeros(len(X))])
+        weight = float(self.prior_weight)
+        if self.adapt_weight:
+            weight = loo_prior_weight(pX, py, X, y, weight, float(self.bandwidth))
+        self.prior_weight_ = weight
+        lw = np.concatenate([np.full(len(pX), np.log(weight)), np.zeros(len(X))])
         return np.vstack([pX, X]), yc, lw
 
     def fit_prior(self):
@@ -207,8 +231,62 @@ class PriorParzen(ParzenClassifier):
         self.n_features_in_ = pX.shape[1]
         self.classes_, self.codes_ = np.unique(py, return_inverse=True)
         self.X_train_ = pX
+        self.prior_weight_ = float(self.prior_weight)
         self.log_weights_ = np.full(len(pX), np.log(self.prior_weight))
         return self
+
+
+#: Prior weights tried by :func:`loo_prior_weight`, as fractions of the largest.
+WEIGHT_STEPS = 2.0 ** -np.arange(0, 13)
+
+
+def loo_prior_weight(pX, py, X, y, max_weight: float, bandwidth: float) -> float:
+    """The prior weight, at most ``max_weight``, under which the answers best predict each other.
+
+    Each answer is named from the prior and the other answers; the weight (of
+    ``max_weight * WEIGHT_STEPS``) with the highest total log-likelihood of the answers' labels
+    wins, ties going to the heavier. A person who names as the prior does keeps it whole; one
+    who differs turns it down, so the prior stops outvoting them where they have said little.
+    With one answer there is nothing to compare, and the weight is ``max_weight``; an answer
+    whose name neither the prior nor another answer knows says nothing about the weight.
+
+    Parameters
+    ----------
+    pX, py
+        The prior's features and labels.
+    X, y
+        The answers' features and labels.
+    max_weight
+        The heaviest weight tried.
+    bandwidth
+        Kernel standard deviation, in feature units.
+    """
+    if len(X) < 2:
+        return float(max_weight)
+    labels = np.unique(np.concatenate([np.asarray(py).astype(str), np.asarray(y).astype(str)]))
+    pc = np.searchsorted(labels, np.asarray(py).astype(str))
+    yc = np.searchsorted(labels, np.asarray(y).astype(str))
+    n_classes = len(labels)
+    prior = parzen_log_scores(X, pX, pc, np.zeros(len(pX)), n_classes, bandwidth)
+    # The answers' votes at each answer, its own left out.
+    d2 = ((X[:, None, :] - X[None]) ** 2).sum(-1)
+    lk = -d2 / (2 * bandwidth**2)
+    np.fill_diagonal(lk, -np.inf)
+    answers = np.full((len(X), n_classes), -np.inf)
+    for k in range(n_classes):
+        idx = np.flatnonzero(yc == k)
+        if len(idx):
+            answers[:, k] = logsumexp(lk[:, idx], axis=1)
+    rows = np.arange(len(X))
+    best, best_ll = float(max_weight), -np.inf
+    for step in WEIGHT_STEPS:
+        w = float(max_weight) * step
+        scores = np.logaddexp(answers, np.log(w) + prior)
+        ll = scores[rows, yc] - logsumexp(scores, axis=1)
+        total = ll[np.isfinite(ll)].sum()
+        if total > best_ll + 1e-9:
+            best, best_ll = w, total
+    return best
 
 
 def xkcd_prior() -> tuple[np.ndarray, np.ndarray]:

@@ -100,6 +100,49 @@ def test_prior_names_colours_before_any_answer_and_answers_override_it():
     assert adapted.predict([[15.0, 245, 15]])[0] == "green"
 
 
+def _two_colour_prior(rng, n=60):
+    """A prior of reds and greens around two centres, 0-255 sRGB."""
+    centres = np.array([[220.0, 40, 40], [40.0, 200, 60]])
+    labels = rng.integers(2, size=n)
+    X = centres[labels] + rng.normal(0, 12, (n, 3))
+    return X, np.array(["red", "green"])[labels]
+
+
+def test_adapted_prior_keeps_its_weight_for_a_person_who_names_alike():
+    rng = np.random.default_rng(0)
+    prior_X, prior_y = _two_colour_prior(rng)
+    X, y = _two_colour_prior(rng, 12)  # names just as the prior does
+    model = PriorParzen(prior_X=prior_X, prior_y=prior_y, prior_weight=0.2).fit(X, y)
+    assert model.prior_weight_ == 0.2
+
+
+def test_adapted_prior_yields_to_a_person_who_names_otherwise():
+    rng = np.random.default_rng(1)
+    prior_X, prior_y = _two_colour_prior(rng)
+    # This person calls the prior's greens "brown": two answers near each other say so.
+    X = np.array([[40.0, 200, 60], [44.0, 196, 58], [220.0, 40, 40]])
+    y = np.array(["brown", "brown", "red"])
+    fixed = PriorParzen(prior_X=prior_X, prior_y=prior_y, adapt_weight=False).fit(X, y)
+    adapted = PriorParzen(prior_X=prior_X, prior_y=prior_y).fit(X, y)
+    assert fixed.prior_weight_ == 0.2
+    assert adapted.prior_weight_ < 0.2 / 16
+    # A green a little way from both answers: the fixed prior's 30 greens outvote them.
+    probe = [[30.0, 212, 66]]
+    assert fixed.predict(probe)[0] == "green"
+    assert adapted.predict(probe)[0] == "brown"
+
+
+def test_adapted_prior_needs_two_answers_to_judge():
+    rng = np.random.default_rng(2)
+    prior_X, prior_y = _two_colour_prior(rng)
+    one = PriorParzen(prior_X=prior_X, prior_y=prior_y).fit([[40.0, 200, 60]], ["brown"])
+    assert one.prior_weight_ == 0.2
+    with pytest.raises(ValueError, match="adapt_weight must be True or False"):
+        PriorParzen(prior_X=prior_X, prior_y=prior_y, adapt_weight="yes").fit(
+            [[40.0, 200, 60]], ["brown"]
+        )
+
+
 def test_prior_refuses_a_mismatched_prior_and_fit_prior_without_one():
     with pytest.raises(ValueError, match="prior_X has 3 features"):
         PriorParzen(prior_X=np.zeros((2, 3)), prior_y=["a", "b"]).fit(np.zeros((2, 2)), [0, 1])
