@@ -48,6 +48,11 @@ def scene_picture(path: Path, seed: int = 5) -> None:
     cv2.imwrite(str(path), np.hstack(tiles)[..., ::-1])
 
 
+#: First seed of a scenario's contact sheet, where seed 0 would hide what it shows: the light
+#: buoy's panel is dark 2 s in every 5, and seeds 0-2 catch it dark (3 and 4 show blue, green).
+SHEET_SEEDS = {"light-buoy": 3}
+
+
 def contact_sheets(out: Path) -> None:
     import cv2
 
@@ -56,7 +61,9 @@ def contact_sheets(out: Path) -> None:
     out.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory() as tmp:
         for name in list_scenarios():
-            argv = ["render", name, "--grid", "--rows", "2", "--scale", "1", "--out", tmp]
+            seed = str(SHEET_SEEDS.get(name, 0))
+            argv = ["render", name, "--grid", "--rows", "2", "--scale", "1", "--seed", seed,
+                    "--out", tmp]  # fmt: skip
             assert colourgym(argv) == 0
             sheet = cv2.imread(str(Path(tmp) / f"{name}_regimes.png"))
             cv2.imwrite(str(out / f"{name}.jpg"), sheet, [cv2.IMWRITE_JPEG_QUALITY, 88])

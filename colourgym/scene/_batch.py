@@ -23,6 +23,11 @@ PART_SHAPES = tuple(sorted(SHAPES))
 _SHAPE_INDEX = {shape: i for i, shape in enumerate(PART_SHAPES)}
 
 
+def camera_row(camera) -> tuple[float, ...]:
+    """A camera pose as one row of :attr:`SceneBatch.camera`: position, target, yfov, size."""
+    return (*camera.position, *camera.target, camera.yfov, camera.width, camera.height)
+
+
 @dataclass(frozen=True, eq=False)
 class SceneBatch:
     """Scenes as arrays: per scene, its camera and lights; per named part, what it is made of.
@@ -154,7 +159,7 @@ class SceneBatch:
         first = 0
         for scene in scenes:
             cam = scene.camera
-            camera.append((*cam.position, *cam.target, cam.yfov, cam.width, cam.height))
+            camera.append(camera_row(cam))
             fog.append(scene.fog_density)
             sun = sky = None
             for light in scene.lights:

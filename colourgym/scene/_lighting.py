@@ -245,30 +245,104 @@ def lamp_spd(name: str) -> np.ndarray:
     return values / values[np.searchsorted(np.arange(380, 781, 5), 560)]
 
 
+#: Uniform draws per scene that :func:`indoor_lights` uses: the lamp, its elevation and its
+#: azimuth.
+INDOOR_LIGHT_DRAWS = 3
+
+#: The range of the lamp's elevation and of its azimuth (behind the camera, which looks
+#: along +y), degrees.
+LAMP_ELEVATION_DEG = (35.0, 70.0)
+LAMP_AZIMUTH_DEG = (-120.0, -60.0)
+
+#: Irradiance of the room's diffuse light, the lamp's light bounced off the room (the lamp's
+#: own is 1).
+ROOM_IRRADIANCE = 0.4
+
+
+@dataclass(frozen=True, eq=False)
+class IndoorLights:
+    """Lamps of many scenes, as arrays (one row per scene).
+
+    Attributes
+    ----------
+    lamp
+        Index of each scene's lamp in ``lamps``.
+    elevation, azimuth
+        The lamp's position, radians.
+    direction
+        ``(n, 3)`` unit vectors the lamp's light travels along.
+    lamps
+        The lamps they were drawn from (of :data:`LAMPS`).
+    """
+
+    lamp: np.ndarray
+    elevation: np.ndarray
+    azimuth: np.ndarray
+    direction: np.ndarray
+    lamps: tuple[str, ...]
+
+    @property
+    def spd(self) -> np.ndarray:
+        """``(n, 81)`` each scene's lamp's relative spectral power (the room's light too)."""
+        table = np.array([lamp_spd(name) for name in self.lamps])
+        return table[self.lamp]
+
+    def lights(self, i: int) -> tuple[Light, ...]:
+        """Scene ``i``'s lamp (the key light, as a ``"sun"``) and the room's diffuse light.
+
+        The diffuse light has the lamp's spectrum: it is the lamp's light bounced off the room.
+        """
+        spd = lamp_spd(self.lamps[int(self.lamp[i])])
+        return (
+            Light("sun", spd, 1.0, tuple(float(v) for v in self.direction[i])),
+            Light("sky", spd, ROOM_IRRADIANCE, (0.0, 0.0, -1.0)),
+        )
+
+    def conditions(self, i: int) -> dict:
+        """What was sampled for scene ``i``, for records."""
+        name = self.lamps[int(self.lamp[i])]
+        return {
+            "regime": name,
+            "lamp": name,
+            "lamp_elevation_deg": math.degrees(float(self.elevation[i])),
+            "lamp_azimuth_deg": math.degrees(float(self.azimuth[i])),
+        }
+
+
+def indoor_lights(u: np.ndarray, lamps: tuple[str, ...]) -> IndoorLights:
+    """A lamp of ``lamps`` for many scenes from uniform draws ``u``, ``(n, INDOOR_LIGHT_DRAWS)``.
+
+    The columns are the lamp (uniform over ``lamps``; drawn with a single lamp too, so the
+    lamp never moves the layout), its elevation and its azimuth (uniform in degrees).
+    """
+    for name in lamps:
+        lamp_spd(name)  # an unknown lamp fails here, listing the valid ones
+    u = np.asarray(u, dtype=float).reshape(-1, INDOOR_LIGHT_DRAWS)
+    lamp = np.minimum((u[:, 0] * len(lamps)).astype(np.int64), len(lamps) - 1)
+    lo, hi = LAMP_ELEVATION_DEG
+    elevation = np.radians(lo + (hi - lo) * u[:, 1])
+    lo, hi = LAMP_AZIMUTH_DEG
+    azimuth = np.radians(lo + (hi - lo) * u[:, 2])
+    # The light travels from the lamp at (azimuth, elevation) into the room.
+    direction = np.stack(
+        [-np.cos(elevation) * np.cos(azimuth), -np.cos(elevation) * np.sin(azimuth),
+         -np.sin(elevation)], axis=1,
+    )  # fmt: skip
+    return IndoorLights(lamp, elevation, azimuth, direction, tuple(lamps))
+
+
 def sample_indoor_light(
     rng: np.random.Generator, lamps: tuple[str, ...]
 ) -> tuple[tuple[Light, ...], dict]:
-    """A lamp (the key light, from above and in front of the card) and the room's diffuse light.
+    """A lamp and the room's diffuse light of one scene (:func:`indoor_lights` of one).
 
-    The diffuse light has the lamp's spectrum: it is the lamp's light bounced off the room.
+    Returns
+    -------
+    lights : tuple of Light
+        The lamp (the key light, from above and in front of the card) and the room's diffuse
+        light, of the lamp's spectrum.
+    conditions : dict
+        What was sampled, for records.
     """
-    name = lamps[int(rng.integers(len(lamps)))]
-    spd = lamp_spd(name)
-    elevation = math.radians(rng.uniform(35.0, 70.0))
-    azimuth = math.radians(rng.uniform(-120.0, -60.0))  # behind the camera, which looks along +y
-    direction = (
-        -math.cos(elevation) * math.cos(azimuth),
-        -math.cos(elevation) * math.sin(azimuth),
-        -math.sin(elevation),
-    )
-    lights = (
-        Light("sun", spd, 1.0, direction),
-        Light("sky", spd, 0.4, (0.0, 0.0, -1.0)),
-    )
-    conditions = {
-        "regime": name,
-        "lamp": name,
-        "lamp_elevation_deg": math.degrees(elevation),
-        "lamp_azimuth_deg": math.degrees(azimuth),
-    }
-    return lights, conditions
+    drawn = indoor_lights(rng.random(INDOOR_LIGHT_DRAWS), lamps)
+    return drawn.lights(0), drawn.conditions(0)

@@ -10,7 +10,7 @@ import numpy as np
 
 from colourgym.scene._lighting import REGIMES, Regime, check_regime
 from colourgym.scene._scene import CameraPose, Surface
-from colourgym.scene._spectral import reflectance_from_srgb, reflectance_of_paint
+from colourgym.scene._spectral import reflectance_of_paint
 from colourgym.utils._errors import ColourGymError
 
 WHITE_PAINT = (0.92, 0.92, 0.92)
@@ -106,21 +106,6 @@ def boat_camera(config: ViewConfig, height: float = 1.6, look_at_y: float = 8.0)
 SKY_HORIZON = 1.5
 
 
-def sky_radiance(sky) -> np.ndarray:
-    """Radiance of the sky near the horizon, in the units of a white surface under irradiance 1.
-
-    A uniform sky of irradiance E has radiance E in these units; the sky near the horizon,
-    where the camera sees it, is brighter than the average, by :data:`SKY_HORIZON`.
-    """
-    return sky.spd * sky.irradiance * SKY_HORIZON
-
-
-def jittered(rng: np.random.Generator, srgb, jitter: float) -> tuple[float, float, float]:
-    """A paint varied uniformly by up to ``jitter`` per sRGB channel, kept within [0.02, 0.98]."""
-    value = jittered_paints(np.asarray(srgb, dtype=float), rng.random(3), jitter)
-    return (float(value[0]), float(value[1]), float(value[2]))
-
-
 def jittered_paints(base: np.ndarray, u: np.ndarray, jitter: float) -> np.ndarray:
     """Paints ``base`` varied uniformly by up to ``jitter`` per channel, from draws ``u`` in [0, 1).
 
@@ -135,44 +120,11 @@ def surface(name: str, srgb) -> Surface:
     return Surface(name=name, srgb=tuple(srgb), reflectance=reflectance_of_paint(srgb))
 
 
-def surfaces(names: list[str], paints: list) -> list[Surface]:
-    """Matte surfaces of many paints, their reflectances recovered in one batch."""
-    if not paints:
-        return []
-    refl = reflectance_from_srgb(np.asarray(paints, dtype=float))
-    return [
-        Surface(name=n, srgb=tuple(p), reflectance=r)
-        for n, p, r in zip(names, paints, refl, strict=True)
-    ]
-
-
 def linear_to_srgb(linear) -> tuple[float, float, float]:
     """Encode linear RGB (as the RobotX simulator lists its buoy colours) to sRGB."""
     x = np.clip(np.asarray(linear, dtype=float), 0.0, 1.0)
     enc = np.where(x <= 0.0031308, 12.92 * x, 1.055 * x ** (1 / 2.4) - 0.055)
     return (float(enc[0]), float(enc[1]), float(enc[2]))
-
-
-def place(
-    rng: np.random.Generator,
-    n: int,
-    config: ViewConfig,
-    distance: tuple[float, float],
-    min_gap: float,
-    *,
-    spread: float = 0.8,
-) -> list[tuple[float, float]]:
-    """Up to ``n`` ground positions in view, ``distance`` ahead, at least ``min_gap`` apart."""
-    half_h = _half_width(config)
-    positions: list[tuple[float, float]] = []
-    tries = 0
-    while len(positions) < n and tries < 1000:
-        tries += 1
-        y = rng.uniform(*distance)
-        x = rng.uniform(-spread, spread) * math.tan(half_h) * y
-        if all(math.hypot(x - px, y - py) > min_gap for px, py in positions):
-            positions.append((x, y))
-    return positions
 
 
 def _half_width(config: ViewConfig) -> float:
@@ -186,8 +138,8 @@ def candidate_places(
 ) -> np.ndarray:
     """Ground positions in view from uniform draws ``u`` (``(n, 2 m)``): ``(n, m, 2)``.
 
-    Each pair of draws is a distance ahead within ``distance`` and a place across the view,
-    as :func:`place` draws them.
+    Each pair of draws is a distance ahead, uniform within ``distance``, then a place across,
+    uniform within ``spread`` of the half-width of the view at that distance.
     """
     u = np.asarray(u, dtype=float).reshape(len(u), -1, 2)
     y = distance[0] + (distance[1] - distance[0]) * u[..., 0]
@@ -199,7 +151,8 @@ def keep_apart(places: np.ndarray, wanted: np.ndarray, min_gap: float) -> np.nda
     """Which of each row's candidate ``places`` (``(n, m, 2)``) to keep: ``(n, m)`` bool.
 
     Candidates are taken in order, each kept if it is more than ``min_gap`` from all kept
-    before it, until ``wanted`` (per row) are kept, as :func:`place` does with its draws.
+    before it, until ``wanted`` (per row) are kept: rejection sampling with a fixed number
+    of draws.
     """
     n, m = places.shape[:2]
     x, y = places[..., 0], places[..., 1]

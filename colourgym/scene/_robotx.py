@@ -9,24 +9,21 @@ from dataclasses import dataclass
 import numpy as np
 
 from colourgym.scene._batch import PART_SHAPES, SceneBatch
-from colourgym.scene._lighting import LIGHT_DRAWS, outdoor_lights, sample_outdoor_light
+from colourgym.scene._lighting import LIGHT_DRAWS, outdoor_lights
 from colourgym.scene._outdoor import (
     BLACK_PAINT,
-    WATER_PAINT,
     WHITE_PAINT,
     OutdoorConfig,
-    boat_camera,
-    jittered,
+    candidate_places,
     jittered_paints,
     linear_to_srgb,
-    place,
-    sky_radiance,
     surface,
 )
 from colourgym.scene._scene import Part, Scene, SceneObject, Surface
 from colourgym.scene._sea_batch import (
     LAYOUT_DRAWS,
     MAX_OBJECTS,
+    fixed_layout,
     lay_out,
     pick,
     reflectances,
@@ -58,19 +55,6 @@ LED_PEAKS = {"red": 630.0, "green": 525.0, "blue": 465.0, "yellow": 578.0}
 
 #: The dock's symbols.
 DOCK_SHAPES = ("circle", "cross", "triangle", "rectangle")
-
-
-def _sea_scene(objects, lights, conditions, fog, config, props=()) -> Scene:
-    return Scene(
-        objects=tuple(objects),
-        lights=lights,
-        camera=boat_camera(config),
-        water=surface("water", WATER_PAINT),
-        sky_radiance=sky_radiance(lights[1]),
-        conditions=conditions,
-        props=tuple(props),
-        fog_density=fog,
-    )
 
 
 def _check_colours(colours, valid, what: str) -> None:
@@ -223,11 +207,106 @@ def light_state(sequence, time_s: float) -> str:
     return sequence[int(t)] if t < LIGHT_LIT_S else "off"
 
 
+#: Uniform draws per ``light-buoy`` scene: the lights, the sequence (an index into
+#: :func:`light_sequences`), the moment of the cycle, then the buoy's place (distance ahead,
+#: place across). The sequence and the moment are drawn even when they are chosen, so a
+#: chosen moment never moves the buoy.
+LIGHT_BUOY_DRAWS = LIGHT_DRAWS + 4
+
+#: The light buoy's LED panel (named) on its body's -y side: size, offset.
+PANEL_SIZE = (0.5, 0.04, 0.5)
+PANEL_OFFSET = (0.0, -0.27, 1.3)
+
+
+def _check_moment(config: LightBuoyConfig, sequence, time_s) -> tuple | None:
+    """``sequence`` as a tuple, or ``None``, having refused a bad sequence or moment."""
+    if sequence is not None:
+        sequence = tuple(sequence)
+        if sequence not in light_sequences(config.colours):
+            raise ColourGymError(
+                f"a light sequence is three of {', '.join(config.colours)} with no colour "
+                f"twice in a row, got {sequence!r}"
+            )
+    if time_s is not None and not math.isfinite(time_s):
+        raise ColourGymError(f"time_s must be a finite number of seconds, got {time_s!r}")
+    return sequence
+
+
+def sample_light_buoy_batch(
+    rng: np.random.Generator,
+    n: int,
+    config: LightBuoyConfig = LightBuoyConfig(),
+    *,
+    sequence=None,
+    time_s: float | None = None,
+) -> SceneBatch:
+    """Sample ``n`` ``light-buoy`` scenes, vectorised: the scenes of ``n`` calls with one.
+
+    ``sequence`` and ``time_s``, when given, replace the drawn ones in every scene (as in
+    :func:`light_buoy_at`); the draws are the same either way.
+    """
+    sequence = _check_moment(config, sequence, time_s)
+    u = rng.random((n, LIGHT_BUOY_DRAWS))
+    light = outdoor_lights(u[:, :LIGHT_DRAWS], config.lighting())
+    own = u[:, LIGHT_DRAWS:]
+    sequences = light_sequences(config.colours)
+    seq = pick(own[:, 0], len(sequences))
+    t = LIGHT_CYCLE_S * own[:, 1]
+    if sequence is not None:
+        seq = np.full(n, sequences.index(sequence))
+    if time_s is not None:
+        t = np.full(n, float(time_s) % LIGHT_CYCLE_S)
+    xy = candidate_places(own[:, 2:4], config, config.distance, spread=0.5)[:, 0]
+    layout = fixed_layout(xy[:, None], own[:, 4:])
+    # The panel's colour (an index into config.colours) as light_state gives it; -1: off.
+    phase = np.mod(t, LIGHT_CYCLE_S)
+    step = np.minimum(phase.astype(np.int64), 2)
+    colour_of = np.array([[config.colours.index(c) for c in s] for s in sequences])
+    panel_on = phase < LIGHT_LIT_S
+    state = np.where(panel_on, colour_of[seq, step], -1)
+    # The lit panel's radiance: relative to a white surface in full sun (and sky).
+    r = config.lighting()
+    sun_white = r.sun_irradiance + r.sky_irradiance
+    led = np.array([led_spd(LED_PEAKS[c]) * config.led_radiance * sun_white
+                    for c in config.colours])  # fmt: skip
+    emission = np.where(panel_on[:, None], led[np.maximum(state, 0)], 0.0)
+    yaw = -np.arctan2(xy[:, 0], xy[:, 1])  # face the panel (on the body's -y side) to the camera
+    pose = np.zeros((n, 13))
+    pose[:, 0:6] = PANEL_SIZE + PANEL_OFFSET
+    pose[:, 9] = yaw
+    pose[:, 10:12] = xy
+    black = surface("led panel", BLACK_PAINT)
+    refl = np.tile(black.reflectance, (n, 1))
+
+    def state_of(i: int) -> str:
+        return "off" if state[i] < 0 else config.colours[int(state[i])]
+
+    def objects_of(i: int) -> list[SceneObject]:
+        panel = Part("box", PANEL_SIZE, PANEL_OFFSET, black, named=True,
+                     emission=emission[i] if panel_on[i] else None)  # fmt: skip
+        body = Part(
+            "box", (0.5, 0.5, 1.6), (0.0, 0.0, 0.7), surface("light buoy black", BLACK_PAINT)
+        )
+        x, y = (float(v) for v in xy[i])
+        return [SceneObject(0, "light-buoy", (x, y, 0.0), float(yaw[i]), (body, panel),
+                            {"state": state_of(i)})]  # fmt: skip
+
+    def conditions_of(i: int) -> dict:
+        return {"sequence": list(sequences[int(seq[i])]), "time_s": float(t[i]),
+                "state": state_of(i)}  # fmt: skip
+
+    return sea_batch(
+        light, config, layout, shape=np.full(n, PART_SHAPES.index("box")), pose=pose,
+        reflectance=refl, objects_of=objects_of, emission=emission, emits=panel_on,
+        conditions_of=conditions_of,
+    )  # fmt: skip
+
+
 def sample_light_buoy(
     rng: np.random.Generator, config: LightBuoyConfig = LightBuoyConfig()
 ) -> Scene:
     """Sample the light buoy at a random moment of its sequence."""
-    return light_buoy_at(rng, config)
+    return sample_light_buoy_batch(rng, 1, config).scene(0)
 
 
 def light_buoy_at(
@@ -255,40 +334,7 @@ def light_buoy_at(
         Time within the cycle, seconds (taken modulo :data:`LIGHT_CYCLE_S`); ``None``: the
         drawn one.
     """
-    if sequence is not None:
-        sequence = tuple(sequence)
-        if sequence not in light_sequences(config.colours):
-            raise ColourGymError(
-                f"a light sequence is three of {', '.join(config.colours)} with no colour "
-                f"twice in a row, got {sequence!r}"
-            )
-    if time_s is not None and not math.isfinite(time_s):
-        raise ColourGymError(f"time_s must be a finite number of seconds, got {time_s!r}")
-    light_rng, rng = rng.spawn(2)  # lighting never shifts the layout
-    lights, conditions, fog, _ = sample_outdoor_light(light_rng, config.lighting())
-    drawn = [config.colours[int(rng.integers(len(config.colours)))]]
-    while len(drawn) < 3:
-        c = config.colours[int(rng.integers(len(config.colours)))]
-        if c != drawn[-1]:
-            drawn.append(c)
-    t = float(rng.uniform(0.0, LIGHT_CYCLE_S))
-    if sequence is not None:
-        drawn = list(sequence)
-    if time_s is not None:
-        t = float(time_s) % LIGHT_CYCLE_S
-    state = light_state(drawn, t)
-    (x, y), *_ = place(rng, 1, config, config.distance, 1.0, spread=0.5)
-    sun_white = lights[0].irradiance + lights[1].irradiance
-    emission = (
-        None if state == "off" else led_spd(LED_PEAKS[state]) * config.led_radiance * sun_white
-    )
-    panel = Part("box", (0.5, 0.04, 0.5), (0.0, -0.27, 1.3), surface("led panel", BLACK_PAINT),
-                 named=True, emission=emission)  # fmt: skip
-    body = Part("box", (0.5, 0.5, 1.6), (0.0, 0.0, 0.7), surface("light buoy black", BLACK_PAINT))
-    yaw = math.atan2(x, y) * -1.0  # face the panel (on the body's -y side) to the camera
-    obj = SceneObject(0, "light-buoy", (x, y, 0.0), yaw, (body, panel), {"state": state})
-    conditions = {**conditions, "sequence": drawn, "time_s": t, "state": state}
-    return _sea_scene([obj], lights, conditions, fog, config)
+    return sample_light_buoy_batch(rng, 1, config, sequence=sequence, time_s=time_s).scene(0)
 
 
 @dataclass(frozen=True)
@@ -318,56 +364,122 @@ class DockConfig(OutdoorConfig):
         _check_colours(self.shapes, DOCK_SHAPES, "shape(s)")
 
 
-def _symbol(shape: str, paint, gloss: float) -> tuple[Part, ...]:
-    """A symbol 0.5 m across on the front (-y) face of a placard centred at the origin."""
-    y = -0.05
-    # A prism's axis turned from +z to -y (towards the camera), its +y corner turned up.
-    face = (math.pi / 2, 0.0, 0.0)
-    if shape == "circle":
-        return (Part("cylinder", (0.25, 0.25, 0.04), (0, -0.03, 0), paint, True, face, gloss),)
-    if shape == "triangle":
-        return (Part("triangle", (0.3, 0.3, 0.04), (0, -0.03, -0.05), paint, True, face, gloss),)
-    if shape == "rectangle":
-        return (Part("box", (0.5, 0.04, 0.32), (0, y, 0), paint, True, gloss=gloss),)
-    return (
-        Part("box", (0.5, 0.04, 0.12), (0, y, 0), paint, True, gloss=gloss),
-        Part("box", (0.12, 0.04, 0.5), (0, y - 0.001, 0), paint, True, gloss=gloss),
-    )
+#: Height of a placard's centre above its anchor, metres.
+PLACARD_Z = 1.1
+
+#: A prism's axis turned from +z to -y (towards the camera), its +y corner turned up.
+_FACING = (math.pi / 2, 0.0, 0.0)
+_UPRIGHT = (0.0, 0.0, 0.0)
+
+#: Each symbol's (named) parts, 0.5 m across on the front (-y) face of its placard: shape,
+#: size, offset from the placard's anchor and rotation. A cross is two bars.
+SYMBOL_PARTS: dict[str, tuple[tuple[str, tuple, tuple, tuple], ...]] = {
+    "circle": (("cylinder", (0.25, 0.25, 0.04), (0.0, -0.03, PLACARD_Z), _FACING),),
+    "cross": (
+        ("box", (0.5, 0.04, 0.12), (0.0, -0.05, PLACARD_Z), _UPRIGHT),
+        ("box", (0.12, 0.04, 0.5), (0.0, -0.051, PLACARD_Z), _UPRIGHT),
+    ),
+    "triangle": (("triangle", (0.3, 0.3, 0.04), (0.0, -0.03, PLACARD_Z - 0.05), _FACING),),
+    "rectangle": (("box", (0.5, 0.04, 0.32), (0.0, -0.05, PLACARD_Z), _UPRIGHT),),
+}
+
+#: Bays of the dock, their spacing across (metres) and the range of the dock's offset across.
+DOCK_BAYS = 3
+BAY_SPACING = 1.6
+DOCK_OFFSET = (-0.6, 0.6)
+
+#: Uniform draws per ``dock`` scene: the lights, the dock's distance ahead and its offset
+#: across, then per bay a colour (a block of one per bay), a shape (likewise), and three
+#: jitters of its paint (three per bay).
+DOCK_DRAWS = LIGHT_DRAWS + 2 + 5 * DOCK_BAYS
+
+
+def _symbol_table(shapes: tuple[str, ...]) -> tuple[np.ndarray, ...]:
+    """The parts of the symbols ``shapes`` as rows of one table.
+
+    Returns each symbol's first row and its number of rows, then each row's shape (an index
+    into ``PART_SHAPES``) and its size, offset and rotation.
+    """
+    first, count, part_shape, geometry = [], [], [], []
+    for name in shapes:
+        first.append(len(part_shape))
+        count.append(len(SYMBOL_PARTS[name]))
+        for shape, size, offset, rotation in SYMBOL_PARTS[name]:
+            part_shape.append(PART_SHAPES.index(shape))
+            geometry.append((*size, *offset, *rotation))
+    return np.array(first), np.array(count), np.array(part_shape), np.array(geometry)
+
+
+def sample_dock_batch(
+    rng: np.random.Generator, n: int, config: DockConfig = DockConfig()
+) -> SceneBatch:
+    """Sample ``n`` ``dock`` scenes, vectorised: the scenes of ``n`` calls with one.
+
+    Three placards in a row, each with a symbol of a colour and a shape; the symbol's parts
+    are the placard's named parts, its white body and its post are not.
+    """
+    u = rng.random((n, DOCK_DRAWS))
+    light = outdoor_lights(u[:, :LIGHT_DRAWS], config.lighting())
+    near, far = config.distance
+    ahead = near + (far - near) * u[:, LIGHT_DRAWS]
+    lo, hi = DOCK_OFFSET
+    across = lo + (hi - lo) * u[:, LIGHT_DRAWS + 1]
+    # The middle bay at the dock's offset, the others a bay's spacing either side.
+    positions = np.empty((n, DOCK_BAYS, 2))
+    positions[..., 0] = across[:, None] + (np.arange(DOCK_BAYS) - 1) * BAY_SPACING
+    positions[..., 1] = ahead[:, None]
+    layout = fixed_layout(positions, u[:, LIGHT_DRAWS + 2 :])
+    colours, shapes = config.colours, config.shapes
+    colour = pick(layout.draws(0)[:, 0], len(colours))
+    shape = pick(layout.draws(DOCK_BAYS)[:, 0], len(shapes))
+    base = np.array([SIGNAL_COLOURS[c] for c in colours])[colour]
+    paint = jittered_paints(base, layout.draws(2 * DOCK_BAYS, 3), config.paint_jitter)
+    refl = reflectances(paint)
+    # Each placard's named parts, object after object.
+    first, count, part_shape, geometry = _symbol_table(shapes)
+    part_object = np.repeat(np.arange(len(shape)), count[shape])
+    part_start = np.concatenate([[0], np.cumsum(count[shape])])
+    row = first[shape][part_object] + np.arange(len(part_object)) - part_start[part_object]
+    pose = np.zeros((len(part_object), 13))
+    pose[:, 0:9] = geometry[row]
+    pose[:, 10:12] = layout.positions[part_object]
+    offsets = layout.offsets
+
+    def objects_of(i: int) -> list[SceneObject]:
+        gloss = float(light.gloss[i])
+        white = surface("placard white", WHITE_PAINT)
+        objects = []
+        for index, k in enumerate(range(int(offsets[i]), int(offsets[i + 1]))):
+            colour_name, shape_name = colours[int(colour[k])], shapes[int(shape[k])]
+            skin = Surface(f"symbol {colour_name}", tuple(float(v) for v in paint[k]), refl[k])
+            symbol = tuple(
+                Part(part, size, offset, skin, True, rotation, gloss)
+                for part, size, offset, rotation in SYMBOL_PARTS[shape_name]
+            )
+            placard = Part("box", (1.0, 0.06, 1.0), (0.0, 0.0, PLACARD_Z), white)
+            x, y = (float(v) for v in layout.positions[k])
+            attrs = {"paint": colour_name, "shape": shape_name, "bay": index}
+            objects.append(
+                SceneObject(index, "placard", (x, y, 0.0), 0.0, (placard, *symbol), attrs)
+            )
+        return objects
+
+    def props_of(i: int) -> list[Part]:
+        post = surface("post", (0.4,) * 3)
+        return [
+            Part("box", (0.12, 0.12, 0.8), (float(x), float(y) + 0.1, 0.2), post)
+            for x, y in layout.positions[int(offsets[i]) : int(offsets[i + 1])]
+        ]
+
+    return sea_batch(
+        light, config, layout, shape=part_shape[row], pose=pose, reflectance=refl[part_object],
+        objects_of=objects_of, part_object=part_object, props_of=props_of,
+    )  # fmt: skip
 
 
 def sample_dock(rng: np.random.Generator, config: DockConfig = DockConfig()) -> Scene:
     """Sample the dock: three placards in a row, each with a symbol of a colour and a shape."""
-    light_rng, rng = rng.spawn(2)  # lighting never shifts the layout
-    lights, conditions, fog, gloss = sample_outdoor_light(light_rng, config.lighting())
-    y = rng.uniform(*config.distance)
-    x0 = rng.uniform(-0.6, 0.6)
-    white = surface("placard white", WHITE_PAINT)
-    objects, props = [], []
-    for index in range(3):
-        x = x0 + (index - 1) * 1.6
-        colour = config.colours[int(rng.integers(len(config.colours)))]
-        shape = config.shapes[int(rng.integers(len(config.shapes)))]
-        paint = surface(
-            f"symbol {colour}", jittered(rng, SIGNAL_COLOURS[colour], config.paint_jitter)
-        )
-        # The symbol's parts are placed relative to the placard centre, 1.1 m up.
-        symbol = tuple(
-            Part(
-                p.shape,
-                p.size,
-                (p.offset[0], p.offset[1], p.offset[2] + 1.1),
-                p.surface,
-                True,
-                p.rotation,
-                p.gloss,
-            )  # fmt: skip
-            for p in _symbol(shape, paint, gloss)
-        )
-        placard = Part("box", (1.0, 0.06, 1.0), (0.0, 0.0, 1.1), white)
-        attrs = {"paint": colour, "shape": shape, "bay": index}
-        objects.append(SceneObject(index, "placard", (x, y, 0.0), 0.0, (placard, *symbol), attrs))
-        props.append(Part("box", (0.12, 0.12, 0.8), (x, y + 0.1, 0.2), surface("post", (0.4,) * 3)))
-    return _sea_scene(objects, lights, conditions, fog, config, props)
+    return sample_dock_batch(rng, 1, config).scene(0)
 
 
 @dataclass(frozen=True)
@@ -395,39 +507,83 @@ class DeliverConfig(OutdoorConfig):
             raise ColourGymError("the platform's four faces need 4 distinct colours")
 
 
+#: The platform's faces: panels on the four sides of a 1.2 m tower standing on it.
+PLATFORM_FACES = 4
+FACE_SIZE = (1.1, 0.04, 1.0)
+FACE_OFFSET = (0.0, 0.0, 1.05)
+#: How far each face stands from the tower's axis, metres.
+FACE_RADIUS = 0.62
+
+#: Uniform draws per ``deliver`` scene: the lights, the platform's place (distance ahead,
+#: place across), its heading, the faces' colours (an index into the orders of four distinct
+#: colours), then three jitters of each face's paint.
+DELIVER_DRAWS = LIGHT_DRAWS + 4 + 3 * PLATFORM_FACES
+
+
+def sample_deliver_batch(
+    rng: np.random.Generator, n: int, config: DeliverConfig = DeliverConfig()
+) -> SceneBatch:
+    """Sample ``n`` ``deliver`` scenes, vectorised: the scenes of ``n`` calls with one.
+
+    The platform stands at a random heading, each face of its tower a distinct colour.
+    """
+    u = rng.random((n, DELIVER_DRAWS))
+    light = outdoor_lights(u[:, :LIGHT_DRAWS], config.lighting())
+    own = u[:, LIGHT_DRAWS:]
+    centre = candidate_places(own[:, 0:2], config, config.distance, spread=0.4)[:, 0]
+    yaw = -math.pi + 2 * math.pi * own[:, 2]
+    colours = tuple(dict.fromkeys(config.colours))  # four distinct faces
+    orders = np.array(list(itertools.permutations(range(len(colours)), PLATFORM_FACES)))
+    colour = orders[pick(own[:, 3], len(orders))].reshape(-1)
+    # Each face on its side of the tower, turned with the platform.
+    angle = np.arange(PLATFORM_FACES) * math.pi / 2
+    px, py = FACE_RADIUS * np.sin(angle), -FACE_RADIUS * np.cos(angle)
+    c, s = np.cos(yaw)[:, None], np.sin(yaw)[:, None]
+    positions = np.stack(
+        [centre[:, :1] + c * px - s * py, centre[:, 1:] + s * px + c * py], axis=-1
+    )
+    face_yaw = (yaw[:, None] + angle).reshape(-1)
+    layout = fixed_layout(positions, own[:, 4:])
+    base = np.array([SIGNAL_COLOURS[name] for name in colours])[colour]
+    paint = jittered_paints(base, layout.draws(0, 3), config.paint_jitter)
+    refl = reflectances(paint)
+    pose = np.zeros((len(colour), 13))
+    pose[:, 0:6] = FACE_SIZE + FACE_OFFSET
+    pose[:, 9] = face_yaw
+    pose[:, 10:12] = layout.positions
+
+    def objects_of(i: int) -> list[SceneObject]:
+        gloss = float(light.gloss[i])
+        objects = []
+        for face, k in enumerate(range(i * PLATFORM_FACES, (i + 1) * PLATFORM_FACES)):
+            name = colours[int(colour[k])]
+            skin = Surface(f"face {name}", tuple(float(v) for v in paint[k]), refl[k])
+            panel = Part("box", FACE_SIZE, FACE_OFFSET, skin, True, gloss=gloss)
+            x, y = (float(v) for v in layout.positions[k])
+            attrs = {"paint": name, "face": face}
+            objects.append(
+                SceneObject(face, "platform-face", (x, y, 0.0), float(face_yaw[k]), (panel,), attrs)
+            )
+        return objects
+
+    def props_of(i: int) -> tuple[Part, ...]:
+        grey = surface("platform grey", (0.45, 0.45, 0.45))
+        x, y = (float(v) for v in centre[i])
+        turn = (0.0, 0.0, float(yaw[i]))
+        return (
+            Part("box", (2.4, 2.4, 0.4), (x, y, 0.1), grey, rotation=turn),
+            Part("box", (1.2, 1.2, 1.2), (x, y, 1.0), grey, rotation=turn),
+        )
+
+    def conditions_of(i: int) -> dict:
+        return {"platform_yaw_deg": math.degrees(float(yaw[i]))}
+
+    return sea_batch(
+        light, config, layout, shape=np.full(len(colour), PART_SHAPES.index("box")), pose=pose,
+        reflectance=refl, objects_of=objects_of, props_of=props_of, conditions_of=conditions_of,
+    )  # fmt: skip
+
+
 def sample_deliver(rng: np.random.Generator, config: DeliverConfig = DeliverConfig()) -> Scene:
     """Sample the detect-and-deliver platform at a random heading."""
-    light_rng, rng = rng.spawn(2)  # lighting never shifts the layout
-    lights, conditions, fog, gloss = sample_outdoor_light(light_rng, config.lighting())
-    (x, y), *_ = place(rng, 1, config, config.distance, 1.0, spread=0.4)
-    yaw = float(rng.uniform(-math.pi, math.pi))
-    order = rng.permutation(len(config.colours))[:4]
-    objects = []
-    c, s = math.cos(yaw), math.sin(yaw)
-    for face in range(4):
-        colour = config.colours[int(order[face])]
-        paint = surface(
-            f"face {colour}", jittered(rng, SIGNAL_COLOURS[colour], config.paint_jitter)
-        )
-        angle = face * math.pi / 2
-        # Each face is a panel on one side of a 1.2 m tower standing on the platform.
-        px, py = 0.62 * math.sin(angle), -0.62 * math.cos(angle)
-        wx, wy = x + c * px - s * py, y + s * px + c * py
-        panel = Part("box", (1.1, 0.04, 1.0), (0.0, 0.0, 1.05), paint, True, gloss=gloss)
-        objects.append(
-            SceneObject(
-                face,
-                "platform-face",
-                (wx, wy, 0.0),
-                yaw + angle,
-                (panel,),
-                {"paint": colour, "face": face},
-            )  # fmt: skip
-        )
-    grey = surface("platform grey", (0.45, 0.45, 0.45))
-    props = (
-        Part("box", (2.4, 2.4, 0.4), (x, y, 0.1), grey, rotation=(0.0, 0.0, yaw)),
-        Part("box", (1.2, 1.2, 1.2), (x, y, 1.0), grey, rotation=(0.0, 0.0, yaw)),
-    )
-    conditions = {**conditions, "platform_yaw_deg": math.degrees(yaw)}
-    return _sea_scene(objects, lights, conditions, fog, config, props)
+    return sample_deliver_batch(rng, 1, config).scene(0)

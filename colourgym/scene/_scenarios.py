@@ -17,12 +17,15 @@ from colourgym.scene._robotx import (
     sample_buoys,
     sample_buoys_batch,
     sample_deliver,
+    sample_deliver_batch,
     sample_dock,
+    sample_dock_batch,
     sample_light_buoy,
+    sample_light_buoy_batch,
 )
 from colourgym.scene._scene import Scene
 from colourgym.scene._totems import TotemsConfig, sample_totems, sample_totems_batch
-from colourgym.scene._webcam import WebcamConfig, sample_webcam
+from colourgym.scene._webcam import WebcamConfig, sample_webcam, sample_webcam_batch
 from colourgym.utils._errors import ColourGymError
 from colourgym.utils._registry import Registry
 
@@ -49,13 +52,11 @@ class Scenario:
     def sample_batch(self, rng: np.random.Generator, n: int) -> SceneBatch:
         """Draw ``n`` scenes from ``rng`` as a :class:`SceneBatch`: those of ``n`` :meth:`sample` s.
 
-        Vectorised where the scenario has a batch sampler (``totems``, ``buoys``); otherwise the
-        scenes are drawn one at a time and gathered.
+        Vectorised: each scene takes a fixed number of uniform draws, so the batch sampler
+        of the scenario draws them all at once as arrays and builds each :class:`Scene` only
+        when asked for it.
         """
-        batch_sampler = _BATCH_SAMPLERS.get(self.name)
-        if batch_sampler is not None:
-            return batch_sampler(rng, n, self.config)
-        return SceneBatch.from_scenes([self.sample(rng) for _ in range(n)])
+        return _BATCH_SAMPLERS[self.name](rng, n, self.config)
 
     @property
     def regimes(self) -> tuple[str, ...]:
@@ -78,8 +79,15 @@ _SAMPLERS = {
     "dock": sample_dock,
     "deliver": sample_deliver,
 }
-#: Scenarios whose scenes are drawn as arrays, many at once (:meth:`Scenario.sample_batch`).
-_BATCH_SAMPLERS = {"totems": sample_totems_batch, "buoys": sample_buoys_batch}
+#: Each scenario's scenes drawn as arrays, many at once (:meth:`Scenario.sample_batch`).
+_BATCH_SAMPLERS = {
+    "webcam": sample_webcam_batch,
+    "totems": sample_totems_batch,
+    "buoys": sample_buoys_batch,
+    "light-buoy": sample_light_buoy_batch,
+    "dock": sample_dock_batch,
+    "deliver": sample_deliver_batch,
+}
 _CONFIGS = {
     "webcam": WebcamConfig,
     "totems": TotemsConfig,

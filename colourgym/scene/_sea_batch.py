@@ -1,9 +1,11 @@
-"""Scenes on the water drawn as arrays: objects placed apart in view, one named part each.
+"""Scenes on the water drawn as arrays: their lights, where their objects stand, their parts.
 
 A scenario that samples this way takes a fixed number of uniform draws per scene: first the
-lights' (:data:`~colourgym.scene._lighting.LIGHT_DRAWS`), then the layout's
-(:data:`LAYOUT_DRAWS`: how many objects, the places tried), then its own per object. A batch
-of scenes is then exactly the scenes drawn one at a time, and the lighting regime never moves
+lights' (:data:`~colourgym.scene._lighting.LIGHT_DRAWS`), then the layout's, then its own per
+object. Scenes of many objects placed apart take :data:`LAYOUT_DRAWS` for the layout (how many
+objects, the places tried: :func:`lay_out`); scenes of objects placed together or alone (a
+dock, a platform, a light buoy) take a few of their own (:func:`fixed_layout`). A batch of
+scenes is then exactly the scenes drawn one at a time, and the lighting regime never moves
 the layout.
 """
 
@@ -14,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from colourgym.scene._batch import SceneBatch
+from colourgym.scene._batch import SceneBatch, camera_row
 from colourgym.scene._lighting import OutdoorLights
 from colourgym.scene._outdoor import (
     SKY_HORIZON,
@@ -25,7 +27,7 @@ from colourgym.scene._outdoor import (
     keep_apart,
     surface,
 )
-from colourgym.scene._scene import Scene, SceneObject
+from colourgym.scene._scene import Part, Scene, SceneObject
 from colourgym.scene._spectral import WAVELENGTHS, reflectance_from_srgb
 
 #: Most objects a scene can have.
@@ -92,6 +94,23 @@ def lay_out(u: np.ndarray, count: tuple[int, int], config: OutdoorConfig, min_ga
     return Layout(scene_of, slot, n_objects, offsets, xy[scene_of, candidate], u[:, LAYOUT_DRAWS:])
 
 
+def fixed_layout(positions: np.ndarray, own: np.ndarray) -> Layout:
+    """The layout of scenes of ``k`` objects each, standing at ``positions`` (``(S, k, 2)``).
+
+    For scenarios whose objects are placed together (a dock's bays, a platform's faces) or
+    alone, which need no places tried; ``own`` are each scene's draws for its objects.
+    """
+    n, k = positions.shape[:2]
+    return Layout(
+        scene_of=np.repeat(np.arange(n), k),
+        slot=np.tile(np.arange(k), n),
+        n_objects=np.full(n, k, dtype=np.int64),
+        offsets=np.arange(n + 1) * k,
+        positions=positions.reshape(n * k, 2),
+        own=own,
+    )
+
+
 def reflectances(paints: np.ndarray) -> np.ndarray:
     """:func:`reflectance_from_srgb` of ``(O, 3)`` paints, none too."""
     return reflectance_from_srgb(paints) if len(paints) else np.zeros((0, len(WAVELENGTHS)))
@@ -106,12 +125,29 @@ def sea_batch(
     pose: np.ndarray,
     reflectance: np.ndarray,
     objects_of: Callable[[int], list[SceneObject]],
+    part_object: np.ndarray | None = None,
+    emission: np.ndarray | None = None,
+    emits: np.ndarray | None = None,
+    props_of: Callable[[int], tuple[Part, ...]] | None = None,
+    conditions_of: Callable[[int], dict] | None = None,
 ) -> SceneBatch:
-    """The batch of scenes on the water with these lights and objects (one named part each).
+    """The batch of scenes on the water with these lights and objects.
 
     ``shape`` (indices into ``PART_SHAPES`` of ``scene._batch``), ``pose`` and
-    ``reflectance`` describe each object's named part;
-    ``objects_of(i)`` makes scene ``i``'s objects when its :class:`Scene` is built.
+    ``reflectance`` describe each named part; ``objects_of(i)`` makes scene ``i``'s objects
+    when its :class:`Scene` is built.
+
+    Parameters
+    ----------
+    part_object
+        ``(P,)`` the object of each named part; ``None``: one named part per object.
+    emission, emits
+        ``(P, 81)`` what each named part emits and ``(P,)`` whether it does; ``None``:
+        nothing.
+    props_of
+        Scene ``i``'s props (parts never asked about); ``None``: none.
+    conditions_of
+        What scene ``i`` records beyond its lights' conditions; ``None``: nothing.
     """
     n = len(layout.n_objects)
     r = light.regime
@@ -125,22 +161,29 @@ def sea_batch(
     # Builds scene i; it must not refer to the batch, or each batch would be a reference
     # cycle that only the garbage collector's rare full passes free.
     def build(i: int) -> Scene:
+        conditions = light.conditions(i)
+        if conditions_of is not None:
+            conditions.update(conditions_of(i))
         return Scene(
             objects=tuple(objects_of(i)),
             lights=light.lights(i),
             camera=camera,
             water=surface("water", WATER_PAINT),
             sky_radiance=sky_radiance[i],
-            conditions=light.conditions(i),
+            conditions=conditions,
+            props=() if props_of is None else tuple(props_of(i)),
             fog_density=float(light.fog_density[i]),
         )
 
-    n_parts = len(layout.scene_of)
+    if part_object is None:
+        part_object = np.arange(len(layout.scene_of))
+    n_parts = len(part_object)
+    if emission is None:
+        emission = np.zeros_like(reflectance)
+        emits = np.zeros(n_parts, dtype=bool)
     return SceneBatch(
         n_objects=layout.n_objects,
-        camera=np.tile(
-            [*camera.position, *camera.target, camera.yfov, camera.width, camera.height], (n, 1)
-        ),
+        camera=np.tile(camera_row(camera), (n, 1)),
         fog_density=light.fog_density,
         sun_spd=sun_spd,
         sun_irradiance=sun_irradiance,
@@ -151,12 +194,12 @@ def sea_batch(
         # Scene.illuminant: the sun on a horizontal surface, then the sky.
         illuminant=(sun_irradiance * sun_cos)[:, None] * sun_spd
         + sky_irradiance[:, None] * sky_spd,
-        part_object=np.arange(n_parts),
+        part_object=np.asarray(part_object, dtype=np.int64),
         part_shape=np.asarray(shape, dtype=np.int64),
         part_pose=pose,
         part_reflectance=reflectance,
-        part_emission=np.zeros_like(reflectance),
-        part_emits=np.zeros(n_parts, dtype=bool),
+        part_emission=emission,
+        part_emits=np.asarray(emits, dtype=bool),
         lit=np.ones(n, dtype=bool),
         build=build,
     )

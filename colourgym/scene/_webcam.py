@@ -9,9 +9,16 @@ from typing import Literal
 
 import numpy as np
 
-from colourgym.scene._lighting import LAMPS, sample_indoor_light
-from colourgym.scene._outdoor import ViewConfig, jittered, surface
+from colourgym.scene._batch import PART_SHAPES, SceneBatch, camera_row
+from colourgym.scene._lighting import (
+    INDOOR_LIGHT_DRAWS,
+    LAMPS,
+    ROOM_IRRADIANCE,
+    indoor_lights,
+)
+from colourgym.scene._outdoor import ViewConfig, jittered_paints, surface
 from colourgym.scene._scene import CameraPose, Part, Scene, SceneObject, Surface
+from colourgym.scene._sea_batch import pick, reflectances
 from colourgym.utils._errors import ColourGymError, require
 
 #: Paints near the prototypes of the paper's nine classes: the everyday objects people held up.
@@ -91,32 +98,79 @@ class WebcamConfig(ViewConfig):
             raise ColourGymError(f"distance must be a range within 0.1-3 m, got {self.distance}")
 
 
-def sample_webcam(rng: np.random.Generator, config: WebcamConfig = WebcamConfig()) -> Scene:
-    """Sample one card in front of the webcam, under one lamp."""
-    lamps = LAMPS if config.regime == "indoor" else (config.regime,)
-    light_rng, rng = rng.spawn(2)  # lighting never shifts the layout
-    lights, conditions = sample_indoor_light(light_rng, lamps)
-    measured = None
+#: Uniform draws per ``webcam`` scene: the lamp's (:data:`INDOOR_LIGHT_DRAWS`), then the
+#: paint (a choice of prototype or patch, then three channels: the uniform paint's, or the
+#: jitters of a prototype), the distance, the tilt (about x, about z), and the card's place
+#: across and up.
+WEBCAM_DRAWS = INDOOR_LIGHT_DRAWS + 4 + 1 + 2 + 2
+
+#: The range of the uniform paints' channels, sRGB.
+UNIFORM_PAINTS = (0.03, 0.97)
+#: The card's tilt about x and about z, radians (uniform within +-), and its place across
+#: and up, as a share of the view's height (likewise).
+CARD_TILT = (0.25, 0.3)
+CARD_SHIFT = 0.1
+
+
+def _card_paints(choice: np.ndarray, channels: np.ndarray, config: WebcamConfig):
+    """The cards' paints from their draws: a choice, then three channels, per card.
+
+    Returns
+    -------
+    labels : tuple of str
+        What the cards are called, indexed by ``index``.
+    index : numpy.ndarray
+        ``(n,)`` each card's prototype or patch (all 0 for uniform paints).
+    paint, reflectance : numpy.ndarray
+        ``(n, 3)`` sRGB and ``(n, 81)`` reflectances: recovered from the paints, or measured.
+    measured : tuple of Surface or None
+        The ColorChecker's patches, indexed by ``index``; ``None``: painted cards.
+    """
     if config.paints == "uniform":
-        paint = tuple(float(v) for v in rng.uniform(0.03, 0.97, 3))
-        label = "card"
-    elif config.paints == "colorchecker":
+        lo, hi = UNIFORM_PAINTS
+        paint = lo + (hi - lo) * channels
+        return ("card",), np.zeros(len(choice), dtype=np.int64), paint, reflectances(paint), None
+    if config.paints == "colorchecker":
         patches = colorchecker_surfaces()
-        measured = patches[int(rng.integers(len(patches)))]
-        paint, label = measured.srgb, measured.name.removeprefix("colorchecker ")
-    else:
-        label = list(PROTOTYPE_PAINTS)[int(rng.integers(len(PROTOTYPE_PAINTS)))]
-        paint = jittered(rng, PROTOTYPE_PAINTS[label], config.prototype_jitter)
-    d = float(rng.uniform(*config.distance))
+        index = pick(choice, len(patches))
+        paint = np.array([p.srgb for p in patches])[index]
+        refl = np.array([p.reflectance for p in patches])[index]
+        labels = tuple(p.name.removeprefix("colorchecker ") for p in patches)
+        return labels, index, paint, refl, patches
+    labels = tuple(PROTOTYPE_PAINTS)
+    index = pick(choice, len(labels))
+    base = np.array([PROTOTYPE_PAINTS[name] for name in labels])[index]
+    paint = jittered_paints(base, channels, config.prototype_jitter)
+    return labels, index, paint, reflectances(paint), None
+
+
+def sample_webcam_batch(
+    rng: np.random.Generator, n: int, config: WebcamConfig = WebcamConfig()
+) -> SceneBatch:
+    """Sample ``n`` ``webcam`` scenes, vectorised: the scenes of ``n`` calls with one.
+
+    Each a card filling most of the view, tilted a little, under one lamp.
+    """
+    lamps = LAMPS if config.regime == "indoor" else (config.regime,)
+    u = rng.random((n, WEBCAM_DRAWS))
+    light = indoor_lights(u[:, :INDOOR_LIGHT_DRAWS], lamps)
+    own = u[:, INDOOR_LIGHT_DRAWS:]
+    labels, index, paint, refl, measured = _card_paints(own[:, 0], own[:, 1:4], config)
+    near, far = config.distance
+    d = near + (far - near) * own[:, 4]
     # The card fills most of the view: about 70 % of its height.
     view_h = 2 * d * math.tan(math.radians(config.yfov_deg) / 2)
     h = 0.7 * view_h
     w = h * 1.4
-    tilt = (rng.uniform(-0.25, 0.25), 0.0, rng.uniform(-0.3, 0.3))
-    x, z = rng.uniform(-0.1, 0.1) * view_h, 1.0 + rng.uniform(-0.1, 0.1) * view_h
-    skin = measured if measured is not None else surface(f"card {label}", paint)
-    card = Part("box", (w, 0.004, h), (0.0, 0.0, 0.0), skin, True, tilt)
-    obj = SceneObject(0, "card", (x, d, z), 0.0, (card,), {"paint": label})
+    tx, tz = CARD_TILT
+    tilt_x = -tx + 2 * tx * own[:, 5]
+    tilt_z = -tz + 2 * tz * own[:, 6]
+    x = (-CARD_SHIFT + 2 * CARD_SHIFT * own[:, 7]) * view_h
+    z = 1.0 + (-CARD_SHIFT + 2 * CARD_SHIFT * own[:, 8]) * view_h
+    pose = np.zeros((n, 13))
+    pose[:, 0], pose[:, 1], pose[:, 2] = w, 0.004, h
+    pose[:, 6], pose[:, 8] = tilt_x, tilt_z
+    pose[:, 10], pose[:, 11], pose[:, 12] = x, d, z
     camera = CameraPose(
         position=(0.0, 0.0, 1.0),
         target=(0.0, 1.0, 1.0),
@@ -124,12 +178,55 @@ def sample_webcam(rng: np.random.Generator, config: WebcamConfig = WebcamConfig(
         width=config.width,
         height=config.height,
     )
-    return Scene(
-        objects=(obj,),
-        lights=lights,
-        camera=camera,
-        water=surface("wall", WALL_PAINT),
-        sky_radiance=lights[1].spd * 0.4,
-        conditions={**conditions, "distance_m": d},
-        environment="room",
+    spd = light.spd.reshape(n, -1)
+    lamp_irradiance, room_irradiance = np.ones(n), np.full(n, ROOM_IRRADIANCE)
+    sky_radiance = spd * ROOM_IRRADIANCE
+
+    # Builds scene i; it must not refer to the batch (see scene._sea_batch.sea_batch).
+    def build(i: int) -> Scene:
+        label = labels[int(index[i])]
+        if measured is not None:
+            skin = measured[int(index[i])]
+        else:
+            skin = Surface(f"card {label}", tuple(float(v) for v in paint[i]), refl[i])
+        size = (float(w[i]), 0.004, float(h[i]))
+        tilt = (float(tilt_x[i]), 0.0, float(tilt_z[i]))
+        card = Part("box", size, (0.0, 0.0, 0.0), skin, True, tilt)
+        position = (float(x[i]), float(d[i]), float(z[i]))
+        obj = SceneObject(0, "card", position, 0.0, (card,), {"paint": label})
+        return Scene(
+            objects=(obj,),
+            lights=light.lights(i),
+            camera=camera,
+            water=surface("wall", WALL_PAINT),
+            sky_radiance=sky_radiance[i],
+            conditions={**light.conditions(i), "distance_m": float(d[i])},
+            environment="room",
+        )
+
+    return SceneBatch(
+        n_objects=np.ones(n, dtype=np.int64),
+        camera=np.tile(camera_row(camera), (n, 1)),
+        fog_density=np.zeros(n),
+        sun_spd=spd,
+        sun_irradiance=lamp_irradiance,
+        sun_direction=light.direction,
+        sky_spd=spd,
+        sky_irradiance=room_irradiance,
+        sky_radiance=sky_radiance,
+        # Scene.illuminant indoors: the lamp whole (not on a horizontal surface), then the room.
+        illuminant=lamp_irradiance[:, None] * spd + room_irradiance[:, None] * spd,
+        part_object=np.arange(n),
+        part_shape=np.full(n, PART_SHAPES.index("box")),
+        part_pose=pose,
+        part_reflectance=refl,
+        part_emission=np.zeros_like(refl),
+        part_emits=np.zeros(n, dtype=bool),
+        lit=np.ones(n, dtype=bool),
+        build=build,
     )
+
+
+def sample_webcam(rng: np.random.Generator, config: WebcamConfig = WebcamConfig()) -> Scene:
+    """Sample one card in front of the webcam, under one lamp."""
+    return sample_webcam_batch(rng, 1, config).scene(0)

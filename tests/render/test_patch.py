@@ -15,9 +15,13 @@ from colourgym.utils import ColourGymError
 
 # The sampler models the renderer's shading terms but not cast shadows, occlusion by other
 # objects or highlights: each object is rendered alone, and highlights (glare) get a looser
-# bound. Stated tolerances, CIEDE2000 between the mean colours of the same object:
-MEDIAN_DE00, MAX_DE00 = 2.5, 8.0
-MEDIAN_DE00_GLARE, MAX_DE00_GLARE = 4.0, 12.0
+# bound. Stated tolerances, CIEDE2000 between the mean colours of the same object over the
+# objects of SEEDS scenes per regime: the median, the 95th percentile and the worst. Measured
+# over 20 seeds per scenario and regime: medians 0.0-2.1 (2.5 with glare), 95th percentiles at
+# most 6.4, the worst 9.4 (12.6 with glare, a highlight on a face seen at a grazing angle).
+SEEDS = 10
+MEDIAN_DE00, P95_DE00, MAX_DE00 = 2.5, 7.0, 12.0
+MEDIAN_DE00_GLARE, P95_DE00_GLARE, MAX_DE00_GLARE = 4.0, 7.0, 16.0
 
 
 def _lab(rgb):
@@ -34,7 +38,7 @@ def test_patch_mean_matches_the_image_in_every_scenario_and_regime(renderer, sam
     for regime in scenario_regimes(name):
         scenario = make_scenario(name, regime=regime)
         des = []
-        for s in range(3):
+        for s in range(SEEDS):
             scene = scenario.sample(np.random.default_rng(s))
             for obj in scene.objects:
                 alone = dataclasses.replace(
@@ -49,8 +53,14 @@ def test_patch_mean_matches_the_image_in_every_scenario_and_regime(renderer, sam
                                                 method="CIE 2000")))  # fmt: skip
         assert des, f"no visible object in {name}/{regime}"
         glare = regime == "glare"
-        assert np.median(des) <= (MEDIAN_DE00_GLARE if glare else MEDIAN_DE00), (name, regime)
-        assert max(des) <= (MAX_DE00_GLARE if glare else MAX_DE00), (name, regime, des)
+        median, p95, worst = (
+            (MEDIAN_DE00_GLARE, P95_DE00_GLARE, MAX_DE00_GLARE)
+            if glare
+            else (MEDIAN_DE00, P95_DE00, MAX_DE00)
+        )
+        assert np.median(des) <= median, (name, regime, np.median(des))
+        assert np.quantile(des, 0.95) <= p95, (name, regime, np.quantile(des, 0.95))
+        assert max(des) <= worst, (name, regime, des)
 
 
 def test_many_scenes_at_once_equal_one_at_a_time(sampler, totems):

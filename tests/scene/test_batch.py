@@ -1,45 +1,120 @@
 """Scenes as arrays: a batch is its scenes, drawn together or one at a time."""
 
 import dataclasses
+import math
 
 import numpy as np
 import pytest
 
-from colourgym.scene import SceneBatch, list_scenarios, make_scenario
-from colourgym.scene._lighting import LIGHT_DRAWS, REGIMES, outdoor_lights, sample_outdoor_light
+from colourgym.scene import SceneBatch, list_scenarios, make_scenario, scenario_regimes
+from colourgym.scene._lighting import (
+    LIGHT_DRAWS,
+    REGIMES,
+    outdoor_lights,
+    sample_outdoor_light,
+)
 from colourgym.scene._outdoor import keep_apart
+from colourgym.scene._robotx import (
+    BUOY_DRAWS,
+    DELIVER_DRAWS,
+    DOCK_DRAWS,
+    LIGHT_BUOY_DRAWS,
+)
+from colourgym.scene._totems import DRAWS as TOTEM_DRAWS
+from colourgym.scene._webcam import PAINT_SETS, WEBCAM_DRAWS
 
 ARRAYS = [f.name for f in dataclasses.fields(SceneBatch) if f.name != "build"]
 
+#: Every scenario under every regime it offers, and the webcam with every paint set.
+CASES = [(name, {"regime": r}) for name in list_scenarios() for r in scenario_regimes(name)] + [
+    ("webcam", {"paints": p}) for p in PAINT_SETS
+]
+CASE_IDS = [f"{name}-{'-'.join(options.values())}" for name, options in CASES]
+
+#: Uniform draws each scenario's scenes take, as its sampler documents them.
+DRAWS = {
+    "webcam": WEBCAM_DRAWS,
+    "totems": TOTEM_DRAWS,
+    "buoys": BUOY_DRAWS,
+    "light-buoy": LIGHT_BUOY_DRAWS,
+    "dock": DOCK_DRAWS,
+    "deliver": DELIVER_DRAWS,
+}
+
 
 def _equal(a: SceneBatch, b: SceneBatch) -> None:
+    """The arrays of ``a`` and ``b`` agree: integers exactly, floats to rounding."""
     for name in ARRAYS:
-        np.testing.assert_array_equal(getattr(a, name), getattr(b, name), err_msg=name)
+        x, y = getattr(a, name), getattr(b, name)
+        assert x.shape == y.shape and x.dtype.kind == y.dtype.kind, name
+        if x.dtype.kind == "f":
+            np.testing.assert_allclose(x, y, rtol=1e-12, atol=1e-12, err_msg=name)
+        else:
+            np.testing.assert_array_equal(x, y, err_msg=name)
 
 
-@pytest.mark.parametrize("regime", ["daylight", "dusk", "fog", "glare"])
-@pytest.mark.parametrize("name", ["totems", "buoys"])
-def test_scenes_drawn_together_are_the_scenes_drawn_one_at_a_time(name, regime):
-    scenario = make_scenario(name, regime=regime)
+def _same(a, b, where: str = "scene") -> None:
+    """``a`` and ``b`` (scenes, or anything in them) have the same contents, to rounding."""
+    if dataclasses.is_dataclass(a):
+        assert type(a) is type(b), where
+        for f in dataclasses.fields(a):
+            _same(getattr(a, f.name), getattr(b, f.name), f"{where}.{f.name}")
+    elif isinstance(a, dict):
+        assert isinstance(b, dict) and a.keys() == b.keys(), where
+        for k in a:
+            _same(a[k], b[k], f"{where}[{k!r}]")
+    elif isinstance(a, tuple | list):
+        assert type(a) is type(b) and len(a) == len(b), where
+        for k, (x, y) in enumerate(zip(a, b, strict=True)):
+            _same(x, y, f"{where}[{k}]")
+    elif isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
+        np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-12, err_msg=where)
+    elif isinstance(a, float) or isinstance(b, float):
+        assert math.isclose(a, b, rel_tol=1e-12, abs_tol=1e-12), where
+    else:
+        assert a == b, where
+
+
+@pytest.mark.parametrize(("name", "options"), CASES, ids=CASE_IDS)
+def test_scenes_drawn_together_are_the_scenes_drawn_one_at_a_time(name, options):
+    scenario = make_scenario(name, **options)
     together = scenario.sample_batch(np.random.default_rng(3), 7)
     rng = np.random.default_rng(3)
     alone = [scenario.sample(rng) for _ in range(7)]
     _equal(together, SceneBatch.from_scenes(alone))
     for i, scene in enumerate(alone):
-        built = together.scene(i)
-        assert built.conditions == scene.conditions
-        assert [o.position for o in built.objects] == [o.position for o in scene.objects]
-        assert [o.attributes for o in built.objects] == [o.attributes for o in scene.objects]
-        np.testing.assert_array_equal(built.illuminant(), scene.illuminant())
+        _same(together.scene(i), scene, f"scene {i}")
     assert together.scene(2) is together.scene(2)  # built once
 
 
-@pytest.mark.parametrize("name", ["totems", "buoys"])
+@pytest.mark.parametrize(("name", "options"), CASES, ids=CASE_IDS)
+def test_the_arrays_are_those_of_the_scenes_built(name, options):
+    batch = make_scenario(name, **options).sample_batch(np.random.default_rng(4), 9)
+    scenes = [batch.scene(i) for i in range(len(batch))]
+    _equal(batch, SceneBatch.from_scenes(scenes))
+
+
+@pytest.mark.parametrize(("name", "options"), CASES, ids=CASE_IDS)
+def test_each_scene_takes_the_draws_its_sampler_documents(name, options):
+    scenario = make_scenario(name, **options)
+    for n in (1, 5):
+        drawn, plain = np.random.default_rng(6), np.random.default_rng(6)
+        scenario.sample_batch(drawn, n)
+        plain.random((n, DRAWS[name]))
+        assert drawn.bit_generator.state == plain.bit_generator.state
+        # And the scenes after them are the scenes a fresh stream there would draw.
+        after = scenario.sample_batch(drawn, 2)
+        _equal(after, scenario.sample_batch(plain, 2))
+
+
+@pytest.mark.parametrize("name", list_scenarios())
 def test_the_regime_never_moves_the_objects(name):
     batches = [
-        make_scenario(name, regime=r).sample_batch(np.random.default_rng(11), 5) for r in REGIMES
+        make_scenario(name, regime=r).sample_batch(np.random.default_rng(11), 5)
+        for r in scenario_regimes(name)
     ]
     for b in batches[1:]:
+        np.testing.assert_array_equal(b.n_objects, batches[0].n_objects)
         np.testing.assert_array_equal(b.part_pose, batches[0].part_pose)
         np.testing.assert_array_equal(b.part_reflectance, batches[0].part_reflectance)
     assert len({float(b.sun_spd[0, 0]) for b in batches}) > 1
@@ -129,7 +204,8 @@ def test_a_batch_is_freed_as_soon_as_it_is_dropped(name):
     import weakref
 
     batch = make_scenario(name).sample_batch(np.random.default_rng(0), 3)
-    batch.scene(1)
+    for i in range(3):
+        batch.scene(i)
     ref = weakref.ref(batch)
     gc.disable()  # no reference cycle: freed without the collector
     try:

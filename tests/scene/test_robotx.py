@@ -65,3 +65,72 @@ def test_a_chosen_sequence_is_shown():
 def test_bad_moments_fail_clearly(kwargs, match):
     with pytest.raises(ColourGymError, match=match):
         light_buoy_at(np.random.default_rng(0), **kwargs)
+
+
+def test_a_chosen_moment_in_a_batch_changes_only_the_panel():
+    from colourgym.scene._robotx import LED_PEAKS, sample_light_buoy_batch
+    from colourgym.scene._spectral import WAVELENGTHS
+
+    config = LightBuoyConfig(regime="glare")
+    drawn = sample_light_buoy_batch(np.random.default_rng(2), 40, config)
+    seq = ("yellow", "blue", "green")
+    for t in (0.2, 1.7, 2.9, 3.5, 7.4):
+        chosen = sample_light_buoy_batch(
+            np.random.default_rng(2), 40, config, sequence=seq, time_s=t
+        )
+        for name in ("part_pose", "part_reflectance", "sun_spd", "sun_direction", "camera"):
+            np.testing.assert_array_equal(getattr(chosen, name), getattr(drawn, name), name)
+        state = light_state(seq, t)
+        np.testing.assert_array_equal(chosen.part_emits, state != "off")
+        # The same buoy one at a time, at the same moment.
+        alone = light_buoy_at(np.random.default_rng(2), config, sequence=seq, time_s=t)
+        assert alone.conditions == chosen.scene(0).conditions
+        for i in (0, 17, 39):
+            scene = chosen.scene(i)
+            assert scene.conditions["sequence"] == list(seq)
+            assert scene.conditions["time_s"] == t % LIGHT_CYCLE_S
+            assert scene.conditions["state"] == state == scene.objects[0].attributes["state"]
+            assert scene.objects[0].position == drawn.scene(i).objects[0].position
+        if state != "off":
+            # The panel glows at its LED's colour, brighter the brighter the config's LEDs.
+            peak = WAVELENGTHS[np.argmax(chosen.part_emission, axis=1)]
+            assert np.all(np.abs(peak - LED_PEAKS[state]) <= 5.0)
+            brighter = sample_light_buoy_batch(
+                np.random.default_rng(2), 40, LightBuoyConfig(regime="glare", led_radiance=3.0),
+                sequence=seq, time_s=t,
+            )  # fmt: skip
+            np.testing.assert_allclose(brighter.part_emission, 2 * chosen.part_emission)
+        else:
+            assert not chosen.part_emission.any()
+
+
+def test_bad_moments_fail_in_a_batch_too():
+    from colourgym.scene._robotx import sample_light_buoy_batch
+
+    rng = np.random.default_rng(0)
+    state = rng.bit_generator.state
+    with pytest.raises(ColourGymError, match="twice in a row"):
+        sample_light_buoy_batch(rng, 3, sequence=("red", "red", "blue"))
+    with pytest.raises(ColourGymError, match="finite"):
+        sample_light_buoy_batch(rng, 3, time_s=float("inf"))
+    assert rng.bit_generator.state == state  # refused before drawing anything
+
+
+def test_every_sequence_is_drawn_as_often():
+    sequences = light_sequences()
+    batch = make_scenario("light-buoy").sample_batch(np.random.default_rng(1), 200 * 36)
+    drawn = [tuple(batch.scene(i).conditions["sequence"]) for i in range(len(batch))]
+    counts = np.array([drawn.count(s) for s in sequences])
+    assert counts.sum() == len(drawn)  # nothing drawn outside the list
+    assert np.all(np.abs(counts - 200) < 5 * np.sqrt(200))
+    times = np.array([batch.scene(i).conditions["time_s"] for i in range(len(batch))])
+    assert times.min() >= 0.0 and times.max() < LIGHT_CYCLE_S
+    assert np.all(np.abs(np.histogram(times, bins=5, range=(0, 5))[0] - 1440) < 5 * 38)
+
+
+def test_a_chosen_moment_takes_the_draws_of_a_drawn_one():
+    drawn, chosen = np.random.default_rng(3), np.random.default_rng(3)
+    for t in (0.5, 4.0):
+        light_buoy_at(drawn)
+        light_buoy_at(chosen, sequence=("red", "green", "red"), time_s=t)
+        assert drawn.bit_generator.state == chosen.bit_generator.state

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from colourgym.scene import (
+    LAMPS,
     REGIMES,
     list_scenarios,
     make_scenario,
@@ -35,7 +36,11 @@ def test_every_scenario_samples_nameable_objects(name):
 def test_every_regime_of_every_scenario_samples(name):
     for regime in scenario_regimes(name):
         scene = make_scenario(name, regime=regime).sample(np.random.default_rng(1))
-        assert scene.conditions["regime"] in (regime, *scene.conditions.get("lamp", ()))
+        recorded = scene.conditions["regime"]
+        if regime == "indoor":  # any lamp: the scene records the one it drew
+            assert recorded == scene.conditions["lamp"] in LAMPS
+        else:
+            assert recorded == regime
 
 
 def test_regime_does_not_shift_the_layout(name):
