@@ -11,7 +11,7 @@ from gymnasium import spaces
 
 from colourgym.envs._colour_query import check_action
 from colourgym.envs._task_base import MAX_DRAWS, TaskEnv, image_fields
-from colourgym.scene._robotx import light_buoy_at, light_sequences
+from colourgym.scene._robotx import light_buoy_at, light_sequences, sample_light_buoy_batch
 from colourgym.utils._errors import ColourGymError
 
 #: The action that watches one more frame; ``1 + i`` reports ``env.sequences[i]``.
@@ -125,7 +125,7 @@ class ScanTheCodeEnv(TaskEnv):
         """Observe the episode's buoy at frame ``frame``."""
         t = self._t0 + frame / self.frames_per_s
         draw = functools.partial(
-            light_buoy_at, config=self._feed.config, sequence=self._sequence, time_s=t
+            sample_light_buoy_batch, config=self._feed.config, sequence=self._sequence, time_s=t
         )
         self._feed.use(self._feed.scenario, draw)
         streams = dataclasses.replace(self._streams, scene=np.random.default_rng(self._buoy_seed))

@@ -41,10 +41,11 @@ def fresh(obs: dict[str, Any]) -> dict[str, Any]:
 
 
 class _SceneFeed:
-    """What an :class:`ObjectSource` samples from: a scenario, or a draw chosen per view.
+    """What an :class:`ObjectSource` samples from: a scenario, or a batch draw chosen per view.
 
     The task environments keep one source (one renderer) for their life and change what it
     samples per episode (a reset's ``regime``) or per frame (the light buoy's moment).
+    ``draw(rng, n)``, when given, returns a :class:`SceneBatch` of ``n`` scenes.
     """
 
     def __init__(self, scenario: Scenario) -> None:
@@ -57,12 +58,12 @@ class _SceneFeed:
         self.draw = draw
 
     def sample(self, rng: np.random.Generator):
-        return self.scenario.sample(rng) if self.draw is None else self.draw(rng)
+        return self.sample_batch(rng, 1).scene(0)
 
     def sample_batch(self, rng: np.random.Generator, n: int) -> SceneBatch:
         if self.draw is None:
             return self.scenario.sample_batch(rng, n)
-        return SceneBatch.from_scenes([self.draw(rng) for _ in range(n)])
+        return self.draw(rng, n)
 
 
 def image_fields(height: int, width: int, n: int | None) -> dict[str, spaces.Space]:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import itertools
 import math
 from dataclasses import dataclass
@@ -198,7 +199,16 @@ def light_sequences(colours: tuple[str, ...] = tuple(SIGNAL_COLOURS)) -> list[tu
 
     In ``itertools.product`` order (of ``colours``), so the list is the same in any process.
     """
-    return [s for s in itertools.product(colours, repeat=3) if s[0] != s[1] and s[1] != s[2]]
+    return list(_sequences(tuple(colours))[0])
+
+
+@functools.lru_cache(maxsize=32)
+def _sequences(colours: tuple[str, ...]) -> tuple[tuple[tuple[str, ...], ...], np.ndarray]:
+    """The light sequences of ``colours`` and each one's colours as indices into ``colours``."""
+    seqs = tuple(s for s in itertools.product(colours, repeat=3) if s[0] != s[1] and s[1] != s[2])
+    index = np.array([[colours.index(c) for c in s] for s in seqs], dtype=np.int64)
+    index.setflags(write=False)
+    return seqs, index
 
 
 def light_state(sequence, time_s: float) -> str:
@@ -261,7 +271,7 @@ def sample_light_buoy_batch(
     # The panel's colour (an index into config.colours) as light_state gives it; -1: off.
     phase = np.mod(t, LIGHT_CYCLE_S)
     step = np.minimum(phase.astype(np.int64), 2)
-    colour_of = np.array([[config.colours.index(c) for c in s] for s in sequences])
+    colour_of = _sequences(tuple(config.colours))[1]
     panel_on = phase < LIGHT_LIT_S
     state = np.where(panel_on, colour_of[seq, step], -1)
     # The lit panel's radiance: relative to a white surface in full sun (and sky).
