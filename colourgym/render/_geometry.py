@@ -7,7 +7,7 @@ import math
 import numpy as np
 
 from colourgym.scene._scene import CameraPose, Scene
-from colourgym.utils._errors import require
+from colourgym.utils._errors import ColourGymError, require
 
 #: Parts per object that segmentation codes leave room for.
 _MAX_PARTS = 8
@@ -39,7 +39,9 @@ def scene_parts(scene: Scene) -> list[tuple[int, object, np.ndarray, int, bool]]
     out = []
     for k, obj in enumerate(scene.objects):
         if len(obj.parts) > _MAX_PARTS:
-            raise ValueError(f"an object may have at most {_MAX_PARTS} parts, got {len(obj.parts)}")
+            raise ColourGymError(
+                f"an object may have at most {_MAX_PARTS} parts, got {len(obj.parts)}"
+            )
         c, s = math.cos(obj.yaw), math.sin(obj.yaw)
         base = np.eye(4)
         base[:3, :3] = [[c, -s, 0], [s, c, 0], [0, 0, 1]]
@@ -50,7 +52,10 @@ def scene_parts(scene: Scene) -> list[tuple[int, object, np.ndarray, int, bool]]
     for j, part in enumerate(scene.props):
         out.append((first_prop + j, part, part_pose(part), -1, False))
     if out and out[-1][0] >= 1 << 16:
-        raise ValueError("too many parts to tell apart in one frame (at most 65535)")
+        raise ColourGymError(
+            f"a scene of {out[-1][0]} segmentation codes cannot be rendered: at most 65535 "
+            "parts can be told apart in one frame"
+        )
     return out
 
 

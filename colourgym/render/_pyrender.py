@@ -19,7 +19,7 @@ from colourgym.render._frame import Frame
 from colourgym.render._geometry import camera_rays, look_at, scene_parts, unit_mesh
 from colourgym.render._gl import egl_device_index, gl_open_error, select_platform
 from colourgym.scene._scene import CameraPose, Scene
-from colourgym.utils._errors import require
+from colourgym.utils._errors import ColourGymError, require
 
 # pyrender outputs pow(radiance, 1/2.2) of a Lambertian white with albedo 0.96 / pi; lights
 # of this intensity give a linear 0.5 on a white surface facing the light, which leaves
@@ -184,9 +184,9 @@ class PyrenderRenderer:
         pr = self._pyrender
         cam = scene.camera
         if (cam.width, cam.height) != (self.width, self.height):
-            raise ValueError(
+            raise ColourGymError(
                 f"scene camera is {cam.width}x{cam.height} but the renderer is "
-                f"{self.width}x{self.height}"
+                f"{self.width}x{self.height}; make the renderer at the scenario's size"
             )
         if self._renderer is None:
             self._open()

@@ -7,6 +7,8 @@ from typing import Literal
 
 import numpy as np
 
+from colourgym.utils._errors import ColourGymError
+
 
 @dataclass(frozen=True, eq=False)
 class Surface:
@@ -70,13 +72,13 @@ class Part:
 
     def __post_init__(self) -> None:
         if self.shape not in SHAPES:
-            raise ValueError(
+            raise ColourGymError(
                 f"unknown part shape {self.shape!r}; valid shapes: {', '.join(SHAPES)}"
             )
         if not all(float(v) > 0 for v in self.size):
-            raise ValueError(f"part sizes must be > 0, got {self.size}")
+            raise ColourGymError(f"part sizes must be > 0, got {self.size}")
         if not (0.0 <= self.gloss <= 1.0):
-            raise ValueError(f"gloss must be within [0, 1], got {self.gloss}")
+            raise ColourGymError(f"gloss must be within [0, 1], got {self.gloss}")
 
 
 @dataclass(frozen=True)

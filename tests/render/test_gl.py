@@ -101,3 +101,32 @@ def test_info_says_when_the_egl_device_id_names_no_device():
     assert out.returncode == 1
     assert "EGL_DEVICE_ID=99 is not a device here" in out.stdout
     assert "EGL devices (EGL_DEVICE_ID, in use: 99)" in out.stdout
+
+
+def test_a_scene_that_cannot_be_rendered_says_why(renderer):
+    import dataclasses
+
+    from colourgym.scene import make_scenario
+
+    scene = make_scenario("totems", width=80, height=60).sample(np.random.default_rng(0))
+    with pytest.raises(ColourGymError, match="scene camera is 80x60 but the renderer is 160x120"):
+        renderer.render(scene)
+    scene = make_scenario("totems").sample(np.random.default_rng(0))
+    part = scene.objects[0].parts[0]
+    crowded = dataclasses.replace(scene.objects[0], parts=(part,) * 300)
+    with pytest.raises(ColourGymError, match=r"at most \d+ parts, got 300"):
+        renderer.render(dataclasses.replace(scene, objects=(crowded,)))
+
+
+@pytest.mark.parametrize(
+    ("change", "message"),
+    [({"shape": "pyramid"}, "unknown part shape 'pyramid'; valid shapes"),
+     ({"size": (1.0, 0.0, 1.0)}, "part sizes must be > 0"),
+     ({"gloss": 2.0}, r"gloss must be within \[0, 1\]")],
+)  # fmt: skip
+def test_a_bad_part_is_refused_when_made(change, message):
+    from colourgym.scene._scene import Part
+
+    with pytest.raises(ColourGymError, match=message):
+        Part(**{"shape": "box", "size": (1.0, 1.0, 1.0), "offset": (0.0, 0.0, 0.0),
+                "surface": None, **change})  # fmt: skip
