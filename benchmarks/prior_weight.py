@@ -7,10 +7,12 @@ The ``prior`` learner (PriorParzen) starts from 300 totem covers named by 20 peo
 population; each prior sample weighs ``prior_weight`` answers. The suite then has it learn from
 a person of another population (who names much as the prior does) and from a deuteranope (who
 does not). A heavy prior names colours well before any answer; a light one lets a person who
-differs from the population be heard sooner. The table gives both sides for each weight, held
-fixed and adapted to the answers (``adapt_weight``, the learner's default: the weight is the
-most a prior sample weighs), with ``parzen`` (no prior) as the baseline, in the same run and on
-the same objects and answers.
+differs from the population be heard sooner. The table gives both sides for each weight, in
+three forms of the learner: the weight held fixed, the weight adapted to the answers
+(``adapt_weight``: the weight given is the most a prior sample weighs), and adapted with the
+query strategy weighing uncertainty by the answers alone (``query_from="answers"``; these two
+are the learner's defaults). ``parzen`` (no prior) is the baseline, in the same run and on the
+same objects and answers.
 """
 
 from __future__ import annotations
@@ -21,6 +23,13 @@ import platform
 import time
 
 from colourgym.bench import make_suite, run_suite, summarise
+
+#: The forms of the learner compared: a name, and its options beyond the weight.
+FORMS = (
+    ("fixed", {"adapt_weight": False, "query_from": "model"}),
+    ("adapted", {"adapt_weight": True, "query_from": "model"}),
+    ("adapted, asks by answers", {"adapt_weight": True, "query_from": "answers"}),
+)
 
 
 def _fmt(value) -> str:
@@ -40,14 +49,12 @@ def main() -> None:
     print(f"persona-shift, {args.seeds} seeds, {base.budget} answers; {platform.platform()}, "
           f"{os.cpu_count()} cores")  # fmt: skip
     head = " | ".join(f"acc@{c}" for c in checkpoints)
-    print(f"| prior weight | weight | person | strategy | {head} | AUC | answers to 90% |")
+    print(f"| prior weight | form | person | strategy | {head} | AUC | answers to 90% |")
     print("|---" * (6 + len(checkpoints)) + "|")
-    runs = [(None, None)] + [(w, adapt) for w in weights for adapt in (False, True)]
-    for weight, adapt in runs:
+    runs = [(None, "-", {})] + [(w, kind, form) for w in weights for kind, form in FORMS]
+    for weight, kind, form in runs:
         learner = "parzen" if weight is None else "prior"
-        options = (
-            {} if weight is None else {"prior": {"prior_weight": weight, "adapt_weight": adapt}}
-        )
+        options = {} if weight is None else {"prior": {"prior_weight": weight, **form}}
         suite = make_suite(
             "persona-shift", n_seeds=args.seeds, learners=[learner], learner_options=options
         )
@@ -59,7 +66,6 @@ def main() -> None:
             to = rec.get("answers_to_target")
             reach = f"{'-' if to is None else f'{to:g}'} ({rec['reached']}/{rec['runs']})"
             label = "none (parzen)" if weight is None else f"{weight:g}"
-            kind = "-" if weight is None else "adapted" if adapt else "fixed"
             print(f"| {label} | {kind} | {rec['oracle']} | {rec['strategy']} | {accs} | "
                   f"{_fmt(rec.get('auc'))} | {reach} |", flush=True)  # fmt: skip
         print(f"<!-- {label} {kind}: {wall:.1f} s -->", flush=True)

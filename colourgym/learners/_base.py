@@ -27,6 +27,18 @@ def softmax(scores: np.ndarray) -> np.ndarray:
     return z
 
 
+def query_proba(model, X) -> np.ndarray:
+    """The posteriors a query strategy weighs uncertainty by (``query_proba`` or ``predict_proba``).
+
+    A learner whose names rest on more than the person's answers (a prior) may say that its
+    uncertainty is the answers' alone (:class:`~colourgym.learners.PriorParzen`'s
+    ``query_from``), so that questions go where this person has said little, not where the
+    prior happens to be unsure. Columns follow ``model.classes_``.
+    """
+    method = getattr(model, "query_proba", None)
+    return method(X) if method is not None else model.predict_proba(X)
+
+
 class ProbaPredictMixin:
     """``predict`` as the most probable class of ``predict_proba``, for every learner."""
 

@@ -13,7 +13,7 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 from sklearn.base import clone
 
-from colourgym.learners._base import softmax
+from colourgym.learners._base import query_proba, softmax
 from colourgym.learners._knn import KNNClassifier
 from colourgym.learners._parzen import ParzenClassifier
 from colourgym.utils._errors import ColourGymError
@@ -121,7 +121,7 @@ class RefitPool(_PoolBase):
             raise ColourGymError("no answers yet; pool posteriors need at least one")
         if self._cache is None:
             model = self.fitted()
-            p = model.predict_proba(self.X)
+            p = query_proba(model, self.X)
             classes = np.union1d(self.classes_, model.classes_)
             full = np.zeros((len(self.X), len(classes)))
             full[:, np.searchsorted(classes, model.classes_)] = p

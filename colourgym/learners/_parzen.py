@@ -128,6 +128,10 @@ class ParzenClassifier(ProbaPredictMixin, ClassifierMixin, BaseEstimator):
         return softmax(scores)
 
 
+#: What :meth:`PriorParzen.query_proba` may give query strategies.
+QUERY_FROM = ("answers", "model")
+
+
 class PriorParzen(ParzenClassifier):
     """Names colours before any answer from a prior, and adapts to each answer that arrives.
 
@@ -147,6 +151,12 @@ class PriorParzen(ParzenClassifier):
     deuteranope's: at weight 0.2 the area under the curve goes from 0.62 to 0.84 with random
     sampling.
 
+    Query strategies weigh uncertainty by :meth:`query_proba`: with ``query_from="answers"``
+    (the default) the answers' own votes, so questions go where this person has said little;
+    a confident prior would otherwise keep margin sampling away from the colours on which
+    the person differs from it. Names (:meth:`predict`, :meth:`predict_proba`) always come
+    from the prior and the answers together.
+
     Without a prior it is a :class:`ParzenClassifier`. :meth:`fit_prior` fits on the prior
     alone, for naming with no answers at all.
 
@@ -162,6 +172,9 @@ class PriorParzen(ParzenClassifier):
         Kernel standard deviation, in feature units.
     adapt_weight
         Choose the prior's weight at each fit from the answers (leave-one-out likelihood).
+    query_from
+        What :meth:`query_proba` gives query strategies: ``"answers"``, the answers' votes
+        alone, or ``"model"``, the prior and the answers (:meth:`predict_proba`).
 
     Attributes
     ----------
@@ -171,13 +184,14 @@ class PriorParzen(ParzenClassifier):
 
     def __init__(
         self, *, prior_X=None, prior_y=None, prior_weight: float = 0.2, bandwidth: float = 10.0,
-        adapt_weight: bool = True,
+        adapt_weight: bool = True, query_from: str = "answers",
     ) -> None:  # fmt: skip
         self.prior_X = prior_X
         self.prior_y = prior_y
         self.prior_weight = prior_weight
         self.bandwidth = bandwidth
         self.adapt_weight = adapt_weight
+        self.query_from = query_from
 
     def _prior(self, n_features):
         if self.prior_X is None:
@@ -192,6 +206,10 @@ class PriorParzen(ParzenClassifier):
             raise ValueError(f"prior_weight must be > 0, got {self.prior_weight!r}")
         if not isinstance(self.adapt_weight, (bool, np.bool_)):
             raise ValueError(f"adapt_weight must be True or False, got {self.adapt_weight!r}")
+        if self.query_from not in QUERY_FROM:
+            raise ValueError(
+                f"query_from must be one of {', '.join(QUERY_FROM)}, got {self.query_from!r}"
+            )
         return pX, py
 
     def _centres(self, X, y):
@@ -206,8 +224,36 @@ class PriorParzen(ParzenClassifier):
         if self.adapt_weight:
             weight = loo_prior_weight(pX, py, X, y, weight, float(self.bandwidth))
         self.prior_weight_ = weight
+        self.n_prior_ = len(pX)
         lw = np.concatenate([np.full(len(pX), np.log(weight)), np.zeros(len(X))])
         return np.vstack([pX, X]), yc, lw
+
+    def query_proba(self, X):
+        """Posteriors for query strategies, shape ``(n_samples, n_classes)``.
+
+        With ``query_from="answers"`` and at least one answer, the answers' kernel votes
+        alone (classes nobody has answered get 0); otherwise :meth:`predict_proba`.
+
+        Parameters
+        ----------
+        X : array-like of shape (n_samples, n_features)
+            Features.
+
+        Returns
+        -------
+        numpy.ndarray
+            Rows sum to 1.
+        """
+        check_is_fitted(self)
+        m = getattr(self, "n_prior_", 0)
+        if self.query_from != "answers" or m == 0 or m == len(self.X_train_):
+            return self.predict_proba(X)
+        X = validate_data(self, X, reset=False)
+        scores = parzen_log_scores(
+            X, self.X_train_[m:], self.codes_[m:], self.log_weights_[m:], len(self.classes_),
+            float(self.bandwidth),
+        )  # fmt: skip
+        return softmax(scores)
 
     def fit_prior(self):
         """Fit on the prior alone: the model before any answer.
@@ -231,6 +277,7 @@ class PriorParzen(ParzenClassifier):
         self.n_features_in_ = pX.shape[1]
         self.classes_, self.codes_ = np.unique(py, return_inverse=True)
         self.X_train_ = pX
+        self.n_prior_ = len(pX)
         self.prior_weight_ = float(self.prior_weight)
         self.log_weights_ = np.full(len(pX), np.log(self.prior_weight))
         return self

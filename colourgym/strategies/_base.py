@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 from sklearn.base import clone
 
-from colourgym.learners._base import labelled_mask
+from colourgym.learners._base import labelled_mask, query_proba
 from colourgym.utils._errors import ColourGymError
 
 __all__ = [
@@ -179,7 +179,7 @@ def candidate_proba(learner, X, y, candidates) -> np.ndarray | None:
     model = fitted_clone(learner, X, y)
     if model is None:
         return None
-    return model.predict_proba(np.asarray(X)[candidates])
+    return query_proba(model, np.asarray(X)[candidates])
 
 
 class QueryStrategy:

@@ -143,6 +143,28 @@ def test_adapted_prior_needs_two_answers_to_judge():
         )
 
 
+def test_queries_weigh_the_answers_alone_while_names_use_the_prior_too():
+    rng = np.random.default_rng(3)
+    prior_X, prior_y = _two_colour_prior(rng)
+    X = np.array([[40.0, 200, 60], [44.0, 196, 58], [220.0, 40, 40]])
+    y = np.array(["brown", "brown", "red"])
+    probe = rng.uniform(0, 255, (50, 3))
+    model = PriorParzen(prior_X=prior_X, prior_y=prior_y).fit(X, y)
+    alone = ParzenClassifier(bandwidth=model.bandwidth).fit(X, y)
+    assert list(model.classes_) == ["brown", "green", "red"]
+    expected = np.zeros((len(probe), 3))
+    expected[:, [0, 2]] = alone.predict_proba(probe)  # nobody answered "green"
+    np.testing.assert_allclose(model.query_proba(probe), expected, atol=1e-12)
+    assert not np.allclose(model.predict_proba(probe), expected)  # the prior speaks here
+    asks_by_model = PriorParzen(prior_X=prior_X, prior_y=prior_y, query_from="model").fit(X, y)
+    np.testing.assert_array_equal(asks_by_model.query_proba(probe), model.predict_proba(probe))
+    # Before any answer there are only the prior's votes, whatever query_from says.
+    before = PriorParzen(prior_X=prior_X, prior_y=prior_y).fit_prior()
+    np.testing.assert_array_equal(before.query_proba(probe), before.predict_proba(probe))
+    with pytest.raises(ValueError, match="query_from must be one of answers, model"):
+        PriorParzen(prior_X=prior_X, prior_y=prior_y, query_from="prior").fit(X, y)
+
+
 def test_prior_refuses_a_mismatched_prior_and_fit_prior_without_one():
     with pytest.raises(ValueError, match="prior_X has 3 features"):
         PriorParzen(prior_X=np.zeros((2, 3)), prior_y=["a", "b"]).fit(np.zeros((2, 2)), [0, 1])

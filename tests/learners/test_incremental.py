@@ -95,3 +95,24 @@ def test_refit_pool_of_a_prior_model_has_the_classes_nobody_answered_yet():
     np.testing.assert_allclose(proba.sum(axis=1), 1.0)
     (i,) = make_strategy("margin", random_state=0).query(X, np.r_[["red"], [np.nan] * 29], pool)
     assert 1 <= i < 30
+
+
+def test_pool_and_strategies_weigh_uncertainty_by_query_proba():
+    from colourgym.learners import make_learner
+    from colourgym.strategies import candidate_proba
+
+    rng = np.random.default_rng(1)
+    prior_X = rng.uniform(0, 255, (40, 3))
+    prior_y = np.array(["red", "green", "blue", "grey"] * 10)
+    learner = make_learner("prior", prior_X=prior_X, prior_y=prior_y)
+    X = rng.uniform(0, 255, (30, 3))
+    pool = pool_posteriors(learner, X)
+    y = np.full(30, np.nan, dtype=object)
+    for i, name in ((0, "red"), (1, "blue")):
+        pool.add(i, name)
+        y[i] = name
+    model = pool.fitted()
+    np.testing.assert_allclose(pool.pool_proba(), model.query_proba(X))
+    assert not np.allclose(pool.pool_proba(), model.predict_proba(X))
+    # Without pool posteriors, the strategies' refitted model is asked the same way.
+    np.testing.assert_allclose(candidate_proba(learner, X, y, np.arange(30)), model.query_proba(X))
