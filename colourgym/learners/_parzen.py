@@ -180,6 +180,8 @@ class PriorParzen(ParzenClassifier):
     ----------
     prior_weight_ : float
         The weight of each prior sample in the fitted model (``prior_weight`` or less).
+    n_prior_ : int
+        Prior samples among the kernel centres (``X_train_``), which come first.
     """
 
     def __init__(
@@ -204,13 +206,16 @@ class PriorParzen(ParzenClassifier):
             raise ValueError(f"prior_X has {pX.shape[1]} features but X has {n_features}")
         if not self.prior_weight > 0:
             raise ValueError(f"prior_weight must be > 0, got {self.prior_weight!r}")
+        return pX, py
+
+    def _check_params(self):
+        super()._check_params()
         if not isinstance(self.adapt_weight, (bool, np.bool_)):
             raise ValueError(f"adapt_weight must be True or False, got {self.adapt_weight!r}")
         if self.query_from not in QUERY_FROM:
             raise ValueError(
                 f"query_from must be one of {', '.join(QUERY_FROM)}, got {self.query_from!r}"
             )
-        return pX, py
 
     def _centres(self, X, y):
         prior = self._prior(X.shape[1])
