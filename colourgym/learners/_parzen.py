@@ -119,13 +119,16 @@ class ParzenClassifier(ProbaPredictMixin, ClassifierMixin, BaseEstimator):
         numpy.ndarray
             Rows sum to 1.
         """
+        return softmax(self._log_scores(X))
+
+    def _log_scores(self, X, first: int = 0) -> np.ndarray:
+        """Each class's log vote at ``X`` from the kernel centres ``first`` onwards."""
         check_is_fitted(self)
         X = validate_data(self, X, reset=False)
-        scores = parzen_log_scores(
-            X, self.X_train_, self.codes_, self.log_weights_, len(self.classes_),
-            float(self.bandwidth),
+        return parzen_log_scores(
+            X, self.X_train_[first:], self.codes_[first:], self.log_weights_[first:],
+            len(self.classes_), float(self.bandwidth),
         )  # fmt: skip
-        return softmax(scores)
 
 
 #: What :meth:`PriorParzen.query_proba` may give query strategies.
@@ -253,12 +256,7 @@ class PriorParzen(ParzenClassifier):
         m = getattr(self, "n_prior_", 0)
         if self.query_from != "answers" or m == 0 or m == len(self.X_train_):
             return self.predict_proba(X)
-        X = validate_data(self, X, reset=False)
-        scores = parzen_log_scores(
-            X, self.X_train_[m:], self.codes_[m:], self.log_weights_[m:], len(self.classes_),
-            float(self.bandwidth),
-        )  # fmt: skip
-        return softmax(scores)
+        return softmax(self._log_scores(X, first=m))
 
     def fit_prior(self):
         """Fit on the prior alone: the model before any answer.
