@@ -1,14 +1,16 @@
 """Steps per second of ColourQuery-v0 through gymnasium.make, against CartPole-v1.
 
     python benchmarks/env_rate.py [--steps 5000] [--repeats 10] [--image-steps 500]
-                                  [--scenarios all|NAME,...] [--json]
+                                  [--scenarios all|NAME,...] [--tasks] [--json]
 
 Random actions, episodes of 100 steps. Rates are in CPU time of this process (one core; the
 machine is shared): the best and the median of ``--repeats`` runs of ``--steps`` steps, the
 features mode and CartPole-v1 taking turns so that both meet the same moments of load from
 elsewhere. CartPole-v1 is the named baseline, the cost of Gymnasium's own wrappers around a
 trivial env; the image mode is the best of five runs. Then the image mode in a vector env
-(AsyncVectorEnv) with 1 and 2 workers, in wall time, for its scaling.
+(AsyncVectorEnv) with 1 and 2 workers, in wall time, for its scaling. ``--tasks`` adds the
+features mode of the four task environments (best of 3), whose episodes are a step or a few,
+so a step there mostly costs a reset: a new scene.
 """
 
 from __future__ import annotations
@@ -17,6 +19,14 @@ import argparse
 import json
 import platform
 import time
+
+#: The task environments ``--tasks`` times.
+TASK_ENVS = (
+    "colourgym/ScanTheCode-v0",
+    "colourgym/Dock-v0",
+    "colourgym/DetectDeliver-v0",
+    "colourgym/Totems-v0",
+)
 
 
 class _Timed:
@@ -94,6 +104,9 @@ def main() -> None:
         "--scenarios", default="",
         help="also the features mode on these scenarios (comma-separated, or 'all'): best of 3",
     )  # fmt: skip
+    parser.add_argument(
+        "--tasks", action="store_true", help="also the task envs' features mode: best of 3"
+    )
     parser.add_argument("--image-steps", type=int, default=500)
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args()
@@ -119,6 +132,11 @@ def main() -> None:
             _rate("colourgym/ColourQuery-v0", args.steps, repeats=3, scenario=name,
                   obs_mode="features", episode_length=100)
         )  # fmt: skip
+    if args.tasks:
+        for env_id in TASK_ENVS:
+            out[f"features_{env_id.split('/')[1]}_steps_per_s"] = round(
+                _rate(env_id, args.steps, repeats=3, obs_mode="features")
+            )
     out["image_steps_per_s"] = round(
         _rate("colourgym/ColourQuery-v0", args.image_steps, obs_mode="image", episode_length=100)
     )
