@@ -138,17 +138,25 @@ class ObjectSource:
         In ``features`` mode the ``n`` scenes are observed at once, which is much faster per
         scene than one at a time, and sees the same (noise included).
         """
-        batch = self.scenario.sample_batch(streams.scene, n)
+        return self.views_of(self.scenario.sample_batch(streams.scene, n), streams.render)
+
+    def views_of(self, batch: SceneBatch, render) -> list[SceneView]:
+        """The views of the scenes of ``batch``, their noise from ``render``.
+
+        ``render`` is the render stream, or in ``features`` mode one generator per scene
+        (scenes of different episodes, each observed as it would be alone).
+        """
+        n = len(batch)
         self.frames += n
         if self._sampler is not None:
             out = []
-            for i, obs in enumerate(self._sampler.observe_batch(batch, streams.render)):
+            for i, obs in enumerate(self._sampler.observe_batch(batch, render)):
                 visible = np.flatnonzero(obs.visible & (obs.pixels >= self.min_pixels))
                 out.append(SceneView(batch, i, visible, obs.mean[visible], None))
             return out
         out = []
         for i in range(n):
-            frame = self.renderer.render(batch.scene(i), streams.render)
+            frame = self.renderer.render(batch.scene(i), render)
             visible = np.flatnonzero(frame.visible_pixels() >= self.min_pixels)
             features = mean_rgb(frame.image, frame.named_masks[visible]) if len(visible) else (
                 np.zeros((0, 3))

@@ -77,6 +77,7 @@ class ScanTheCodeEnv(TaskEnv):
     """
 
     scenarios = ("light-buoy",)
+    draws_first_view = False  # each frame is drawn from the buoy's own seed (see _show)
 
     def __init__(
         self,

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+from collections import deque
 from typing import Any
 
 import gymnasium as gym
@@ -14,10 +15,13 @@ from colourgym.envs._objects import ObjectSource, SceneView, check_modes
 from colourgym.scene._batch import SceneBatch
 from colourgym.scene._scenarios import Scenario, make_scenario
 from colourgym.utils._errors import ColourGymError
-from colourgym.utils._seeding import SeedStreams, spawn_streams
+from colourgym.utils._seeding import SeedStreams, copy_generator, spawn_streams
 
 #: Scenes drawn at most to find one that shows what a task needs, before giving up.
 MAX_DRAWS = 1000
+
+#: Episodes whose first scene is drawn and observed ahead, at most (``features`` mode).
+MAX_AHEAD = 64
 
 
 def check_multi_action(space: spaces.MultiDiscrete, action, what: str) -> np.ndarray:
@@ -86,6 +90,8 @@ class TaskEnv(gym.Env):
     metadata = {"render_modes": ["rgb_array"], "render_fps": 4}
     #: Scenario names the task accepts; the first is the default.
     scenarios: tuple[str, ...] = ()
+    #: Whether an episode begins with :meth:`_draw_view` (its first scene can be drawn ahead).
+    draws_first_view: bool = True
     #: Reset options beyond ``regime`` that the task accepts.
     reset_options: tuple[str, ...] = ()
 
@@ -116,6 +122,12 @@ class TaskEnv(gym.Env):
         self._view: SceneView | None = None
         self._done = True
         self._streams: SeedStreams | None = None
+        # The episodes' seed streams are children of one SeedSequence, so those of the next
+        # episodes are known ahead and their first scenes can be drawn and observed together.
+        self._episode_seeds: np.random.SeedSequence | None = None
+        self._ahead: deque = deque()
+        self._ahead_size = 1
+        self._first = None
 
     @property
     def regimes(self) -> tuple[str, ...]:
@@ -146,14 +158,60 @@ class TaskEnv(gym.Env):
                 )
             scenario = Scenario(scenario.name, dataclasses.replace(scenario.config, regime=regime))
         self._feed.use(scenario)
-        self._streams = spawn_streams(int(self.np_random.integers(2**63 - 1)))
+        if seed is not None or self._episode_seeds is None:
+            self._episode_seeds = np.random.SeedSequence(int(self.np_random.integers(2**63 - 1)))
+            self._ahead.clear()
+            self._ahead_size = 1
+        if not self._ahead:
+            self._ahead.extend(self._draw_ahead())
+        self._streams, self._first = self._ahead.popleft()
         self._done = False
         return options
 
+    def _draw_ahead(self) -> list[tuple[SeedStreams, tuple | None]]:
+        """The seed streams of the next episodes, each with its first view drawn ahead.
+
+        In ``features`` mode the first scene of each of the next episodes is sampled from a
+        copy of its scene stream and observed with a copy of its render stream, all in one
+        batch: the view and the streams after it are those the episode would reach alone.
+        The batch doubles while its views are used, up to :data:`MAX_AHEAD`, and falls back
+        to one when an episode asks for another scenario (a reset's ``regime``).
+        """
+        if self.obs_mode != "features" or not self.draws_first_view:
+            return [(spawn_streams(self._episode_seeds.spawn(1)[0]), None)]
+        ahead = self._ahead_size
+        # The next batch: twice as many while the episodes use them (one after a miss).
+        self._ahead_size = min(MAX_AHEAD, 2 * ahead)
+        streams = [spawn_streams(c) for c in self._episode_seeds.spawn(ahead)]
+        scenario = self._feed.scenario
+        scene = [copy_generator(s.scene) for s in streams]
+        render = [copy_generator(s.render) for s in streams]
+        u = np.stack([g.random(scenario.draws_per_scene) for g in scene])
+        views = self._source.views_of(scenario.from_draws(u), render)
+        return [
+            (s, (scenario, view, sg, rg))
+            for s, view, sg, rg in zip(streams, views, scene, render, strict=True)
+        ]
+
     def _draw_view(self, ok, what: str, streams: SeedStreams | None = None) -> SceneView:
-        """Observe scenes until one satisfies ``ok(view)`` (at most :data:`MAX_DRAWS`)."""
+        """Observe scenes until one satisfies ``ok(view)`` (at most :data:`MAX_DRAWS`).
+
+        The episode's first view may have been drawn ahead (:meth:`_draw_ahead`); it is used
+        when the episode asks for the scenario it was drawn for.
+        """
+        first, self._first = self._first, None
+        tries = MAX_DRAWS
+        if first is not None and streams is None:
+            scenario, view, scene, render = first
+            if scenario == self._feed.scenario and self._feed.draw is None:
+                self._streams = dataclasses.replace(self._streams, scene=scene, render=render)
+                if ok(view):
+                    return view
+                tries -= 1
+            else:
+                self._ahead_size = 1
         streams = self._streams if streams is None else streams
-        for _ in range(MAX_DRAWS):
+        for _ in range(tries):
             view = self._source.view(streams)
             if ok(view):
                 return view

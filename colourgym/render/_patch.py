@@ -12,6 +12,7 @@ occlusion by other objects and specular highlights are not modelled.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from functools import cached_property, lru_cache
 
 import numpy as np
@@ -102,19 +103,32 @@ class PatchSampler:
         return self.observe_batch(SceneBatch.from_scenes(scenes), rng)
 
     def observe_batch(
-        self, batch: SceneBatch, rng: np.random.Generator | None = None
+        self,
+        batch: SceneBatch,
+        rng: np.random.Generator | Sequence[np.random.Generator] | None = None,
     ) -> list[PatchObservation]:
         """The observation of each scene of ``batch``, vectorised over chunks of scenes.
 
         Chunks keep the working arrays small enough to stay in the processor's cache. The
-        noise is drawn scene after scene, so a batch sees what its scenes one at a time do.
+        noise is drawn scene after scene, so a batch sees what its scenes one at a time do;
+        ``rng`` may also be one generator per scene (scenes of different episodes), each
+        drawing its scene's noise as that scene observed alone would.
         """
         batch.check_lit("the patch sampler")
+        if rng is not None and not isinstance(rng, np.random.Generator):
+            rng = list(rng)
+            if len(rng) != len(batch):
+                raise ColourGymError(
+                    f"one noise generator per scene: {len(batch)} scenes, {len(rng)} generators"
+                )
         out: list[PatchObservation] = []
         for start in range(0, len(batch), _CHUNK):
             stop = min(start + _CHUNK, len(batch))
             chunk = batch if (start, stop) == (0, len(batch)) else batch.chunk(start, stop)
-            out.extend(self._observe_chunk(chunk, rng))
+            chunk_rng = rng if rng is None or isinstance(rng, np.random.Generator) else (
+                rng[start:stop]
+            )  # fmt: skip
+            out.extend(self._observe_chunk(chunk, chunk_rng))
         return out
 
     def _observe_chunk(
@@ -221,7 +235,15 @@ class PatchSampler:
                                   * exposure[scene_of[emitters]][:, None, None])  # fmt: skip
             # A point's colour is the average of the pixels it stands for: their sensor
             # noise, averaged, shrinks with the square root of their number.
-            raw = pipe.add_noise(raw, rng, scale=1.0 / np.sqrt(np.maximum(point_pixels, 1.0)))
+            scale = 1.0 / np.sqrt(np.maximum(point_pixels, 1.0))
+            if isinstance(rng, np.random.Generator):
+                raw = pipe.add_noise(raw, rng, scale=scale)
+            else:  # each scene's parts (contiguous, scene after scene) from its own generator
+                ends = np.searchsorted(scene_of, np.arange(len(batch) + 1))
+                raw = np.concatenate([
+                    pipe.add_noise(raw[a:b], g, scale=scale[a:b])
+                    for g, a, b in zip(rng, ends[:-1], ends[1:], strict=True)
+                ])  # fmt: skip
             colour = raw @ (gains[:, :, None] * pipe.correction.T[None])[scene_of]
         colour = pipe.encode8(colour, float)
         return _observations(colour, w, g, pixels, batch.offsets)

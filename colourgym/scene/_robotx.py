@@ -107,7 +107,11 @@ def sample_buoys_batch(
     rng: np.random.Generator, n: int, config: BuoysConfig = BuoysConfig()
 ) -> SceneBatch:
     """Sample ``n`` ``buoys`` scenes, vectorised: the scenes of ``n`` calls with one."""
-    u = rng.random((n, BUOY_DRAWS))
+    return buoys_from_draws(rng.random((n, BUOY_DRAWS)), config)
+
+
+def buoys_from_draws(u: np.ndarray, config: BuoysConfig = BuoysConfig()) -> SceneBatch:
+    """The ``buoys`` scenes of the uniform draws ``u``: ``(n, BUOY_DRAWS)``, a row per scene."""
     light = outdoor_lights(u[:, :LIGHT_DRAWS], config.lighting())
     layout = lay_out(u[:, LIGHT_DRAWS:], config.n_buoys, config, 0.9)
     kinds = config.kinds
@@ -255,8 +259,26 @@ def sample_light_buoy_batch(
     ``sequence`` and ``time_s``, when given, replace the drawn ones in every scene (as in
     :func:`light_buoy_at`); the draws are the same either way.
     """
+    sequence = _check_moment(config, sequence, time_s)  # before anything is drawn
+    return light_buoy_from_draws(
+        rng.random((n, LIGHT_BUOY_DRAWS)), config, sequence=sequence, time_s=time_s
+    )
+
+
+def light_buoy_from_draws(
+    u: np.ndarray,
+    config: LightBuoyConfig = LightBuoyConfig(),
+    *,
+    sequence=None,
+    time_s: float | None = None,
+) -> SceneBatch:
+    """The ``light-buoy`` scenes of the uniform draws ``u``: ``(n, LIGHT_BUOY_DRAWS)``, a row each.
+
+    ``sequence`` and ``time_s``, when given, replace the drawn ones (as in
+    :func:`sample_light_buoy_batch`).
+    """
     sequence = _check_moment(config, sequence, time_s)
-    u = rng.random((n, LIGHT_BUOY_DRAWS))
+    n = len(u)
     light = outdoor_lights(u[:, :LIGHT_DRAWS], config.lighting())
     own = u[:, LIGHT_DRAWS:]
     sequences = light_sequences(config.colours)
@@ -428,7 +450,12 @@ def sample_dock_batch(
     Three placards in a row, each with a symbol of a colour and a shape; the symbol's parts
     are the placard's named parts, its white body and its post are not.
     """
-    u = rng.random((n, DOCK_DRAWS))
+    return dock_from_draws(rng.random((n, DOCK_DRAWS)), config)
+
+
+def dock_from_draws(u: np.ndarray, config: DockConfig = DockConfig()) -> SceneBatch:
+    """The ``dock`` scenes of the uniform draws ``u``: ``(n, DOCK_DRAWS)``, a row per scene."""
+    n = len(u)
     light = outdoor_lights(u[:, :LIGHT_DRAWS], config.lighting())
     near, far = config.distance
     ahead = near + (far - near) * u[:, LIGHT_DRAWS]
@@ -537,7 +564,11 @@ def sample_deliver_batch(
 
     The platform stands at a random heading, each face of its tower a distinct colour.
     """
-    u = rng.random((n, DELIVER_DRAWS))
+    return deliver_from_draws(rng.random((n, DELIVER_DRAWS)), config)
+
+
+def deliver_from_draws(u: np.ndarray, config: DeliverConfig = DeliverConfig()) -> SceneBatch:
+    """The ``deliver`` scenes of the uniform draws ``u``: ``(n, DELIVER_DRAWS)``, a row each."""
     light = outdoor_lights(u[:, :LIGHT_DRAWS], config.lighting())
     own = u[:, LIGHT_DRAWS:]
     centre = candidate_places(own[:, 0:2], config, config.distance, spread=0.4)[:, 0]

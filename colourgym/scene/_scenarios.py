@@ -10,10 +10,18 @@ import numpy as np
 
 from colourgym.scene._batch import SceneBatch
 from colourgym.scene._robotx import (
+    BUOY_DRAWS,
+    DELIVER_DRAWS,
+    DOCK_DRAWS,
+    LIGHT_BUOY_DRAWS,
     BuoysConfig,
     DeliverConfig,
     DockConfig,
     LightBuoyConfig,
+    buoys_from_draws,
+    deliver_from_draws,
+    dock_from_draws,
+    light_buoy_from_draws,
     sample_buoys,
     sample_buoys_batch,
     sample_deliver,
@@ -24,8 +32,20 @@ from colourgym.scene._robotx import (
     sample_light_buoy_batch,
 )
 from colourgym.scene._scene import Scene
-from colourgym.scene._totems import TotemsConfig, sample_totems, sample_totems_batch
-from colourgym.scene._webcam import WebcamConfig, sample_webcam, sample_webcam_batch
+from colourgym.scene._totems import DRAWS as TOTEM_DRAWS
+from colourgym.scene._totems import (
+    TotemsConfig,
+    sample_totems,
+    sample_totems_batch,
+    totems_from_draws,
+)
+from colourgym.scene._webcam import (
+    WEBCAM_DRAWS,
+    WebcamConfig,
+    sample_webcam,
+    sample_webcam_batch,
+    webcam_from_draws,
+)
 from colourgym.utils._errors import ColourGymError
 from colourgym.utils._registry import Registry
 
@@ -52,11 +72,30 @@ class Scenario:
     def sample_batch(self, rng: np.random.Generator, n: int) -> SceneBatch:
         """Draw ``n`` scenes from ``rng`` as a :class:`SceneBatch`: those of ``n`` :meth:`sample` s.
 
-        Vectorised: each scene takes a fixed number of uniform draws, so the batch sampler
-        of the scenario draws them all at once as arrays and builds each :class:`Scene` only
-        when asked for it.
+        Vectorised: each scene takes a fixed number of uniform draws
+        (:attr:`draws_per_scene`), so the batch sampler of the scenario draws them all at once
+        as arrays and builds each :class:`Scene` only when asked for it.
         """
         return _BATCH_SAMPLERS[self.name](rng, n, self.config)
+
+    @property
+    def draws_per_scene(self) -> int:
+        """Uniform draws each scene takes from its stream (``rng.random``), whatever the config."""
+        return _FROM_DRAWS[self.name][0]
+
+    def from_draws(self, u: np.ndarray) -> SceneBatch:
+        """The scenes of uniform draws ``u``, ``(n, draws_per_scene)``, a row per scene.
+
+        ``sample_batch(rng, n)`` is ``from_draws(rng.random((n, draws_per_scene)))``; rows may
+        also come from different streams, one scene each (the task environments' episodes).
+        """
+        u = np.asarray(u, dtype=float)
+        if u.ndim != 2 or u.shape[1] != self.draws_per_scene:
+            raise ColourGymError(
+                f"{self.name} scenes take {self.draws_per_scene} uniform draws each: u must be "
+                f"(n, {self.draws_per_scene}), got shape {u.shape}"
+            )
+        return _FROM_DRAWS[self.name][1](u, self.config)
 
     @property
     def regimes(self) -> tuple[str, ...]:
@@ -87,6 +126,15 @@ _BATCH_SAMPLERS = {
     "light-buoy": sample_light_buoy_batch,
     "dock": sample_dock_batch,
     "deliver": sample_deliver_batch,
+}
+#: Each scenario's uniform draws per scene, and its scenes made from them.
+_FROM_DRAWS = {
+    "webcam": (WEBCAM_DRAWS, webcam_from_draws),
+    "totems": (TOTEM_DRAWS, totems_from_draws),
+    "buoys": (BUOY_DRAWS, buoys_from_draws),
+    "light-buoy": (LIGHT_BUOY_DRAWS, light_buoy_from_draws),
+    "dock": (DOCK_DRAWS, dock_from_draws),
+    "deliver": (DELIVER_DRAWS, deliver_from_draws),
 }
 _CONFIGS = {
     "webcam": WebcamConfig,

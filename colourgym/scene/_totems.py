@@ -87,7 +87,11 @@ def sample_totems_batch(
     Each scene takes :data:`DRAWS` uniform draws, so ``n`` scenes at once are the scenes of
     ``n`` calls with one.
     """
-    u = rng.random((n, DRAWS))
+    return totems_from_draws(rng.random((n, DRAWS)), config)
+
+
+def totems_from_draws(u: np.ndarray, config: TotemsConfig = TotemsConfig()) -> SceneBatch:
+    """The ``totems`` scenes of the uniform draws ``u``: ``(n, DRAWS)``, a row per scene."""
     light = outdoor_lights(u[:, :LIGHT_DRAWS], config.lighting())
     layout = lay_out(u[:, LIGHT_DRAWS:], config.n_totems, config, 0.9)
     colours = config.colours

@@ -151,8 +151,13 @@ def sample_webcam_batch(
 
     Each a card filling most of the view, tilted a little, under one lamp.
     """
+    return webcam_from_draws(rng.random((n, WEBCAM_DRAWS)), config)
+
+
+def webcam_from_draws(u: np.ndarray, config: WebcamConfig = WebcamConfig()) -> SceneBatch:
+    """The ``webcam`` scenes of the uniform draws ``u``: ``(n, WEBCAM_DRAWS)``, a row per scene."""
+    n = len(u)
     lamps = LAMPS if config.regime == "indoor" else (config.regime,)
-    u = rng.random((n, WEBCAM_DRAWS))
     light = indoor_lights(u[:, :INDOOR_LIGHT_DRAWS], lamps)
     own = u[:, INDOOR_LIGHT_DRAWS:]
     labels, index, paint, refl, measured = _card_paints(own[:, 0], own[:, 1:4], config)

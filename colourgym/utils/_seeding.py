@@ -51,3 +51,13 @@ def spawn_streams(seed: int | np.random.SeedSequence) -> SeedStreams:
     gens = {name: np.random.default_rng(c) for name, c in zip(STREAMS, children, strict=True)}
     entropy = ss.entropy if isinstance(ss.entropy, int) else int(ss.generate_state(1)[0])
     return SeedStreams(seed=int(entropy), **gens)
+
+
+def copy_generator(rng: np.random.Generator) -> np.random.Generator:
+    """An independent generator in the state of ``rng``: it draws what ``rng`` would next.
+
+    About twice as fast as ``copy.deepcopy``, which pickles the generator.
+    """
+    bit_generator = type(rng.bit_generator)()
+    bit_generator.state = rng.bit_generator.state
+    return np.random.Generator(bit_generator)

@@ -304,3 +304,62 @@ def test_vector_envs_sync_and_async(env_id):
             obs, rewards, term, trunc, _ = envs.step(envs.action_space.sample())
             assert rewards.shape == (2,)
         envs.close()
+
+
+def _rollout_digest(env_id, regimes=None, reseed_at=None, episodes=150, **kwargs):
+    """A digest of ``episodes`` episodes: observations, rewards and infos, with options."""
+    import hashlib
+
+    env = gym.make(env_id, obs_mode="features", **kwargs)
+    env.action_space.seed(4)
+    h = hashlib.sha256()
+    obs, info = env.reset(seed=11)
+    for k in range(episodes):
+        done = False
+        while not done:
+            obs, reward, term, trunc, info = env.step(env.action_space.sample())
+            for key in sorted(obs):
+                h.update(np.asarray(obs[key]).tobytes())
+            h.update(repr((reward, sorted(info.items()))).encode())
+            done = term or trunc
+        # Where the episode left its scene and render streams: as far as its draws took them.
+        streams = env.unwrapped._streams
+        h.update(
+            repr((streams.scene.bit_generator.state, streams.render.bit_generator.state)).encode()
+        )
+        options = None if regimes is None else {"regime": regimes[k % len(regimes)]}
+        obs, info = env.reset(seed=k if k == reseed_at else None, options=options)
+        h.update(repr(sorted(info.items())).encode())
+    frames = env.unwrapped._source.frames
+    env.close()
+    return h.hexdigest(), frames
+
+
+#: A named surface's pixels that about half of each task's scenes fall short of.
+_MEDIAN_PIXELS = {"colourgym/Dock-v0": 85, "colourgym/DetectDeliver-v0": 550,
+                  "colourgym/Totems-v0": 250}  # fmt: skip
+
+
+@pytest.mark.parametrize("env_id", ["colourgym/Dock-v0", "colourgym/DetectDeliver-v0",
+                                    "colourgym/Totems-v0"])  # fmt: skip
+@pytest.mark.parametrize(
+    ("regimes", "reseed_at", "retries"),
+    [
+        (None, None, False),
+        (["noon"] * 5 + ["dusk"] * 3 + ["fog"], 70, False),
+        (["noon", "dusk"], None, False),
+        (None, None, True),  # half the first scenes show too little: the episode draws on
+    ],
+)
+def test_first_scenes_drawn_ahead_change_no_episode(
+    monkeypatch, env_id, regimes, reseed_at, retries
+):
+    from colourgym.envs._task_base import TaskEnv
+
+    min_pixels = _MEDIAN_PIXELS[env_id] if retries else 20
+    ahead, _ = _rollout_digest(env_id, regimes, reseed_at, min_pixels=min_pixels)
+    monkeypatch.setattr(TaskEnv, "draws_first_view", False)  # every scene drawn in its turn
+    alone, frames = _rollout_digest(env_id, regimes, reseed_at, min_pixels=min_pixels)
+    assert ahead == alone
+    if retries:  # the streams after a view drawn ahead were drawn on
+        assert frames > 200

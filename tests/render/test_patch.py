@@ -167,3 +167,18 @@ def test_unit_samples_cover_the_surface_by_area(shape):
     if side.sum() >= 8:
         angle = np.arctan2(points[side, 1], points[side, 0])
         assert len(np.unique(np.floor((angle + np.pi) / (np.pi / 2)))) == 4
+
+
+def test_each_scene_may_draw_its_noise_from_its_own_generator(sampler, totems):
+    rows = [np.random.default_rng(s).random(totems.draws_per_scene) for s in range(4)]
+    batch = totems.from_draws(np.stack(rows))
+    together = sampler.observe_batch(batch, [np.random.default_rng(50 + s) for s in range(4)])
+    for s in range(4):
+        one = totems.from_draws(rows[s][None])
+        alone = sampler.observe_batch(one, np.random.default_rng(50 + s))
+        np.testing.assert_array_equal(together[s].mean, alone[0].mean)
+    # One generator for the whole batch is another draw: the noise differs.
+    shared = sampler.observe_batch(batch, np.random.default_rng(50))
+    assert not np.array_equal(np.nan_to_num(shared[1].mean), np.nan_to_num(together[1].mean))
+    with pytest.raises(ColourGymError, match="one noise generator per scene: 4 scenes, 3"):
+        sampler.observe_batch(batch, [np.random.default_rng(0)] * 3)

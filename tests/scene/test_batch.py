@@ -22,6 +22,7 @@ from colourgym.scene._robotx import (
 )
 from colourgym.scene._totems import DRAWS as TOTEM_DRAWS
 from colourgym.scene._webcam import PAINT_SETS, WEBCAM_DRAWS
+from colourgym.utils import ColourGymError
 
 ARRAYS = [f.name for f in dataclasses.fields(SceneBatch) if f.name != "build"]
 
@@ -220,3 +221,14 @@ def test_no_scene_holds_more_objects_than_its_config_says(name):
     scenario = make_scenario(name)
     batch = scenario.sample_batch(np.random.default_rng(8), 300)
     assert batch.n_objects.max() == scenario.config.max_objects
+
+
+@pytest.mark.parametrize("name", list_scenarios())
+def test_scenes_from_draws_of_different_streams_are_each_streams_scene(name):
+    scenario = make_scenario(name)
+    rows = [np.random.default_rng(s).random(scenario.draws_per_scene) for s in (3, 4, 5)]
+    together = scenario.from_draws(np.stack(rows))
+    for i, s in enumerate((3, 4, 5)):
+        _same(together.scene(i), scenario.sample(np.random.default_rng(s)), f"scene {i}")
+    with pytest.raises(ColourGymError, match=f"take {scenario.draws_per_scene} uniform draws"):
+        scenario.from_draws(np.zeros((2, scenario.draws_per_scene + 1)))
