@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import dataclasses
 import functools
 from typing import Any
 
@@ -129,7 +128,7 @@ class ScanTheCodeEnv(TaskEnv):
             sample_light_buoy_batch, config=self._feed.config, sequence=self._sequence, time_s=t
         )
         self._feed.use(self._feed.scenario, draw)
-        streams = dataclasses.replace(self._streams, scene=np.random.default_rng(self._buoy_seed))
+        streams = self._streams.replace(scene=np.random.default_rng(self._buoy_seed))
         self._view = self._source.view(streams)
         self._frame = frame
 

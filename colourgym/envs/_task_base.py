@@ -204,7 +204,7 @@ class TaskEnv(gym.Env):
         if first is not None and streams is None:
             scenario, view, scene, render = first
             if scenario == self._feed.scenario and self._feed.draw is None:
-                self._streams = dataclasses.replace(self._streams, scene=scene, render=render)
+                self._streams = self._streams.replace(scene=scene, render=render)
                 if ok(view):
                     return view
                 tries -= 1

@@ -1,6 +1,7 @@
 """Seed streams: independent per stage, reproducible, copyable."""
 
 import numpy as np
+import pytest
 
 from colourgym.utils._seeding import STREAMS, copy_generator, spawn_streams
 
@@ -20,3 +21,24 @@ def test_a_copied_generator_draws_what_the_original_would_next_and_leaves_it_alo
     ahead = copy.standard_normal(10)
     np.testing.assert_array_equal(rng.standard_normal(10), ahead)  # the original, untouched
     assert copy.bit_generator is not rng.bit_generator
+
+
+def test_streams_made_on_first_use_are_the_children_spawned_at_once():
+    ss = np.random.SeedSequence(99)
+    children = ss.spawn(len(STREAMS))
+    streams = spawn_streams(np.random.SeedSequence(99))
+    for name, child in zip(reversed(STREAMS), reversed(children), strict=True):  # any order
+        np.testing.assert_array_equal(getattr(streams, name).random(4),
+                                      np.random.default_rng(child).random(4))  # fmt: skip
+    assert streams.scene is streams.scene  # one generator per stream, kept
+
+
+def test_replaced_streams_share_the_others():
+    streams = spawn_streams(3)
+    other = np.random.default_rng(0)
+    swapped = streams.replace(scene=other)
+    assert swapped.scene is other and streams.scene is not other
+    assert swapped.render is streams.render  # made after the copy, still shared
+    assert swapped.seed == streams.seed
+    with pytest.raises(ValueError, match="unknown stream"):
+        streams.replace(noise=other)
