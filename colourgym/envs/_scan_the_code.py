@@ -10,7 +10,7 @@ from gymnasium import spaces
 
 from colourgym.envs._colour_query import check_action
 from colourgym.envs._task_base import MAX_DRAWS, TaskEnv, image_fields
-from colourgym.scene._robotx import light_buoy_at, light_sequences, sample_light_buoy_batch
+from colourgym.scene._robotx import light_sequences, sample_light_buoy_batch
 from colourgym.utils._errors import ColourGymError
 
 #: The action that watches one more frame; ``1 + i`` reports ``env.sequences[i]``.
@@ -153,10 +153,15 @@ class ScanTheCodeEnv(TaskEnv):
         # A buoy whose panel the camera sees: its first frame is the scenario's own sample.
         for _ in range(MAX_DRAWS):
             self._buoy_seed = int(self._streams.scene.integers(2**63 - 1))
-            first = light_buoy_at(np.random.default_rng(self._buoy_seed), self._feed.config)
-            self._sequence = tuple(first.conditions["sequence"])
-            self._t0 = float(first.conditions["time_s"])
-            self._show(0)
+            buoy = np.random.default_rng(self._buoy_seed)
+            first = sample_light_buoy_batch(buoy, 1, self._feed.config)
+            conditions = first.scene(0).conditions
+            self._sequence = tuple(conditions["sequence"])
+            self._t0 = float(conditions["time_s"])
+            # Frame 0 is this very scene (the buoy's own sequence and moment): observe it as is.
+            self._feed.use(self._feed.scenario)
+            self._view = self._source.views_of(first, self._streams.render)[0]
+            self._frame = 0
             if len(self._view.visible):
                 break
         else:
