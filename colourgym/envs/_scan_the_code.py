@@ -159,7 +159,6 @@ class ScanTheCodeEnv(TaskEnv):
             self._sequence = tuple(conditions["sequence"])
             self._t0 = float(conditions["time_s"])
             # Frame 0 is this very scene (the buoy's own sequence and moment): observe it as is.
-            self._feed.use(self._feed.scenario)
             self._view = self._source.views_of(first, self._streams.render)[0]
             self._frame = 0
             if len(self._view.visible):

@@ -61,9 +61,6 @@ class _SceneFeed:
         self.config = scenario.config
         self.draw = draw
 
-    def sample(self, rng: np.random.Generator):
-        return self.sample_batch(rng, 1).scene(0)
-
     def sample_batch(self, rng: np.random.Generator, n: int) -> SceneBatch:
         if self.draw is None:
             return self.scenario.sample_batch(rng, n)

@@ -23,27 +23,21 @@ from colourgym.scene._robotx import (
     dock_from_draws,
     light_buoy_from_draws,
     sample_buoys,
-    sample_buoys_batch,
     sample_deliver,
-    sample_deliver_batch,
     sample_dock,
-    sample_dock_batch,
     sample_light_buoy,
-    sample_light_buoy_batch,
 )
 from colourgym.scene._scene import Scene
 from colourgym.scene._totems import DRAWS as TOTEM_DRAWS
 from colourgym.scene._totems import (
     TotemsConfig,
     sample_totems,
-    sample_totems_batch,
     totems_from_draws,
 )
 from colourgym.scene._webcam import (
     WEBCAM_DRAWS,
     WebcamConfig,
     sample_webcam,
-    sample_webcam_batch,
     webcam_from_draws,
 )
 from colourgym.utils._errors import ColourGymError
@@ -73,10 +67,10 @@ class Scenario:
         """Draw ``n`` scenes from ``rng`` as a :class:`SceneBatch`: those of ``n`` :meth:`sample` s.
 
         Vectorised: each scene takes a fixed number of uniform draws
-        (:attr:`draws_per_scene`), so the batch sampler of the scenario draws them all at once
-        as arrays and builds each :class:`Scene` only when asked for it.
+        (:attr:`draws_per_scene`), so all ``n`` rows are drawn at once and made into scenes
+        as arrays (:meth:`from_draws`); each :class:`Scene` is built only when asked for.
         """
-        return _BATCH_SAMPLERS[self.name](rng, n, self.config)
+        return self.from_draws(rng.random((n, self.draws_per_scene)))
 
     @property
     def draws_per_scene(self) -> int:
@@ -117,15 +111,6 @@ _SAMPLERS = {
     "light-buoy": sample_light_buoy,
     "dock": sample_dock,
     "deliver": sample_deliver,
-}
-#: Each scenario's scenes drawn as arrays, many at once (:meth:`Scenario.sample_batch`).
-_BATCH_SAMPLERS = {
-    "webcam": sample_webcam_batch,
-    "totems": sample_totems_batch,
-    "buoys": sample_buoys_batch,
-    "light-buoy": sample_light_buoy_batch,
-    "dock": sample_dock_batch,
-    "deliver": sample_deliver_batch,
 }
 #: Each scenario's uniform draws per scene, and its scenes made from them.
 _FROM_DRAWS = {

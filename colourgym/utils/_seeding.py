@@ -43,6 +43,8 @@ class SeedStreams:
             return self._own[name]
         rng = self._shared.get(name)
         if rng is None:
+            if name not in STREAMS:
+                raise ValueError(f"unknown stream {name!r}; valid: {', '.join(STREAMS)}")
             root = self._root
             child = np.random.SeedSequence(
                 root.entropy,

@@ -42,3 +42,5 @@ def test_replaced_streams_share_the_others():
     assert swapped.seed == streams.seed
     with pytest.raises(ValueError, match="unknown stream"):
         streams.replace(noise=other)
+    with pytest.raises(ValueError, match="unknown stream 'noise'; valid: scene"):
+        streams.int_seed("noise")
