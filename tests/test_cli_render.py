@@ -14,10 +14,20 @@ def test_render_writes_image_masks_and_truth(tmp_path, capsys):
         "circle", "cross", "triangle", "rectangle",
     }  # fmt: skip
     import cv2
+    from PIL import Image
 
-    labels = cv2.imread(str(tmp_path / "dock_seed2_masks.png"), cv2.IMREAD_UNCHANGED)
+    # The label PNG keeps the ids as its pixels, and a palette shows them in colour.
+    with Image.open(tmp_path / "dock_seed2_masks.png") as img:
+        assert img.mode == "P"
+        labels = np.asarray(img)
+        palette = np.array(img.getpalette()).reshape(-1, 3)
     assert labels.shape == (120, 160)
-    assert set(np.unique(labels)) <= {0, 1, 2, 3}
+    ids = set(np.unique(labels).tolist())
+    assert ids <= {0, 1, 2, 3} and len(ids) > 1
+    shown = cv2.imread(str(tmp_path / "dock_seed2_masks.png"))  # what a viewer shows
+    for i in ids - {0}:
+        assert tuple(palette[i]) != (0, 0, 0)
+        assert shown[labels == i].max() > 100  # not black
     image = cv2.imread(str(tmp_path / "dock_seed2.png"))
     assert image.shape == (120, 160, 3)
 

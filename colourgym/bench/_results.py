@@ -159,42 +159,18 @@ def read_parquet(path: Path) -> tuple[list[dict], dict]:
 
 
 def plot_curves(rows: list[dict], suite: Suite, path: Path) -> None:
-    """Learning curves of every learner x strategy (mean and range over runs), as a PNG.
+    """Learning curves of every learner x strategy as a PNG, a panel per cell and oracle.
 
-    Over every cell and oracle of the suite: one line per learner x strategy.
+    Means over seeds with the 95 % t-interval of the mean as a band, one colour per learner
+    and one line style per strategy (:func:`colourgym.bench._figures.plot_faceted_curves`).
     """
-    import matplotlib
+    from colourgym.bench._figures import plot_faceted_curves
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    grouped: dict[tuple[str, str], list[np.ndarray]] = {}
-    n_of: dict[tuple[str, str], np.ndarray] = {}
-    for key, seeds in _curves(rows).items():
-        ls = (key[GROUP_FIELDS.index("learner")], key[GROUP_FIELDS.index("strategy")])
-        for n, acc in seeds.values():
-            grouped.setdefault(ls, []).append(acc)
-            n_of[ls] = n
-    fig, ax = plt.subplots(figsize=(6.4, 4.2), dpi=100)
-    for (learner, strategy), accs in sorted(grouped.items()):
-        accs = np.vstack(accs)
-        n = n_of[(learner, strategy)]
-        (line,) = ax.plot(n, accs.mean(axis=0), label=f"{learner} / {strategy}")
-        ax.fill_between(n, accs.min(axis=0), accs.max(axis=0), color=line.get_color(), alpha=0.12)
-    ax.axhline(suite.target, color="grey", lw=0.8, ls="--")
-    ax.set_xlabel("answers from the person")
-    ax.set_ylabel("accuracy on held-out objects")
-    ax.set_ylim(0, 1.02)
-    cells = len(suite.cells()) * len(suite.oracles)
-    over = f"{suite.n_seeds} seeds" + (f" x {cells} cells and oracles" if cells > 1 else "")
-    ax.set_title(f"{suite.name} suite on {suite.scenario}: mean and range over {over}",
-                 fontsize="medium")  # fmt: skip
-    ax.legend(loc="lower right", fontsize="x-small" if len(grouped) > 8 else "small",
-              ncol=2 if len(grouped) > 12 else 1)  # fmt: skip
-    ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, metadata={"Software": None})
-    plt.close(fig)
+    plot_faceted_curves(
+        rows, path, target=suite.target,
+        title=f"{suite.name} suite: mean over {suite.n_seeds} seeds, band the 95 % t-interval "
+        "of the mean; triangles: ceiling",
+    )  # fmt: skip
 
 
 def versions() -> dict[str, str]:

@@ -31,12 +31,42 @@ def label_image(frame: Frame) -> np.ndarray:
     return labels
 
 
+#: Display colours of object ids 1, 2, ... in a label PNG (id 0, the background, is black).
+LABEL_COLOURS = (
+    (31, 119, 180), (255, 127, 14), (44, 160, 44), (214, 39, 40), (148, 103, 189),
+    (140, 86, 75), (227, 119, 194), (188, 189, 34), (23, 190, 207), (255, 255, 255),
+)  # fmt: skip
+
+
+def write_label_png(path: Path, labels: np.ndarray) -> None:
+    """Write a uint8 label image as a palette PNG: the ids are the pixels, shown in colour.
+
+    The stored pixel values are the ids themselves (``numpy.asarray(PIL.Image.open(path))``
+    gives them back); the palette shows 0 as black and ids 1, 2, ... in
+    :data:`LABEL_COLOURS`, cycling, so any image viewer shows the objects.
+    """
+    from PIL import Image
+
+    labels = np.ascontiguousarray(labels, dtype=np.uint8)
+    img = Image.frombytes("P", (labels.shape[1], labels.shape[0]), labels.tobytes())
+    palette = [(0, 0, 0)] + [LABEL_COLOURS[i % len(LABEL_COLOURS)] for i in range(255)]
+    img.putpalette([v for rgb in palette for v in rgb])
+    try:
+        img.save(path, format="PNG")
+    except OSError as exc:
+        raise OSError(f"could not write {path}") from exc
+
+
 def write_frame(out: Path, frame: Frame, truth: dict, stem: str = "frame") -> dict[str, Path]:
-    """Write ``<stem>.png``, ``<stem>_masks.png`` (labels), one mask PNG per object, truth JSON."""
+    """Write ``<stem>.png``, ``<stem>_masks.png``, one mask PNG per object, truth JSON.
+
+    ``<stem>_masks.png`` is :func:`label_image` as a palette PNG (:func:`write_label_png`):
+    its pixels are 0 (background) and ``i + 1`` for object ``i``, shown in colour.
+    """
     out.mkdir(parents=True, exist_ok=True)
     paths = {"image": out / f"{stem}.png", "labels": out / f"{stem}_masks.png"}
     write_png(paths["image"], frame.image)
-    write_png(paths["labels"], label_image(frame))
+    write_label_png(paths["labels"], label_image(frame))
     for i in range(len(frame.masks)):
         p = out / f"{stem}_object{i}_named.png"
         write_png(p, frame.named_masks[i].astype(np.uint8) * 255)
