@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import logging
 import sys
 from collections.abc import Sequence
 from pathlib import Path
@@ -46,6 +47,9 @@ def _positive_int(text: str) -> int:
 #: The widest or tallest image rendered, pixels; the most bootstrap resamples of a report.
 MAX_PIXELS = 8192
 MAX_BOOT = 100_000
+
+#: The most lines of the bench's table by group printed when it is also written to --out.
+MAX_TABLE_LINES = 48
 
 #: The largest base seed: seeds are written as 64-bit integers.
 MAX_SEED = 2**63 - 1
@@ -106,6 +110,7 @@ def build_parser() -> argparse.ArgumentParser:
         "answers they need.",
     )
     parser.add_argument("--version", action="version", version=f"colourgym {__version__}")
+    _add_output_flags(parser, argparse.SUPPRESS)
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
 
     bench = sub.add_parser("bench", help="run a benchmark suite (default: quick)")
@@ -144,7 +149,6 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument(
         "--address", help="a running cluster: tcp://HOST:8786 (dask), HOST:6379 or auto (Ray)"
     )
-    bench.add_argument("--quiet", action="store_true", help="no progress bar")
 
     info = sub.add_parser("info", help="version and the headless GL backend found")
     info.add_argument("--json", action="store_true", help="print as JSON")
@@ -240,7 +244,80 @@ def build_parser() -> argparse.ArgumentParser:
     from colourgym.deploy._commands import add_commands
 
     add_commands(sub)
+    _output_flags_everywhere(sub)
     return parser
+
+
+# --- output: progress, --quiet, --verbose and logging ------------------------------------
+
+
+def _add_output_flags(parser: argparse.ArgumentParser, default) -> None:
+    """``-q/--quiet`` and ``-v/--verbose`` on ``parser``, unless it has them already."""
+    taken = parser._option_string_actions
+    for flags, help_ in (
+        (("-q", "--quiet"), "no progress bar or stage lines; warnings and errors only"),
+        (("-v", "--verbose"), "also debug lines (what each step did, and how long it took)"),
+    ):  # fmt: skip
+        if flags[1] not in taken:
+            names = [f for f in flags if f not in taken]
+            parser.add_argument(*names, action="store_true", default=default, help=help_)
+
+
+def _output_flags_everywhere(sub) -> None:
+    """The output flags on every subcommand too, before or after its name: both work.
+
+    Their defaults are left out of the namespace, so a subcommand's unset flag never hides
+    the same flag given before the subcommand's name.
+    """
+    for parser in dict.fromkeys(sub.choices.values()):
+        _add_output_flags(parser, argparse.SUPPRESS)
+        for action in parser._actions:
+            if isinstance(action, argparse._SubParsersAction):
+                _output_flags_everywhere(action)
+
+
+class _StderrHandler(logging.Handler):
+    """Log records on standard error as ``colourgym: ...`` lines, clear of progress bars."""
+
+    def emit(self, record: logging.LogRecord) -> None:  # noqa: D102
+        try:
+            from tqdm import tqdm
+
+            tqdm.write(self.format(record), file=sys.stderr)
+        except Exception:  # noqa: BLE001 - logging's own contract
+            self.handleError(record)
+
+
+class _Formatter(logging.Formatter):
+    def format(self, record: logging.LogRecord) -> str:  # noqa: D102
+        text = record.getMessage()
+        if record.levelno >= logging.WARNING:
+            return f"colourgym: {record.levelname.lower()}: {text}"
+        if record.levelno < logging.INFO:
+            return f"colourgym: debug: {record.name}: {text}"
+        return f"colourgym: {text}"
+
+
+def setup_logging(quiet: bool = False, verbose: bool = False) -> logging.Handler:
+    """Send the ``colourgym`` logger to standard error: the command's handler.
+
+    ``INFO`` (stage lines and progress) by default, ``WARNING`` with ``quiet``, ``DEBUG`` with
+    ``verbose``. Returns the handler, for :func:`teardown_logging`.
+    """
+    logger = logging.getLogger("colourgym")
+    handler = _StderrHandler()
+    handler.setFormatter(_Formatter())
+    handler._colourgym_level = logger.level  # restored on teardown
+    logger.addHandler(handler)
+    logger.setLevel(logging.WARNING if quiet else logging.DEBUG if verbose else logging.INFO)
+    return handler
+
+
+def teardown_logging(handler: logging.Handler) -> None:
+    """Remove the handler of :func:`setup_logging` and restore the logger's level."""
+    logger = logging.getLogger("colourgym")
+    logger.removeHandler(handler)
+    logger.setLevel(getattr(handler, "_colourgym_level", logging.NOTSET))
 
 
 class _Terminated(KeyboardInterrupt):
@@ -266,6 +343,8 @@ def _run_bench(args) -> int:
 
     from colourgym.bench import format_table, manifest, run_suite, summarise, write_results
     from colourgym.bench._execute import check_backend, resolve_workers
+    from colourgym.bench._metrics import PAIR_COLUMNS as PAIR_FIELDS
+    from colourgym.bench._pooled import format_pooled, pooled_summary, write_pooled
     from colourgym.bench._suites import load_suite, make_suite, replace_fields
 
     check_backend(args.backend, args.address)
@@ -309,21 +388,21 @@ def _run_bench(args) -> int:
     if args.out is not None:
         check_out(args.out)
     execution = {"backend": args.backend, "workers": workers, "address": args.address}
-    from tqdm import tqdm
+    from colourgym.utils._progress import Progress
 
     bars = []
+    log = logging.getLogger("colourgym.bench")
 
     def on_start(resumed_units: int) -> None:
-        # On stderr, and only on a terminal; never with --json or --quiet. Runs read back
-        # count from the start, so that the ETA is the rate of the runs still to do.
-        bars.append(tqdm(
-            total=suite.n_runs, initial=resumed_units * suite.runs_per_unit,
-            desc=f"{suite.name} suite", unit="run", file=sys.stderr, smoothing=0.1,
-            disable=True if (args.quiet or args.json) else None,
-        ))  # fmt: skip
+        # On stderr: a bar on a terminal, lines elsewhere; none with --quiet. Runs read back
+        # count from the start, so that the time left is the rate of the runs still to do.
+        bars.append(Progress(suite.n_runs, f"{suite.name} suite", "run",
+                             initial=resumed_units * suite.runs_per_unit))  # fmt: skip
 
     def on_unit(unit) -> None:
-        bars[0].update(suite.runs_per_unit)
+        what = f"{unit.scenario} {unit.regime} seed {unit.seed}"
+        log.debug("finished %s (%d runs)", what, suite.runs_per_unit)
+        bars[0].update(suite.runs_per_unit, what)
 
     def on_note(line: str) -> None:
         print(f"colourgym: note: {line}", file=sys.stderr)
@@ -354,14 +433,16 @@ def _run_bench(args) -> int:
             for bar in bars:
                 bar.close()
         summary = summarise(rows, suite)
+        pooled = pooled_summary(rows, suite.checkpoints)
         extra = {"execution": execution, **({"resumed_runs": resumed} if resumed else {})}
         meta = manifest(suite, args.seed, wall, extra)
         if args.out is not None:
             paths = write_results(args.out, rows, suite, summary, meta)
+            paths.update(write_pooled(args.out, rows, pooled))
             finish(args.out)
     if args.json:
         payload = {"suite": suite.name, "base_seed": args.seed, "wall_time_s": round(wall, 3),
-                   "runs": suite.n_runs, "summary": summary,
+                   "runs": suite.n_runs, "summary": summary, "pooled": pooled,
                    "files": {k: str(v) for k, v in paths.items()}}  # fmt: skip
         print(json.dumps(payload, indent=2))
     else:
@@ -376,7 +457,15 @@ def _run_bench(args) -> int:
             f"{_count(range(suite.n_seeds), 'seed')} (base seed {args.seed}), "
             f"{suite.budget} answers each, {suite.n_test} held-out objects: {suite.n_runs} runs"
         )
-        print(format_table(summary, suite))
+        groups = len({tuple(rec[f] for f in PAIR_FIELDS) for rec in summary})
+        if len(summary) <= MAX_TABLE_LINES or args.out is None:
+            print(format_table(summary, suite))
+        else:
+            print(f"the table by group has {len(summary)} lines: see {args.out / 'summary.csv'} "
+                  f"or `colourgym report {args.out}`")  # fmt: skip
+        if groups > 1:
+            print()
+            print(format_pooled(pooled))
         print(f"wall time {wall:.1f} s ({args.backend}, {_count(range(workers), 'worker')})")
         for path in paths.values():
             print(f"wrote {path}")
@@ -413,15 +502,20 @@ def _render(args) -> int:
     check_out(args.out)
     with PyrenderRenderer(scenario.config.width, scenario.config.height) as renderer:
         if args.grid:
+            from colourgym.utils._progress import Progress
+
             regimes = scenario_regimes(args.scenario)
             rows = []
-            for r in range(args.rows):
-                row = []
-                for regime in regimes:
-                    streams = spawn_streams(args.seed + r)
-                    sc = make_scenario(args.scenario, **{**size, "regime": regime})
-                    row.append(renderer.render(sc.sample(streams.scene), streams.render).image)
-                rows.append(row)
+            with Progress(args.rows * len(regimes), f"{args.scenario} grid", "frame") as bar:
+                for r in range(args.rows):
+                    row = []
+                    for regime in regimes:
+                        streams = spawn_streams(args.seed + r)
+                        sc = make_scenario(args.scenario, **{**size, "regime": regime})
+                        scene = sc.sample(streams.scene)
+                        row.append(renderer.render(scene, streams.render).image)
+                        bar.update(1, f"seed {args.seed + r} {regime}")
+                    rows.append(row)
             labels = [f"seed {args.seed + r}" for r in range(args.rows)]
             args.out.mkdir(parents=True, exist_ok=True)
             path = args.out / f"{args.scenario}_regimes.png"
@@ -448,12 +542,15 @@ def _oracle_report(args) -> int:
         plot_oracle_report,
     )
     from colourgym.names._vocabulary import VOCABULARIES
+    from colourgym.utils._progress import Progress
 
     VOCABULARIES.check_name(args.vocabulary)
-    report = oracle_report(
-        n_people=args.people, n_surfaces=args.surfaces, seed=args.seed,
-        vocabulary=args.vocabulary,
-    )  # fmt: skip
+    with Progress(1, "oracle report", "stage") as bar:
+        report = oracle_report(
+            n_people=args.people, n_surfaces=args.surfaces, seed=args.seed,
+            vocabulary=args.vocabulary,
+        )  # fmt: skip
+        bar.update(1, f"{args.people} people x {args.surfaces} surfaces")
     text = format_oracle_report(report)
     print(json.dumps(report, indent=2) if args.json else text)
     if args.out is not None:
@@ -493,10 +590,17 @@ def _results_report(args) -> int:
 
     if args.results.exists() and not args.results.is_dir():
         raise ColourGymError(f"{str(args.results)!r} is a file; give the results folder")
+    from colourgym.bench._pooled import format_pooled
+    from colourgym.utils._progress import LOGGER
+
     rows, meta = load_results(args.results)
     check_out(args.out or args.results)
-    data = None if args.no_data_figures else report_data_from_manifest(meta)
+    data = None
+    if not args.no_data_figures:
+        LOGGER.info("report: observing the objects of one run for the data figures")
+        data = report_data_from_manifest(meta)
     paths = write_report(rows, args.out or args.results, manifest=meta, data=data, n_boot=args.boot)
+    print(format_pooled(json.loads(paths["pooled"].read_text())))
     for path in paths.values():
         print(f"wrote {path}")
     return 0
@@ -614,11 +718,17 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Run ``colourgym``; returns the exit status (2 for bad input, 1 for a failure)."""
     parser = build_parser()
     argv_list = list(sys.argv[1:] if argv is None else argv)
+    handler = None
     try:
         args = parser.parse_args(argv)
         if args.command is None:
             parser.print_help()
             return 0
+        args.quiet = getattr(args, "quiet", False)
+        args.verbose = getattr(args, "verbose", False)
+        if args.quiet and args.verbose:
+            raise ColourGymError("--quiet and --verbose contradict each other: give one")
+        handler = setup_logging(args.quiet, args.verbose)
         commands = {
             "bench": _bench, "info": _info, "list": _list, "render": _render,
             "oracle-report": _oracle_report, "replicate": _replicate,
@@ -643,6 +753,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except BrokenPipeError:  # output piped into `head` and the like
         sys.stderr.close()
         return 0
+    finally:
+        if handler is not None:
+            teardown_logging(handler)
 
 
 if __name__ == "__main__":  # pragma: no cover

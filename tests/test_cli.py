@@ -41,7 +41,8 @@ def test_bench_json_and_out(tmp_path, capsys):
     payload = json.loads(capsys.readouterr().out)
     assert payload["summary"][0]["learner"] == "spheres"
     assert set(payload["files"]) == {"csv", "parquet", "png", "summary", "summary_csv",
-                                     "manifest"}  # fmt: skip
+                                     "manifest", "pooled", "pooled_csv", "pooled_png"}  # fmt: skip
+    assert payload["pooled"] == json.loads((tmp_path / "r" / "pooled.json").read_text())
     manifest = json.loads((tmp_path / "r" / "manifest.json").read_text())
     assert manifest["seeds"] == [0] and "colour-science" in manifest["versions"]
     assert manifest["suite"]["learners"] == ["spheres"] and "pyarrow" in manifest["versions"]

@@ -27,6 +27,7 @@ from colourgym.scene._scenarios import make_scenario
 from colourgym.scene._webcam import session_lamp
 from colourgym.strategies._strategies import make_strategy, teacher_order
 from colourgym.utils._errors import ColourGymError
+from colourgym.utils._progress import Progress
 from colourgym.utils._seeding import spawn_streams
 
 #: The paper's nine classes in the order of its Table I.
@@ -536,6 +537,7 @@ def replicate_study(
     out = {"paper": PAPER_FIGURES, "distributions": {}}
     common = {"regime": regime, "oracle": oracle, "n_train": n_train, "n_test": n_test,
               "obs_mode": obs_mode, "white_balance": white_balance}  # fmt: skip
+    bar = Progress(len(distributions) * (n_seeds + max(k_seeds, 1)), "replicate", "session")
     for paints in distributions:
         cache: dict = {}
         active = None
@@ -544,15 +546,18 @@ def replicate_study(
                 seed=seed, n_seeds=n_seeds, paints=paints, strategies=strategies,
                 n_eval=n_eval, n_boot=n_boot, cache=cache, **common,
             )  # fmt: skip
+            bar.update(n_seeds, f"{paints}: active strategies")
         protocol = replicate_paper(seed=seed, paints=paints, cache=cache, **common)
+        bar.update(1, f"{paints}: the protocol")
         ks = None
         if k_seeds:
-            reports = [protocol] + [
-                replicate_paper(seed=s, paints=paints, cache=cache, **common)
-                for s in range(seed + 1, seed + k_seeds)
-            ]
+            reports = [protocol]
+            for s in range(seed + 1, seed + k_seeds):
+                reports.append(replicate_paper(seed=s, paints=paints, cache=cache, **common))
+                bar.update(1, f"{paints}: K of session {s}")
             ks = k_distribution(reports)
         out["distributions"][paints] = {"protocol": protocol, "active": active, "k": ks}
+    bar.close()
     return out
 
 

@@ -3,10 +3,12 @@
 :func:`write_report` turns a results folder (``curves.csv`` and ``manifest.json``, as
 ``colourgym bench --out`` writes them) or a list of rows into ``report.md`` with PNG figures:
 
-- the summary tables (:func:`colourgym.bench._metrics.summarise`);
-- learning curves, mean and bootstrap band over seeds, one panel per scenario / regime / test
-  regime / oracle;
-- bars of the questions needed to reach 90 %, with the share of runs that got there;
+- the pooled summary, each learner x strategy over every group (:mod:`colourgym.bench._pooled`),
+  also written as ``report-pooled.json``, ``.csv`` and ``report-pooled-curves.png``;
+- the summary tables by group (:func:`colourgym.bench._metrics.summarise`);
+- learning curves, mean over seeds and the 95 % t-interval of the mean, one panel per
+  scenario x regime x oracle (:mod:`colourgym.bench._figures`);
+- a grid of the questions needed to reach 90 %, with the share of runs that got there;
 
 and, from the arrays of one representative run (:class:`ReportData`, built by
 :func:`report_data` from the public scene, oracle and bench API, or given by the caller):
@@ -34,15 +36,14 @@ import numpy as np
 from colourgym.bench._metrics import (
     CURVE_METRICS,
     GROUP_COLUMNS,
-    PAIR_COLUMNS,
     RUN_METRICS,
+    _number,
     confusion_matrix,
-    group_runs,
-    mean_curve,
-    runs_of,
     summarise,
 )
+from colourgym.bench._pooled import pooled_markdown, pooled_summary, write_pooled
 from colourgym.utils._errors import ColourGymError
+from colourgym.utils._progress import Progress
 
 #: The seed paper's class order (its Table I).
 PAPER_ORDER = ("grey", "blue", "brown", "green", "orange", "red", "violet", "white", "yellow")
@@ -345,106 +346,29 @@ def plot_learning_curves(
     path: str | Path,
     *,
     metric: str = "accuracy",
-    n_boot: int = 2000,
-    seed: int = 0,
     target: float | None = 0.9,
-) -> None:
-    """Mean learning curves with bootstrap bands, a panel per scenario/regime/test regime/oracle.
+    title: str | None = None,
+) -> dict:
+    """Mean learning curves with 95 % bands, a panel per scenario x regime x oracle.
 
-    Dashed lines mark each learner's mean ceiling and the dotted line the person's agreement with
-    their own slip-free names, where the table has them.
+    See :func:`colourgym.bench._figures.plot_faceted_curves`: one colour per learner, one line
+    style per strategy, triangles for each learner's mean ceiling and a dotted line for the
+    person's agreement with their own slip-free names, where the table has them.
     """
-    plt = _pyplot()
-    groups = group_runs(runs_of(rows))
-    panels: dict[tuple, dict] = {}
-    for g, runs in groups.items():
-        panels.setdefault(g[: len(PAIR_COLUMNS)], {})[g[len(PAIR_COLUMNS) :]] = runs
-    n = len(panels)
-    cols = min(n, 2)
-    fig, axes = plt.subplots(
-        (n + cols - 1) // cols, cols, figsize=(6.4 * cols, 4.4 * ((n + cols - 1) // cols)),
-        dpi=100, squeeze=False,
-    )  # fmt: skip
-    for ax, (panel, lines) in zip(axes.ravel(), sorted(panels.items(), key=str), strict=False):
-        agreement = []
-        for (learner, strategy), runs in sorted(lines.items(), key=str):
-            grid, mean, lo, hi = mean_curve(
-                [(r.n_answers, r.curves[metric]) for r in runs], n_boot=n_boot, seed=seed
-            )
-            if np.isnan(mean).all():
-                continue
-            (line,) = ax.plot(grid, mean, label=f"{learner} / {strategy} ({len(runs)})")
-            ax.fill_between(grid, lo, hi, color=line.get_color(), alpha=0.15, lw=0)
-            ceil = [r.values["ceiling"] for r in runs if not math.isnan(r.values["ceiling"])]
-            if ceil:
-                ax.axhline(np.mean(ceil), color=line.get_color(), lw=0.8, ls="--")
-            agreement += [
-                r.values["person_agreement"]
-                for r in runs
-                if not math.isnan(r.values["person_agreement"])
-            ]
-        if agreement:
-            ax.axhline(np.mean(agreement), color="black", lw=0.8, ls=":",
-                       label="person's agreement with own names")  # fmt: skip
-        if target is not None:
-            ax.axhline(target, color="grey", lw=0.6, ls="-.")
-        title = ", ".join(f"{c} {v}" for c, v in zip(PAIR_COLUMNS, panel, strict=True) if v)
-        ax.set_title(title or "all runs", fontsize="medium")
-        ax.set_xlabel("answers from the person")
-        ax.set_ylabel(
-            "held-out accuracy" + (" (vs answers)" if metric == "accuracy_answers" else "")
-        )
-        ax.set_ylim(0, 1.02)
-        ax.grid(alpha=0.3)
-        if n == 1:
-            ax.legend(loc="lower right", fontsize="x-small")
-    for ax in axes.ravel()[n:]:
-        ax.set_visible(False)
-    fig.suptitle("Learning curves: mean over seeds, 95 % bootstrap band; dashed: ceiling",
-                 fontsize="medium")  # fmt: skip
-    if n == 1:
-        fig.tight_layout()
-    else:  # every panel has the same series: one legend under them all
-        handles, labels = axes.ravel()[0].get_legend_handles_labels()
-        height_px = fig.get_size_inches()[1] * fig.dpi
-        bottom = (20 + 18 * ((len(labels) + 3) // 4)) / height_px
-        fig.tight_layout(rect=(0, bottom, 1, 1 - 30 / height_px))
-        fig.legend(handles, labels, loc="lower center", ncol=4, fontsize="small")
-    fig.savefig(path, metadata=_PNG)
-    plt.close(fig)
+    from colourgym.bench._figures import plot_faceted_curves
+
+    return plot_faceted_curves(rows, path, metric=metric, target=target, title=title)
 
 
-def plot_answers_to_target(summary: list[dict], path: str | Path, *, target: float = 0.9) -> None:
-    """Bars of the median questions to reach ``target``, annotated with the share that did.
+def plot_answers_to_target(summary: list[dict], path: str | Path, *, target: float = 0.9):
+    """Median questions to reach ``target``, a cell per learner x strategy and group.
 
-    Runs that never reached it are censored at the budget: a group none of whose runs got there
-    is drawn as a hatched bar up to the budget, labelled as beyond it.
+    See :func:`colourgym.bench._figures.plot_answers_grid`; runs that never got there are
+    censored at the budget and counted beside the median.
     """
-    plt = _pyplot()
-    name = f"{100 * target:g}".replace(".", "_")
-    keys = _varying(summary, GROUP_COLUMNS) or ["learner", "strategy"]
-    fig, ax = plt.subplots(figsize=(max(4.0, 0.9 * len(summary) + 2), 4.2), dpi=100)
-    for i, rec in enumerate(summary):
-        med, share = rec.get(f"answers_to_{name}"), rec.get(f"reached_{name}")
-        k = 0 if share is None else round(share * rec["runs"])
-        if med is None:
-            ax.bar(i, rec["budget"], color="none", edgecolor="grey", hatch="//")
-            text = f"none in {rec['budget']}\n0/{rec['runs']}" if share is not None else "n/a"
-            ax.text(i, rec["budget"], text, ha="center", va="bottom", fontsize="x-small")
-        else:
-            ax.bar(i, med, color="C0")
-            ax.text(i, med, f"{med:g}\n{k}/{rec['runs']}", ha="center", va="bottom",
-                    fontsize="x-small")  # fmt: skip
-    ax.set_xticks(range(len(summary)))
-    ax.set_xticklabels(["\n".join(_label(rec, keys)) for rec in summary], fontsize="x-small")
-    ax.set_ylabel(f"answers to reach {100 * target:g} % (median of runs that did)")
-    ax.set_ylim(0, max([rec["budget"] for rec in summary] or [1]) * 1.25)
-    ax.set_title(f"Questions to {100 * target:g} % accuracy; runs that got there / runs",
-                 fontsize="medium")  # fmt: skip
-    ax.grid(axis="y", alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, metadata=_PNG)
-    plt.close(fig)
+    from colourgym.bench._figures import plot_answers_grid
+
+    return plot_answers_grid(summary, path, target=target)
 
 
 def plot_confusion(
@@ -650,19 +574,35 @@ def write_report(
     manifest = manifest or {}
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    summary = summarise(rows, targets=targets, ceiling_fraction=ceiling_fraction,
-                        n_boot=n_boot, seed=seed)  # fmt: skip
-    paths = {"report": out / "report.md", "summary": out / "report-summary.json",
-             "curves": out / "learning-curves.png", "bars": out / "answers-to-90.png"}  # fmt: skip
-    plot_learning_curves(rows, paths["curves"], n_boot=n_boot, seed=seed)
-    if any("accuracy_answers" not in rec["absent"] for rec in summary):
-        paths["curves_answers"] = out / "learning-curves-answers.png"
-        plot_learning_curves(rows, paths["curves_answers"], metric="accuracy_answers",
-                             n_boot=n_boot, seed=seed)  # fmt: skip
-    plot_answers_to_target(summary, paths["bars"], target=0.9)
-    paths["summary"].write_text(json.dumps(summary, indent=2) + "\n")
+    with_answers = any(not np.isnan(_number(r.get("accuracy_answers"))) for r in rows)
+    stages = 5 + with_answers + (data is not None)
+    with Progress(stages, "report", "stage") as bar:
+        summary = summarise(rows, targets=targets, ceiling_fraction=ceiling_fraction,
+                            n_boot=n_boot, seed=seed)  # fmt: skip
+        bar.update(1, "summary by group")
+        paths = {"report": out / "report.md", "summary": out / "report-summary.json",
+                 "curves": out / "learning-curves.png",
+                 "bars": out / "answers-to-90.png"}  # fmt: skip
+        plot_learning_curves(rows, paths["curves"])
+        bar.update(1, paths["curves"].name)
+        if with_answers:
+            paths["curves_answers"] = out / "learning-curves-answers.png"
+            plot_learning_curves(rows, paths["curves_answers"], metric="accuracy_answers")
+            bar.update(1, paths["curves_answers"].name)
+        plot_answers_to_target(summary, paths["bars"], target=0.9)
+        bar.update(1, paths["bars"].name)
+        paths["summary"].write_text(json.dumps(summary, indent=2) + "\n")
 
-    suite = manifest.get("suite", {}) if isinstance(manifest, dict) else {}
+        suite = manifest.get("suite", {}) if isinstance(manifest, dict) else {}
+        checkpoints = suite.get("checkpoints") if isinstance(suite, dict) else None
+        pooled = pooled_summary(rows, checkpoints, ceiling_fraction=ceiling_fraction,
+                                n_boot=n_boot, seed=seed)  # fmt: skip
+        bar.update(1, "pooled summary")
+        paths.update(write_pooled(out, rows, pooled, stem="report-pooled"))
+        bar.update(1, paths["pooled_png"].name)
+        data_lines = _data_section(data, out, paths) if data is not None else []
+        if data is not None:
+            bar.update(1, "Table I, Fig. 3, Figs. 1-2")
     name = suite.get("name") or next(iter({r.get("suite") for r in rows}), None)
     heading = title or f"colourgym report: {name or 'results'}"
     lines = [f"# {heading}", ""]
@@ -678,15 +618,17 @@ def write_report(
     versions = manifest.get("versions") if isinstance(manifest, dict) else None
     if versions:
         facts.append(", ".join(f"{k} {v}" for k, v in versions.items()))
-    lines += ["; ".join(facts) + ".", "", "## Summary", "", summary_markdown(summary, targets)]
+    lines += ["; ".join(facts) + ".", ""]
+    lines += ["## Pooled summary", "", pooled_markdown(pooled), "",
+              f"![pooled learning curves]({paths['pooled_png'].name})", ""]  # fmt: skip
+    lines += ["## Summary by group", "", summary_markdown(summary, targets)]
     lines += ["", "## Learning curves", "", f"![learning curves]({paths['curves'].name})", ""]
     if "curves_answers" in paths:
         figure = paths["curves_answers"].name
         lines += ["Scored against the person's answers (slips included):", "",
                   f"![learning curves against answers]({figure})", ""]  # fmt: skip
     lines += ["## Questions to 90 %", "", f"![questions to 90 %]({paths['bars'].name})", ""]
-    if data is not None:
-        lines += _data_section(data, out, paths)
+    lines += data_lines
     lines += ["## Definitions", "", _DEFINITIONS, ""]
     paths["report"].write_text("\n".join(lines))
     return paths

@@ -71,7 +71,6 @@ def add_commands(sub) -> None:
                      ".bag); repeatable")  # fmt: skip
     pre.add_argument("--vocabulary", default="paper9", help="names (default paper9)")
     pre.add_argument("--out", type=Path, required=True, help="the model file to write")
-    pre.add_argument("--quiet", action="store_true", help="no progress bar")
 
     ev = sub.add_parser("evaluate", help="score a model file on simulated people or on data")
     ev.add_argument("--model", type=Path, required=True, help="model file")
@@ -112,13 +111,13 @@ def add_commands(sub) -> None:
     dex.add_argument("--seed", type=_int(0, 2**32 - 1), default=0, help="seed (default 0)")
     dex.add_argument("--oracle", default="person", help="who names the objects")
     dex.add_argument("--out", type=Path, required=True, help="folder to write")
-    dex.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
-def _bar(total: int, desc: str, quiet: bool):
-    from tqdm import tqdm
+def _bar(total: int, desc: str, unit: str):
+    """A bar on a terminal, stage lines elsewhere, nothing with ``--quiet``."""
+    from colourgym.utils._progress import Progress
 
-    return tqdm(total=total, desc=desc, file=sys.stderr, disable=True if quiet else None)
+    return Progress(total, desc, unit)
 
 
 def _read_data(paths):
@@ -152,21 +151,18 @@ def _pretrain(args) -> int:
         raise ColourGymError(f"--out {out}: folder {out.parent} does not exist")
     cells = check_cells(args.scenario, args.regimes)
     data = _read_data(args.data) if args.data else None
-    bar = _bar(len(cells), "pretrain", args.quiet)
+    bar = _bar(len(cells), "pretrain", "cell")
 
     def progress(done, total, what):
-        bar.set_postfix_str(what)
-        bar.update(1)
+        bar.update(1, what)
 
-    try:
+    with bar:
         model = pretrain(
             args.scenario, args.regimes, learner=args.learner,
             learner_options=args.learner_options, oracle=args.oracle,
             oracle_options=args.oracle_options, people=args.people, n=args.n, seed=args.seed,
             obs_mode=args.obs_mode, vocabulary=args.vocabulary, data=data, progress=progress,
         )  # fmt: skip
-    finally:
-        bar.close()
     save_model(model, out)
     real = int(model.real.sum())
     extra = f" and {real} real samples" if real else ""
@@ -186,11 +182,17 @@ def _evaluate(args) -> int:
     if args.out is not None and args.out.exists() and not args.out.is_dir():
         raise ColourGymError(f"--out {args.out} is a file; give a folder")
     namer = ColourNamer.load(args.model, verify=not args.no_verify)
-    data = _read_data([args.data]) if args.data is not None else None
-    result = evaluate(
-        namer, scenarios=args.scenario, regimes=args.regimes, data=data, oracle=args.oracle,
-        oracle_options=args.oracle_options, n=args.n, seed=args.seed, obs_mode=args.obs_mode,
-    )  # fmt: skip
+    with _bar(1 + (args.data is not None), "evaluate", "stage") as bar:
+        data = None
+        if args.data is not None:
+            data = _read_data([args.data])
+            bar.update(1, f"read {args.data.name}")
+        result = evaluate(
+            namer, scenarios=args.scenario, regimes=args.regimes, data=data,
+            oracle=args.oracle, oracle_options=args.oracle_options, n=args.n, seed=args.seed,
+            obs_mode=args.obs_mode,
+        )  # fmt: skip
+        bar.update(1, "scored")
     print(json.dumps(result, indent=2) if args.json else format_evaluation(result))
     if args.out is not None:
         try:
@@ -241,16 +243,14 @@ def _dataset(args) -> int:
     from colourgym.deploy._pretrain import check_cells
 
     cells = check_cells([args.scenario], args.regimes)
-    bar = _bar(len(cells) * args.n, "frames", args.quiet)
+    bar = _bar(len(cells) * args.n, "dataset export", "frame")
 
     def progress(done, total):
         bar.update(1)
 
-    try:
+    with bar:
         r = export_dataset(args.out, args.scenario, args.regimes, n=args.n, seed=args.seed,
                            oracle=args.oracle, progress=progress)  # fmt: skip
-    finally:
-        bar.close()
     print(f"wrote {r['images']} frames with {r['annotations']} objects: {r['path']}")
     return 0
 

@@ -1,7 +1,16 @@
-"""Small shared pieces every stage may use: registries, errors, seeding."""
+"""Small shared pieces every stage may use: registries, errors, seeding, progress."""
 
 from colourgym.utils._errors import ColourGymError, MissingExtraError
+from colourgym.utils._progress import Progress, progress
 from colourgym.utils._registry import Registry
 from colourgym.utils._seeding import SeedStreams, spawn_streams
 
-__all__ = ["ColourGymError", "MissingExtraError", "Registry", "SeedStreams", "spawn_streams"]
+__all__ = [
+    "ColourGymError",
+    "MissingExtraError",
+    "Progress",
+    "Registry",
+    "SeedStreams",
+    "progress",
+    "spawn_streams",
+]

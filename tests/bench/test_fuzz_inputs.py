@@ -594,7 +594,11 @@ def test_the_table_is_large():
 def test_workers_beyond_the_units_are_capped_and_reported(tmp_path, capsys):
     assert main(["bench", *TINY, "--workers", "100000", "--out", str(tmp_path)]) == 0
     out = capsys.readouterr()
-    assert "--workers 100000 capped at 1" in out.err and out.err.count("\n") == 1
+    notes = [line for line in out.err.splitlines() if "quick suite:" not in line]
+    assert notes == [
+        "colourgym: note: --workers 100000 capped at 1, the number of units "
+        "(seeds x cells) the suite has"
+    ]  # the rest are progress lines
     assert "(local, 1 worker)" in out.out
     meta = json.loads((tmp_path / "manifest.json").read_text())
     assert meta["execution"]["workers"] == 1

@@ -1,3 +1,5 @@
+import json
+
 import numpy as np
 import pytest
 
@@ -47,6 +49,36 @@ def test_report_has_the_summary_and_every_figure(report):
     # The bench table has every column the metrics read: nothing is reported absent.
     assert "Not in this results table" not in text
     assert "ceiling" in text and "person" in text
+
+
+def test_report_has_the_pooled_summary_of_the_results(results, report):
+    from colourgym.bench._pooled import pooled_summary
+
+    text = (report / "report.md").read_text()
+    assert "## Pooled summary" in text and "](report-pooled-curves.png)" in text
+    rows, meta = load_results(results)
+    records = json.loads((report / "report-pooled.json").read_text())
+    assert records == pooled_summary(rows, meta["suite"]["checkpoints"], n_boot=200)
+    assert [(r["learner"], r["strategy"]) for r in records] == [
+        ("paper-knn", "random"),
+        ("paper-knn", "margin"),
+    ]
+    assert all(r["seeds"] == 2 and r["groups"] == 1 for r in records)
+    with (report / "report-pooled.csv").open() as f:
+        assert len(f.read().strip().splitlines()) == 1 + len(records)
+    for rec in records:  # each pooled line is in the report, as the bench prints it
+        assert f"| {rec['learner']} | {rec['strategy']} | {rec['accuracy_at_5']:.3f}" in text
+
+
+def test_report_command_prints_stage_lines_and_the_pooled_table(results, tmp_path, capsys):
+    argv = ["report", str(results), "--out", str(tmp_path), "--boot", "50", "--no-data-figures"]
+    assert main(argv) == 0
+    out, err = capsys.readouterr()
+    assert "Learners x strategies pooled over 1 group" in out
+    stages = [line for line in err.splitlines() if line.startswith("colourgym: report: ")]
+    assert len(stages) >= 4 and stages[-1].startswith("colourgym: report: done, 6 stages")
+    assert main(["--quiet", *argv]) == 0
+    assert capsys.readouterr().err == ""
 
 
 def test_report_confusion_matrix_in_table_one_layout(report):
