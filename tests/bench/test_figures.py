@@ -187,3 +187,30 @@ def test_pooled_summary_is_the_mean_over_groups_then_seeds(tmp_path):
 def test_pooled_summary_is_deterministic():
     rows = table(seeds=3)
     assert pooled_summary(rows, n_boot=100) == pooled_summary(rows, n_boot=100)
+
+
+def test_bench_prints_and_writes_the_pooled_summary(tmp_path, capsys, monkeypatch):
+    from colourgym import cli
+    from colourgym.bench._report import load_results
+
+    monkeypatch.setattr(cli, "MAX_TABLE_LINES", 3)  # the table by group: 4 lines
+    argv = ["bench", "--oracles", "person,deutan", "--learners", "spheres", "--strategies",
+            "random,margin", "--seeds", "2", "--budget", "4", "--obs-mode", "features",
+            "--quiet", "--out", str(tmp_path)]  # fmt: skip
+    assert cli.main(argv) == 0
+    out = capsys.readouterr().out
+    assert "Learners x strategies pooled over 2 groups" in out
+    assert "the table by group has 4 lines: see" in out and "deutan  spheres" not in out
+    records = json.loads((tmp_path / "pooled.json").read_text())
+    assert [(r["learner"], r["strategy"], r["groups"], r["seeds"]) for r in records] == [
+        ("spheres", "random", 2, 2), ("spheres", "margin", 2, 2),
+    ]  # fmt: skip
+    rows, meta = load_results(tmp_path)  # the CSV's six decimals
+    again = pooled_summary(rows, meta["suite"]["checkpoints"])
+    for got, want in zip(records, again, strict=True):
+        for k, v in want.items():
+            assert got[k] == (pytest.approx(v, abs=1e-5) if isinstance(v, float) else v), k
+    printed = {tuple(line.split()[:3]) for line in out.splitlines() if line.startswith("spheres")}
+    assert printed == {("spheres", r["strategy"], f"{r['accuracy_at_4']:.3f}") for r in records}
+    with Image.open(tmp_path / "pooled-curves.png") as img:
+        assert max(img.size) <= MAX_INCHES * DPI
