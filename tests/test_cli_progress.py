@@ -121,3 +121,19 @@ def test_render_grid_reports_each_frame(tmp_path, capsys):
     lines = [x for x in err if x.startswith("colourgym: dock grid: ")]
     assert len(lines) >= 2 and lines[-1].startswith("colourgym: dock grid: done, ")
     assert "seed 0" in lines[0]
+
+
+def test_replicate_reports_each_session(monkeypatch, caplog):
+    from colourgym.bench._replicate import replicate_study
+
+    caplog.set_level(logging.INFO, logger="colourgym")
+    monkeypatch.setattr("sys.stderr", io.StringIO())
+    replicate_study(
+        distributions=("prototypes",), n_seeds=1, k_seeds=2, obs_mode="features",
+        white_balance="daylight", n_train=40, n_test=10, n_eval=30, n_boot=20,
+        strategies=("random",),
+    )  # fmt: skip
+    messages = [r.getMessage() for r in caplog.records if r.name == "colourgym"]
+    assert messages[0].startswith("replicate: 1/3 sessions (33 %): prototypes: active")
+    assert messages[1].startswith("replicate: 2/3 sessions (67 %): prototypes: the protocol")
+    assert messages[2].startswith("replicate: done, 3 sessions in ")
