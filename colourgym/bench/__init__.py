@@ -17,6 +17,7 @@ from colourgym.bench._metrics import (
 from colourgym.bench._metrics import summarise as summarise_runs
 from colourgym.bench._oracle_report import format_oracle_report, oracle_report
 from colourgym.bench._pool import Pool, make_pool
+from colourgym.bench._pooled import format_pooled, pooled_summary, write_pooled
 from colourgym.bench._report import ReportData, load_results, report_data, write_report
 from colourgym.bench._results import (
     format_table,
@@ -64,6 +65,7 @@ __all__ = [
     "deficiency_ci",
     "collect",
     "format_oracle_report",
+    "format_pooled",
     "format_table",
     "iter_runs",
     "iter_suite",
@@ -80,6 +82,7 @@ __all__ = [
     "paired_bootstrap_ci",
     "oracle_report",
     "plot_curves",
+    "pooled_summary",
     "read_parquet",
     "report_data",
     "rows_to_csv",
@@ -92,6 +95,7 @@ __all__ = [
     "summary_to_csv",
     "units",
     "write_parquet",
+    "write_pooled",
     "write_report",
     "write_results",
 ]
