@@ -240,6 +240,9 @@ def build_parser() -> argparse.ArgumentParser:
     from colourgym.deploy._commands import add_commands
 
     add_commands(sub)
+    from colourgym.teach._command import add_teach_parser
+
+    add_teach_parser(sub)
     return parser
 
 
@@ -627,6 +630,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         from colourgym.deploy._commands import COMMANDS
 
         commands.update(COMMANDS)
+        from colourgym.teach._command import COMMANDS as TEACH_COMMANDS
+
+        commands.update(TEACH_COMMANDS)
         return commands[args.command](args)
     except ColourGymError as exc:
         print(f"colourgym: error: {exc}", file=sys.stderr)

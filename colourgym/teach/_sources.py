@@ -1,0 +1,393 @@
+"""Where the teaching station's frames come from: simulated scenes, files, a webcam, ROS.
+
+Every source gives RGB uint8 frames with what is known about them (:class:`SourceFrame`):
+a simulated scene knows its light (scenario, regime, seed, the sun and sky) and its objects'
+regions; a file, a webcam or a ROS topic knows only where the frame came from. A source is
+``live`` (a camera, a video, a topic: frames keep coming) or stepped (scenes, an image
+folder: the next frame when the person asks). Sources are used from one thread only (the
+renderer's GL context belongs to the thread that made it).
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from colourgym.utils._errors import ColourGymError, require
+
+#: File endings read as videos and as images.
+VIDEO_SUFFIXES = (".mp4", ".avi", ".mkv", ".mov", ".webm", ".m4v", ".mpg", ".mpeg")
+IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".webp")
+#: Most images an image-folder source lists, and the largest frame side (pixels).
+MAX_IMAGES = 100_000
+MAX_SIDE = 4096
+#: Smallest object region offered in a simulated scene (pixels).
+MIN_REGION = 30
+
+
+@dataclass
+class SourceFrame:
+    """One frame and what is known about it.
+
+    Attributes
+    ----------
+    image
+        ``(height, width, 3)`` uint8 RGB.
+    info
+        Answer columns known for it: ``source`` and, for simulated scenes, ``scenario``,
+        ``regime``, ``scene_seed`` and ``light`` (the scene's conditions).
+    regions
+        Object regions the source knows (simulated scenes): dicts with ``mask`` and ``object``.
+    """
+
+    image: np.ndarray
+    info: dict[str, Any]
+    regions: list[dict[str, Any]] = field(default_factory=list)
+
+
+def _check_frame(image: np.ndarray, what: str) -> np.ndarray:
+    image = np.asarray(image)
+    if image.ndim != 3 or image.shape[2] != 3 or image.dtype != np.uint8:
+        raise ColourGymError(f"{what}: expected an RGB image, got {image.dtype} {image.shape}")
+    if max(image.shape[:2]) > MAX_SIDE:
+        step = int(np.ceil(max(image.shape[:2]) / MAX_SIDE))
+        image = np.ascontiguousarray(image[::step, ::step])
+    return image
+
+
+class Source:
+    """A source of frames (see the module's description)."""
+
+    #: Frames keep coming (``True``) or come when asked (``False``).
+    live = False
+    #: Seconds between frames of a live source, at most.
+    period = 0.1
+
+    def describe(self) -> str:
+        """What the page shows as the source."""
+        raise NotImplementedError
+
+    def grab(self) -> SourceFrame | None:
+        """The next frame (``None``: none yet, for a live source)."""
+        raise NotImplementedError
+
+    def close(self) -> None:
+        """Release the camera, file or renderer."""
+
+
+class SceneSource(Source):
+    """Rendered scenes of a scenario under one regime: scene ``seed``, ``seed + 1``, ...
+
+    Parameters
+    ----------
+    scenario, regime
+        A registered scenario and one of its regimes (default: its default).
+    seed
+        The first scene's seed.
+    width, height
+        Frame size (default 480 x 360).
+    """
+
+    def __init__(
+        self, scenario: str, regime: str | None = None, *, seed: int = 0, width: int = 480,
+        height: int = 360,
+    ) -> None:  # fmt: skip
+        from colourgym.scene._lighting import REGIME_ALIASES
+        from colourgym.scene._scenarios import SCENARIOS, make_scenario, scenario_regimes
+
+        SCENARIOS.check_name(scenario)
+        options: dict[str, Any] = {"width": int(width), "height": int(height)}
+        if regime is not None:
+            valid = scenario_regimes(scenario)
+            if regime not in valid and REGIME_ALIASES.get(regime) not in valid:
+                raise ColourGymError(
+                    f"unknown regime {regime!r} for {scenario}; valid regimes: {', '.join(valid)}"
+                )
+            options["regime"] = regime
+        self.scenario_name = scenario
+        self.scenario = make_scenario(scenario, **options)
+        self.regime = regime
+        self.seed = int(seed)
+        self._next = self.seed
+        self._renderer = None
+
+    def describe(self) -> str:  # noqa: D102
+        return f"simulated {self.scenario_name} scenes, {self.regime or 'default'} light"
+
+    def grab(self) -> SourceFrame:  # noqa: D102
+        from colourgym.render._pyrender import PyrenderRenderer
+        from colourgym.scene._describe import scene_to_dict
+        from colourgym.utils._seeding import spawn_streams
+
+        cfg = self.scenario.config
+        if self._renderer is None:
+            self._renderer = PyrenderRenderer(cfg.width, cfg.height)
+        seed, self._next = self._next, self._next + 1
+        streams = spawn_streams(seed)
+        scene = self.scenario.sample(streams.scene)
+        frame = self._renderer.render(scene, streams.render)
+        truth = scene_to_dict(scene)
+        conditions = dict(truth.get("conditions") or {})
+        regions = []
+        for i, mask in enumerate(frame.named_masks):
+            if int(mask.sum()) >= MIN_REGION:
+                regions.append({"mask": mask, "object": i, "kind": scene.objects[i].kind})
+        info = {
+            "source": f"scene:{self.scenario_name}", "scenario": self.scenario_name,
+            "regime": conditions.get("regime", self.regime or ""), "scene_seed": seed,
+            "light": {k: v for k, v in conditions.items() if k != "regime"},
+        }  # fmt: skip
+        return SourceFrame(np.ascontiguousarray(frame.image), info, regions)
+
+    def close(self) -> None:  # noqa: D102
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
+
+
+class FolderSource(Source):
+    """The images of a folder, in name order; after the last, the first again."""
+
+    def __init__(self, folder: Path, files: list[Path] | None = None) -> None:
+        self.folder = Path(folder)
+        if files is None:
+            files = sorted(p for p in self.folder.iterdir() if p.suffix.lower() in IMAGE_SUFFIXES)
+        if not files:
+            raise ColourGymError(
+                f"{self.folder} holds no image ({', '.join(IMAGE_SUFFIXES)}); give a folder of "
+                "images, a video file, webcam[:N], ros:TOPIC or scene:SCENARIO"
+            )
+        self.files = files[:MAX_IMAGES]
+        self._i = 0
+
+    def describe(self) -> str:  # noqa: D102
+        return f"{len(self.files)} images in {self.folder}"
+
+    def grab(self) -> SourceFrame:  # noqa: D102
+        cv2 = require("cv2", "opencv-python-headless")
+        for _ in range(len(self.files)):
+            path = self.files[self._i % len(self.files)]
+            self._i += 1
+            img = cv2.imread(str(path), cv2.IMREAD_COLOR)
+            if img is not None:
+                return SourceFrame(_check_frame(img[..., ::-1].copy(), str(path)),
+                                   {"source": str(path)})  # fmt: skip
+        raise ColourGymError(f"no image in {self.folder} is one OpenCV can read")
+
+
+class CaptureSource(Source):
+    """Frames of OpenCV's ``VideoCapture``: a video file (played on a loop) or a webcam."""
+
+    live = True
+
+    def __init__(self, target: str | int) -> None:
+        cv2 = require("cv2", "opencv-python-headless")
+        self.target = target
+        self._cap = cv2.VideoCapture(target)
+        if not self._cap.isOpened():
+            what = f"webcam {target}" if isinstance(target, int) else f"video {target}"
+            raise ColourGymError(f"cannot open {what} with OpenCV")
+        fps = float(self._cap.get(cv2.CAP_PROP_FPS) or 0)
+        self.is_file = not isinstance(target, int)
+        self.period = 1.0 / min(fps, 15.0) if fps > 0 else 0.1
+
+    def describe(self) -> str:  # noqa: D102
+        return f"webcam {self.target}" if not self.is_file else f"video {self.target}"
+
+    def grab(self) -> SourceFrame | None:  # noqa: D102
+        cv2 = require("cv2", "opencv-python-headless")
+        ok, img = self._cap.read()
+        if not ok and self.is_file:
+            self._cap.set(cv2.CAP_PROP_POS_FRAMES, 0)
+            ok, img = self._cap.read()
+        if not ok or img is None:
+            return None
+        name = str(self.target) if self.is_file else f"webcam:{self.target}"
+        return SourceFrame(_check_frame(img[..., ::-1].copy(), name), {"source": name})
+
+    def close(self) -> None:  # noqa: D102
+        self._cap.release()
+
+
+class RosSource(Source):
+    """The latest ``sensor_msgs/Image`` of a ROS 1 topic (Debian's rospy)."""
+
+    live = True
+
+    def __init__(self, topic: str) -> None:
+        from colourgym.deploy._ros._msgs import require_ros
+
+        rospy = require_ros("rospy")
+        sensor_msgs = require_ros("sensor_msgs.msg")
+        self.topic = topic
+        self._latest = None
+        self._seen = None
+        self._lock = threading.Lock()
+        if not rospy.core.is_initialized():
+            rospy.init_node("colourgym_teach", anonymous=True, disable_signals=True)
+        self._sub = rospy.Subscriber(topic, sensor_msgs.Image, self._on_image, queue_size=1)
+
+    def _on_image(self, msg) -> None:
+        with self._lock:
+            self._latest = msg
+
+    def describe(self) -> str:  # noqa: D102
+        return f"ROS topic {self.topic}"
+
+    def grab(self) -> SourceFrame | None:  # noqa: D102
+        from colourgym.deploy._ros._images import image_to_rgb
+
+        with self._lock:
+            msg = self._latest
+        if msg is None or msg is self._seen:
+            return None
+        self._seen = msg
+        image = _check_frame(image_to_rgb(msg), f"ROS topic {self.topic}")
+        stamp = getattr(msg.header, "stamp", None)
+        info = {"source": f"ros:{self.topic}" + (f"@{stamp.to_sec():.3f}" if stamp else "")}
+        return SourceFrame(image, info)
+
+    def close(self) -> None:  # noqa: D102
+        self._sub.unregister()
+
+
+def make_source(
+    spec: str, *, regime: str | None = None, seed: int = 0, width: int = 480, height: int = 360
+) -> Source:
+    """A source from its spec.
+
+    Parameters
+    ----------
+    spec
+        ``scene:SCENARIO`` (simulated scenes; ``regime`` and ``seed`` apply), a video file, a
+        folder of images, ``webcam`` or ``webcam:N`` (OpenCV camera N), or ``ros:TOPIC``.
+    """
+    spec = str(spec)
+    if spec.startswith("scene:"):
+        return SceneSource(spec[6:], regime, seed=seed, width=width, height=height)
+    if spec == "webcam" or spec.startswith("webcam:"):
+        index = spec[7:] or "0"
+        if not index.isdigit():
+            raise ColourGymError(f"webcam:N needs a camera number, got {spec!r}")
+        return CaptureSource(int(index))
+    if spec.startswith("ros:"):
+        if not spec[4:].strip():
+            raise ColourGymError("ros:TOPIC needs a topic, e.g. ros:/camera/image_raw")
+        return RosSource(spec[4:])
+    path = Path(spec)
+    if path.is_dir():
+        return FolderSource(path)
+    if path.is_file():
+        if path.suffix.lower() in VIDEO_SUFFIXES:
+            return CaptureSource(str(path))
+        if path.suffix.lower() in IMAGE_SUFFIXES:
+            return FolderSource(path.parent, [path])
+    raise ColourGymError(
+        f"unknown source {spec!r}; valid: scene:SCENARIO, a video file "
+        f"({', '.join(VIDEO_SUFFIXES)}), a folder of images, webcam[:N], ros:TOPIC"
+    )
+
+
+class FrameHub:
+    """One thread owns the source; frames get ids; the last ones are kept for answers.
+
+    Parameters
+    ----------
+    source
+        The source (used from the hub's thread only).
+    keep
+        How many recent frames an answer may refer to.
+    """
+
+    def __init__(self, source: Source, *, keep: int = 32) -> None:
+        self.source = source
+        self.keep = keep
+        self._frames: dict[int, SourceFrame] = {}
+        self.frame_id = 0
+        self.error: str | None = None
+        self._cond = threading.Condition()
+        self._want_next = 0
+        self._stop = False
+        self._thread = threading.Thread(target=self._run, name="colourgym-frames", daemon=True)
+
+    def start(self, timeout: float = 60.0) -> None:
+        """Start the thread; wait for the first frame of a stepped source."""
+        self._thread.start()
+        if not self.source.live:
+            self.next(timeout)
+
+    def _run(self) -> None:
+        try:
+            while True:
+                with self._cond:
+                    if self._stop:
+                        return
+                    if not self.source.live and self._want_next == 0:
+                        self._cond.wait(0.5)
+                        continue
+                    stepping = self._want_next > 0
+                t0 = time.monotonic()
+                try:
+                    frame = self.source.grab()
+                except ColourGymError as exc:
+                    self.error, frame = str(exc), None
+                with self._cond:
+                    if stepping:
+                        self._want_next = 0
+                    if frame is not None:
+                        self.frame_id += 1
+                        self._frames[self.frame_id] = frame
+                        self._frames.pop(self.frame_id - self.keep, None)
+                    self._cond.notify_all()
+                if self.source.live:
+                    time.sleep(max(0.0, self.source.period - (time.monotonic() - t0)))
+        finally:
+            self.source.close()
+
+    def next(self, timeout: float = 60.0) -> int:
+        """Ask a stepped source for its next frame and wait for it; returns its id."""
+        with self._cond:
+            if self.source.live:
+                return self.frame_id
+            before = self.frame_id
+            self._want_next = 1
+            self._cond.notify_all()
+            self._cond.wait_for(lambda: self.frame_id != before or self._want_next == 0, timeout)
+            if self.frame_id == before:
+                raise ColourGymError(self.error or "the source gave no frame")
+            return self.frame_id
+
+    def get(self, frame_id: int) -> SourceFrame:
+        """A recent frame by id, or one line saying it is gone."""
+        with self._cond:
+            frame = self._frames.get(int(frame_id))
+        if frame is None:
+            raise FrameGone(
+                f"frame {frame_id} is no longer kept (the last {self.keep} are); select the "
+                "region again"
+            )
+        return frame
+
+    def latest(self) -> tuple[int, SourceFrame | None]:
+        """The newest frame and its id."""
+        with self._cond:
+            return self.frame_id, self._frames.get(self.frame_id)
+
+    def stop(self) -> None:
+        """Stop the thread and release the source."""
+        with self._cond:
+            self._stop = True
+            self._cond.notify_all()
+        if self._thread.is_alive():
+            self._thread.join(10)
+        elif not self._thread.ident:
+            self.source.close()
+
+
+class FrameGone(ColourGymError):
+    """The frame an answer refers to is no longer kept."""
