@@ -277,6 +277,14 @@ class Station:
             self.ask_version += 1
             return self.public_ask()
 
+    def stop_asking(self) -> None:
+        """Active mode off: no question stands."""
+        with self._lock:
+            if self.ask is not None:
+                self.ask = None
+                self.ask_version += 1
+            self.strategy = None
+
     def public_ask(self) -> dict[str, Any] | None:
         """Active mode's question as the page shows it."""
         with self._lock:
@@ -464,6 +472,9 @@ def create_app(station: "Station", *, token: str | None = None, loopback: bool =
     @app.post("/api/ask")
     async def ask(request: Request):
         data = await body(request)
+        if data.get("stop") is True:
+            station.stop_asking()
+            return {"ask": None}
         strategy = data.get("strategy")
         if strategy is not None and not isinstance(strategy, str):
             raise TeachError("strategy must be a name")

@@ -161,11 +161,14 @@ function plotRGB(answers) {
 function plotLab(answers) {
   const cv = $("labplot"), c = cv.getContext("2d");
   c.clearRect(0, 0, cv.width, cv.height);
-  const ox = cv.width / 2, oy = cv.height / 2, S = (cv.height / 2 - 12) / 100;
+  // Scaled to the answers (at least +-40), so a few dull colours still spread out.
+  const far = Math.max(40, ...answers.filter((a) => a.lab).map((a) => 1.1 * Math.max(Math.abs(a.lab[1]), Math.abs(a.lab[2]))));
+  const ox = cv.width / 2, oy = cv.height / 2, S = (cv.height / 2 - 12) / far;
   c.strokeStyle = "#c5cad3";
   c.beginPath(); c.moveTo(10, oy); c.lineTo(cv.width - 10, oy); c.moveTo(ox, 8); c.lineTo(ox, cv.height - 8); c.stroke();
   c.fillStyle = "#6b7280";
   c.fillText("a*", cv.width - 22, oy - 4); c.fillText("b*", ox + 4, 16);
+  c.fillText(`±${Math.round(far)}`, 8, cv.height - 8);
   for (const a of answers) if (a.lab) dot(c, ox + a.lab[1] * S, oy - a.lab[2] * S, a.rgb);
 }
 
@@ -175,7 +178,8 @@ function showState(st) {
   const old = teach.state;
   teach.state = st;
   $("source").textContent = st.source;
-  $("folder").textContent = st.folder;
+  $("folder").textContent = st.folder.split("/").pop();
+  $("folder").title = st.folder;
   $("count").textContent = String(st.answers.length);
   $("count").dataset.n = String(st.answers.length);
   const words = $("words");
@@ -233,6 +237,7 @@ function showState(st) {
 
 async function select(sel) {
   teach.selection = sel;
+  $("guess").dataset.for = "";
   teach.selectedAt = performance.now();
   draw();
   if (teach.state && teach.state.live) $("live").hidden = false;
@@ -241,6 +246,7 @@ async function select(sel) {
     const el = $("guess");
     el.textContent = g.guess ? `${g.guess} (${(100 * g.confidence).toFixed(0)}%)` : "no model yet: teach and Train";
     el.dataset.name = g.guess || "";
+    el.dataset.for = `${sel.frame}:${sel.region || sel.box.join(",")}`;
   } catch (err) { fail(err); }
 }
 
@@ -356,7 +362,10 @@ $("find").onclick = async () => {
   } catch (err) { fail(err); }
 };
 $("live").onclick = () => { teach.selection = null; resume(); };
-$("active").onchange = () => { if ($("active").checked) ask(); };
+$("active").onchange = async () => {
+  if ($("active").checked) { ask(); return; }
+  try { await api("api/ask", { stop: true }); } catch (err) { fail(err); }
+};
 $("askbtn").onclick = ask;
 $("save-model").href = withToken("api/session/model");
 $("save-answers").href = withToken("api/session/answers.zip");
