@@ -89,7 +89,7 @@ def run_teach(args) -> int:
     require("fastapi", "colourgym[teach]")
     uvicorn = require("uvicorn", "colourgym[teach]")
     from colourgym.teach._server import Station, create_app, is_loopback
-    from colourgym.teach._session import TeachSession
+    from colourgym.teach._session import TeachSession, srgb_to_lab
     from colourgym.teach._sources import FrameHub, make_source
 
     if args.active is not None:
@@ -107,6 +107,7 @@ def run_teach(args) -> int:
         hub = FrameHub(source)
         hub.start()
         station = Station(session, hub, strategy=args.active, seed=args.seed)
+        srgb_to_lab([0, 0, 0])  # colour-science loads now, not while the first page waits
         token = None if loopback else secrets.token_urlsafe(24)
         app = create_app(station, token=token, loopback=loopback)
         port = sock.getsockname()[1]

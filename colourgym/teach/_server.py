@@ -196,8 +196,9 @@ class Station:
     # -- the API's actions --------------------------------------------------------------------
 
     def guess(self, body: dict[str, Any]) -> dict[str, Any]:
-        """The robot's name for a region before any answer."""
-        _, frame, mask, _ = self.region_mask(body)
+        """The robot's name for a region before any answer (its frame is kept for the answer)."""
+        frame_id, frame, mask, _ = self.region_mask(body)
+        self.hub.pin(frame_id)
         rgb = frame.image[mask].mean(axis=0)
         name, conf = self.session.guess(rgb)
         return {"guess": name, "confidence": conf, "rgb": [round(float(v), 2) for v in rgb]}
@@ -241,6 +242,7 @@ class Station:
         frame_id, frame = self.hub.latest()
         if frame is None:
             raise TeachError("no frame yet", 409)
+        self.hub.pin(frame_id)
         regions = self.regions(frame_id)
         if not regions and self.session.namer is not None:
             self.find(frame_id)
@@ -427,7 +429,10 @@ def create_app(station: "Station", *, token: str | None = None, loopback: bool =
 
     @app.get("/api/regions/{frame_id}")
     async def regions(frame_id: int):
-        return {"frame": frame_id, "regions": await run(station.describe_regions, frame_id)}
+        frame = station.hub.get(frame_id)
+        h, w = frame.image.shape[:2]
+        return {"frame": frame_id, "width": w, "height": h, "info": _public_info(frame.info),
+                "regions": await run(station.describe_regions, frame_id)}  # fmt: skip
 
     @app.get("/api/frame/{frame_id}.jpg")
     async def frame_jpg(frame_id: int):

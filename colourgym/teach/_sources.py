@@ -25,7 +25,7 @@ VIDEO_SUFFIXES = (".mp4", ".avi", ".mkv", ".mov", ".webm", ".m4v", ".mpg", ".mpe
 IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".webp")
 #: Most images an image-folder source lists, and the largest frame side (pixels).
 MAX_IMAGES = 100_000
-MAX_SIDE = 4096
+MAX_SIDE = 1920
 #: Smallest object region offered in a simulated scene (pixels).
 MIN_REGION = 30
 
@@ -43,11 +43,14 @@ class SourceFrame:
         ``regime``, ``scene_seed`` and ``light`` (the scene's conditions).
     regions
         Object regions the source knows (simulated scenes): dicts with ``mask`` and ``object``.
+    grabbed
+        When the hub received it (``time.monotonic()``).
     """
 
     image: np.ndarray
     info: dict[str, Any]
     regions: list[dict[str, Any]] = field(default_factory=list)
+    grabbed: float = 0.0
 
 
 def _check_frame(image: np.ndarray, what: str) -> np.ndarray:
@@ -300,14 +303,23 @@ class FrameHub:
     ----------
     source
         The source (used from the hub's thread only).
-    keep
-        How many recent frames an answer may refer to.
+    keep, seconds, max_bytes
+        The frames an answer may refer to: the last ``keep``, and those grabbed in the last
+        ``seconds`` while they fit in ``max_bytes``; besides, those pinned (:meth:`pin`).
     """
 
-    def __init__(self, source: Source, *, keep: int = 32) -> None:
+    def __init__(
+        self, source: Source, *, keep: int = 24, seconds: float = 20.0,
+        max_bytes: int = 256 * 2**20,
+    ) -> None:  # fmt: skip
         self.source = source
         self.keep = keep
+        self.seconds = seconds
+        self.max_bytes = max_bytes
         self._frames: dict[int, SourceFrame] = {}
+        # Frames a page has selected a region in, or the robot asked about: kept until
+        # answered, however many frames a live source gives meanwhile (the last few only).
+        self._pinned: dict[int, SourceFrame] = {}
         self.frame_id = 0
         self.error: str | None = None
         self._cond = threading.Condition()
@@ -341,8 +353,9 @@ class FrameHub:
                         self._want_next = 0
                     if frame is not None:
                         self.frame_id += 1
+                        frame.grabbed = time.monotonic()
                         self._frames[self.frame_id] = frame
-                        self._frames.pop(self.frame_id - self.keep, None)
+                        self._forget()
                     self._cond.notify_all()
                 if self.source.live:
                     time.sleep(max(0.0, self.source.period - (time.monotonic() - t0)))
@@ -362,14 +375,37 @@ class FrameHub:
                 raise ColourGymError(self.error or "the source gave no frame")
             return self.frame_id
 
-    def get(self, frame_id: int) -> SourceFrame:
-        """A recent frame by id, or one line saying it is gone."""
+    def _forget(self) -> None:
+        # The last `keep` frames, and those of the last `seconds` (a page shows a frame a
+        # moment after it was grabbed), within `max_bytes`.
+        now = time.monotonic()
+        total = sum(f.image.nbytes for f in self._frames.values())
+        while len(self._frames) > self.keep:
+            oldest = next(iter(self._frames))
+            frame = self._frames[oldest]
+            if now - frame.grabbed < self.seconds and total <= self.max_bytes:
+                break
+            total -= frame.image.nbytes
+            del self._frames[oldest]
+
+    def pin(self, frame_id: int) -> SourceFrame:
+        """Keep a frame for an answer to come (at most :attr:`keep` pinned, oldest dropped)."""
+        frame = self.get(frame_id)
         with self._cond:
-            frame = self._frames.get(int(frame_id))
+            self._pinned.pop(int(frame_id), None)
+            self._pinned[int(frame_id)] = frame
+            while len(self._pinned) > self.keep:
+                self._pinned.pop(next(iter(self._pinned)))
+        return frame
+
+    def get(self, frame_id: int) -> SourceFrame:
+        """A recent or pinned frame by id, or one line saying it is gone."""
+        with self._cond:
+            frame = self._frames.get(int(frame_id)) or self._pinned.get(int(frame_id))
         if frame is None:
             raise FrameGone(
-                f"frame {frame_id} is no longer kept (the last {self.keep} are); select the "
-                "region again"
+                f"frame {frame_id} is no longer kept (those of the last {self.seconds:g} s "
+                "are, and those with a region selected); select the region again"
             )
         return frame
 

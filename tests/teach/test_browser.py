@@ -211,3 +211,51 @@ def test_off_loopback_a_request_without_the_token_is_refused(tmp_path, patch_fol
     assert out["url"] == f"http://10.254.0.1:{out['url'].rsplit(':', 1)[1]}"
     assert out["no token"] == out["no token api"] == out["wrong token"] == 403
     assert out["token"] == out["bearer"] == 200
+
+
+def test_live_video_drawn_boxes_and_active_mode(page, tmp_path):
+    import cv2
+    from teach_helpers import PATCHES, patch_image
+
+    video = tmp_path / "dock.avi"
+    writer = cv2.VideoWriter(str(video), cv2.VideoWriter_fourcc(*"MJPG"), 10, (160, 100))
+    for i in range(20):
+        writer.write(patch_image(i)[..., ::-1].copy())
+    writer.release()
+    with teach_server("--source", str(video), "--session", str(tmp_path / "s")) as (url, _):
+        page.goto(url)
+        page.wait_for_function("window.teach.frame && window.teach.frame.frame >= 3")  # live
+        assert page.is_disabled("#next")
+        n = 0
+        for name, _, (x, y, w, h) in PATCHES:
+            frame = page.evaluate("window.teach.frame")
+            box = page.locator("#view").bounding_box()
+            s = box["width"] / frame["width"]
+            page.mouse.move(box["x"] + (x + 4) * s, box["y"] + (y + 4) * s)
+            page.mouse.down()
+            page.mouse.move(box["x"] + (x + w - 4) * s, box["y"] + (y + h - 4) * s, steps=4)
+            page.mouse.up()
+            # The view stays on the frame the box was drawn on while the person names it.
+            page.wait_for_selector("#guess[data-for*=',']")
+            drawn = page.evaluate("window.teach.selection.frame")
+            page.wait_for_timeout(2500 if n == 0 else 200)  # a person's pause: 25 frames
+            assert page.evaluate("window.teach.frame.frame") == drawn
+            answer(page, name, n)
+            n += 1
+        with page.expect_response("**/api/train"):
+            page.click("#train")
+        page.wait_for_function("document.getElementById('trained').dataset.k !== ''")
+        # Active mode on a live source: the robot asks about a region the model finds in a
+        # frame, and the page shows that frame with the region highlighted.
+        page.check("#active")
+        page.wait_for_selector("#ask:not([hidden])")
+        ask = page.evaluate("window.teach.state.ask")
+        assert ask["region"].startswith("f")
+        page.wait_for_function(f"window.teach.frame.frame === {ask['frame']}")
+        page.wait_for_selector(f"#guess[data-for='{ask['frame']}:{ask['region']}']")
+        guess = page.get_attribute("#guess", "data-name")
+        assert guess in [p[0] for p in PATCHES]
+        answer(page, guess, n)
+        rows = (tmp_path / "s" / "answers" / "labels.csv").read_text().splitlines()
+        assert len(rows) == n + 2 and ",1,margin" in rows[-1]
+        assert f"video {video}" == page.inner_text("#source")

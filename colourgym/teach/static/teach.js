@@ -222,15 +222,34 @@ function showState(st) {
   if (ask) {
     box.hidden = false;
     box.textContent = `The robot asks: what is the highlighted region called? (${ask.strategy})`;
-    if (teach.frame && ask.frame === teach.frame.frame &&
-        !(teach.selection && teach.selection.region === ask.region && teach.selection.frame === ask.frame)) {
-      select({ frame: ask.frame, region: ask.region });
+    if (!(teach.selection && teach.selection.region === ask.region && teach.selection.frame === ask.frame)) {
+      if (teach.frame && ask.frame === teach.frame.frame) select({ frame: ask.frame, region: ask.region });
+      else showAsked(ask);
     }
   } else {
     box.hidden = true;
   }
   $("next").disabled = !!st.live;
   draw();
+}
+
+// A question about a frame the page no longer shows (a live source moved on): show that frame.
+async function showAsked(ask) {
+  const key = `${ask.frame}:${ask.region}`;
+  if (teach.showing === key) return;
+  teach.showing = key;
+  try {
+    const headers = token ? { Authorization: "Bearer " + token } : {};
+    const [meta, blob] = await Promise.all([
+      api(`api/regions/${ask.frame}`),
+      fetch(`api/frame/${ask.frame}.jpg`, { headers }).then((r) => r.blob()),
+    ]);
+    const bitmap = await createImageBitmap(blob);
+    if (teach.frame && teach.state && teach.state.live) teach.latest = [teach.frame, teach.bitmap];
+    showFrame(meta, bitmap);
+    select({ frame: ask.frame, region: ask.region });
+  } catch (err) { fail(err); }
+  teach.showing = null;
 }
 
 // -- selecting, naming --------------------------------------------------------------------
@@ -405,7 +424,7 @@ function connect() {
     pending = null;
     if (!meta) return;
     const bitmap = await createImageBitmap(ev.data);
-    const frozen = teach.selection && teach.state && teach.state.live;
+    const frozen = (teach.selection || teach.drag) && teach.state && teach.state.live;
     if (frozen) { teach.latest = [meta, bitmap]; return; }
     showFrame(meta, bitmap);
     if ($("active").checked && teach.state && !teach.state.live &&
