@@ -619,8 +619,19 @@ def load_answers_zip(station: Station, path: Path) -> int:
             raise TeachError(f"the answers archive is damaged ({exc})") from None
         if not (root / "labels.csv").is_file():
             raise TeachError("the archive has no labels.csv at its top")
+        try:
+            rows = list(csv.DictReader(io.StringIO((root / "labels.csv").read_text("utf-8"))))
+        except (UnicodeDecodeError, csv.Error) as exc:
+            raise TeachError(f"the archive's labels.csv is not UTF-8 CSV ({exc})") from None
+        inside = root.resolve()
+        for lineno, row in enumerate(rows, 2):
+            for key in ("image", "mask"):
+                name = row.get(key) or ""
+                target = (root / name).resolve()
+                if not name or inside not in target.parents:
+                    raise TeachError(f"labels.csv line {lineno}: {key} {name!r} is not a file "
+                                     "of the archive")  # fmt: skip
         read_samples(root)  # the dataset format, checked whole before anything is added
-        rows = list(csv.DictReader(io.StringIO((root / "labels.csv").read_text("utf-8"))))
         session = station.session
         for lineno, row in enumerate(rows, 2):
             try:

@@ -330,6 +330,17 @@ class TeachSession:
                 label = self.vocabulary.normalise(row["label"] or "")
             except ColourGymError as exc:
                 raise ColourGymError(f"{path} line {lineno}: {exc}") from None
+            if self.answers and ident <= self.answers[-1].id:
+                raise ColourGymError(f"{path} line {lineno}: ids must increase, got {ident} "
+                                     f"after {self.answers[-1].id}")  # fmt: skip
+            for key in ("image", "mask"):
+                name = row[key] or ""
+                if not (name.startswith(f"{key}s/") and "/" not in name[len(key) + 2 :]
+                        and ".." not in name and (path.parent / name).is_file()):  # fmt: skip
+                    raise ColourGymError(
+                        f"{path} line {lineno}: {key} {name!r} is not a file of "
+                        f"{path.parent / (key + 's')}"
+                    )
             self.answers.append(Answer(ident, label, rgb, dict(row)))
 
     # -- names --------------------------------------------------------------------------------

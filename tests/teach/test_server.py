@@ -246,6 +246,15 @@ def test_session_files_round_trip_and_bad_uploads(station, tmp_path):
         assert r.status_code == 422 and "line 2" in r.json()["error"]
         assert len(other.answers) == 12  # nothing of a refused archive was added
         assert c2.post("/api/session/model", content=b"", headers=octet).status_code == 400
+        outside = tmp_path / "secret.png"
+        outside.write_bytes((station.session.folder / "answers" / "images" / "000001.png")
+                            .read_bytes())  # fmt: skip
+        buf = io.BytesIO()
+        with zipfile.ZipFile(buf, "w") as z:
+            z.writestr("labels.csv", f"image,mask,label\n{outside},{outside},red\n")
+        r = c2.post("/api/session/answers", content=buf.getvalue(), headers=octet)
+        assert r.status_code == 400 and "is not a file of the archive" in r.json()["error"]
+        assert len(other.answers) == 12
     finally:
         hub.stop()
         other.close()

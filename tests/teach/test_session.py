@@ -157,6 +157,13 @@ def test_bad_session_files_are_refused_in_one_line(tmp_path):
     labels.write_text(text.replace(",red,", ",xyzzy,", 1))
     with pytest.raises(ColourGymError, match="line 2: 'xyzzy' is not a colour name"):
         TeachSession(tmp_path / "s")
+    (tmp_path / "s" / "answers" / "masks" / "000002.png").unlink()
+    labels.write_text(text)
+    with pytest.raises(ColourGymError, match="line 3: mask 'masks/000002.png' is not a file"):
+        TeachSession(tmp_path / "s")
+    labels.write_text(text.replace("images/000001.png", "../../x.png", 1))
+    with pytest.raises(ColourGymError, match="line 2: image '../../x.png' is not a file"):
+        TeachSession(tmp_path / "s")
     labels.write_text("a,b\n1,2\n")
     with pytest.raises(ColourGymError, match="has columns a, b"):
         TeachSession(tmp_path / "s")
