@@ -182,6 +182,16 @@ OFF_LOOPBACK = textwrap.dedent(
         except urllib.error.HTTPError as e:
             return e.code
 
+    def ws_status(base, query=""):
+        import socket
+        host, port = base.split("//")[1].rstrip("/").split(":")
+        with socket.create_connection((host, int(port)), timeout=30) as s:
+            s.sendall((f"GET /ws{query} HTTP/1.1\\r\\nHost: {host}:{port}\\r\\n"
+                       "Upgrade: websocket\\r\\nConnection: Upgrade\\r\\n"
+                       "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\\r\\n"
+                       "Sec-WebSocket-Version: 13\\r\\n\\r\\n").encode())
+            return int(s.recv(1024).split()[1])
+
     out = {}
     with teach_server("--source", sys.argv[2], "--session", sys.argv[3],
                       "--host", "10.254.0.1") as (url, proc):
@@ -192,6 +202,8 @@ OFF_LOOPBACK = textwrap.dedent(
         out["wrong token"] = status(base + "api/state?token=x" + token)
         out["token"] = status(url)
         out["bearer"] = status(base + "api/state", {"Authorization": "Bearer " + token})
+        out["ws no token"] = ws_status(base)
+        out["ws token"] = ws_status(base, "?token=" + token)
     print(json.dumps(out))
     """
 )
@@ -211,6 +223,7 @@ def test_off_loopback_a_request_without_the_token_is_refused(tmp_path, patch_fol
     assert out["url"] == f"http://10.254.0.1:{out['url'].rsplit(':', 1)[1]}"
     assert out["no token"] == out["no token api"] == out["wrong token"] == 403
     assert out["token"] == out["bearer"] == 200
+    assert out["ws no token"] == 403 and out["ws token"] == 101
 
 
 def test_live_video_drawn_boxes_and_active_mode(page, tmp_path):

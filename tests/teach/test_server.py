@@ -308,3 +308,12 @@ def test_the_command_refuses_bad_input(tmp_path, capsys):
     with TeachSession(s):
         assert main(["teach", "--session", s, "--source", "scene:buoys", "--port", "0"]) == 2
     assert "one writer" in capsys.readouterr().err
+
+
+def test_what_is_loopback():
+    from colourgym.teach import is_loopback
+
+    for host in ("127.0.0.1", "127.0.0.2", "::1", "[::1]", "localhost"):
+        assert is_loopback(host), host
+    for host in ("0.0.0.0", "10.0.0.5", "::", "192.168.1.2", "example.com", ""):
+        assert not is_loopback(host), host
