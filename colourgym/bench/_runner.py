@@ -8,6 +8,7 @@ process, on any backend (:mod:`colourgym.bench._execute`), and give the same row
 
 from __future__ import annotations
 
+import functools
 import time
 from collections.abc import Callable, Iterable, Iterator
 from typing import NamedTuple
@@ -18,6 +19,7 @@ from sklearn.base import clone
 from colourgym.bench._dataset import Dataset, make_datasets, name, observe
 from colourgym.bench._suites import Cell, Suite
 from colourgym.envs._objects import ObjectSource
+from colourgym.learners._base import validated_input
 from colourgym.learners._incremental import RefitPool, pool_posteriors
 from colourgym.learners._registry import make_learner
 from colourgym.oracle._registry import make_oracle
@@ -96,6 +98,26 @@ def _scores(model, dataset: Dataset) -> tuple[float, float, float]:
     return float(correct.mean()), acc_answers, float(np.mean(recall))
 
 
+def _checked_once(func):
+    """Check ``func``'s dataset's features once; its refits then take them as checked.
+
+    The features are checked as scikit-learn checks a fit's (finite numbers, two dimensions);
+    the learners' fits and predictions inside ``func`` skip those checks
+    (:func:`~colourgym.learners._base.validated_input`), with the same results.
+    """
+
+    @functools.wraps(func)
+    def wrapper(dataset: Dataset, *args, **kwargs):
+        from sklearn.utils.validation import check_array
+
+        check_array(dataset.X_pool, input_name="X_pool")
+        check_array(dataset.X_test, input_name="X_test")
+        with validated_input():
+            return func(dataset, *args, **kwargs)
+
+    return wrapper
+
+
 def _learner(learner_name: str, seed: int, params: dict | None):
     learner = make_learner(learner_name, **(params or {}))
     if "random_state" in learner.get_params():
@@ -103,6 +125,7 @@ def _learner(learner_name: str, seed: int, params: dict | None):
     return learner
 
 
+@_checked_once
 def run_curve(
     dataset: Dataset,
     learner_name: str,
@@ -169,6 +192,7 @@ def run_curve(
     return curve
 
 
+@_checked_once
 def ceiling(dataset: Dataset, learner_name: str, seed: int, params: dict | None = None) -> float:
     """Accuracy of the learner fitted on every pool object answered: what more answers buy."""
     learner = _learner(learner_name, seed, params)

@@ -1,11 +1,114 @@
-"""Shared pieces of the baseline learners: one-class fallback, encoded labels."""
+"""Shared pieces of the baseline learners: one-class fallback, encoded labels, input checks."""
 
 from __future__ import annotations
 
+import contextlib
+import contextvars
+from collections.abc import Iterator
+
 import numpy as np
+from sklearn import config_context
 from sklearn.base import BaseEstimator, ClassifierMixin
+from sklearn.pipeline import Pipeline
 from sklearn.utils.multiclass import check_classification_targets
 from sklearn.utils.validation import check_is_fitted, validate_data
+
+_VALIDATED = contextvars.ContextVar("colourgym_validated_input", default=False)
+
+
+@contextlib.contextmanager
+def validated_input() -> Iterator[None]:
+    """Within: learners take plain float arrays as already checked (the active loop's refits).
+
+    The active loop refits on a few rows of a pool it has checked once, so scikit-learn's input
+    checks (dataframe detection, finiteness, target type, parameter constraints) cost more than
+    the fits. Inside this context a learner of this package takes a C-ordered float64 ``X`` of
+    two dimensions and a 1-D string ``y`` as they are, and scikit-learn runs with
+    ``assume_finite`` and ``skip_parameter_validation``. Every other input still goes through
+    the full checks, and the results are those of the checked path, bit for bit. Callers must
+    pass only finite arrays they have checked, and hyperparameters checked by a fit outside
+    the context.
+    """
+    token = _VALIDATED.set(True)
+    try:
+        with config_context(assume_finite=True, skip_parameter_validation=True):
+            yield
+    finally:
+        _VALIDATED.reset(token)
+
+
+def input_validated() -> bool:
+    """Whether this runs inside :func:`validated_input`."""
+    return _VALIDATED.get()
+
+
+def _plain(X) -> bool:
+    return (
+        type(X) is np.ndarray and X.dtype == np.float64 and X.ndim == 2
+        and X.shape[0] > 0 and X.shape[1] > 0 and X.flags.c_contiguous
+    )  # fmt: skip
+
+
+def check_fit_input(estimator, X, y) -> tuple[np.ndarray, np.ndarray]:
+    """``validate_data(estimator, X, y)`` and ``check_classification_targets(y)``.
+
+    Inside :func:`validated_input`, a plain float ``X`` and 1-D string ``y`` of its length are
+    returned as they are (what the checks return for them), with ``n_features_in_`` set.
+    """
+    if (
+        _VALIDATED.get() and _plain(X) and is_label_vector(y) and len(y) == len(X)
+        and not hasattr(estimator, "feature_names_in_")
+    ):  # fmt: skip
+        estimator.n_features_in_ = X.shape[1]
+        return X, y
+    X, y = validate_data(estimator, X, y)
+    check_classification_targets(y)
+    return X, y
+
+
+def check_predict_input(estimator, X, *, reset: bool = False) -> np.ndarray:
+    """``validate_data(estimator, X, reset=reset)``.
+
+    Inside :func:`validated_input`, a plain float ``X`` (with the fitted number of features,
+    unless ``reset``) is returned as it is, with ``n_features_in_`` set if ``reset``.
+    """
+    if (
+        _VALIDATED.get() and _plain(X) and not hasattr(estimator, "feature_names_in_")
+        and (reset or X.shape[1] == getattr(estimator, "n_features_in_", None))
+    ):  # fmt: skip
+        if reset:
+            estimator.n_features_in_ = X.shape[1]
+        return X
+    return validate_data(estimator, X, reset=reset)
+
+
+def is_label_vector(y) -> bool:
+    """Whether ``y`` is a 1-D numpy array of strings: a classification target as it is."""
+    return type(y) is np.ndarray and y.ndim == 1 and y.dtype.kind == "U"
+
+
+def fit_estimator(estimator, X, y):
+    """``estimator.fit(X, y)``; inside :func:`validated_input`, a pipeline step by step.
+
+    Each step is fitted as :class:`~sklearn.pipeline.Pipeline` fits it (``fit_transform`` of
+    each transformer, then ``fit`` of the last step), without its routing and bookkeeping.
+    """
+    if _VALIDATED.get() and isinstance(estimator, Pipeline):
+        Xt = X
+        for _, step in estimator.steps[:-1]:
+            Xt = step.fit_transform(Xt, y)
+        estimator.steps[-1][1].fit(Xt, y)
+        return estimator
+    return estimator.fit(X, y)
+
+
+def call_estimator(estimator, method: str, X):
+    """``estimator.method(X)``; inside :func:`validated_input`, a pipeline step by step."""
+    if _VALIDATED.get() and isinstance(estimator, Pipeline):
+        for _, step in estimator.steps[:-1]:
+            X = step.transform(X)
+        estimator = estimator.steps[-1][1]
+    return getattr(estimator, method)(X)
 
 
 def softmax(scores: np.ndarray) -> np.ndarray:
@@ -97,19 +200,18 @@ class WrappedClassifier(ProbaPredictMixin, ClassifierMixin, BaseEstimator):
         self
             The fitted learner.
         """
-        X, y = validate_data(self, X, y)
-        check_classification_targets(y)
+        X, y = check_fit_input(self, X, y)
         self._check_params()
         self.classes_, y_idx = np.unique(y, return_inverse=True)
         if len(self.classes_) == 1:
             self.estimator_ = None
         else:
-            self.estimator_ = self._build(X, y_idx).fit(X, y_idx)
+            self.estimator_ = fit_estimator(self._build(X, y_idx), X, y_idx)
         return self
 
     def _proba(self, X: np.ndarray) -> np.ndarray:
         """Class probabilities of validated ``X`` from the fitted wrapped estimator."""
-        return self.estimator_.predict_proba(X)
+        return call_estimator(self.estimator_, "predict_proba", X)
 
     def predict_proba(self, X):
         """Probability of each class, shape ``(n_samples, n_classes)``.
@@ -125,7 +227,7 @@ class WrappedClassifier(ProbaPredictMixin, ClassifierMixin, BaseEstimator):
             Rows sum to 1; columns follow ``classes_``.
         """
         check_is_fitted(self)
-        X = validate_data(self, X, reset=False)
+        X = check_predict_input(self, X)
         if self.estimator_ is None:
             return np.ones((len(X), 1))
         return self._proba(X)

@@ -13,10 +13,16 @@ from sklearn.neural_network import MLPClassifier
 from sklearn.pipeline import make_pipeline
 from sklearn.preprocessing import PolynomialFeatures, StandardScaler
 from sklearn.svm import SVC
-from sklearn.utils.multiclass import check_classification_targets
-from sklearn.utils.validation import check_is_fitted, validate_data
+from sklearn.utils.validation import check_is_fitted
 
-from colourgym.learners._base import WrappedClassifier, softmax
+from colourgym.learners._base import (
+    WrappedClassifier,
+    call_estimator,
+    check_fit_input,
+    check_predict_input,
+    input_validated,
+    softmax,
+)
 
 
 class NearestCentroidClassifier(WrappedClassifier):
@@ -61,10 +67,9 @@ class NearestCentroidClassifier(WrappedClassifier):
         self
             The fitted learner.
         """
-        Xv, yv = validate_data(self, X, y)
+        Xv, yv = check_fit_input(self, X, y)
         if np.all(Xv == Xv[0]) and len(np.unique(yv)) > 1:
             # scikit-learn refuses data without variance; every centroid is that one point.
-            check_classification_targets(yv)
             self.classes_ = np.unique(yv)
             self.estimator_ = None
             self.centroids_ = np.repeat(Xv[:1], len(self.classes_), axis=0)
@@ -97,7 +102,7 @@ class NearestCentroidClassifier(WrappedClassifier):
             ``(n_samples, n_classes)``; rows sum to 1.
         """
         check_is_fitted(self)
-        X = validate_data(self, X, reset=False)
+        X = check_predict_input(self, X)
         d2 = ((X[:, None, :] - self.centroids_[None]) ** 2).sum(-1)
         return softmax(-d2 / (2 * self.spread_))
 
@@ -236,16 +241,14 @@ class RBFSVMClassifier(WrappedClassifier):
         numpy.ndarray
             Higher is more the (second) class.
         """
-        from sklearn.utils.validation import check_is_fitted, validate_data
-
         check_is_fitted(self)
-        X = validate_data(self, X, reset=False)
+        X = check_predict_input(self, X)
         if self.estimator_ is None:
             return np.zeros(len(X))
-        return self.estimator_.decision_function(X)
+        return call_estimator(self.estimator_, "decision_function", X)
 
     def _proba(self, X):
-        d = self.estimator_.decision_function(X) * self.temperature
+        d = call_estimator(self.estimator_, "decision_function", X) * self.temperature
         if d.ndim == 1:
             d = np.column_stack([-d / 2, d / 2])
         return softmax(d)
@@ -274,6 +277,19 @@ class RandomForestLearner(WrappedClassifier):
             n_estimators=self.n_estimators, max_depth=self.max_depth,
             random_state=self.random_state,
         )  # fmt: skip
+
+    def _proba(self, X):
+        if not input_validated():
+            return self.estimator_.predict_proba(X)
+        # The forest's predict_proba on one core: each tree's on float32 features, summed
+        # in order and averaged, without the joblib round and the checks of each tree.
+        forest = self.estimator_
+        X32 = np.asarray(X, dtype=np.float32)
+        proba = np.zeros((len(X32), forest.n_classes_))
+        for tree in forest.estimators_:
+            proba += tree.predict_proba(X32, check_input=False)
+        proba /= len(forest.estimators_)
+        return proba
 
 
 class MLPLearner(WrappedClassifier):

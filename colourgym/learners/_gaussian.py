@@ -4,10 +4,14 @@ from __future__ import annotations
 
 import numpy as np
 from sklearn.base import BaseEstimator, ClassifierMixin
-from sklearn.utils.multiclass import check_classification_targets
-from sklearn.utils.validation import check_is_fitted, validate_data
+from sklearn.utils.validation import check_is_fitted
 
-from colourgym.learners._base import ProbaPredictMixin, softmax
+from colourgym.learners._base import (
+    ProbaPredictMixin,
+    check_fit_input,
+    check_predict_input,
+    softmax,
+)
 
 
 class RegularisedQDA(ProbaPredictMixin, ClassifierMixin, BaseEstimator):
@@ -63,8 +67,7 @@ class RegularisedQDA(ProbaPredictMixin, ClassifierMixin, BaseEstimator):
         self
             The fitted learner.
         """
-        X, y = validate_data(self, X, y)
-        check_classification_targets(y)
+        X, y = check_fit_input(self, X, y)
         if not (self.prior_count > 0 and self.ridge > 0):
             raise ValueError(
                 f"prior_count and ridge must be > 0, got {self.prior_count!r}, {self.ridge!r}"
@@ -110,5 +113,5 @@ class RegularisedQDA(ProbaPredictMixin, ClassifierMixin, BaseEstimator):
             Rows sum to 1.
         """
         check_is_fitted(self)
-        X = validate_data(self, X, reset=False)
+        X = check_predict_input(self, X)
         return softmax(self._log_joint(X))

@@ -5,10 +5,9 @@ from __future__ import annotations
 import numpy as np
 from sklearn.base import BaseEstimator, ClassifierMixin
 from sklearn.neighbors import KNeighborsClassifier
-from sklearn.utils.multiclass import check_classification_targets
-from sklearn.utils.validation import check_is_fitted, check_random_state, validate_data
+from sklearn.utils.validation import check_is_fitted, check_random_state
 
-from colourgym.learners._base import WrappedClassifier
+from colourgym.learners._base import WrappedClassifier, check_fit_input, check_predict_input
 
 
 def select_k(
@@ -38,11 +37,20 @@ def select_k(
     order = rng.permutation(n)
     val, train = order[:n_val], order[n_val:]
     scores: dict[int, float] = {}
+    X_train, y_train, X_val, y_val = X[train], y[train], X[val], y[val]
+    # One fit per search method: a fitted k-NN predicts with another K exactly as one fitted
+    # with that K, as long as scikit-learn's "auto" would search the same way (brute force
+    # from K >= half the training set, a k-d tree below; the tree does not depend on K).
+    fitted: dict[bool, KNeighborsClassifier] = {}
     for k in k_values:
         if k > len(train):
             break
-        model = KNeighborsClassifier(n_neighbors=k).fit(X[train], y[train])
-        scores[k] = float(np.mean(model.predict(X[val]) == y[val]))
+        brute = X.shape[1] > 15 or k >= len(train) // 2
+        model = fitted.get(brute)
+        if model is None:
+            model = fitted[brute] = KNeighborsClassifier(n_neighbors=k).fit(X_train, y_train)
+        model.n_neighbors = k
+        scores[k] = float(np.mean(model.predict(X_val) == y_val))
     best = max(scores, key=lambda k: (scores[k], -k))
     return best, scores
 
@@ -96,8 +104,7 @@ class PaperKNN(ClassifierMixin, BaseEstimator):
 
     def fit(self, X, y):
         """Choose K on a random 3:1 split of ``(X, y)``, then fit on all of it."""
-        X, y = validate_data(self, X, y)
-        check_classification_targets(y)
+        X, y = check_fit_input(self, X, y)
         if not (isinstance(self.k_max, int | np.integer) and self.k_max >= 1):
             raise ValueError(f"k_max must be an int >= 1, got {self.k_max!r}")
         if not (0.0 < self.validation_fraction < 1.0):
@@ -122,13 +129,13 @@ class PaperKNN(ClassifierMixin, BaseEstimator):
     def predict_proba(self, X):
         """Share of the K neighbours in each class, shape ``(n, n_classes)``."""
         check_is_fitted(self)
-        X = validate_data(self, X, reset=False)
+        X = check_predict_input(self, X)
         return self.knn_.predict_proba(X)
 
     def predict(self, X):
         """The majority class of the K neighbours."""
         check_is_fitted(self)
-        X = validate_data(self, X, reset=False)
+        X = check_predict_input(self, X)
         return self.knn_.predict(X)
 
 

@@ -5,10 +5,14 @@ from __future__ import annotations
 import numpy as np
 from scipy.special import logsumexp
 from sklearn.base import BaseEstimator, ClassifierMixin
-from sklearn.utils.multiclass import check_classification_targets
-from sklearn.utils.validation import check_array, check_is_fitted, validate_data
+from sklearn.utils.validation import check_array, check_is_fitted
 
-from colourgym.learners._base import ProbaPredictMixin, softmax
+from colourgym.learners._base import (
+    ProbaPredictMixin,
+    check_fit_input,
+    check_predict_input,
+    softmax,
+)
 
 
 def parzen_log_scores(
@@ -103,8 +107,7 @@ class ParzenClassifier(ProbaPredictMixin, ClassifierMixin, BaseEstimator):
         self
             The fitted learner.
         """
-        X, y = validate_data(self, X, y)
-        check_classification_targets(y)
+        X, y = check_fit_input(self, X, y)
         self._check_params()
         Xc, yc, lw = self._centres(X, y)
         self.classes_, codes = np.unique(yc, return_inverse=True)
@@ -129,7 +132,7 @@ class ParzenClassifier(ProbaPredictMixin, ClassifierMixin, BaseEstimator):
     def _log_scores(self, X, first: int = 0) -> np.ndarray:
         """Each class's log vote at ``X`` from the kernel centres ``first`` onwards."""
         check_is_fitted(self)
-        X = validate_data(self, X, reset=False)
+        X = check_predict_input(self, X)
         return parzen_log_scores(
             X, self.X_train_[first:], self.codes_[first:], self.log_weights_[first:],
             len(self.classes_), float(self.bandwidth),

@@ -8,9 +8,17 @@ from sklearn.pipeline import make_pipeline
 from sklearn.preprocessing import StandardScaler
 from sklearn.semi_supervised import LabelSpreading
 from sklearn.utils.multiclass import check_classification_targets
-from sklearn.utils.validation import check_is_fitted, column_or_1d, validate_data
+from sklearn.utils.validation import check_is_fitted, column_or_1d
 
-from colourgym.learners._base import ProbaPredictMixin, labelled_mask
+from colourgym.learners._base import (
+    ProbaPredictMixin,
+    call_estimator,
+    check_predict_input,
+    fit_estimator,
+    input_validated,
+    is_label_vector,
+    labelled_mask,
+)
 
 
 class LabelSpreadingClassifier(ProbaPredictMixin, ClassifierMixin, BaseEstimator):
@@ -69,8 +77,9 @@ class LabelSpreadingClassifier(ProbaPredictMixin, ClassifierMixin, BaseEstimator
         """
         if y is None:
             raise ValueError("requires y to be passed, but the target y is None")
-        X = validate_data(self, X)
-        y = column_or_1d(y, warn=True)
+        X = check_predict_input(self, X, reset=True)
+        if not (input_validated() and type(y) is np.ndarray and y.ndim == 1):
+            y = column_or_1d(y, warn=True)
         if len(y) != len(X):
             raise ValueError(f"X has {len(X)} samples but y has {len(y)}")
         lab = labelled_mask(y)
@@ -79,7 +88,8 @@ class LabelSpreadingClassifier(ProbaPredictMixin, ClassifierMixin, BaseEstimator
         y_lab = y[lab]
         if y_lab.dtype == object and all(isinstance(v, str) for v in y_lab):
             y_lab = y_lab.astype(str)
-        check_classification_targets(y_lab)
+        if not (input_validated() and is_label_vector(y_lab)):
+            check_classification_targets(y_lab)
         self.classes_, codes = np.unique(y_lab, return_inverse=True)
         self.class_prior_ = np.bincount(codes) / len(codes)
         if len(self.classes_) == 1:
@@ -89,11 +99,12 @@ class LabelSpreadingClassifier(ProbaPredictMixin, ClassifierMixin, BaseEstimator
             return self
         enc = np.full(len(X), -1)
         enc[lab] = codes
-        self.model_ = make_pipeline(
+        model = make_pipeline(
             StandardScaler(),
             LabelSpreading(kernel="rbf", gamma=self.gamma, alpha=self.alpha,
                            max_iter=self.max_iter),
-        ).fit(X, enc)  # fmt: skip
+        )  # fmt: skip
+        self.model_ = fit_estimator(model, X, enc)
         self.transduction_ = self.classes_[self.model_[-1].transduction_]
         self.n_iter_ = int(self.model_[-1].n_iter_)
         return self
@@ -112,11 +123,11 @@ class LabelSpreadingClassifier(ProbaPredictMixin, ClassifierMixin, BaseEstimator
             Rows sum to 1.
         """
         check_is_fitted(self)
-        X = validate_data(self, X, reset=False)
+        X = check_predict_input(self, X)
         if self.model_ is None:
             return np.ones((len(X), 1))
         with np.errstate(invalid="ignore", divide="ignore"):
-            p = self.model_.predict_proba(X)
+            p = call_estimator(self.model_, "predict_proba", X)
         bad = ~np.isfinite(p).all(axis=1)
         p[bad] = self.class_prior_
         return p

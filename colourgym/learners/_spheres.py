@@ -4,10 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 from sklearn.base import BaseEstimator, ClassifierMixin
-from sklearn.utils.multiclass import check_classification_targets
-from sklearn.utils.validation import check_is_fitted, validate_data
+from sklearn.utils.validation import check_is_fitted
 
-from colourgym.learners._base import ProbaPredictMixin
+from colourgym.learners._base import ProbaPredictMixin, check_fit_input, check_predict_input
 
 
 class ClassSpheres(ProbaPredictMixin, ClassifierMixin, BaseEstimator):
@@ -50,8 +49,7 @@ class ClassSpheres(ProbaPredictMixin, ClassifierMixin, BaseEstimator):
 
     def fit(self, X, y):
         """Estimate each class's centre and radius."""
-        X, y = validate_data(self, X, y)
-        check_classification_targets(y)
+        X, y = check_fit_input(self, X, y)
         if not (self.prior_radius > 0 and self.prior_count >= 0):
             raise ValueError(
                 f"prior_radius must be > 0 and prior_count >= 0, got {self.prior_radius!r}, "
@@ -80,7 +78,7 @@ class ClassSpheres(ProbaPredictMixin, ClassifierMixin, BaseEstimator):
     def predict_proba(self, X):
         """Posterior probability of each class."""
         check_is_fitted(self)
-        X = validate_data(self, X, reset=False)
+        X = check_predict_input(self, X)
         lj = self._log_joint(X)
         lj -= lj.max(axis=1, keepdims=True)
         p = np.exp(lj)
