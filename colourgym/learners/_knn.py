@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 from sklearn.base import BaseEstimator, ClassifierMixin
 from sklearn.neighbors import KNeighborsClassifier
@@ -38,19 +40,34 @@ def select_k(
     val, train = order[:n_val], order[n_val:]
     scores: dict[int, float] = {}
     X_train, y_train, X_val, y_val = X[train], y[train], X[val], y[val]
-    # One fit per search method: a fitted k-NN predicts with another K exactly as one fitted
-    # with that K, as long as scikit-learn's "auto" would search the same way (brute force
-    # from K >= half the training set, a k-d tree below; the tree does not depend on K).
-    fitted: dict[bool, KNeighborsClassifier] = {}
-    for k in k_values:
-        if k > len(train):
-            break
-        brute = X.shape[1] > 15 or k >= len(train) // 2
-        model = fitted.get(brute)
-        if model is None:
-            model = fitted[brute] = KNeighborsClassifier(n_neighbors=k).fit(X_train, y_train)
-        model.n_neighbors = k
-        scores[k] = float(np.mean(model.predict(X_val) == y_val))
+    ks = list(itertools.takewhile(lambda k: k <= len(train), k_values))
+    # scikit-learn's "auto" searches by brute force from K >= half the training set (or
+    # more than 15 features), with a k-d tree below; the tree does not depend on K.
+    brute = [k for k in ks if X.shape[1] > 15 or k >= len(train) // 2]
+    tree = [k for k in ks if k not in brute]
+    if tree:
+        # The k-d tree's K nearest are the first K of its largest K's, wherever the K-th and
+        # the next are not at the same distance (there, that K is fitted on its own). The vote
+        # is scipy's mode, as scikit-learn's: the most frequent class, ties to the first.
+        model = KNeighborsClassifier(n_neighbors=tree[0]).fit(X_train, y_train)
+        dist, ind = model.kneighbors(X_val, n_neighbors=tree[-1])
+        codes = np.searchsorted(model.classes_, y_train)[ind]
+        for k in tree:
+            if k < tree[-1] and np.any(dist[:, k - 1] == dist[:, k]):
+                model.n_neighbors = k
+                pred = model.predict(X_val)
+            else:
+                votes = np.zeros((len(val), len(model.classes_)), dtype=np.intp)
+                np.add.at(votes, (np.arange(len(val))[:, None], codes[:, :k]), 1)
+                pred = model.classes_[np.argmax(votes, axis=1)]
+            scores[k] = float(np.mean(pred == y_val))
+    if brute:
+        # One brute-force fit predicts with each K exactly as one fitted with that K.
+        model = KNeighborsClassifier(n_neighbors=brute[0]).fit(X_train, y_train)
+        for k in brute:
+            model.n_neighbors = k
+            scores[k] = float(np.mean(model.predict(X_val) == y_val))
+    scores = {k: scores[k] for k in ks}
     best = max(scores, key=lambda k: (scores[k], -k))
     return best, scores
 

@@ -1,0 +1,104 @@
+"""The active loop's fast path (validated_input) gives the checked path's results, bit for bit."""
+
+import numpy as np
+import pytest
+from sklearn.base import clone
+from sklearn.neighbors import KNeighborsClassifier
+
+from colourgym.learners import list_learners, make_learner, select_k
+from colourgym.learners._base import input_validated, validated_input
+
+LEARNERS = [name for name in list_learners() if name != "prior"]
+
+
+def _data(seed, n=24, n_classes=4):
+    rng = np.random.default_rng(seed)
+    centres = rng.uniform(0, 255, size=(n_classes, 3))
+    codes = np.arange(n) % n_classes
+    X = centres[codes] + rng.normal(0, 20, size=(n, 3))
+    y = np.array([f"c{c}" for c in codes])
+    return X, y, rng.uniform(0, 255, size=(40, 3))
+
+
+def _outputs(model, X_test):
+    out = [model.predict(X_test), model.predict_proba(X_test)]
+    if hasattr(model, "query_proba"):
+        out.append(model.query_proba(X_test))
+    if hasattr(model, "decision_function"):
+        out.append(model.decision_function(X_test))
+    return out
+
+
+@pytest.mark.parametrize("name", LEARNERS)
+@pytest.mark.parametrize("n", [1, 3, 8, 24])
+def test_fast_path_equals_checked_path(name, n):
+    X, y, X_test = _data(n)
+    X, y = X[:n], y[:n]
+    learner = make_learner(name, random_state=7)
+    if name == "label-spreading":  # fitted on the pool, nan where unanswered
+        y_pool = np.full(len(X_test) + n, np.nan, dtype=object)
+        y_pool[:n] = y
+        X = np.vstack([X, X_test])
+        y = y_pool
+    plain = clone(learner).fit(X, y)
+    expected = _outputs(plain, X_test)
+    with validated_input():
+        assert input_validated()
+        fast = clone(learner).fit(X, y)
+        got = _outputs(fast, X_test)
+    assert not input_validated()
+    assert len(got) == len(expected)
+    for a, b in zip(expected, got, strict=True):
+        assert a.dtype == b.dtype
+        np.testing.assert_array_equal(a, b)  # exact: same bits, not close
+    assert fast.n_features_in_ == plain.n_features_in_ == X.shape[1]
+
+
+@pytest.mark.parametrize("name", LEARNERS)
+def test_public_fit_and_predict_still_refuse_bad_input(name):
+    X, y, X_test = _data(0)
+    bad = X.copy()
+    bad[2, 1] = np.nan
+    learner = make_learner(name, random_state=0)
+    with pytest.raises(ValueError, match="NaN"):
+        clone(learner).fit(bad, y)
+    model = clone(learner).fit(X, y)
+    with pytest.raises(ValueError, match="NaN"):
+        model.predict(np.vstack([X_test, bad]))
+    with pytest.raises(ValueError, match="features"):
+        model.predict_proba(X_test[:, :2])
+    # Inside the fast path, input that is not a plain float array is still checked in full.
+    with validated_input(), pytest.raises(ValueError, match="features"):
+        model.predict_proba(X_test[:, :2])
+
+
+def _select_k_refitting(X, y, k_values, random_state):
+    """The K search with one k-NN fitted per K, as the seed paper describes it."""
+    from sklearn.utils import check_random_state
+
+    rng = check_random_state(random_state)
+    n_val = max(1, int(round(len(y) * 0.25)))
+    order = rng.permutation(len(y))
+    val, train = order[:n_val], order[n_val:]
+    scores = {}
+    for k in k_values:
+        if k > len(train):
+            break
+        model = KNeighborsClassifier(n_neighbors=k).fit(X[train], y[train])
+        scores[k] = float(np.mean(model.predict(X[val]) == y[val]))
+    return max(scores, key=lambda k: (scores[k], -k)), scores
+
+
+@pytest.mark.parametrize("seed", range(40))
+def test_select_k_equals_one_fit_per_k(seed):
+    rng = np.random.default_rng(seed)
+    n = int(rng.integers(2, 50))
+    X = rng.normal(size=(n, int(rng.integers(1, 4))))
+    if seed % 3 == 0:
+        X = np.round(X, 1)  # distance ties at the K-th neighbour
+    if seed % 4 == 0:
+        X[: n // 2] = X[0]  # duplicate points
+    y = rng.choice(["a", "b", "c"], size=n)
+    assert select_k(X, y, k_values=range(1, 11), random_state=seed) == _select_k_refitting(
+        X, y, range(1, 11), seed
+    )
