@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 from sklearn.base import BaseEstimator, ClassifierMixin
 from sklearn.neighbors import KNeighborsClassifier
-from sklearn.utils.multiclass import check_classification_targets
-from sklearn.utils.validation import check_is_fitted, check_random_state, validate_data
+from sklearn.utils.validation import check_is_fitted, check_random_state
 
-from colourgym.learners._base import WrappedClassifier
+from colourgym.learners._base import WrappedClassifier, check_fit_input, check_predict_input
 
 
 def select_k(
@@ -38,11 +39,35 @@ def select_k(
     order = rng.permutation(n)
     val, train = order[:n_val], order[n_val:]
     scores: dict[int, float] = {}
-    for k in k_values:
-        if k > len(train):
-            break
-        model = KNeighborsClassifier(n_neighbors=k).fit(X[train], y[train])
-        scores[k] = float(np.mean(model.predict(X[val]) == y[val]))
+    X_train, y_train, X_val, y_val = X[train], y[train], X[val], y[val]
+    ks = list(itertools.takewhile(lambda k: k <= len(train), k_values))
+    # scikit-learn's "auto" searches by brute force from K >= half the training set (or
+    # more than 15 features), with a k-d tree below; the tree does not depend on K.
+    brute = [k for k in ks if X.shape[1] > 15 or k >= len(train) // 2]
+    tree = [k for k in ks if k not in brute]
+    if tree:
+        # The k-d tree's K nearest are the first K of its largest K's, wherever the K-th and
+        # the next are not at the same distance (there, that K is fitted on its own). The vote
+        # is scipy's mode, as scikit-learn's: the most frequent class, ties to the first.
+        model = KNeighborsClassifier(n_neighbors=tree[0]).fit(X_train, y_train)
+        dist, ind = model.kneighbors(X_val, n_neighbors=tree[-1])
+        codes = np.searchsorted(model.classes_, y_train)[ind]
+        for k in tree:
+            if k < tree[-1] and np.any(dist[:, k - 1] == dist[:, k]):
+                model.n_neighbors = k
+                pred = model.predict(X_val)
+            else:
+                votes = np.zeros((len(val), len(model.classes_)), dtype=np.intp)
+                np.add.at(votes, (np.arange(len(val))[:, None], codes[:, :k]), 1)
+                pred = model.classes_[np.argmax(votes, axis=1)]
+            scores[k] = float(np.mean(pred == y_val))
+    if brute:
+        # One brute-force fit predicts with each K exactly as one fitted with that K.
+        model = KNeighborsClassifier(n_neighbors=brute[0]).fit(X_train, y_train)
+        for k in brute:
+            model.n_neighbors = k
+            scores[k] = float(np.mean(model.predict(X_val) == y_val))
+    scores = {k: scores[k] for k in ks}
     best = max(scores, key=lambda k: (scores[k], -k))
     return best, scores
 
@@ -96,8 +121,7 @@ class PaperKNN(ClassifierMixin, BaseEstimator):
 
     def fit(self, X, y):
         """Choose K on a random 3:1 split of ``(X, y)``, then fit on all of it."""
-        X, y = validate_data(self, X, y)
-        check_classification_targets(y)
+        X, y = check_fit_input(self, X, y)
         if not (isinstance(self.k_max, int | np.integer) and self.k_max >= 1):
             raise ValueError(f"k_max must be an int >= 1, got {self.k_max!r}")
         if not (0.0 < self.validation_fraction < 1.0):
@@ -122,13 +146,13 @@ class PaperKNN(ClassifierMixin, BaseEstimator):
     def predict_proba(self, X):
         """Share of the K neighbours in each class, shape ``(n, n_classes)``."""
         check_is_fitted(self)
-        X = validate_data(self, X, reset=False)
+        X = check_predict_input(self, X)
         return self.knn_.predict_proba(X)
 
     def predict(self, X):
         """The majority class of the K neighbours."""
         check_is_fitted(self)
-        X = validate_data(self, X, reset=False)
+        X = check_predict_input(self, X)
         return self.knn_.predict(X)
 
 
