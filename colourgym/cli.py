@@ -247,6 +247,9 @@ def build_parser() -> argparse.ArgumentParser:
     from colourgym.teach._command import add_teach_parser
 
     add_teach_parser(sub)
+    from colourgym.deploy._oracle_fit import add_command as add_oracle_fit
+
+    add_oracle_fit(sub)
     _output_flags_everywhere(sub)
     return parser
 
@@ -743,6 +746,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         from colourgym.teach._command import COMMANDS as TEACH_COMMANDS
 
         commands.update(TEACH_COMMANDS)
+        from colourgym.deploy._oracle_fit import COMMANDS as ORACLE_FIT
+
+        commands.update(ORACLE_FIT)
         return commands[args.command](args)
     except ColourGymError as exc:
         print(f"colourgym: error: {exc}", file=sys.stderr)

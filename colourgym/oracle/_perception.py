@@ -244,3 +244,38 @@ def perceive_pixels(
     linear = np.asarray(colour.cctf_decoding(arr, function="sRGB")).mean(axis=0)
     _, to_xyz = _srgb_matrices()
     return xyz_to_lab_d65(simulate_deficiency(to_xyz @ linear, deficiency, severity))
+
+
+def perceive_colours(
+    srgb: np.ndarray, *, deficiency: str | None = None, severity: float = 1.0
+) -> np.ndarray:
+    """CIELAB of colours shown one by one on a screen, as :func:`perceive_pixels` sees each.
+
+    Each row is one colour (a region's mean colour from a white-balanced camera, say),
+    decoded from sRGB to linear light and to XYZ by sRGB's matrix, seen through the
+    deficiency, and taken to CIELAB by a viewer adapted to D65: sRGB's own white, so no
+    chromatic adaptation is applied. The camera's white balance stands in for the person's
+    adaptation to the light of the scene.
+
+    Parameters
+    ----------
+    srgb
+        Encoded sRGB in [0, 1], shape ``(n, 3)``.
+    deficiency, severity
+        Colour-vision deficiency (``None`` for normal vision) and its severity.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(n, 3)``.
+    """
+    colour = require("colour", "colour-science")
+    arr = np.asarray(srgb, dtype=float)
+    if arr.ndim != 2 or arr.shape[1] != 3:
+        raise ColourGymError(f"colours need shape (n, 3), got {arr.shape}")
+    if not np.isfinite(arr).all() or (arr.size and (arr.min() < 0 or arr.max() > 1)):
+        raise ColourGymError("colours must be encoded sRGB within [0, 1]")
+    linear = np.asarray(colour.cctf_decoding(arr, function="sRGB"))
+    _, to_xyz = _srgb_matrices()
+    xyz = simulate_deficiency(linear @ to_xyz.T, deficiency, severity)
+    return np.asarray(xyz_to_lab_d65(xyz)).reshape(-1, 3)

@@ -7,6 +7,7 @@ from typing import Any
 
 from colourgym.names._vocabulary import Vocabulary
 from colourgym.oracle._answer import Oracle
+from colourgym.oracle._fitted import fitted_person
 from colourgym.oracle._perception import ViewingConditions
 from colourgym.oracle._person import ScreenPerson, SimulatedPerson
 from colourgym.oracle._population import PopulationConfig, sample_population
@@ -14,7 +15,47 @@ from colourgym.oracle._terminal import TerminalPerson
 from colourgym.utils._errors import ColourGymError
 from colourgym.utils._registry import Registry
 
-ORACLES: Registry[Oracle] = Registry("oracle")
+#: How a name gives the fitted oracle its persona file: ``fitted:PATH``.
+FITTED_PREFIX = "fitted:"
+
+
+class OracleRegistry(Registry[Oracle]):
+    """The oracle registry, where ``fitted:PATH`` names the ``fitted`` oracle of a file.
+
+    ``make("fitted:PATH", **options)`` is ``make("fitted", path="PATH", **options)``, so a
+    fitted person goes wherever an oracle's name goes: suites, ``--oracle``, envs.
+    """
+
+    @staticmethod
+    def split(name: str) -> tuple[str, dict[str, str]]:
+        """The registered name and the options a ``fitted:PATH`` name carries."""
+        if isinstance(name, str) and name.startswith(FITTED_PREFIX):
+            path = name[len(FITTED_PREFIX) :].strip()
+            if not path:
+                raise ColourGymError("fitted: needs a persona file: fitted:PATH")
+            return "fitted", {"path": path}
+        return name, {}
+
+    def check_name(self, name: str) -> str:
+        """``name`` if registered or ``fitted:PATH``, else a one-line error."""
+        super().check_name(self.split(name)[0])
+        return name
+
+    def __contains__(self, name: object) -> bool:
+        try:
+            return super().__contains__(self.split(name)[0])  # type: ignore[arg-type]
+        except ColourGymError:
+            return False
+
+    def make(self, name: str, /, **kwargs: Any) -> Oracle:
+        """Build ``name`` (``fitted:PATH`` included) with ``kwargs``; see :class:`Registry`."""
+        base, extra = self.split(name)
+        if extra and "path" in kwargs:
+            raise ColourGymError(f"{name!r} names its file already; remove the option path")
+        return super().make(base, **extra, **kwargs)
+
+
+ORACLES: Registry[Oracle] = OracleRegistry("oracle")
 ORACLES.add("person", SimulatedPerson)
 
 
@@ -86,6 +127,7 @@ ORACLES.add("perfect", _perfect)
 ORACLES.add("population", _population)
 ORACLES.add("screen", _screen)
 ORACLES.add("terminal", _terminal)
+ORACLES.add("fitted", fitted_person)
 for _kind, _what in [
     ("protan", "red-weak (protanomaly, Machado 2009)"),
     ("deutan", "green-weak (deuteranomaly, Machado 2009)"),
