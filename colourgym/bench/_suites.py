@@ -180,7 +180,8 @@ def oracle_check(name: str, options: dict) -> None:
     if not isinstance(oracle, SimulatedPerson) or isinstance(oracle, ScreenPerson):
         raise ColourGymError(
             f"oracle {name!r} cannot answer a suite: suites need a simulated person who looks "
-            "at the scene (person, noiseless, perfect, population, protan, deutan, tritan)"
+            "at the scene (person, noiseless, perfect, population, protan, deutan, tritan, "
+            "fitted:PATH)"
         )
 
 

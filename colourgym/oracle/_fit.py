@@ -5,18 +5,20 @@ respond`): the percept, plus Gaussian noise of ``noise`` CIELAB units, is named 
 survey's soft vote with the persona's shifted centres; the person says "not sure" when the top
 name's probability beats the runner-up's by less than ``abstain_margin``, and otherwise gives
 the top name, except that with probability ``lapse`` they give a name drawn uniformly from the
-vocabulary. The noise is integrated by Monte Carlo over fixed standard-normal draws (common
-random numbers, from the seed).
+vocabulary. The noise is integrated over fixed draws: a scrambled Sobol' sequence, seeded
+(randomised quasi-Monte Carlo, :func:`noise_draws`).
 
-Fitting (:func:`fit_persona`) maximises that likelihood with a normal prior on the centres'
-shifts (the population's spread, :attr:`PopulationConfig.centre_shift`): smoothed simulated
-maximum likelihood (the top-name choice is a softmax of the vote at temperature
-:data:`SOFT_CHOICE`, the abstention a logistic of the margin at width :data:`SOFT_ABSTAIN`, so
-that the likelihood is smooth in every parameter). It alternates two stages: the noise by
-bounded Brent search, the margin and the lapse profiled out by L-BFGS-B at each noise; then
-each basic term's shift in turn by L-BFGS-B. Scoring (:func:`score_persona`) uses the exact,
-unsmoothed answering, with a lapse of at least :data:`LAPSE_FLOOR` so that a persona who never
-slips is not scored minus infinity for one answer it does not expect.
+Fitting (:func:`fit_persona`) is smoothed simulated maximum a posteriori: the top-name choice
+is a softmax of the vote at temperature :data:`SOFT_CHOICE` and the abstention a logistic of
+the margin at width :data:`SOFT_ABSTAIN`, so that the likelihood is smooth in every parameter,
+and L-BFGS-B maximises it with its exact gradient. The shift of each basic term is one shift
+common to all terms (flat prior: a cast in how the person sees) plus the term's own (normal
+prior, the population's spread :attr:`PopulationConfig.centre_shift` by default). Each of
+``rounds`` descents starts from the neighbours found at the last one's end.
+
+Scoring (:func:`score_persona`) uses the exact, unsmoothed answering, mixed with a uniform
+choice among the names and "not sure" at weight :data:`LAPSE_FLOOR`, so that a persona who
+never slips or never abstains is not scored minus infinity for one answer it does not expect.
 """
 
 from __future__ import annotations
@@ -31,7 +33,7 @@ from colourgym.oracle._person import FATIGUE_ANSWERS, Persona, SimulatedPerson
 from colourgym.oracle._population import PopulationConfig
 from colourgym.utils._errors import ColourGymError
 
-#: The smallest lapse a persona is scored with (its slips' share of every answer).
+#: Share of every answer a persona is scored as leaving to chance (any name or "not sure").
 LAPSE_FLOOR = 1e-3
 #: Temperature of the smoothed top-name choice while fitting (probability units).
 SOFT_CHOICE = 0.02
@@ -45,8 +47,8 @@ MAX_NOISE = 15.0
 MAX_MARGIN = 0.9
 #: Neighbour candidates kept per noisy percept while the shifts are fitted.
 CANDIDATES = 24
-#: Relative tolerance of the likelihood at which the fit stops.
-FTOL = 1e-8
+#: Relative tolerance of the likelihood at which each descent stops.
+FTOL = 1e-9
 #: Spawn keys of the seed's streams: the held-out split, the fit's draws, the score's draws.
 SPLIT_STREAM, FIT_STREAM, SCORE_STREAM = 0, 1, 2
 
@@ -151,6 +153,28 @@ def _check(srgb, outcomes, questions, n_classes: int):
     return srgb, outcomes, questions
 
 
+def noise_draws(n: int, draws: int, seed: int, stream: int) -> np.ndarray:
+    """Standard-normal draws ``(n, draws, 3)``: a scrambled Sobol' sequence, seeded.
+
+    Randomised quasi-Monte Carlo: each answer's ``draws`` points (a power of two) are one
+    aligned block of the sequence, which spreads them evenly over the normal, so a share of
+    the noise that crosses a boundary is seen with less error than with independent draws.
+    """
+    from scipy.special import ndtri
+    from scipy.stats import qmc
+
+    ss = np.random.SeedSequence(int(seed), spawn_key=(stream,))
+    engine = qmc.Sobol(d=3, scramble=True, seed=np.random.default_rng(ss))
+    total = int(n) * int(draws)
+    u = engine.random_base2(max(int(np.ceil(np.log2(max(total, 2)))), 1))[:total]
+    return ndtri(np.clip(u, 1e-12, 1.0 - 1e-12)).reshape(int(n), int(draws), 3)
+
+
+def _shift_of(theta: np.ndarray) -> np.ndarray:
+    """The 11 x 3 shifts of a parameter vector: the shift of every term plus each one's own."""
+    return theta[3:6] + theta[6:].reshape(-1, 3)
+
+
 def _sigma(persona: Persona, questions: np.ndarray) -> np.ndarray:
     """The noise at each question, risen with fatigue (as in :meth:`SimulatedPerson.respond`)."""
     return persona.noise * (1.0 + persona.fatigue * -np.expm1(-(questions - 1) / FATIGUE_ANSWERS))
@@ -215,8 +239,7 @@ def score_persona(
     shift = np.asarray(persona.centre_shift or np.zeros((len(BASIC_TERMS), 3))).reshape(-1, 3)
     sigma = _sigma(persona, questions)
     kd = 1 if not (sigma > 0).any() else int(draws)
-    rng = np.random.default_rng(np.random.SeedSequence(int(seed), spawn_key=(SCORE_STREAM,)))
-    eps = rng.standard_normal((len(lab), kd, 3))
+    eps = noise_draws(len(lab), kd, seed, SCORE_STREAM)
     z = (lab[:, None, :] + sigma[:, None, None] * eps).reshape(-1, 3)
     pv = naming.votes(z, shift, naming.candidates(z, shift, naming.k))
     n = naming.n_classes
@@ -227,9 +250,9 @@ def score_persona(
     for c in range(n):
         q[:, c] = ((best == c) & ~abstain).mean(axis=1)
     q[:, n] = abstain.mean(axis=1)
-    lapse = max(persona.lapse, LAPSE_FLOOR)
-    p = (1.0 - lapse) * q
-    p[:, :n] += lapse / n
+    p = (1.0 - persona.lapse) * q
+    p[:, :n] += persona.lapse / n
+    p = (1.0 - LAPSE_FLOOR) * p + LAPSE_FLOOR / (n + 1)
     rows = np.arange(len(lab))
     return PersonaScore(
         log_likelihood=float(np.log(p[rows, outcomes]).mean()),
@@ -253,7 +276,7 @@ class PersonaFit:
     n
         Number of answers fitted.
     shift_prior
-        Standard deviation, CIELAB units per axis, of the shifts' normal prior.
+        Standard deviation, CIELAB units per axis, of the normal prior on each term's own shift.
     evaluations
         How many times the likelihood was computed.
     """
@@ -268,7 +291,8 @@ class PersonaFit:
 class _Objective:
     """The smoothed negative log-posterior of the answers and its gradient.
 
-    The parameters are one vector: noise, abstention margin, lapse, then the 11 x 3 shifts.
+    The parameters are one vector: noise, abstention margin, lapse, the shift common to all
+    terms, then each of the 11 terms' own shift.
     Each noisy percept's neighbours are looked for among candidates found beforehand
     (:meth:`recandidate`), which is exact while the neighbours stay among them.
     """
@@ -292,7 +316,7 @@ class _Objective:
         A percept whose candidates all name one class is named that class whatever the
         parameters do to the candidates; only the others go through the vote.
         """
-        shift = theta[3:].reshape(-1, 3)
+        shift = _shift_of(theta)
         nm = self.naming
         cand = nm.candidates(self.z(theta[0]), shift, CANDIDATES)
         cls = nm.class_of_basic[nm.basic[cand]]
@@ -310,7 +334,8 @@ class _Objective:
         nm = self.naming
         n, kd, kappa2 = nm.n_classes, self.eps.shape[1], nm.kernel**2
         sigma, m, lapse = float(theta[0]), float(theta[1]), float(theta[2])
-        shift = theta[3:].reshape(-1, 3)
+        shift = _shift_of(theta)
+        own = theta[6:].reshape(-1, 3)
         z = self.z(sigma)[self.mixed]
         # Channel by channel: arrays (draws, candidates) without a trailing axis of 3.
         diff = [z[:, i, None] - self.cand_lab[i] - shift[:, i][self.cand_term] for i in range(3)]
@@ -346,7 +371,7 @@ class _Objective:
         per = np.where(named > 0, (1.0 - s) * a, s)
         q = per.reshape(-1, kd).mean(axis=1)
         p = np.maximum(lapse / n * self.named + (1.0 - lapse) * q, 1e-300)
-        value = -float(np.log(p).sum()) + float((shift**2).sum()) / (2.0 * self.tau**2)
+        value = -float(np.log(p).sum()) + float((own**2).sum()) / (2.0 * self.tau**2)
         # Gradient: through the per-draw answer probability to the vote, then the samples.
         d_per = np.repeat(-(1.0 - lapse) / (kd * p), kd)
         ds = s * (1.0 - s) / SOFT_ABSTAIN  # ds/dm; ds/dmargin = -ds
@@ -367,9 +392,10 @@ class _Objective:
         g_shift = np.stack(
             [np.bincount(terms, hw[..., i].ravel(), minlength=len(BASIC_TERMS))
              for i in range(3)], axis=1,
-        ) + shift / self.tau**2  # fmt: skip
+        )  # fmt: skip
         g_sigma = -float((hw.sum(axis=1) * self.eps.reshape(-1, 3)[mixed]).sum())
-        grad = np.concatenate([[g_sigma, g_m, g_lapse], g_shift.ravel()])
+        grad = np.concatenate([[g_sigma, g_m, g_lapse], g_shift.sum(axis=0),
+                               (g_shift + own / self.tau**2).ravel()])  # fmt: skip
         return value, grad
 
 
@@ -380,9 +406,11 @@ def fit_persona(
 ) -> PersonaFit:  # fmt: skip
     """Fit a persona's lapse, noise, centres' shift and abstention margin to recorded answers.
 
-    Maximum a posteriori under the likelihood of the module's description, with a normal prior
-    of standard deviation ``shift_prior`` on each shift (CIELAB units per axis) and flat priors
-    on the other traits. Fatigue, modifiers, compounds and deficiencies are not fitted.
+    Maximum a posteriori under the smoothed likelihood of the module's description: each
+    term's shift is a shift common to all terms (flat prior) plus its own (normal prior of
+    standard deviation ``shift_prior``, CIELAB units per axis); flat priors on the other
+    traits. Fatigue, modifiers, compounds and deficiencies are not fitted (the fitted persona
+    has normal vision, no fatigue and the default response time).
 
     Parameters
     ----------
@@ -396,11 +424,12 @@ def fit_persona(
     seed
         Seed of the noise draws: the same seed and answers give the same fit.
     shift_prior
-        The prior's standard deviation; the population's spread by default.
+        The prior's standard deviation of each term's own shift; the population's spread
+        by default.
     rounds
-        Rounds of the two stages (noise, margin and lapse; then the shifts).
+        Descents, each from the neighbours where the last one ended.
     draws
-        Noise draws per answer.
+        Noise draws per answer, a power of two.
     """
     from scipy.optimize import minimize
 
@@ -409,26 +438,27 @@ def fit_persona(
     tau = PopulationConfig().centre_shift if shift_prior is None else float(shift_prior)
     if not (np.isfinite(tau) and tau > 0):
         raise ColourGymError(f"shift_prior must be > 0 CIELAB units, got {shift_prior}")
-    if not (isinstance(rounds, int) and rounds >= 1 and draws >= 1):
-        raise ColourGymError(f"rounds and draws must be >= 1, got {rounds}, {draws}")
+    if not (isinstance(rounds, int) and rounds >= 1):
+        raise ColourGymError(f"rounds must be an int >= 1, got {rounds!r}")
+    if not (isinstance(draws, int) and draws >= 1 and draws & (draws - 1) == 0):
+        raise ColourGymError(f"draws must be a power of two (1, 2, 4, 8...), got {draws!r}")
     lab = perceive_colours(srgb)
-    rng = np.random.default_rng(np.random.SeedSequence(int(seed), spawn_key=(FIT_STREAM,)))
-    eps = rng.standard_normal((len(lab), int(draws), 3))
+    eps = noise_draws(len(lab), int(draws), seed, FIT_STREAM)
     obj = _Objective(naming, lab, outcomes, eps, tau)
-    theta = np.concatenate([[2.0, 0.05, 0.02], np.zeros(3 * len(BASIC_TERMS))])
+    theta = np.concatenate([[2.0, 0.05, 0.02], np.zeros(3 + 3 * len(BASIC_TERMS))])
     bounds = [(0.0, MAX_NOISE), (0.0, MAX_MARGIN), (1e-4, 0.5)] + [(None, None)] * (
-        3 * len(BASIC_TERMS)
+        3 + 3 * len(BASIC_TERMS)
     )
     for _ in range(rounds):
         obj.recandidate(theta)
         res = minimize(obj, theta, jac=True, method="L-BFGS-B", bounds=bounds,
-                       options={"maxiter": 150, "ftol": FTOL})  # fmt: skip
+                       options={"maxiter": 300, "ftol": FTOL})  # fmt: skip
         theta = res.x
     obj.recandidate(theta)
     final, _ = obj(theta)
     sigma, m, lapse = (float(v) for v in theta[:3])
-    shift = theta[3:].reshape(-1, 3)
-    final -= float((shift**2).sum()) / (2.0 * tau**2)
+    shift = _shift_of(theta)
+    final -= float((theta[6:] ** 2).sum()) / (2.0 * tau**2)
     persona = Persona(
         lapse=lapse, noise=sigma, centre_shift=tuple(map(tuple, np.round(shift, 4))),
         abstain_margin=m,

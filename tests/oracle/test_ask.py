@@ -20,13 +20,22 @@ def scene(rng):
     )
 
 
-def _options(name):
+def _options(name, persona_file=None):
+    if name == "fitted":
+        return {"path": str(persona_file)}
     return {"stream": io.StringIO("red\n" * 10), "out": io.StringIO()} if name == "terminal" else {}
 
 
+@pytest.fixture(scope="module")
+def persona_file(tmp_path_factory):
+    from colourgym.oracle import Persona, save_persona
+
+    return save_persona(tmp_path_factory.mktemp("persona") / "p.json", Persona(lapse=0.0))
+
+
 @pytest.mark.parametrize("name", ORACLES.names())
-def test_every_oracle_answers_a_record_in_its_vocabulary(name, scene):
-    oracle = make_oracle(name, vocabulary="basic11", **_options(name))
+def test_every_oracle_answers_a_record_in_its_vocabulary(name, scene, persona_file):
+    oracle = make_oracle(name, vocabulary="basic11", **_options(name, persona_file))
     assert isinstance(oracle, Oracle) and oracle.questions_asked == 0
     answer = oracle.ask(scene, 0, np.random.default_rng(1), pixels=RED_PIXELS)
     assert isinstance(answer, Answer) and answer.question == 1
@@ -40,8 +49,8 @@ def test_every_oracle_answers_a_record_in_its_vocabulary(name, scene):
 
 
 @pytest.mark.parametrize("name", ORACLES.names())
-def test_budget_is_never_exceeded(name, scene):
-    oracle = make_oracle(name, budget=3, **_options(name))
+def test_budget_is_never_exceeded(name, scene, persona_file):
+    oracle = make_oracle(name, budget=3, **_options(name, persona_file))
     rng = np.random.default_rng(0)
     for i in range(3):
         assert oracle.ask(scene, i, rng, pixels=RED_PIXELS).question == i + 1

@@ -81,8 +81,8 @@ def test_person_refuses_bad_parameters(kwargs, match):
 
 def test_registry():
     assert list_oracles() == [
-        "deutan", "noiseless", "perfect", "person", "population", "protan", "screen",
-        "terminal", "tritan",
+        "deutan", "fitted", "noiseless", "perfect", "person", "population", "protan",
+        "screen", "terminal", "tritan",
     ]  # fmt: skip
     with pytest.raises(ColourGymError, match="valid options"):
         make_oracle("person", patience=3)
