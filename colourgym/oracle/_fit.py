@@ -48,7 +48,7 @@ MAX_MARGIN = 0.9
 #: Neighbour candidates kept per noisy percept while the shifts are fitted.
 CANDIDATES = 24
 #: Relative tolerance of the likelihood at which each descent stops.
-FTOL = 1e-9
+FTOL = 1e-6
 #: Spawn keys of the seed's streams: the held-out split, the fit's draws, the score's draws.
 SPLIT_STREAM, FIT_STREAM, SCORE_STREAM = 0, 1, 2
 

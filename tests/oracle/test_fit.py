@@ -8,6 +8,7 @@ from colourgym.oracle import (
     SimulatedPerson,
     fit_persona,
     make_oracle,
+    noise_draws,
     perceive_colours,
     read_outcomes,
     score_persona,
@@ -46,8 +47,12 @@ def test_the_same_seed_gives_the_same_fit():
     srgb, y = answers_of(Persona(lapse=0.05, noise=2.0), 80, seed=0)
     one, two = (fit_persona(srgb, y, seed=5, rounds=1) for _ in range(2))
     assert one.persona == two.persona and one.log_likelihood == two.log_likelihood
-    other = fit_persona(srgb, y, seed=6, rounds=1)
-    assert other.persona != one.persona  # other noise draws
+    assert one.persona.noise > 0 and one.persona != Persona()
+    # Another seed draws other noise; the same seed the same.
+    assert np.array_equal(noise_draws(80, 8, 5, 1), noise_draws(80, 8, 5, 1))
+    assert not np.allclose(noise_draws(80, 8, 5, 1), noise_draws(80, 8, 6, 1))
+    with pytest.raises(ColourGymError, match="power of two"):
+        fit_persona(srgb, y, draws=6)
 
 
 def test_a_colour_blind_persons_answers_rank_their_own_kind_first():
