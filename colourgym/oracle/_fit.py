@@ -181,9 +181,10 @@ def _sigma(persona: Persona, questions: np.ndarray) -> np.ndarray:
 
 
 def _margins(pv: np.ndarray) -> np.ndarray:
-    top = np.partition(pv, pv.shape[-1] - 2, axis=-1) if pv.shape[-1] > 1 else pv
+    """How far the top name's probability beats the runner-up's (the top's, for one class)."""
     if pv.shape[-1] == 1:
-        return top[..., 0]
+        return pv[..., 0]
+    top = np.partition(pv, pv.shape[-1] - 2, axis=-1)
     return top[..., -1] - top[..., -2]
 
 
