@@ -90,12 +90,19 @@ def test_the_report_scores_the_fitted_persona_first_on_held_out_answers(report):
     assert all(0.0 <= r["agreement"] <= 1.0 for r in report["scores"])
 
 
-def test_a_fitted_persona_answers_a_suite_and_an_env(fitted, report):
+def test_a_fitted_persona_answers_a_suite_and_an_env(fitted, report, capsys):
     path = fitted[1]
     person = make_oracle(f"fitted:{path}")
     assert person.persona == load_persona(path)[0]
-    small = ["--seeds", "1", "--budget", "4", "--learners", "spheres", "--strategies", "random"]
-    assert main(["bench", *small, "--oracles", f"fitted:{path}"]) == 0
+    suite = path.parent / "tiny.toml"
+    suite.write_text(
+        f'[suite]\nname = "tiny"\noracles = ["person", "fitted:{path}"]\nlearners = ["spheres"]\n'
+        'strategies = ["random"]\nn_seeds = 1\nbudget = 4\nn_pool = 12\nn_test = 12\n'
+        'checkpoints = [1, 4]\nobs_mode = "features"\n'
+    )
+    assert main(["bench", "--suite", str(suite), "--workers", "1", "--quiet", "--json"]) == 0
+    summary = json.loads(capsys.readouterr().out)["summary"]
+    assert {row["oracle"] for row in summary} == {"person", f"fitted:{path}"}
     import gymnasium as gym
 
     import colourgym  # noqa: F401  (registers the environments)
