@@ -180,7 +180,7 @@ def add_command(sub) -> None:
     fit.add_argument(
         "--shift-prior",
         type=_positive,
-        help="prior sd of the centres' shifts, CIELAB (default: the population's)",
+        help="prior sd of each term's own centre shift, CIELAB (default: the population's, 2)",
     )
     fit.add_argument("--json", action="store_true", help="print the report as JSON")
 
