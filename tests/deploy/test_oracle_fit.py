@@ -170,3 +170,28 @@ def test_answers_from_a_teaching_folder_keep_their_abstentions(tmp_path):
     srgb, outcomes = read_answers(tmp_path)
     assert outcomes.tolist() == [5, 9]  # paper9: red, then "not sure"
     assert np.allclose(srgb, [[200 / 255, 0, 0], [0, 0, 200 / 255]])
+
+
+def test_a_teaching_session_is_read_back_as_answers(tmp_path):
+    from colourgym.deploy._oracle_fit import read_answers
+    from colourgym.teach import TeachSession
+
+    rng = np.random.default_rng(0)
+    person = SimulatedPerson.from_persona(TRUE)
+    session = TeachSession(tmp_path / "session", vocabulary="paper9")
+    colours, classes = [], []
+    try:
+        for _ in range(12):
+            colour = rng.integers(0, 256, 3).astype(np.uint8)
+            mask = np.zeros((16, 16), bool)
+            mask[4:12, 4:12] = True
+            answer = person.respond(perceive_colours(colour[None] / 255.0)[0], rng)
+            if answer.abstained:
+                continue  # the station records names
+            session.add(np.tile(colour, (16, 16, 1)), mask, answer.text)
+            colours.append(colour)
+            classes.append(answer.index)
+    finally:
+        session.close()
+    srgb, outcomes = read_answers(tmp_path / "session" / "answers")
+    assert outcomes.tolist() == classes and np.allclose(srgb * 255.0, colours)
