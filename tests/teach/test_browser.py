@@ -28,7 +28,7 @@ import pytest
 from teach_helpers import teach_server
 
 CHROMIUM = os.environ.get("COLOURGYM_CHROMIUM") or shutil.which("chromium") or "/usr/bin/chromium"
-HAVE = Path(CHROMIUM).is_file() and shutil.which("unshare") is not None
+HAVE = Path(CHROMIUM).is_file() and all(shutil.which(t) for t in ("unshare", "ip"))
 if not HAVE and os.environ.get("COLOURGYM_REQUIRE_BROWSER") != "1":
     pytest.skip(
         f"Debian's chromium not found at {CHROMIUM} (apt-get install chromium)",
@@ -215,7 +215,9 @@ def test_off_loopback_a_request_without_the_token_is_refused(tmp_path, patch_fol
     setup = 'ip link set lo up && ip addr add 10.254.0.1/32 dev lo && exec "$@"'
     script = tmp_path / "off_loopback.py"
     script.write_text(OFF_LOOPBACK)
-    cmd = ["unshare", "--net", "sh", "-c", setup, "sh", sys.executable, str(script),
+    # As root the namespace needs nothing more; otherwise a user namespace maps us to root in it.
+    unshare = ["unshare", "--net"] if os.geteuid() == 0 else ["unshare", "--map-root-user", "--net"]
+    cmd = [*unshare, "sh", "-c", setup, "sh", sys.executable, str(script),
            str(Path(__file__).parent), str(patch_folder), str(tmp_path / "s")]  # fmt: skip
     run = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
     assert run.returncode == 0, run.stderr
