@@ -31,6 +31,7 @@ from colourgym.bench._results import (
 )
 from colourgym.bench._runner import (
     COLUMNS,
+    LIGHT_COLUMNS,
     RunKey,
     Unit,
     iter_runs,
@@ -46,6 +47,7 @@ from colourgym.bench._suites import Cell, PriorSpec, Suite, list_suites, load_su
 __all__ = [
     "BACKENDS",
     "COLUMNS",
+    "LIGHT_COLUMNS",
     "Cell",
     "Dataset",
     "Pool",

@@ -35,6 +35,8 @@ class Dataset:
         What the person answers about each held-out object (with their slips).
     seconds_pool
         Seconds the person takes to answer about each pool object.
+    conditions_pool
+        The conditions (``Scene.conditions``: the light drawn) of each pool object's scene.
     """
 
     X_pool: np.ndarray
@@ -46,6 +48,13 @@ class Dataset:
     confidence_pool: np.ndarray | None = None
     answers_test: np.ndarray | None = None
     seconds_pool: np.ndarray | None = None
+    conditions_pool: tuple[dict, ...] | None = None
+
+    def conditions_of(self, index: int) -> dict | None:
+        """The conditions of pool object ``index``'s scene; ``None`` if not kept."""
+        if self.conditions_pool is None or not 0 <= index < len(self.conditions_pool):
+            return None
+        return self.conditions_pool[index]
 
 
 @dataclass(frozen=True, eq=False)
@@ -69,6 +78,12 @@ class Observed:
     X: np.ndarray
     n: int
     frames: int
+
+    @property
+    def conditions(self) -> tuple[dict, ...]:
+        """Each of the first ``n`` objects' scene's conditions."""
+        out = [scene.conditions for scene, objects in self.views for _ in objects]
+        return tuple(out[: self.n])
 
 
 @dataclass(frozen=True, eq=False)
@@ -173,7 +188,7 @@ def _dataset(pool, test, person, rng, timing) -> Dataset:
     t = name(test, person, rng)
     return Dataset(
         pool.X, p.answers, test.X, t.names, pool.frames + test.frames, p.names, p.confidence,
-        t.answers, p.seconds,
+        t.answers, p.seconds, pool.conditions,
     )  # fmt: skip
 
 

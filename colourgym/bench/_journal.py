@@ -28,6 +28,8 @@ from colourgym.bench._runner import (
     COLUMNS,
     FLOAT_COLUMNS,
     INT_COLUMNS,
+    LIGHT_COLUMNS,
+    LIGHT_FLOAT_COLUMNS,
     Unit,
     iter_runs,
     order_rows,
@@ -96,6 +98,17 @@ def _check_row(row: dict, unit: Unit, budget: int) -> str | None:
         elif math.isinf(v) or v < 0 or (c in FRACTION_COLUMNS and v > 1):
             valid = "0..1" if c in FRACTION_COLUMNS else ">= 0"
             return f"{c} {v!r} is outside {valid}"
+    for c in LIGHT_COLUMNS:
+        v = row[c]
+        if v is None:
+            continue
+        if c not in LIGHT_FLOAT_COLUMNS:
+            if type(v) is not str:
+                return f"{c} {v!r} is not a string"
+        elif type(v) is not float and type(v) is not int:
+            return f"{c} {v!r} is not a number"
+        elif not math.isfinite(v):
+            return f"{c} {v!r} is not finite"
     if row["seed"] != unit.seed:
         return f"seed {row['seed']} is not the unit's {unit.seed}"
     if not 1 <= row["n_answers"] <= budget:

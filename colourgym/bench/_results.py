@@ -13,7 +13,13 @@ import numpy as np
 from colourgym._version import __version__
 from colourgym.bench._metrics import _pc
 from colourgym.bench._metrics import summarise as summarise_runs
-from colourgym.bench._runner import COLUMNS, FLOAT_COLUMNS, INT_COLUMNS, RUN_FIELDS
+from colourgym.bench._runner import (
+    COLUMNS,
+    FLOAT_COLUMNS,
+    INT_COLUMNS,
+    LIGHT_FLOAT_COLUMNS,
+    RUN_FIELDS,
+)
 from colourgym.bench._suites import Suite
 
 #: What a summary record is grouped by: a run's fields less its seed.
@@ -133,7 +139,8 @@ def rows_to_arrow(rows: list[dict], meta: dict | None = None):
     """Rows as a ``pyarrow.Table`` of :data:`COLUMNS`, the manifest in its metadata."""
     import pyarrow as pa
 
-    types = {c: pa.int64() if c in INT_COLUMNS else pa.float64() if c in FLOAT_COLUMNS
+    floats = FLOAT_COLUMNS | LIGHT_FLOAT_COLUMNS
+    types = {c: pa.int64() if c in INT_COLUMNS else pa.float64() if c in floats
              else pa.string() for c in COLUMNS}  # fmt: skip
     schema = pa.schema([pa.field(c, types[c]) for c in COLUMNS])
     if meta is not None:

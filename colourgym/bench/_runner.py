@@ -31,11 +31,38 @@ SEMI_SUPERVISED = frozenset({"label-spreading"})
 #: The fields that name a run, in the order rows are sorted.
 RUN_FIELDS = ("scenario", "regime", "test_regime", "oracle", "learner", "strategy", "seed")
 
+#: The light of the scene the answer's object was seen in (``Scene.conditions``), after the
+#: run's columns: the regime or lamp drawn, the sun's elevation and azimuth (degrees), the
+#: aerosol optical depth at 500 nm, the colour temperature (K) and irradiance (relative to
+#: full sun) of the sun's beam and of the sky. Numbers are empty where the scene has no such
+#: value (indoors, or no sun).
+LIGHT_COLUMNS = (
+    "scene_regime", "sun_elevation_deg", "sun_azimuth_deg", "turbidity", "sun_cct", "sky_cct",
+    "sun_irradiance", "sky_irradiance",
+)  # fmt: skip
+#: Light columns that hold a number or nothing; the rest of them hold strings.
+LIGHT_FLOAT_COLUMNS = frozenset(LIGHT_COLUMNS[1:])
+#: Where each light column's value is in ``Scene.conditions``.
+_CONDITION_KEYS = {"scene_regime": "regime", "sun_cct": "cct"}
+
+
+def light_columns(conditions: dict | None) -> dict:
+    """The :data:`LIGHT_COLUMNS` of a scene's conditions (``None`` for what it lacks)."""
+    conditions = conditions or {}
+    out = {}
+    for column in LIGHT_COLUMNS:
+        value = conditions.get(_CONDITION_KEYS.get(column, column))
+        if column in LIGHT_FLOAT_COLUMNS and value is not None:
+            value = float(value)
+        out[column] = value
+    return out
+
+
 #: Columns of a results table, one row per run x answer.
 COLUMNS = (
     "suite", "scenario", "regime", "test_regime", "oracle", "learner", "strategy", "seed",
     "n_answers", "accuracy", "accuracy_answers", "balanced_accuracy", "classes_discovered",
-    "person_seconds", "ceiling", "person_agreement",
+    "person_seconds", "ceiling", "person_agreement", *LIGHT_COLUMNS,
 )  # fmt: skip
 
 #: Column types (the rest are strings).
@@ -84,6 +111,7 @@ class Step(NamedTuple):
     balanced_accuracy: float
     classes_discovered: int
     person_seconds: float
+    query: int = -1
 
 
 def _scores(model, dataset: Dataset) -> tuple[float, float, float]:
@@ -165,7 +193,7 @@ def run_curve(
             lab = pool.labelled_
             model = clone(learner).fit(X[lab], y[lab].astype(str))
         acc, acc_answers, bal = _scores(model, dataset)
-        curve.append(Step(n, acc, acc_answers, bal, len(said), elapsed))
+        curve.append(Step(n, acc, acc_answers, bal, len(said), elapsed, int(idx)))
     return curve
 
 
@@ -273,10 +301,12 @@ def _run_unit(suite: Suite, unit: Unit) -> list[dict]:
                     "test_regime": unit.test_regime, "oracle": oracle, "learner": learner,
                     "strategy": strategy, "seed": unit.seed,
                 }  # fmt: skip
-                rows.extend(
-                    {**head, **step._asdict(), "ceiling": top, "person_agreement": agreement}
-                    for step in curve
-                )
+                for step in curve:
+                    scores = step._asdict()
+                    light = light_columns(dataset.conditions_of(scores.pop("query")))
+                    rows.append(
+                        {**head, **scores, "ceiling": top, "person_agreement": agreement, **light}
+                    )
     return rows
 
 

@@ -85,6 +85,41 @@ def test_write_results(tmp_path, small, rows):
     assert paths["summary_csv"].read_text().startswith("scenario,regime,test_regime,oracle,")
 
 
+def test_rows_carry_the_light_of_the_answered_objects_scene(small, rows):
+    from colourgym.bench import LIGHT_COLUMNS
+    from colourgym.bench._dataset import make_datasets
+    from colourgym.bench._runner import _person, _source, units
+    from colourgym.scene import REGIMES
+
+    # The light columns come last, after every column the table had before.
+    assert COLUMNS[-len(LIGHT_COLUMNS) :] == LIGHT_COLUMNS
+    assert COLUMNS.index("person_agreement") == len(COLUMNS) - len(LIGHT_COLUMNS) - 1
+    for r in rows:
+        assert r["scene_regime"] == r["regime"]
+        lo, hi = REGIMES[r["regime"]].elevation_deg
+        assert lo - 1e-9 <= r["sun_elevation_deg"] <= hi + 1e-9
+        assert -180 <= r["sun_azimuth_deg"] <= 180 and 0.02 <= r["turbidity"] <= 1
+        assert r["sun_irradiance"] > 0 and r["sky_irradiance"] > 0
+        # A clear sky is bluer (a higher colour temperature) than the sun's beam.
+        assert r["sky_cct"] > r["sun_cct"] > 1500
+    # Each row is the light of the scene that the object asked at that answer was seen in:
+    # the answers of one run come from different scenes, and the same pool draws the same.
+    unit = units(small, 7)[0]
+    source = _source(small, unit.scenario, unit.regime)
+    try:
+        person = {o: _person(o, small.oracle_options.get(o, {})) for o in small.oracles[:1]}
+        data = next(iter(make_datasets(source, person, unit.seed, n_pool=small.n_pool,
+                                       n_test=small.n_test).values()))  # fmt: skip
+    finally:
+        source.close()
+    pool_elevations = {c["sun_elevation_deg"] for c in data.conditions_pool}
+    run = [r for r in rows if r["seed"] == 7]
+    assert {r["sun_elevation_deg"] for r in run} <= pool_elevations
+    assert len({r["sun_elevation_deg"] for r in run}) > 1
+    csv_head = rows_to_csv(rows).splitlines()[0].split(",")
+    assert csv_head[-len(LIGHT_COLUMNS) :] == list(LIGHT_COLUMNS)
+
+
 @pytest.mark.parametrize(
     "overrides, match",
     [({"learners": ("knn-x",)}, "valid learners"), ({"budget": 0}, "budget"),
