@@ -18,8 +18,13 @@ from colourgym.utils._errors import ColourGymError, require
 
 _LUT_SIZE = 65536
 
-#: White-balance modes; the last two are computed from the frame.
-WHITE_BALANCES = ("daylight", "scene", "grey-world", "shades-of-grey")
+#: White-balance modes; the last three are computed from the frame.
+WHITE_BALANCES = ("daylight", "scene", "grey-world", "shades-of-grey", "white-patch")
+#: The white-patch white balance's bright level: each channel's value above which this share
+#: of the frame's pixels lies (its 99th percentile, as the learners' ``white-patch``
+#: constancy): a robust form of the frame's maximum (Land's white patch), so that one hot
+#: pixel does not set the balance.
+WHITE_PATCH_SHARE = 0.01
 #: Exposure modes; the last two are metered on the frame.
 EXPOSURE_MODES = ("auto", "fixed", "average", "centre-weighted")
 #: Minkowski order of shades-of-grey white balance (Finlayson and Trezzi 2004 found 6 best).
@@ -53,7 +58,10 @@ class CameraModel:
         ``"scene"``: the preset that matches the scene's light (a white surface comes out
         neutral). Automatic, from the frame as a camera does it: ``"grey-world"``, gains that
         make the frame's mean neutral (Buchsbaum 1980); ``"shades-of-grey"``, its Minkowski
-        mean of order :data:`SHADES_OF_GREY_P` (Finlayson and Trezzi 2004).
+        mean of order :data:`SHADES_OF_GREY_P` (Finlayson and Trezzi 2004); ``"white-patch"``,
+        its brightest pixels, each channel's level above which :data:`WHITE_PATCH_SHARE` of
+        the frame lies (Land's white patch, max-RGB, in a percentile form; the sun's glint
+        and the glow about it, when in view, are the brightest and so set it).
     white_balance_cct
         Colour temperature of the fixed preset (2500-25000 K: CIE daylight from 4000 K, a
         Planckian light below); the colour correction is fitted for it.
@@ -75,7 +83,9 @@ class CameraModel:
     """
 
     sensor: str = "Nikon 5100 (NPL)"
-    white_balance: Literal["daylight", "scene", "grey-world", "shades-of-grey"] = "daylight"
+    white_balance: Literal["daylight", "scene", "grey-world", "shades-of-grey", "white-patch"] = (
+        "daylight"
+    )
     white_balance_cct: float = 5500.0
     exposure_mode: Literal["auto", "fixed", "average", "centre-weighted"] = "auto"
     exposure: float = 0.8
@@ -181,7 +191,7 @@ class CameraPipeline:
     @property
     def frame_white_balance(self) -> bool:
         """Whether the white balance is computed from the frame."""
-        return self.model.white_balance in ("grey-world", "shades-of-grey")
+        return self.model.white_balance in ("grey-world", "shades-of-grey", "white-patch")
 
     def metered_scale(self, mean_green) -> np.ndarray:
         """Exposure factor that brings a frame's metered mean green to the metered level."""
@@ -191,8 +201,9 @@ class CameraPipeline:
     def frame_means(self, raw: np.ndarray) -> dict[str, np.ndarray]:
         """The statistics a camera meters and balances on: of a raw frame ``(h, w, 3)``.
 
-        ``mean`` (3), ``centre`` (the centre-weighted mean green) and ``minkowski`` (3, the
-        mean of each channel to the power :data:`SHADES_OF_GREY_P`).
+        ``mean`` (3), ``centre`` (the centre-weighted mean green), ``minkowski`` (3, the
+        mean of each channel to the power :data:`SHADES_OF_GREY_P`) and ``bright`` (3, each
+        channel's level above which :data:`WHITE_PATCH_SHARE` of the pixels lie).
         """
         raw = np.asarray(raw, dtype=float)
         h, w = raw.shape[:2]
@@ -204,12 +215,15 @@ class CameraPipeline:
             "mean": flat.mean(axis=0),
             "centre": float((cw * raw[..., 1]).sum() / cw.sum()),
             "minkowski": (np.clip(flat, 0.0, None) ** SHADES_OF_GREY_P).mean(axis=0),
+            "bright": np.quantile(flat, 1.0 - WHITE_PATCH_SHARE, axis=0, method="inverted_cdf"),
         }
 
     def frame_gains(self, means: dict) -> np.ndarray:
         """Automatic white-balance gains from :meth:`frame_means` (arrays of them work too)."""
         if self.model.white_balance == "shades-of-grey":
             level = np.asarray(means["minkowski"], dtype=float) ** (1.0 / SHADES_OF_GREY_P)
+        elif self.model.white_balance == "white-patch":
+            level = np.asarray(means["bright"], dtype=float)
         else:
             level = np.asarray(means["mean"], dtype=float)
         level = np.clip(level, 1e-12, None)
@@ -307,4 +321,11 @@ class CameraPipeline:
         return noise
 
 
-__all__ = ["CameraModel", "CameraPipeline", "EXPOSURE_MODES", "WAVELENGTHS", "WHITE_BALANCES"]
+__all__ = [
+    "CameraModel",
+    "CameraPipeline",
+    "EXPOSURE_MODES",
+    "WAVELENGTHS",
+    "WHITE_BALANCES",
+    "WHITE_PATCH_SHARE",
+]

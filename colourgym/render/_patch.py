@@ -9,16 +9,29 @@ the pixels around it, weighted by its area's projection, foreshortening over dis
 squared; its colour is their average, so its sensor noise is a pixel's over the square root
 of their number. Shadows cast by other objects, occlusion by other objects and specular
 highlights are not modelled.
+
+For a white balance or an exposure taken from the frame, the frame's statistics are computed
+the same way (:func:`frame_statistics`): the sky with its glow about the sun, the water and
+the sun's glint on it (``render._background``, the renderer's own functions) on a grid of
+the camera's rays, and every part over them, named or not, from its points.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from functools import cached_property, lru_cache
 
 import numpy as np
 
-from colourgym.optics._camera import SHADES_OF_GREY_P, CameraModel, CameraPipeline, centre_weights
+from colourgym.optics._camera import (
+    SHADES_OF_GREY_P,
+    WHITE_PATCH_SHARE,
+    CameraModel,
+    CameraPipeline,
+    centre_weights,
+)
+from colourgym.render._background import SeaLight, sea_background
 from colourgym.render._geometry import camera_rays, unit_mesh
 from colourgym.scene._batch import PART_SHAPES, SceneBatch
 from colourgym.scene._scene import Scene
@@ -77,11 +90,11 @@ class PatchSampler:
     ----------
     camera
         The camera's colour pipeline. A white balance or an exposure computed from the frame
-        (``"grey-world"``, ``"shades-of-grey"``; ``"average"``, ``"centre-weighted"``) uses
-        the frame's statistics computed analytically (:func:`frame_statistics`): the sky's
-        and the water's shares of the frame from the camera's rays, the named parts' from
-        their points; unnamed parts (a totem's white body, a dock's frame) count as water
-        or sky behind them.
+        (``"grey-world"``, ``"shades-of-grey"``, ``"white-patch"``; ``"average"``,
+        ``"centre-weighted"``) uses the frame's statistics computed analytically
+        (:func:`frame_statistics`): the sky (and its glow), the water (and the sun's glint)
+        from the camera's rays, every part (named or not: a totem's white body, a dock's
+        frame) from its points.
     n_points
         Points per named part.
     """
@@ -147,24 +160,13 @@ class PatchSampler:
         sens = pipe.response
         n_objects = batch.n_objects
         g = batch.part_object
-        if not len(g):
+        if not len(g) and not means_only:
             return [
                 _statistics(np.full((m, 0, 3), np.nan), np.zeros((m, 0)), np.zeros(m))
                 for m in n_objects.tolist()
             ]
         scene_of = batch.scene_of_object[g]
-        shape_of = batch.part_shape
-        P_all, N_all, area_all = _unit_tables(n)
         # Per-scene camera and light terms, vectorised over the chunk's scenes.
-        views = batch.camera
-        cam_pos, yfov, width, height = views[:, 0:3], views[:, 6], views[:, 7], views[:, 8]
-        fog = batch.fog_density
-        cam_rots = _camera_rotations(cam_pos, views[:, 3:6])
-        aspect = width / height
-        sun_dir = batch.sun_direction
-        sun_spd = batch.sun_spd * batch.sun_irradiance[:, None]
-        sky_spd = batch.sky_spd * batch.sky_irradiance[:, None]
-        water_spd = batch.water_spd * batch.water_irradiance[:, None]
         has_water = batch.water_irradiance > 0
         from_frame = pipe.metered or pipe.frame_white_balance or means_only
         if from_frame and not has_water.all():
@@ -173,6 +175,8 @@ class PatchSampler:
                 f"white_balance {pipe.model.white_balance!r} and exposure_mode "
                 f"{pipe.model.exposure_mode!r} indoors, render the frame"
             )
+        sun_spd = batch.sun_spd * batch.sun_irradiance[:, None]
+        sky_spd = batch.sky_spd * batch.sky_irradiance[:, None]
         if pipe.metered:
             exposure = np.ones(len(batch))  # set from the frame below
         elif pipe.model.exposure_mode == "auto":
@@ -188,64 +192,17 @@ class PatchSampler:
         # colour correction and exposure into one 3x3 map per scene.
         to_linear = (gains * exposure[:, None])[:, :, None] * pipe.correction.T[None]
 
-        # Work in each part's own frame: with its map R @ diag(size) + t, a point p's offset to
-        # the camera is R @ (size * (c - p)), c the camera in the frame divided by size, and
-        # a unit normal n turns into R @ (n / size), up to length; R keeps lengths and angles.
-        params = batch.part_pose
-        R, t = _poses(params)
-        size = params[:, 0:3]
-        cam = ((cam_pos[scene_of] - t)[:, None, :] @ R)[:, 0] / size
-        d = (cam[:, None, :] - P_all[shape_of]) * size[:, None, :]
-        Ns = N_all[shape_of] / size[:, None, :]
-        n_len = np.sqrt(np.einsum("pni,pni->pn", Ns, Ns))
-        area = np.abs(size.prod(axis=1))[:, None] * n_len
-        # Cosines of each normal with the sun's direction and with the vertical.
-        towards = np.stack([(sun_dir[scene_of][:, None, :] @ R)[:, 0], R[:, 2, :]], axis=2)
-        cosines = (Ns @ towards) / n_len[..., None]
-
-        # Visibility: facing the camera and inside its view.
-        dist = np.sqrt(np.einsum("pni,pni->pn", d, d))
-        cos_view = np.einsum("pni,pni->pn", Ns, d) / (n_len * dist)
-        local = d @ (R.transpose(0, 2, 1) @ cam_rots[scene_of])  # minus the camera-frame point
-        depth = local[..., 2]
-        tan = np.tan(yfov / 2)[scene_of][:, None] * depth
-        inside = (
-            (depth > 0.05)
-            & (np.abs(local[..., 1]) <= tan)
-            & (np.abs(local[..., 0]) <= tan * aspect[scene_of][:, None])
+        shaded = _shade(batch, sens, n, scene_of, batch.part_shape, batch.part_pose,
+                        batch.part_reflectance)  # fmt: skip
+        weights, basis, w, point_pixels, trans = (
+            shaded.weights,
+            shaded.basis,
+            shaded.w,
+            shaded.pixels,
+            shaded.trans,
         )
-        w = np.where((cos_view > 0) & inside, area * cos_view / dist**2, 0.0)
-        # Pixels a point stands for: its share of the unit area, as solid angle, over a pixel's.
-        focal = height / 2 / np.tan(yfov / 2)
-        point_pixels = w * (area_all[shape_of] * focal[scene_of] ** 2)[:, None]
         first = int(batch.offsets[-1])
         pixels = np.bincount(g, point_pixels.sum(axis=1), minlength=first)
-
-        # Colour: the renderer's shading terms and spectral responses.
-        refl = batch.part_reflectance
-        sun_cos = np.clip(-cosines[..., 0], 0.0, None)
-        # The surface's view of the sky, (1 + n_z) / 2, and of the water, (1 - n_z) / 2; in a
-        # scene without light from the water, the sky's (1 + max(n_z, 0)) / 2, as rendered.
-        n_z = cosines[..., 1]
-        if has_water.all():
-            sky_term = 0.5 + 0.5 * n_z
-        else:
-            water_part = has_water[scene_of][:, None]
-            sky_term = 0.5 + 0.5 * np.where(water_part, n_z, np.clip(n_z, 0.0, None))
-        trans = np.exp(-fog[scene_of][:, None] * dist)
-        # Each point's signal is a weighted sum of four per-part colours, the surface's
-        # response to the sun, to the sky and to the water and the fog's airlight, weighted
-        # by the shading terms and the fog's transmission: one small matrix product per part.
-        weights = np.empty((*trans.shape, 4))
-        np.multiply(sun_cos, trans, out=weights[..., 0])
-        np.multiply(sky_term, trans, out=weights[..., 1])
-        np.subtract(1.0, trans, out=weights[..., 2])
-        np.subtract(trans, weights[..., 1], out=weights[..., 3])  # (1 - sky term) x trans
-        basis = np.empty((len(g), 4, 3))
-        basis[:, 0] = (refl * sun_spd[scene_of]) @ sens
-        basis[:, 1] = (refl * sky_spd[scene_of]) @ sens
-        basis[:, 2] = (batch.sky_radiance @ sens)[scene_of]
-        basis[:, 3] = (refl * water_spd[scene_of]) @ sens
         emitters = np.flatnonzero(batch.part_emits)
         # Emitted light passes the fog like reflected light.
         emitted = (batch.part_emission[emitters] @ sens)[:, None, :]
@@ -254,11 +211,7 @@ class PatchSampler:
             raw0 = weights @ basis
             if len(emitters):
                 raw0[emitters] += trans[emitters][..., None] * emitted
-            y_img = local[..., 1] / np.where(depth > 0, tan, 1.0)
-            x_img = local[..., 0] / np.where(depth > 0, tan, 1.0)
-            means = frame_statistics(
-                batch, pipe, raw0, point_pixels, centre_weights(x_img, y_img), scene_of
-            )
+            means = frame_statistics(batch, pipe, [(shaded, raw0, scene_of, g)], self.n_points)
             if means_only:
                 return means
             if pipe.metered:
@@ -298,93 +251,409 @@ class PatchSampler:
 
 _SHAPES = PART_SHAPES
 
+
+class _Shaded:
+    """Points of parts posed in their scenes, with the renderer's shading terms.
+
+    Attributes
+    ----------
+    weights
+        ``(P, n, 4)`` each point's weights of its part's four colours: the sun's shading,
+        the sky's, the fog's airlight and the water's, each times the fog's transmission.
+    basis
+        ``(P, 4, 3)`` those colours: the surface's raw response to the sun, to the sky, the
+        airlight and the surface's response to the water's light.
+    w
+        ``(P, n)`` each point's weight (its area's projection over distance squared; 0 if
+        unseen).
+    pixels
+        ``(P, n)`` how many pixels each point stands for.
+    trans
+        ``(P, n)`` the fog's transmission.
+    """
+
+    __slots__ = ("weights", "basis", "w", "pixels", "trans", "_geometry")  # w, pixels settable
+
+    def __init__(self, weights, basis, w, pixels, trans, geometry) -> None:
+        self.weights, self.basis, self.w, self.pixels, self.trans = (
+            weights, basis, w, pixels, trans
+        )  # fmt: skip
+        self._geometry = geometry
+
+    def rays(self) -> np.ndarray:
+        """``(P, n, 3)`` the unit ray from the camera to each point, in the world."""
+        R, d, dist = self._geometry[:3]
+        return -np.einsum("pij,pnj->pni", R, d) / np.maximum(dist, 1e-12)[..., None]
+
+    def image(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(P, n)`` each point's place in the image, and its depth along the optical axis.
+
+        The place is in units of half the image's height from its centre, ``y`` up.
+        """
+        local, depth, tan = self._geometry[3:]
+        safe = np.where(depth > 0, tan, 1.0)
+        return local[..., 0] / safe, local[..., 1] / safe, depth
+
+    def centre(self) -> np.ndarray:
+        """``(P, n)`` the centre-weighted meter's weight at each point's place in the image."""
+        x, y, _ = self.image()
+        return centre_weights(x, y)
+
+
+def _shade(batch: SceneBatch, sens, n, scene_of, shape_of, params, refl) -> _Shaded:
+    """Parts' points in their scenes, posed, seen and shaded.
+
+    The parts are ``shape_of``, ``params`` (as :attr:`SceneBatch.part_pose`) and ``refl``,
+    of scenes ``scene_of`` of ``batch``.
+    """
+    P_all, N_all, area_all = _unit_tables(n)
+    views = batch.camera
+    cam_pos, yfov, width, height = views[:, 0:3], views[:, 6], views[:, 7], views[:, 8]
+    fog = batch.fog_density
+    cam_rots = _camera_rotations(cam_pos, views[:, 3:6])
+    aspect = width / height
+    sun_dir = batch.sun_direction
+    sun_spd = batch.sun_spd * batch.sun_irradiance[:, None]
+    sky_spd = batch.sky_spd * batch.sky_irradiance[:, None]
+    water_spd = batch.water_spd * batch.water_irradiance[:, None]
+    has_water = batch.water_irradiance > 0
+
+    # Work in each part's own frame: with its map R @ diag(size) + t, a point p's offset to
+    # the camera is R @ (size * (c - p)), c the camera in the frame divided by size, and
+    # a unit normal n turns into R @ (n / size), up to length; R keeps lengths and angles.
+    R, t = _poses(params)
+    size = params[:, 0:3]
+    cam = ((cam_pos[scene_of] - t)[:, None, :] @ R)[:, 0] / size
+    d = (cam[:, None, :] - P_all[shape_of]) * size[:, None, :]
+    Ns = N_all[shape_of] / size[:, None, :]
+    n_len = np.sqrt(np.einsum("pni,pni->pn", Ns, Ns))
+    area = np.abs(size.prod(axis=1))[:, None] * n_len
+    # Cosines of each normal with the sun's direction and with the vertical.
+    towards = np.stack([(sun_dir[scene_of][:, None, :] @ R)[:, 0], R[:, 2, :]], axis=2)
+    cosines = (Ns @ towards) / n_len[..., None]
+
+    # Visibility: facing the camera and inside its view.
+    dist = np.sqrt(np.einsum("pni,pni->pn", d, d))
+    cos_view = np.einsum("pni,pni->pn", Ns, d) / (n_len * dist)
+    local = d @ (R.transpose(0, 2, 1) @ cam_rots[scene_of])  # minus the camera-frame point
+    depth = local[..., 2]
+    tan = np.tan(yfov / 2)[scene_of][:, None] * depth
+    inside = (
+        (depth > 0.05)
+        & (np.abs(local[..., 1]) <= tan)
+        & (np.abs(local[..., 0]) <= tan * aspect[scene_of][:, None])
+    )
+    w = np.where((cos_view > 0) & inside, area * cos_view / dist**2, 0.0)
+    # Pixels a point stands for: its share of the unit area, as solid angle, over a pixel's.
+    focal = height / 2 / np.tan(yfov / 2)
+    point_pixels = w * (area_all[shape_of] * focal[scene_of] ** 2)[:, None]
+
+    # Colour: the renderer's shading terms and spectral responses.
+    sun_cos = np.clip(-cosines[..., 0], 0.0, None)
+    # The surface's view of the sky, (1 + n_z) / 2, and of the water, (1 - n_z) / 2; in a
+    # scene without light from the water, the sky's (1 + max(n_z, 0)) / 2, as rendered.
+    n_z = cosines[..., 1]
+    if has_water.all():
+        sky_term = 0.5 + 0.5 * n_z
+    else:
+        water_part = has_water[scene_of][:, None]
+        sky_term = 0.5 + 0.5 * np.where(water_part, n_z, np.clip(n_z, 0.0, None))
+    trans = np.exp(-fog[scene_of][:, None] * dist)
+    # Each point's signal is a weighted sum of four per-part colours, the surface's
+    # response to the sun, to the sky and to the water and the fog's airlight, weighted
+    # by the shading terms and the fog's transmission: one small matrix product per part.
+    weights = np.empty((*trans.shape, 4))
+    np.multiply(sun_cos, trans, out=weights[..., 0])
+    np.multiply(sky_term, trans, out=weights[..., 1])
+    np.subtract(1.0, trans, out=weights[..., 2])
+    np.subtract(trans, weights[..., 1], out=weights[..., 3])  # (1 - sky term) x trans
+    basis = np.empty((len(scene_of), 4, 3))
+    basis[:, 0] = (refl * sun_spd[scene_of]) @ sens
+    basis[:, 1] = (refl * sky_spd[scene_of]) @ sens
+    basis[:, 2] = (batch.sky_radiance @ sens)[scene_of]
+    basis[:, 3] = (refl * water_spd[scene_of]) @ sens
+    return _Shaded(weights, basis, w, point_pixels, trans, (R, d, dist, local, depth, tan))
+
+
 #: The frame's background (sky and water) is sampled on every this many pixels, each way.
 _RAY_STEP = 4
 
 
 @lru_cache(maxsize=32)
-def _background_rays(row: tuple[float, ...]) -> tuple[np.ndarray, np.ndarray, float]:
-    """A camera's rays on a grid of every :data:`_RAY_STEP` pixels, and their centre weights."""
+def _background_rays(row: tuple[float, ...]) -> tuple[np.ndarray, np.ndarray, float, float]:
+    """A camera's rays on a grid of every :data:`_RAY_STEP` pixels, with their meter weights.
+
+    Returns the rays, their centre weights, the mean centre weight over the frame and the
+    share of the frame's pixels above the horizon.
+    """
     from colourgym.scene._scene import CameraPose
 
     pose = CameraPose(row[0:3], row[3:6], row[6], int(row[7]), int(row[8]))
-    rays = camera_rays(pose)[_RAY_STEP // 2 :: _RAY_STEP, _RAY_STEP // 2 :: _RAY_STEP]
+    every = camera_rays(pose)
+    above = float((every[..., 2] >= 0).mean())
+    rays = every[_RAY_STEP // 2 :: _RAY_STEP, _RAY_STEP // 2 :: _RAY_STEP]
     h, w = pose.height, pose.width
     y = (np.arange(h) + 0.5 - h / 2) / (h / 2)
     x = (np.arange(w) + 0.5 - w / 2) / (h / 2)
     cw = centre_weights(x[None, :], y[:, None])
     sub = cw[_RAY_STEP // 2 :: _RAY_STEP, _RAY_STEP // 2 :: _RAY_STEP]
-    return rays.reshape(-1, 3), sub.reshape(-1), float(cw.mean())
+    return rays.reshape(-1, 3), sub.reshape(-1), float(cw.mean()), above
+
+
+def _fogged(value, rays, fog, height, sky_raw):
+    """The background ``value`` (``(A, M, 3)``) seen through fog of ``fog`` (``(A,)``)."""
+    if not (fog > 0).any():
+        return value
+    below = rays[..., 2] < 0
+    dist = np.where(below, height[:, None] / np.maximum(-rays[..., 2], 1e-9), np.inf)
+    t = np.exp(-fog[:, None] * dist)[..., None]
+    return value * t + (1.0 - t) * sky_raw[:, None, :]
 
 
 def frame_statistics(
-    batch: SceneBatch,
-    pipe: CameraPipeline,
-    raw: np.ndarray,
-    pixels: np.ndarray,
-    centre: np.ndarray,
-    scene_of: np.ndarray,
+    batch: SceneBatch, pipe: CameraPipeline, named: list, n_points: int
 ) -> dict[str, np.ndarray]:
     """Each scene's :meth:`CameraPipeline.frame_means`, computed without an image.
 
-    The named parts' points give their pixels' raw signal (``raw``, ``(P, n, 3)``, before
-    exposure), how many pixels each stands for (``pixels``) and their meter weight
-    (``centre``); the rest of the frame is the sky above the horizon and the water below,
-    shaded as the renderer shades them (the water's body under sun and sky plus Fresnel's
-    reflection of the sky, then the fog), on a grid of the camera's rays.
-    """
-    from colourgym.scene._lighting import _water_body
+    The frame is the background (:func:`~colourgym.render._background.sea_background`: the
+    sky and its glow about the sun above the horizon, the water and the sun's glint below,
+    then the fog) on a grid of the camera's rays, every :data:`_RAY_STEP` pixels, with the
+    parts put over it: the named parts (``named``: ``(shaded, raw, scene_of, object)`` of
+    :func:`_shade`, ``raw`` their points' signal before exposure) and the unnamed ones
+    (:meth:`SceneBatch.unnamed_parts`: a totem's white body, a dock's frame, props), shaded
+    the same way. Each visible point adds its pixels' signal and takes away the background's
+    along its ray, so a part that hides the glint hides it here too. Points inside a named
+    part of their object (a body's top inside its cover) are not seen, nor points behind
+    another object that lies wholly in front of them (:func:`_behind_other_objects`); other
+    occlusion between parts, cast shadows and glossy highlights on parts are not modelled.
 
+    Besides :meth:`CameraPipeline.frame_means`' keys, ``shares`` (``(S, 4)``): the sky's,
+    the water's and the parts' shares of the frame's pixels, and the glint's share of its
+    mean green signal.
+    """
     sens = pipe.response
     p = SHADES_OF_GREY_P
     n_scenes = len(batch)
-    sky_raw = batch.sky_radiance @ sens
-    sun_cos = np.maximum(0.0, -batch.sun_direction[:, 2])
-    sun_spd = batch.sun_spd * batch.sun_irradiance[:, None]
-    sky_spd = batch.sky_spd * batch.sky_irradiance[:, None]
-    diffuse = (_water_body() * (sun_spd * sun_cos[:, None] + sky_spd)) @ sens
+    light = SeaLight.of_batch(batch, sens)
+    sky_raw = light.sky
+    layers = list(named)
+    extra = batch.unnamed_parts()
+    if len(extra):
+        shaded = _shade(batch, sens, n_points, extra.scene, extra.shape, extra.pose,
+                        extra.reflectance)  # fmt: skip
+        _hide_inside_named(batch, extra, shaded)
+        layers.append((shaded, shaded.weights @ shaded.basis, extra.scene, extra.owner))
+    # Every visible point of every layer: its scene, pixels, centre weight, signal, and the
+    # background's signal along its ray.
+    point_scene, point_pix, point_cw, point_raw, point_bg = [], [], [], [], []
+    point_owner, point_x, point_y, point_depth, point_up, point_glint = [], [], [], [], [], []
+    for shaded, raw, scene_of, owner in layers:
+        seen = shaded.w > 0
+        if not seen.any():
+            continue
+        rows, cols = np.nonzero(seen)
+        scenes = scene_of[rows]
+        x, y, depth = shaded.image()
+        point_owner.append(owner[rows])
+        point_x.append(x[rows, cols])
+        point_y.append(y[rows, cols])
+        point_depth.append(depth[rows, cols])
+        rays = shaded.rays()[rows, cols]
+        one = light.take(scenes)
+        fog_args = (batch.fog_density[scenes], batch.camera[scenes, 2], one.sky)
+        bg = _fogged(sea_background(rays[:, None, :], one), rays[:, None, :], *fog_args)[:, 0]
+        plain = _fogged(sea_background(rays[:, None, :], one, glint=False), rays[:, None, :],
+                        *fog_args)[:, 0]  # fmt: skip
+        point_glint.append(bg[:, 1] - plain[:, 1])
+        point_up.append(rays[:, 2] >= 0)
+        point_scene.append(scenes)
+        point_pix.append(shaded.pixels[rows, cols])
+        point_cw.append(shaded.centre()[rows, cols])
+        point_raw.append(raw[rows, cols])
+        point_bg.append(bg)
+    if point_scene:
+        ps, pp, pc = (np.concatenate(point_scene), np.concatenate(point_pix),
+                      np.concatenate(point_cw))  # fmt: skip
+        pr, pb = np.concatenate(point_raw), np.concatenate(point_bg)
+        hidden = _behind_other_objects(
+            batch, ps, np.concatenate(point_owner), np.concatenate(point_x),
+            np.concatenate(point_y), np.concatenate(point_depth),
+        )  # fmt: skip
+        keep = np.flatnonzero(~hidden)
+        order = keep[np.argsort(ps[keep], kind="stable")]
+        point_up, point_glint = np.concatenate(point_up), np.concatenate(point_glint)
+        ps, pp, pc, pr, pb = ps[order], pp[order], pc[order], pr[order], pb[order]
+    else:
+        ps, pp, pc = np.zeros(0, dtype=np.int64), np.zeros(0), np.zeros(0)
+        pr = pb = np.zeros((0, 3))
+        order = np.zeros(0, dtype=np.int64)
+
+    def per_scene(values):
+        return np.stack([np.bincount(ps, values[:, c], minlength=n_scenes) for c in range(3)], 1)
+
+    # Each statistic is a sum over the frame: the background's, plus what the points bring
+    # (their signal) less what they hide (the background along their rays).
+    obj_sum = per_scene(pp[:, None] * (pr - pb))
+    # A point that stands for less than a pixel is mixed into one pixel with the background
+    # there, as a pixel integrates the light over its area: the power and the bright level
+    # see that pixel (the mean is the same either way).
+    small = pp < 1.0
+    pv = np.where(small[:, None], pp[:, None] * pr + (1.0 - pp[:, None]) * pb, pr)
+    pw = np.maximum(pp, 1.0)
+    obj_pow = per_scene(pw[:, None] * (np.clip(pv, 0.0, None) ** p - np.clip(pb, 0.0, None) ** p))
+    obj_cg = np.bincount(ps, pp * pc * (pr[:, 1] - pb[:, 1]), minlength=n_scenes)
     out = {"mean": np.zeros((n_scenes, 3)), "centre": np.zeros(n_scenes),
-           "minkowski": np.zeros((n_scenes, 3))}  # fmt: skip
-    # The named parts' share of each scene's frame, and their signal.
-    w_pix = pixels[..., None] * raw
-    obj_sum = np.stack([np.bincount(scene_of, w_pix[..., c].sum(axis=1), minlength=n_scenes)
-                        for c in range(3)], 1)  # fmt: skip
-    powered = pixels[..., None] * np.clip(raw, 0.0, None) ** p
-    obj_pow = np.stack([np.bincount(scene_of, powered[..., c].sum(axis=1), minlength=n_scenes)
-                        for c in range(3)], 1)  # fmt: skip
-    obj_pix = np.bincount(scene_of, pixels.sum(axis=1), minlength=n_scenes)
-    obj_cw = np.bincount(scene_of, (pixels * centre).sum(axis=1), minlength=n_scenes)
-    obj_cg = np.bincount(scene_of, (pixels * centre * raw[..., 1]).sum(axis=1),
-                         minlength=n_scenes)  # fmt: skip
-    rows = [tuple(float(v) for v in r) for r in batch.camera]
-    for row in dict.fromkeys(rows):
-        scenes = np.array([i for i, r in enumerate(rows) if r == row])
-        rays, cw, cw_mean = _background_rays(row)
-        below = rays[:, 2] < 0
-        cos_view = np.clip(-rays[:, 2], 0.0, 1.0)
-        fresnel = np.where(below, 0.02 + 0.98 * (1.0 - cos_view) ** 5, 0.0)
-        # Each ray's raw signal, scenes x rays x channels: water below, sky above.
-        value = np.where(
-            below[None, :, None],
-            diffuse[scenes][:, None, :] + fresnel[None, :, None] * sky_raw[scenes][:, None, :],
-            sky_raw[scenes][:, None, :],
-        )
-        fog = batch.fog_density[scenes]
-        if (fog > 0).any():
-            height = float(row[2])
-            dist = np.where(below, height / np.maximum(cos_view, 1e-9), np.inf)
-            t = np.exp(-fog[:, None] * dist[None, :])[..., None]
-            value = value * t + (1.0 - t) * sky_raw[scenes][:, None, :]
+           "minkowski": np.zeros((n_scenes, 3)), "bright": np.zeros((n_scenes, 3)),
+           "shares": np.zeros((n_scenes, 4))}  # fmt: skip
+    # The shares of the frame: the sky's, the water's and the parts' pixels, and the glint's
+    # part of the mean green signal.
+    up = np.zeros(len(ps), dtype=bool)
+    if len(ps):
+        up = point_up[order]
+    part_pix = np.bincount(ps, pp, minlength=n_scenes)
+    sky_hidden = np.bincount(ps, pp * up, minlength=n_scenes)
+    glint_hidden = (np.bincount(ps, pp * point_glint[order], minlength=n_scenes) if len(ps)
+                    else np.zeros(n_scenes))  # fmt: skip
+    rows_ = [tuple(float(v) for v in r) for r in batch.camera]
+    for row in dict.fromkeys(rows_):
+        scenes = np.array([i for i, r in enumerate(rows_) if r == row])
+        rays, cw, cw_mean, above = _background_rays(row)
+        m = len(rays)
+        grid = np.broadcast_to(rays, (len(scenes), m, 3))
+        value = sea_background(grid, light.take(scenes))
+        value = _fogged(value, grid, batch.fog_density[scenes], batch.camera[scenes, 2],
+                        sky_raw[scenes])  # fmt: skip
         n_pix = row[7] * row[8]
-        bg_pix = np.maximum(n_pix - obj_pix[scenes], 0.0)
-        out["mean"][scenes] = (obj_sum[scenes] + bg_pix[:, None] * value.mean(axis=1)) / n_pix
-        out["minkowski"][scenes] = (
-            obj_pow[scenes] + bg_pix[:, None] * (np.clip(value, 0, None) ** p).mean(axis=1)
-        ) / n_pix
+        out["mean"][scenes] = value.mean(axis=1) + obj_sum[scenes] / n_pix
+        out["minkowski"][scenes] = (np.clip(value, 0, None) ** p).mean(axis=1) + (
+            obj_pow[scenes] / n_pix
+        )
+        no_glint = _fogged(
+            sea_background(grid, light.take(scenes), glint=False),
+            grid,
+            batch.fog_density[scenes],
+            batch.camera[scenes, 2],
+            sky_raw[scenes],
+        )
+        glint_g = (value[..., 1] - no_glint[..., 1]).mean(axis=1) - glint_hidden[scenes] / n_pix
+        sky_share = above - sky_hidden[scenes] / n_pix
+        part_share = part_pix[scenes] / n_pix
+        out["shares"][scenes] = np.stack([
+            sky_share, 1.0 - part_share - sky_share, glint_g / out["mean"][scenes, 1], part_share
+        ], axis=1)  # fmt: skip
         cw_total = cw_mean * n_pix
-        bg_cw = np.maximum(cw_total - obj_cw[scenes], 0.0)
         bg_cg = (cw[None, :] * value[..., 1]).sum(axis=1) / cw.sum()
-        out["centre"][scenes] = (obj_cg[scenes] + bg_cw * bg_cg) / cw_total
+        out["centre"][scenes] = bg_cg + obj_cg[scenes] / cw_total
+        # The bright level: a weighted quantile over the grid's rays (each for n_pix / m
+        # pixels), the points (their pixels) and what they hide (their pixels, taken away).
+        for k, s in enumerate(scenes.tolist()):
+            a, b = np.searchsorted(ps, [s, s + 1]) if len(ps) else (0, 0)
+            values = np.concatenate([value[k], pv[a:b], pb[a:b]])
+            weights = np.concatenate([np.full(m, n_pix / m), pw[a:b], -pw[a:b]])
+            out["bright"][s] = _top_quantile(values, weights, WHITE_PATCH_SHARE)
+    return out
+
+
+def _behind_other_objects(batch, scene, owner, x, y, depth) -> np.ndarray:
+    """Which points are hidden by another object of their scene, wholly in front of them.
+
+    Each object stands for the box its visible points span in the image, from its nearest
+    to its farthest point: a point (of a part or a prop) inside another object's box and
+    farther than all of that object is hidden. Objects side by side, or one in another's
+    depth range, do not hide each other here.
+    """
+    n_total = int(batch.offsets[-1])
+    is_obj = owner >= 0
+    if not is_obj.any():
+        return np.zeros(len(scene), dtype=bool)
+    o = owner[is_obj]
+    inf = np.full(n_total, np.inf)
+    x0, y0, near = inf.copy(), inf.copy(), inf.copy()
+    x1, y1, far = -inf, -inf.copy(), -inf.copy()
+    np.minimum.at(x0, o, x[is_obj])
+    np.maximum.at(x1, o, x[is_obj])
+    np.minimum.at(y0, o, y[is_obj])
+    np.maximum.at(y1, o, y[is_obj])
+    np.maximum.at(far, o, depth[is_obj])
+    del near
+    hidden = np.zeros(len(scene), dtype=bool)
+    first = batch.offsets[scene]
+    count = batch.n_objects[scene]
+    for k in range(int(batch.n_objects.max(initial=0))):
+        j = np.minimum(first + k, max(n_total - 1, 0))
+        other = (k < count) & (j != owner)
+        hidden |= (other & (x >= x0[j]) & (x <= x1[j]) & (y >= y0[j]) & (y <= y1[j])
+                   & (depth > far[j]))  # fmt: skip
+    return hidden
+
+
+def _hide_inside_named(batch: SceneBatch, extra, shaded: _Shaded) -> None:
+    """Take away the points of unnamed parts inside (or on) a named part of their object.
+
+    A totem's body's top, inside its cover, is never seen.
+    """
+    owner = extra.owner
+    if not len(owner) or not len(batch.part_object):
+        return
+    seen = (shaded.w > 0) & (owner >= 0)[:, None]
+    if not seen.any():
+        return
+    dist = shaded._geometry[2]
+    world = batch.camera[extra.scene, None, 0:3] + shaded.rays() * dist[..., None]
+    R, t = _poses(batch.part_pose)
+    size = batch.part_pose[:, 0:3]
+    # Named parts of one object are consecutive: try each of an object's, first to last.
+    start = np.searchsorted(batch.part_object, np.maximum(owner, 0))
+    stop = np.searchsorted(batch.part_object, np.maximum(owner, 0), side="right")
+    hidden = np.zeros_like(seen)
+    for k in range(int((stop - start).max(initial=0))):
+        has = seen.any(axis=1) & (start + k < stop) & (owner >= 0)
+        if not has.any():
+            continue
+        q = np.flatnonzero(has)
+        j = start[q] + k
+        u = np.einsum("qni,qij->qnj", world[q] - t[j][:, None, :], R[j]) / size[j][:, None, :]
+        hidden[q] |= _inside(u, batch.part_shape[j])
+    hidden &= seen
+    if hidden.any():
+        shaded.w = np.where(hidden, 0.0, shaded.w)
+        shaded.pixels = np.where(hidden, 0.0, shaded.pixels)
+
+
+def _inside(u: np.ndarray, shape: np.ndarray, eps: float = 1e-6) -> np.ndarray:
+    """Whether points are inside or on their primitive.
+
+    ``u`` is ``(Q, n, 3)`` in unit-primitive coordinates, ``shape`` ``(Q,)`` indices into
+    ``PART_SHAPES``.
+    """
+    x, y, z = u[..., 0], u[..., 1], u[..., 2]
+    r2 = x * x + y * y
+    name = np.array(_SHAPES)[shape][:, None]
+    in_z = (z >= -eps) & (z <= 1.0 + eps)
+    cylinder = in_z & (r2 <= 1.0 + eps)
+    cone = in_z & (np.sqrt(r2) <= 1.0 - z + eps)
+    box = (np.abs(u) <= 0.5 + eps).all(axis=-1)
+    sphere = r2 + z * z <= 1.0 + eps
+    # The prism's triangle has its corners on the unit circle, one along +y: its sides are
+    # half a unit from the axis, facing the directions at 270, 30 and 150 degrees.
+    tri = in_z & (-y <= 0.5 + eps)
+    for a in (math.radians(30.0), math.radians(150.0)):
+        tri &= x * math.cos(a) + y * math.sin(a) <= 0.5 + eps
+    return np.select(
+        [name == "cylinder", name == "cone", name == "box", name == "sphere"],
+        [cylinder, cone, box, sphere], tri,
+    )  # fmt: skip
+
+
+def _top_quantile(values: np.ndarray, weights: np.ndarray, share: float) -> np.ndarray:
+    """Per channel, the value above which ``share`` of the (signed) weight lies."""
+    total = weights.sum()
+    out = np.empty(values.shape[1])
+    for c in range(values.shape[1]):
+        order = np.argsort(-values[:, c], kind="stable")
+        cum = np.cumsum(weights[order])
+        i = min(int(np.searchsorted(cum, share * total)), len(order) - 1)
+        out[c] = values[order[i], c]
     return out
 
 

@@ -5,7 +5,9 @@ maps) and once by the sky alone, which gives each pixel the fraction of each lig
 a segmentation pass says which part each pixel shows. Each pixel's raw camera signal is then
 composited in numpy from its surface's spectral response to each light, and the camera pipeline
 turns it into sRGB. Water and sky are not drawn: each camera ray below the horizon meets the
-water plane z = 0 (lit by sun and sky, reflecting the sky by Fresnel's law), the others see sky.
+water plane z = 0 (lit by sun and sky, reflecting the sky by Fresnel's law, and the sun's
+glint off its waves), the others see the sky and its glow about the sun
+(:mod:`colourgym.render._background`, which the patch sampler shares).
 """
 
 from __future__ import annotations
@@ -15,6 +17,7 @@ import math
 import numpy as np
 
 from colourgym.optics._camera import CameraModel, CameraPipeline
+from colourgym.render._background import SeaLight, sea_background
 from colourgym.render._frame import Frame
 from colourgym.render._geometry import camera_rays, look_at, scene_parts, unit_mesh
 from colourgym.render._gl import egl_device_index, gl_open_error, select_platform
@@ -90,6 +93,13 @@ def _release_offscreen(offscreen) -> None:
         platform._egl_display = None
     else:
         offscreen.delete()
+
+
+def _sea_light(scene: Scene, pipe: CameraPipeline) -> SeaLight:
+    """The background's terms of one scene (:func:`~colourgym.render._background.SeaLight`)."""
+    from colourgym.scene._batch import SceneBatch
+
+    return SeaLight.of_batch(SceneBatch.from_scenes([scene]), pipe.response)
 
 
 class PyrenderRenderer:
@@ -306,15 +316,7 @@ class PyrenderRenderer:
             raw[empty] = pipe.raw(scene.water.reflectance, wall_light)
         else:
             below = empty & (rays[..., 2] < 0)
-            above = empty & ~below
-            sun_cos = max(0.0, -float(sun.direction[2]))
-            water = scene.water.reflectance
-            diffuse = sun.irradiance * sun_cos * pipe.raw(water, sun.spd)
-            diffuse = diffuse + sky.irradiance * pipe.raw(water, sky.spd)
-            cos_view = np.clip(-rays[below][:, 2], 0.0, 1.0)
-            fresnel = 0.02 + 0.98 * (1.0 - cos_view) ** 5
-            raw[below] = diffuse + fresnel[:, None] * sky_raw
-            raw[above] = sky_raw
+            raw[empty] = sea_background(rays[empty][None], _sea_light(scene, pipe))[0]
             t = scene.camera.position[2] / np.clip(-rays[..., 2], 1e-9, None)
             depth = np.where(below, (t * (rays @ forward)).astype(np.float32), depth)
 

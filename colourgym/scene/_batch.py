@@ -72,6 +72,16 @@ class SceneBatch:
         ``(P,)`` whether the part emits light (an LED panel).
     lit
         ``(S,)`` whether the scene has a sun and a sky (the first of each is in the arrays).
+    circumsolar
+        ``(S,)`` the circumsolar share of the sun's irradiance (:attr:`Scene.circumsolar`);
+        optional when made (none).
+    wave_slope_variance
+        ``(S,)`` :attr:`Scene.wave_slope_variance`; optional when made (the scene default).
+    frame_parts
+        The parts that are not named (a totem's white body, a dock's frame, props): drawn,
+        so in the frame the camera meters, though never asked about. :class:`FrameParts`,
+        or ``None`` when made: then taken from the built scenes on first use
+        (:meth:`unnamed_parts`).
     """
 
     n_objects: np.ndarray
@@ -94,8 +104,16 @@ class SceneBatch:
     build: Callable[[int], Scene] = field(repr=False)
     water_spd: np.ndarray | None = None
     water_irradiance: np.ndarray | None = None
+    circumsolar: np.ndarray | None = None
+    wave_slope_variance: np.ndarray | None = None
+    frame_parts: FrameParts | None = None
 
     def __post_init__(self) -> None:
+        if self.circumsolar is None:
+            object.__setattr__(self, "circumsolar", np.zeros(len(self.n_objects)))
+        if self.wave_slope_variance is None:
+            default = Scene.__dataclass_fields__["wave_slope_variance"].default
+            object.__setattr__(self, "wave_slope_variance", np.full(len(self.n_objects), default))
         if self.water_spd is None:
             object.__setattr__(self, "water_spd", np.zeros_like(self.sky_spd))
         if self.water_irradiance is None:
@@ -141,8 +159,10 @@ class SceneBatch:
             f: getattr(self, f)[start:stop]
             for f in ("n_objects", "camera", "fog_density", "sun_spd", "sun_irradiance",
                       "sun_direction", "sky_spd", "sky_irradiance", "sky_radiance",
-                      "illuminant", "lit", "water_spd", "water_irradiance")
+                      "illuminant", "lit", "water_spd", "water_irradiance", "circumsolar",
+                      "wave_slope_variance")
         }  # fmt: skip
+        frame = None if self.frame_parts is None else self.frame_parts.chunk(start, stop, first)
         per_part = {
             f: getattr(self, f)[p0:p1]
             for f in ("part_shape", "part_pose", "part_reflectance", "part_emission",
@@ -150,8 +170,16 @@ class SceneBatch:
         }  # fmt: skip
         return SceneBatch(
             **per_scene, **per_part, part_object=self.part_object[p0:p1] - first,
-            build=lambda i: self.scene(start + i),
+            build=lambda i: self.scene(start + i), frame_parts=frame,
         )  # fmt: skip
+
+    def unnamed_parts(self) -> FrameParts:
+        """:attr:`frame_parts`, or the unnamed parts of the built scenes if not given."""
+        if self.frame_parts is None:
+            object.__setattr__(
+                self, "frame_parts", FrameParts.of_scenes([self.scene(i) for i in range(len(self))])
+            )
+        return self.frame_parts
 
     @classmethod
     def from_scenes(cls, scenes: Sequence[Scene]) -> SceneBatch:
@@ -162,6 +190,7 @@ class SceneBatch:
         none = np.zeros(grid)
         down = (0.0, 0.0, -1.0)
         camera, fog, spds, irradiance, sun_direction, lit = [], [], [], [], [], []
+        circumsolar, waves = [], []
         water_spd, water_irradiance = [], []
         part_object, part_shape, pose, refl, emitters = [], [], [], [], []
         # Scenes lit by other lights than one sun and one sky add up their own illuminant.
@@ -171,6 +200,8 @@ class SceneBatch:
             cam = scene.camera
             camera.append(camera_row(cam))
             fog.append(scene.fog_density)
+            circumsolar.append(scene.circumsolar)
+            waves.append(scene.wave_slope_variance)
             sun = sky = water = None
             for light in scene.lights:
                 if light.kind == "sun" and sun is None:
@@ -237,9 +268,83 @@ class SceneBatch:
             build=scenes.__getitem__,
             water_spd=np.array(water_spd, dtype=float).reshape(n_scenes, grid),
             water_irradiance=np.array(water_irradiance, dtype=float),
+            circumsolar=np.array(circumsolar, dtype=float),
+            wave_slope_variance=np.array(waves, dtype=float),
+            frame_parts=FrameParts.of_scenes(scenes),
         )
 
     def check_lit(self, who: str) -> None:
         """Refuse a batch with a scene that lacks a sun or a sky, for ``who`` needs both."""
         if not self.lit.all():
             raise ColourGymError(f"{who} needs a scene lit by a sun and a sky")
+
+
+@dataclass(frozen=True, eq=False)
+class FrameParts:
+    """Parts drawn but never named, of many scenes: what else the camera's frame holds.
+
+    Attributes
+    ----------
+    scene
+        ``(Q,)`` each part's scene, non-decreasing.
+    owner
+        ``(Q,)`` the object (numbered over the batch, as :attr:`SceneBatch.part_object`) the
+        part belongs to; -1 for a prop.
+    shape, pose, reflectance
+        As :attr:`SceneBatch.part_shape`, :attr:`SceneBatch.part_pose` and
+        :attr:`SceneBatch.part_reflectance`; a prop's pose has no object (yaw and position
+        0).
+    """
+
+    scene: np.ndarray
+    owner: np.ndarray
+    shape: np.ndarray
+    pose: np.ndarray
+    reflectance: np.ndarray
+
+    def __post_init__(self) -> None:
+        for f in self.__dataclass_fields__:
+            getattr(self, f).setflags(write=False)
+
+    def __len__(self) -> int:
+        return len(self.scene)
+
+    def chunk(self, start: int, stop: int, first_object: int) -> FrameParts:
+        """The parts of scenes ``start`` to ``stop``, their scenes and objects renumbered.
+
+        Scenes count from ``start``, objects from ``first_object``.
+        """
+        a, b = np.searchsorted(self.scene, [start, stop])
+        owner = np.where(self.owner[a:b] >= 0, self.owner[a:b] - first_object, -1)
+        return FrameParts(self.scene[a:b] - start, owner, self.shape[a:b], self.pose[a:b],
+                          self.reflectance[a:b])  # fmt: skip
+
+    @classmethod
+    def of_scenes(cls, scenes: Sequence[Scene]) -> FrameParts:
+        """The unnamed parts and the props of ``scenes``."""
+        scene, owner, shape, pose, refl = [], [], [], [], []
+        first = 0
+        for i, sc in enumerate(scenes):
+            for k, obj in enumerate(sc.objects):
+                for part in obj.parts:
+                    if not part.named:
+                        scene.append(i)
+                        owner.append(first + k)
+                        shape.append(_SHAPE_INDEX[part.shape])
+                        pose.append((*part.size, *part.offset, *part.rotation, obj.yaw,
+                                     *obj.position))  # fmt: skip
+                        refl.append(part.surface.reflectance)
+            first += len(sc.objects)
+            for part in sc.props:
+                scene.append(i)
+                owner.append(-1)
+                shape.append(_SHAPE_INDEX[part.shape])
+                pose.append((*part.size, *part.offset, *part.rotation, 0.0, 0.0, 0.0, 0.0))
+                refl.append(part.surface.reflectance)
+        grid = scenes[0].sky_radiance.shape[0] if len(scenes) else 81
+        return cls(
+            np.array(scene, dtype=np.int64), np.array(owner, dtype=np.int64),
+            np.array(shape, dtype=np.int64),
+            np.array(pose, dtype=float).reshape(-1, 13),
+            np.array(refl, dtype=float).reshape(-1, grid),
+        )  # fmt: skip

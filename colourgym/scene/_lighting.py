@@ -68,6 +68,9 @@ class Regime:
         irradiances; for studies of one colour temperature.
     place
         Where and when the sun's position was computed (venue, date, time), for records.
+    wind_ms
+        Wind speed over the water, m/s, which sets the waves' slopes and so the spread of the
+        sun's glint (:func:`wave_slope_variance`).
     """
 
     name: str
@@ -84,6 +87,22 @@ class Regime:
     venues: tuple[str, ...] = tuple(VENUES)
     cct: tuple[float, float] | None = None
     place: str = ""
+    wind_ms: float = 5.0
+
+
+#: Angular scale of the circumsolar glow, degrees: its radiance falls as exp(-angle / this)
+#: from the sun, so 96 % of it lies within 25 degrees (Perez et al. 1990's circumsolar
+#: region) and it falls tenfold from 3 to 15 degrees off the sun, as the aureole does.
+CIRCUMSOLAR_SCALE_DEG = 5.0
+
+
+def wave_slope_variance(wind_ms) -> np.ndarray:
+    """Mean square slope of wind waves, Cox and Munk (1954, JOSA 44: 838-850): 0.003 + 5.12e-3 W.
+
+    The sum of the up- and cross-wind variances of a clean sea surface at wind speed ``W``
+    (m/s, 12.5 m up); the slopes are taken as isotropic and Gaussian.
+    """
+    return 0.003 + 5.12e-3 * np.asarray(wind_ms, dtype=float)
 
 
 _ALL = "any RobotX venue"
@@ -204,6 +223,9 @@ class OutdoorLights:
         ``(n,)`` their irradiances at 560 nm over :data:`~colourgym.scene.REFERENCE_560`: the
         sun's on a surface facing it, the sky's on a horizontal surface, the water's on a
         surface facing down.
+    circumsolar
+        ``(n,)`` the part of ``sun_irradiance`` that is the circumsolar sky (Hay and Davies'
+        share), not the sun's disc: the glow the camera sees around the sun.
     fog_density
         Per metre.
     gloss
@@ -227,6 +249,16 @@ class OutdoorLights:
     fog_density: np.ndarray
     gloss: np.ndarray
     regime: Regime
+    circumsolar: np.ndarray | None = None
+
+    def __post_init__(self) -> None:
+        if self.circumsolar is None:
+            object.__setattr__(self, "circumsolar", np.zeros(len(self.elevation)))
+
+    @property
+    def wave_slope_variance(self) -> float:
+        """The waves' mean square slope (:func:`wave_slope_variance` of the regime's wind)."""
+        return float(wave_slope_variance(self.regime.wind_ms))
 
     @cached_property
     def _ccts(self) -> np.ndarray:
@@ -272,6 +304,8 @@ class OutdoorLights:
             "water_irradiance": float(self.water_irradiance[i]),
             "fog_density": float(self.fog_density[i]),
             "gloss": float(self.gloss[i]),
+            "circumsolar_irradiance": float(self.circumsolar[i]),
+            "wind_speed_ms": float(self.regime.wind_ms),
         }
         if self.regime.place:
             out["place"] = self.regime.place
@@ -351,6 +385,7 @@ def outdoor_lights(
     up_light = (_water_body() * ghi + (fresnel_water(cos_zenith) * cos_zenith)[:, None] * dni
                 + WATER_SKY_REFLECTANCE * sky)  # fmt: skip
     sun_spd, sun_irr = _normalised(sun)
+    circumsolar_irr = sun_irr * (boost / (1.0 + boost))
     sky_spd, sky_irr = _normalised(sky)
     water_spd, water_irr = _normalised(up_light)
     if regime.cct is not None:
@@ -362,7 +397,7 @@ def outdoor_lights(
     gloss = draw(7, *regime.gloss) if regime.gloss[1] > 0 else zero
     return OutdoorLights(
         elevation, azimuth, sun_direction, turbidity, water, cloud, sun_spd, sky_spd,
-        water_spd, sun_irr, sky_irr, water_irr, fog, gloss, regime,
+        water_spd, sun_irr, sky_irr, water_irr, fog, gloss, regime, circumsolar_irr,
     )  # fmt: skip
 
 

@@ -193,6 +193,12 @@ class Scene:
     fog_density
         Extinction coefficient of fog, per metre; 0 for clear air. Light from distance d is
         attenuated by exp(-density d) and replaced by airlight (the sky's radiance).
+    circumsolar
+        Irradiance of the circumsolar sky, the part of the sun light's irradiance that comes
+        from around the disc rather than from it (the sun's spectrum); the camera sees it as a
+        glow about the sun (``render._background``). 0 for none.
+    wave_slope_variance
+        Mean square slope of the water's waves (Cox and Munk), which spreads the sun's glint.
     """
 
     objects: tuple[SceneObject, ...]
@@ -204,6 +210,8 @@ class Scene:
     props: tuple[Part, ...] = ()
     environment: Literal["sea", "room"] = "sea"
     fog_density: float = 0.0
+    circumsolar: float = 0.0
+    wave_slope_variance: float = 0.0286
 
     def illuminant(self) -> np.ndarray:
         """Total spectral irradiance on a horizontal surface in full light, shape ``(81,)``.

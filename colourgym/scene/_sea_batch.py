@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from colourgym.scene._batch import SceneBatch, camera_row
+from colourgym.scene._batch import FrameParts, SceneBatch, camera_row
 from colourgym.scene._lighting import OutdoorLights
 from colourgym.scene._outdoor import (
     SKY_HORIZON,
@@ -130,6 +130,7 @@ def sea_batch(
     emits: np.ndarray | None = None,
     props_of: Callable[[int], tuple[Part, ...]] | None = None,
     conditions_of: Callable[[int], dict] | None = None,
+    frame_parts: FrameParts | None = None,
 ) -> SceneBatch:
     """The batch of scenes on the water with these lights and objects.
 
@@ -148,6 +149,9 @@ def sea_batch(
         Scene ``i``'s props (parts never asked about); ``None``: none.
     conditions_of
         What scene ``i`` records beyond its lights' conditions; ``None``: nothing.
+    frame_parts
+        The scenes' unnamed parts and props, for the frame's statistics; ``None``: taken
+        from the built scenes when needed.
     """
     n = len(layout.n_objects)
     sun_spd, sky_spd = light.sun_spd.reshape(n, -1), light.sky_spd.reshape(n, -1)
@@ -155,6 +159,7 @@ def sea_batch(
     sun_cos = np.maximum(0.0, -light.sun_direction[:, 2])
     camera = boat_camera(config)
     sky_radiance = sky_spd * sky_irradiance[:, None] * SKY_HORIZON
+    waves = light.wave_slope_variance
 
     # Builds scene i; it must not refer to the batch, or each batch would be a reference
     # cycle that only the garbage collector's rare full passes free.
@@ -171,6 +176,8 @@ def sea_batch(
             conditions=conditions,
             props=() if props_of is None else tuple(props_of(i)),
             fog_density=float(light.fog_density[i]),
+            circumsolar=float(light.circumsolar[i]),
+            wave_slope_variance=waves,
         )
 
     if part_object is None:
@@ -202,4 +209,7 @@ def sea_batch(
         part_emits=np.asarray(emits, dtype=bool),
         lit=np.ones(n, dtype=bool),
         build=build,
+        circumsolar=light.circumsolar,
+        wave_slope_variance=np.full(n, waves),
+        frame_parts=frame_parts,
     )

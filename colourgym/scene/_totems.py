@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from colourgym.scene._batch import PART_SHAPES, SceneBatch
+from colourgym.scene._batch import PART_SHAPES, FrameParts, SceneBatch
 from colourgym.scene._lighting import LIGHT_DRAWS, outdoor_lights
 from colourgym.scene._outdoor import surface
 from colourgym.scene._paints import TOTEM_PAINTS, PaintedConfig, wear_attrs
@@ -92,6 +92,15 @@ def totems_from_draws(u: np.ndarray, config: TotemsConfig = TotemsConfig()) -> S
     pose[:, 0:6] = COVER_SIZE + COVER_OFFSET
     pose[:, 10:12] = positions
     offsets = layout.offsets
+    white_refl = surface("totem white", config.paint_table("white")).reflectance
+    body = np.zeros((len(colour), 13))
+    body[:, 0:6] = BODY_SIZE + BODY_OFFSET
+    body[:, 10:12] = positions
+    bodies = FrameParts(
+        layout.scene_of, np.arange(len(colour)),
+        np.full(len(colour), PART_SHAPES.index("cylinder")), body,
+        np.broadcast_to(white_refl, (len(colour), len(white_refl))).copy(),
+    )  # fmt: skip
 
     def objects_of(i: int) -> list[SceneObject]:
         white = surface("totem white", config.paint_table("white"))
@@ -101,7 +110,7 @@ def totems_from_draws(u: np.ndarray, config: TotemsConfig = TotemsConfig()) -> S
             name = colours[int(colour[k])]
             cover = Surface(f"totem {name}", tuple(float(v) for v in paint[k]), refl[k])
             parts = (
-                Part("cylinder", (0.2, 0.2, 0.9), (0.0, 0.0, -0.1), white),
+                Part("cylinder", BODY_SIZE, BODY_OFFSET, white),
                 Part("cylinder", COVER_SIZE, COVER_OFFSET, cover, named=True, gloss=gloss),
             )
             x, y = (float(v) for v in positions[k])
@@ -111,13 +120,16 @@ def totems_from_draws(u: np.ndarray, config: TotemsConfig = TotemsConfig()) -> S
 
     return sea_batch(
         light, config, layout, shape=np.full(len(colour), PART_SHAPES.index("cylinder")),
-        pose=pose, reflectance=refl, objects_of=objects_of,
+        pose=pose, reflectance=refl, objects_of=objects_of, frame_parts=bodies,
     )  # fmt: skip
 
 
 #: The totem's coloured cover: radius, radius, height; its base above the anchor.
 COVER_SIZE = (0.22, 0.22, 0.45)
 COVER_OFFSET = (0.0, 0.0, 0.8)
+#: Its white body, below and inside the cover.
+BODY_SIZE = (0.2, 0.2, 0.9)
+BODY_OFFSET = (0.0, 0.0, -0.1)
 
 
 def sample_totems(rng: np.random.Generator, config: TotemsConfig = TotemsConfig()) -> Scene:

@@ -88,24 +88,27 @@ def test_camera_model_refuses_bad_options(kwargs, match):
         CameraModel(**kwargs)
 
 
-# The patch sampler's frame statistics against the rendered frame's: the sky's and the water's
-# shares come from a grid of rays, the named parts' from their points; unnamed parts (a
-# totem's white body) count as the background behind them. Stated bounds, relative, on the
-# mean and the centre-weighted green, and on the shades-of-grey level: buoys (every part
-# named) 10 % and 30 % (measured: within 3 % and 22 %: a point's colour is the mean of the
-# pixels it stands for, and a sixth power of a mean is below the mean of sixth powers);
-# totems, whose white bodies cover about 6 % of the frame and are its brightest pixels and
-# are not in the sampler's arrays, 50 % on the mean (measured: up to 46 % in red at sunset);
-# their shades-of-grey level, a sixth-power mean ruled by those bodies, is not modelled
-# (measured 52-67 % off on the real paints), so it is not held to a bound: shades-of-grey
-# white balance of totems in features mode is known to be off until the bodies are added.
-FRAME_BOUNDS = {"buoys": (0.10, 0.30), "totems": (0.50, None)}
+# The patch sampler's frame statistics against the rendered frame's: the background (sky and
+# its glow, water and the sun's glint, fog) from a grid of rays, every part (named or not: a
+# totem's white body) from its points. Stated bounds, relative, per scenario: on the mean and
+# the centre-weighted green (the grey-world gains too), on the shades-of-grey level and on
+# the white-patch level (each channel's 99th percentile). Measured over 8 seeds of noon,
+# sunset, golden hour, glare, blue hour, fog, overcast and haze: means within 5.4 % (totems)
+# and 9 % (buoys), centre within 12 % and 4 %; the sixth-power mean within 22-42 % but once
+# 88 % at noon (a totem's sunlit top seen edge-on: a sliver of one or two pixels that the
+# rasteriser draws or not, which a sixth power of a nearly black frame magnifies); the
+# 99th percentile within 36 % (totems) and once 93 % (buoys at noon, a few caps again).
+FRAME_BOUNDS = {
+    # name: (mean and centre, shades-of-grey level, white-patch level)
+    "buoys": (0.12, 0.35, 1.0),
+    "totems": (0.15, 1.0, 0.5),
+}
 
 
 @pytest.mark.parametrize("name", ["totems", "buoys"])
 @pytest.mark.parametrize("regime", ["noon", "sunset", "blue-hour", "fog", "overcast"])
 def test_patch_frame_statistics_match_the_rendered_frame(name, regime):
-    FRAME_MEAN_REL, FRAME_MINKOWSKI_REL = FRAME_BOUNDS[name]
+    mean_rel, minkowski_rel, bright_rel = FRAME_BOUNDS[name]
     from colourgym.optics._camera import SHADES_OF_GREY_P
     from colourgym.render import PatchSampler
 
@@ -118,22 +121,112 @@ def test_patch_frame_statistics_match_the_rendered_frame(name, regime):
         for i, scene in enumerate(scenes):
             image = r.pipeline.frame_means(r.raw(scene)[0])
             rel = np.abs(analytic["mean"][i] / image["mean"] - 1)
-            assert rel.max() < FRAME_MEAN_REL, (rel, i)
+            assert rel.max() < mean_rel, (rel, i)
             rel = abs(analytic["centre"][i] / image["centre"] - 1)
-            assert rel < FRAME_MEAN_REL, (rel, i)
+            assert rel < mean_rel, (rel, i)
             p = 1 / SHADES_OF_GREY_P
             rel = np.abs((analytic["minkowski"][i] / image["minkowski"]) ** p - 1)
-            if FRAME_MINKOWSKI_REL is not None:
-                assert rel.max() < FRAME_MINKOWSKI_REL, (rel, i)
+            assert rel.max() < minkowski_rel, (rel, i)
+            rel = np.abs(analytic["bright"][i] / image["bright"] - 1)
+            assert rel.max() < bright_rel, (rel, i)
             # The automatic gains from both agree as closely.
             gains = r.pipeline.frame_gains(image)
             ours = r.pipeline.frame_gains({k: v[i] for k, v in analytic.items()})
-            assert np.abs(ours / gains - 1).max() < FRAME_MEAN_REL
+            assert np.abs(ours / gains - 1).max() < mean_rel
+
+
+def _sun_ahead(scene, elevation_deg, azimuth_deg):
+    import dataclasses
+    import math
+
+    e, a = math.radians(elevation_deg), math.radians(azimuth_deg)
+    d = (-math.cos(e) * math.cos(a), -math.cos(e) * math.sin(a), -math.sin(e))
+    lights = tuple(
+        dataclasses.replace(light, direction=d) if light.kind == "sun" else light
+        for light in scene.lights
+    )
+    return dataclasses.replace(scene, lights=lights)
+
+
+# With the sun ahead (3-25 degrees up, within 30 degrees of the view), its glint and glow in
+# the frame: the shares of sky, water, glint and parts from the sampler against the image's
+# (the parts' pixels from the masks, the glint's part of the mean green from the background
+# with and without it). Measured: the sky's and the water's shares within 0.02, the glint's
+# within 0.03 of the frame's signal, the parts' within 25 % (the points count a few pixels
+# fewer at the silhouettes); the mean within 8 % and the white-patch level within 10 %.
+SHARE_BOUNDS = {"sky": 0.02, "water": 0.03, "glint": 0.05, "parts": 0.3}
+
+
+@pytest.mark.parametrize("name", ["totems", "buoys"])
+def test_patch_frame_shares_of_sky_water_glint_and_parts_match_the_image(name):
+    from colourgym.render import PatchSampler
+    from colourgym.render._background import sea_background
+    from colourgym.render._pyrender import _sea_light
+
+    camera = CameraModel(white_balance="white-patch", exposure_mode="average")
+    sampler = PatchSampler(camera)
+    scenario = make_scenario(name, regime="golden-hour")
+    rng = np.random.default_rng(5)
+    scenes = [
+        _sun_ahead(scenario.sample(np.random.default_rng(s)), rng.uniform(3, 25),
+                   rng.uniform(60, 120))
+        for s in range(4)
+    ]  # fmt: skip
+    analytic = sampler.frame_means(scenes)
+    glints = []
+    with PyrenderRenderer(camera=camera) as r:
+        for i, scene in enumerate(scenes):
+            raw, masks, _, _ = r.raw(scene)
+            image = r.pipeline.frame_means(raw)
+            rays = r._camera_rays(scene.camera)
+            parts = masks.any(axis=0)
+            light = _sea_light(scene, r.pipeline)
+            empty = rays[~parts][None]
+            glint = sea_background(empty, light)[0] - sea_background(empty, light, glint=False)[0]
+            shares = {
+                "sky": (~parts & (rays[..., 2] >= 0)).mean(),
+                "water": (~parts & (rays[..., 2] < 0)).mean(),
+                "glint": glint[:, 1].sum() / parts.size / image["mean"][1],
+            }
+            ours = dict(zip(("sky", "water", "glint", "parts"), analytic["shares"][i], strict=True))
+            for key in ("sky", "water", "glint"):
+                assert abs(ours[key] - shares[key]) < SHARE_BOUNDS[key], (key, ours, shares)
+            assert abs(ours["parts"] / parts.mean() - 1) < SHARE_BOUNDS["parts"], (ours, i)
+            assert np.abs(analytic["mean"][i] / image["mean"] - 1).max() < 0.12
+            assert np.abs(analytic["bright"][i] / image["bright"] - 1).max() < 0.2
+            glints.append(shares["glint"])
+    # The sun's glint is a large part of what the camera meters with the sun low ahead.
+    assert max(glints) > 0.3
+
+
+def test_white_patch_balances_the_brightest_pixels(totems):
+    scene = _sun_ahead(totems.sample(np.random.default_rng(2)), 12.0, 95.0)
+    model = CameraModel(white_balance="white-patch", exposure_mode="average")
+    pipe = CameraPipeline(model)
+    with PyrenderRenderer(camera=model) as r:
+        raw = r.raw(scene)[0]
+    # The frame's bright level, balanced, is neutral; the sun's colour in the glint sets it,
+    # so the gains are those of the sun's light (orange at 12 degrees: less red gain and
+    # more blue than the 5500 K daylight preset's).
+    means = pipe.frame_means(raw)
+    gains = pipe.frame_gains(means)
+    balanced = means["bright"] * gains
+    assert np.ptp(balanced) < 1e-9 * balanced.max()
+    sun = next(light for light in scene.lights if light.kind == "sun")
+    sun_raw = pipe.raw(np.ones(81), sun.spd)
+    np.testing.assert_allclose(gains, sun_raw[1] / sun_raw, rtol=0.1)
+    relative = gains / pipe.white_balance
+    assert relative[0] < 0.9 and relative[2] > 1.1
 
 
 @pytest.mark.parametrize(
     "white_balance, exposure_mode",
-    [("grey-world", "average"), ("shades-of-grey", "centre-weighted"), ("daylight", "average")],
+    [
+        ("grey-world", "average"),
+        ("shades-of-grey", "centre-weighted"),
+        ("daylight", "average"),
+        ("white-patch", "average"),
+    ],
 )
 def test_patch_colours_under_frame_metering_match_the_image(white_balance, exposure_mode):
     import dataclasses
@@ -166,7 +259,11 @@ def test_patch_colours_under_frame_metering_match_the_image(white_balance, expos
                     des.append(float(colour.delta_E(lab(image), lab(patch), method="CIE 2000")))
     # The median and 95th percentile bounds of tests/render/test_patch.py for the fixed
     # camera; the worst case looser (measured 17.9: a face at a grazing angle at sunset).
-    assert np.median(des) < 2.5 and np.percentile(des, 95) < 7.0 and max(des) < 20.0, des
+    # White patch's 95th percentile and worst case looser (measured 7.6 and 22.1): its level
+    # is the frame's brightest pixels', a few of them on the object's sunlit top, which the
+    # points resolve coarsely.
+    p95, worst = (9.0, 25.0) if white_balance == "white-patch" else (7.0, 20.0)
+    assert np.median(des) < 2.5 and np.percentile(des, 95) < p95 and max(des) < worst, des
 
 
 def test_metered_exposure_follows_the_frame():

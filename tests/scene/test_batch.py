@@ -24,7 +24,7 @@ from colourgym.scene._totems import DRAWS as TOTEM_DRAWS
 from colourgym.scene._webcam import PAINT_SETS, WEBCAM_DRAWS
 from colourgym.utils import ColourGymError
 
-ARRAYS = [f.name for f in dataclasses.fields(SceneBatch) if f.name != "build"]
+ARRAYS = [f.name for f in dataclasses.fields(SceneBatch) if f.name not in ("build", "frame_parts")]
 
 #: Every scenario under every regime it offers, the webcam with every paint set, and the
 #: RobotX scenarios with the simulator's primaries as well as the real paints.
@@ -55,6 +55,11 @@ def _equal(a: SceneBatch, b: SceneBatch) -> None:
             np.testing.assert_allclose(x, y, rtol=1e-12, atol=1e-12, err_msg=name)
         else:
             np.testing.assert_array_equal(x, y, err_msg=name)
+    # The unnamed parts too, given by the sampler (totems) or taken from the built scenes.
+    x, y = a.unnamed_parts(), b.unnamed_parts()
+    for name in ("scene", "owner", "shape", "pose", "reflectance"):
+        np.testing.assert_allclose(getattr(x, name), getattr(y, name), rtol=1e-12, atol=1e-12,
+                                   err_msg=f"frame_parts.{name}")  # fmt: skip
 
 
 def _same(a, b, where: str = "scene") -> None:
