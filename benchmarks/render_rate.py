@@ -11,6 +11,8 @@ Cases (each over the same pre-sampled totems scenes):
 - patch sampler: PatchSampler.observe_many over the same scenes, and observe_batch over them
   sampled as arrays (objects observed per s of
   CPU time, one core), against the image path (render, then each mask's mean colour);
+- the same through a camera that balances white (grey world, white patch) and meters on the
+  frame, whose statistics the sampler then computes too;
 - scene sampling: make_scenario("totems").sample alone.
 The ratio frame / baseline is what the spectral pipeline costs; it is comparable across
 machines where absolute times are not.
@@ -110,6 +112,19 @@ def patch_rate(n_scenes: int = 2000, repeats: int = 5) -> dict:
                 key = f"patch_{n_points}pts{path}{'_with_noise' if noise else ''}"
                 out[f"{key}_best"] = round(max(rates))
                 out[f"{key}_median"] = round(float(np.median(rates)))
+    # A camera that balances and meters on the frame: the sampler computes the frame's sky,
+    # water, glint and every part, named or not, as well.
+    from colourgym.optics import CameraModel
+
+    for wb in ("grey-world", "white-patch"):
+        sampler = PatchSampler(CameraModel(white_balance=wb, exposure_mode="average"))
+        sampler.observe_batch(batch.chunk(0, 128))
+        rates = []
+        for _ in range(repeats):
+            start = time.process_time()
+            sampler.observe_batch(batch, np.random.default_rng(1))
+            rates.append(n_obj / (time.process_time() - start))
+        out[f"patch_32pts_batch_with_noise_{wb}_average_median"] = round(float(np.median(rates)))
     renderer = PyrenderRenderer(160, 120)
     try:
         some = scenes[:100]

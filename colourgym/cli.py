@@ -211,8 +211,8 @@ def build_parser() -> argparse.ArgumentParser:
     )  # fmt: skip
     replicate.add_argument(
         "--obs-mode", default=None,
-        help="'image' (pyrender frames: the default, as grey-world needs the frame) or "
-        "'features' (patch sampler, with --white-balance daylight only)",
+        help="'features' (the patch sampler, the frame's statistics computed: the default) "
+        "or 'image' (pyrender frames)",
     )  # fmt: skip
     replicate.add_argument("--json", action="store_true", help="print the report as JSON")
     replicate.add_argument("--out", type=Path, help="also write paper.json and paper.txt here")
@@ -476,7 +476,7 @@ def _replicate(args) -> int:
 
     study = replicate_study(
         seed=args.seed, distributions=(args.paints,) if args.paints else DISTRIBUTIONS,
-        n_seeds=args.seeds, obs_mode=args.obs_mode or "image", k_seeds=args.k_seeds,
+        n_seeds=args.seeds, obs_mode=args.obs_mode or "features", k_seeds=args.k_seeds,
         white_balance=args.white_balance, regime=args.regime,
     )  # fmt: skip
     text = format_study(study)

@@ -76,6 +76,12 @@ REGIMES = ("session", "indoor", *LAMPS)
 WHITE_BALANCES = ("grey-world", "daylight")
 
 
+#: How the webcam's cards are observed: the patch sampler, which computes the frame's
+#: statistics for the grey-world balance analytically (``tests/render/test_camera_modes.py``
+#: bounds it against images), or pyrender images.
+OBS_MODES = ("features", "image")
+
+
 def _check(regime: str, white_balance: str, obs_mode: str) -> None:
     if regime not in REGIMES:
         raise ColourGymError(f"unknown regime {regime!r}; valid: {', '.join(REGIMES)}")
@@ -83,11 +89,8 @@ def _check(regime: str, white_balance: str, obs_mode: str) -> None:
         raise ColourGymError(
             f"unknown white_balance {white_balance!r}; valid: {', '.join(WHITE_BALANCES)}"
         )
-    if white_balance == "grey-world" and obs_mode != "image":
-        raise ColourGymError(
-            "white_balance='grey-world' balances on the whole frame, so it needs "
-            f"obs_mode='image', got {obs_mode!r}"
-        )
+    if obs_mode not in OBS_MODES:
+        raise ColourGymError(f"unknown obs_mode {obs_mode!r}; valid: {', '.join(OBS_MODES)}")
 
 
 def session_options(seed: int, regime: str = "session") -> dict:
@@ -139,7 +142,7 @@ def replicate_paper(
     oracle: str = "person",
     n_train: int = 614,
     n_test: int = 30,
-    obs_mode: str = "image",
+    obs_mode: str = "features",
     white_balance: str = "grey-world",
     cache: dict | None = None,
 ) -> dict:
@@ -166,9 +169,9 @@ def replicate_paper(
     n_train, n_test
         Instances for training and testing (the paper: 614 and 30).
     obs_mode
-        ``"image"`` (pyrender frames, the mean RGB of the card's pixels) or ``"features"``
-        (the patch sampler: the card's mean RGB without rasterising, fast; it sees no whole
-        frame, so only with ``white_balance="daylight"``).
+        ``"features"`` (the patch sampler: the card's mean RGB without rasterising, with the
+        frame's statistics for the grey-world balance computed too; fast) or ``"image"``
+        (pyrender frames, the mean RGB of the card's pixels).
     white_balance
         ``"grey-world"`` (the webcam's automatic white balance, on the frame) or
         ``"daylight"`` (a fixed 5500 K preset).
@@ -381,7 +384,7 @@ def active_answers(
     n_eval: int = 300,
     target: float = 0.9,
     checkpoints=(10, 30, 100),
-    obs_mode: str = "image",
+    obs_mode: str = "features",
     n_boot: int = 2000,
     white_balance: str = "grey-world",
     cache: dict | None = None,
@@ -520,7 +523,7 @@ def replicate_study(
     n_seeds: int = 5,
     n_eval: int = 300,
     strategies=("random", "margin", "entropy", "teacher"),
-    obs_mode: str = "image",
+    obs_mode: str = "features",
     n_boot: int = 2000,
     white_balance: str = "grey-world",
     k_seeds: int = 30,

@@ -21,6 +21,9 @@ rays its points hide), so the two see the same background.
   masking of facets by other waves for Gaussian slopes, ``1 / (1 + L(v) + L(sun))``, which
   keeps the glint finite at grazing views. Multiple reflections are not modelled.
 
+In a room (the webcam's) every such ray meets the wall, lit by the room's diffuse light and
+:data:`WALL_LAMP_SHARE` of the lamp's.
+
 Values are raw camera signals in the units of a white surface under irradiance 1 (a radiance
 times pi), before exposure and fog.
 """
@@ -34,6 +37,9 @@ import numpy as np
 
 from colourgym.scene._atmosphere import fresnel_water
 from colourgym.scene._lighting import CIRCUMSOLAR_SCALE_DEG, _water_body
+
+#: Share of the lamp's irradiance that a room's wall receives (its diffuse light is all).
+WALL_LAMP_SHARE = 0.3
 
 
 def _glow_norm() -> float:
@@ -63,6 +69,8 @@ class SeaLight:
         The water body's diffuse reflection of sun and sky.
     mss
         ``(A,)`` the waves' mean square slope.
+    indoors, wall
+        ``(A,)`` whether the scene is in a room, and ``(A, 3)`` its wall's raw signal.
     """
 
     sky: np.ndarray
@@ -72,6 +80,8 @@ class SeaLight:
     towards_sun: np.ndarray
     diffuse: np.ndarray
     mss: np.ndarray
+    indoors: np.ndarray
+    wall: np.ndarray
 
     @classmethod
     def of_batch(cls, batch, response: np.ndarray) -> SeaLight:
@@ -86,7 +96,8 @@ class SeaLight:
         return cls(
             sky=batch.sky_radiance @ response, sun=batch.sun_spd @ response, circumsolar=circ,
             beam=beam, towards_sun=-batch.sun_direction, diffuse=diffuse,
-            mss=np.asarray(batch.wave_slope_variance, dtype=float),
+            mss=np.asarray(batch.wave_slope_variance, dtype=float), indoors=batch.indoors,
+            wall=(batch.wall_reflectance * (sky_spd + WALL_LAMP_SHARE * sun_spd)) @ response,
         )  # fmt: skip
 
     def take(self, index: np.ndarray) -> SeaLight:
@@ -94,17 +105,34 @@ class SeaLight:
         return SeaLight(*(getattr(self, f)[index] for f in self.__dataclass_fields__))
 
 
+#: Angles from the sun beyond which the glow is not computed, where it has fallen below
+#: exp(-16) (1e-7) of its peak.
+_GLOW_REACH = math.cos(math.radians(16 * CIRCUMSOLAR_SCALE_DEG))
+#: Facet slopes beyond which the glint is not computed: a density under exp(-40).
+_GLINT_REACH = 40.0
+
+
+def _glow_level(rays: np.ndarray, light: SeaLight) -> np.ndarray:
+    """``(A, M)`` the glow's level (times the sun's raw colour) along ``rays``."""
+    level = np.zeros(rays.shape[:2])
+    if not (light.circumsolar > 0).any():
+        return level
+    cos = np.einsum("ami,ai->am", rays, light.towards_sun)
+    near = (cos > _GLOW_REACH) & (light.circumsolar > 0)[:, None]
+    rows = np.nonzero(near)[0]
+    a = 1.0 / math.radians(CIRCUMSOLAR_SCALE_DEG)
+    level[near] = (
+        (math.pi / _GLOW_NORM)
+        * light.circumsolar[rows]
+        * np.exp(-a * np.arccos(np.minimum(cos[near], 1.0)))
+    )
+    return level
+
+
 def sky_glow(rays: np.ndarray, light: SeaLight) -> np.ndarray:
     """The sky's raw signal along ``rays`` (``(A, M, 3)``, pointing away from the camera)."""
-    out = np.broadcast_to(light.sky[:, None, :], rays.shape).copy()
-    has = light.circumsolar > 0
-    if has.any():
-        cos = np.clip(np.einsum("ami,ai->am", rays, light.towards_sun), -1.0, 1.0)
-        angle = np.arccos(cos)
-        a = 1.0 / math.radians(CIRCUMSOLAR_SCALE_DEG)
-        level = (math.pi / _GLOW_NORM) * light.circumsolar[:, None] * np.exp(-a * angle)
-        out += level[..., None] * light.sun[:, None, :]
-    return out
+    level = _glow_level(rays, light)
+    return light.sky[:, None, :] + level[..., None] * light.sun[:, None, :]
 
 
 def sea_background(rays: np.ndarray, light: SeaLight, glint: bool = True) -> np.ndarray:
@@ -116,34 +144,45 @@ def sea_background(rays: np.ndarray, light: SeaLight, glint: bool = True) -> np.
     """
     below = rays[..., 2] < 0
     mirror = rays.copy()
-    mirror[..., 2] = np.abs(mirror[..., 2])
-    # Above the horizon the sky; below it, the sky in the mirror direction.
-    sky = sky_glow(mirror, light)
-    if not below.any():
-        return sky
+    np.abs(mirror[..., 2], out=mirror[..., 2])
+    # Above the horizon the sky; below it, the sky in the mirror direction, reflected by
+    # Fresnel's law, over the water body's own light; the sun's glint on top.
+    level = _glow_level(mirror, light)
     cos_view = np.where(below, -rays[..., 2], 1.0)
-    fresnel = np.where(below, fresnel_water(cos_view), 0.0)
-    water = light.diffuse[:, None, :] + fresnel[..., None] * sky
-    lit = light.beam > 0
-    if glint and lit.any():
-        # The facet that sends the beam along the ray: normal along (to camera + to sun).
-        half = light.towards_sun[:, None, :] - rays
-        norm = np.sqrt(np.einsum("ami,ami->am", half, half))
-        cos_tilt = half[..., 2] / np.maximum(norm, 1e-12)
-        cos_inc = np.einsum("ami,ami->am", -rays, half) / np.maximum(norm, 1e-12)
-        ok = below & (cos_tilt > 1e-3) & lit[:, None]
-        ct = np.where(ok, cos_tilt, 1.0)
-        tan2 = (1.0 - ct * ct) / (ct * ct)
-        mss = light.mss[:, None]
-        density = np.exp(-tan2 / mss) / (math.pi * mss)
-        shadow = 1.0 / (1.0 + _smith(cos_view, mss) + _smith(light.towards_sun[:, 2:3], mss))
-        radiance = (
-            light.beam[:, None] * fresnel_water(np.where(ok, cos_inc, 1.0)) * density * shadow
-            / (4.0 * cos_view * ct**4)
-        )  # fmt: skip
-        glint = np.where(ok, math.pi * radiance, 0.0)
-        water = water + glint[..., None] * light.sun[:, None, :]
-    return np.where(below[..., None], water, sky)
+    fresnel = np.where(below, fresnel_water(cos_view), 1.0)
+    sun_part = fresnel * level
+    if glint and (light.beam > 0).any():
+        sun_part += _glint(rays, below, cos_view, light)
+    out = sun_part[..., None] * light.sun[:, None, :]
+    out += fresnel[..., None] * light.sky[:, None, :]
+    if below.any():
+        out += below[..., None] * light.diffuse[:, None, :]
+    if light.indoors.any():
+        out = np.where(light.indoors[:, None, None], light.wall[:, None, :], out)
+    return out
+
+
+def _glint(rays, below, cos_view, light: SeaLight) -> np.ndarray:
+    """``(A, M)`` the glint's level (times the sun's raw colour) along ``rays``."""
+    out = np.zeros(rays.shape[:2])
+    # The facet that sends the beam along the ray: normal along (to camera + to sun).
+    half = light.towards_sun[:, None, :] - rays
+    norm = np.sqrt(np.einsum("ami,ami->am", half, half))
+    ct = half[..., 2] / np.maximum(norm, 1e-12)
+    mss = light.mss[:, None]
+    ok = below & (ct > 1e-3) & (light.beam > 0)[:, None]
+    ok &= (1.0 - ct * ct) < _GLINT_REACH * mss * ct * ct
+    if not ok.any():
+        return out
+    rows = np.nonzero(ok)[0]
+    ctg, mg, cv = ct[ok], light.mss[rows], cos_view[ok]
+    tan2 = (1.0 - ctg * ctg) / (ctg * ctg)
+    density = np.exp(-tan2 / mg) / (math.pi * mg)
+    cos_inc = np.einsum("ki,ki->k", -rays[ok], half[ok]) / norm[ok]
+    shadow = 1.0 / (1.0 + _smith(cv, mg) + _smith(light.towards_sun[rows, 2], mg))
+    radiance = light.beam[rows] * fresnel_water(cos_inc) * density * shadow / (4.0 * cv * ctg**4)
+    out[ok] = math.pi * radiance
+    return out
 
 
 def _smith(cos_zenith: np.ndarray, mss: np.ndarray) -> np.ndarray:

@@ -167,13 +167,12 @@ class PatchSampler:
             ]
         scene_of = batch.scene_of_object[g]
         # Per-scene camera and light terms, vectorised over the chunk's scenes.
-        has_water = batch.water_irradiance > 0
         from_frame = pipe.metered or pipe.frame_white_balance or means_only
-        if from_frame and not has_water.all():
+        if from_frame and not ((batch.water_irradiance > 0) | batch.indoors).all():
             raise ColourGymError(
-                "the patch sampler models the frame of scenes on the water only; for "
-                f"white_balance {pipe.model.white_balance!r} and exposure_mode "
-                f"{pipe.model.exposure_mode!r} indoors, render the frame"
+                "the patch sampler models the frame of scenes on the water or in a room only; "
+                f"for white_balance {pipe.model.white_balance!r} and exposure_mode "
+                f"{pipe.model.exposure_mode!r} elsewhere, render the frame"
             )
         sun_spd = batch.sun_spd * batch.sun_irradiance[:, None]
         sky_spd = batch.sky_spd * batch.sky_irradiance[:, None]
@@ -429,7 +428,9 @@ def frame_statistics(
 
     Besides :meth:`CameraPipeline.frame_means`' keys, ``shares`` (``(S, 4)``): the sky's,
     the water's and the parts' shares of the frame's pixels, and the glint's share of its
-    mean green signal.
+    mean green signal. In a room (the webcam's) the background is the wall, lit by the
+    room's light and a share of the lamp's, as the renderer draws it; the rest of the frame
+    after the parts is the wall's, and sky, water and glint are 0.
     """
     sens = pipe.response
     p = SHADES_OF_GREY_P
@@ -536,10 +537,11 @@ def frame_statistics(
             sky_raw[scenes],
         )
         glint_g = (value[..., 1] - no_glint[..., 1]).mean(axis=1) - glint_hidden[scenes] / n_pix
-        sky_share = above - sky_hidden[scenes] / n_pix
+        sky_share = np.where(batch.indoors[scenes], 0.0, above - sky_hidden[scenes] / n_pix)
         part_share = part_pix[scenes] / n_pix
+        water_share = np.where(batch.indoors[scenes], 0.0, 1.0 - part_share - sky_share)
         out["shares"][scenes] = np.stack([
-            sky_share, 1.0 - part_share - sky_share, glint_g / out["mean"][scenes, 1], part_share
+            sky_share, water_share, glint_g / out["mean"][scenes, 1], part_share
         ], axis=1)  # fmt: skip
         cw_total = cw_mean * n_pix
         bg_cg = (cw[None, :] * value[..., 1]).sum(axis=1) / cw.sum()

@@ -17,7 +17,7 @@ import math
 import numpy as np
 
 from colourgym.optics._camera import CameraModel, CameraPipeline
-from colourgym.render._background import SeaLight, sea_background
+from colourgym.render._background import WALL_LAMP_SHARE, SeaLight, sea_background
 from colourgym.render._frame import Frame
 from colourgym.render._geometry import camera_rays, look_at, scene_parts, unit_mesh
 from colourgym.render._gl import egl_device_index, gl_open_error, select_platform
@@ -312,7 +312,7 @@ class PyrenderRenderer:
         empty = code == 0
         sky_raw = pipe.raw(ones, scene.sky_radiance)
         if scene.environment == "room":
-            wall_light = sky.irradiance * sky.spd + 0.3 * sun.irradiance * sun.spd
+            wall_light = sky.irradiance * sky.spd + WALL_LAMP_SHARE * sun.irradiance * sun.spd
             raw[empty] = pipe.raw(scene.water.reflectance, wall_light)
         else:
             below = empty & (rays[..., 2] < 0)

@@ -77,6 +77,10 @@ class SceneBatch:
         optional when made (none).
     wave_slope_variance
         ``(S,)`` :attr:`Scene.wave_slope_variance`; optional when made (the scene default).
+    indoors, wall_reflectance
+        ``(S,)`` whether the scene is in a room (:attr:`Scene.environment` ``"room"``) and
+        ``(S, 81)`` the reflectance of its wall (:attr:`Scene.water`), zero at sea; optional
+        when made (at sea).
     frame_parts
         The parts that are not named (a totem's white body, a dock's frame, props): drawn,
         so in the frame the camera meters, though never asked about. :class:`FrameParts`,
@@ -107,8 +111,14 @@ class SceneBatch:
     circumsolar: np.ndarray | None = None
     wave_slope_variance: np.ndarray | None = None
     frame_parts: FrameParts | None = None
+    indoors: np.ndarray | None = None
+    wall_reflectance: np.ndarray | None = None
 
     def __post_init__(self) -> None:
+        if self.indoors is None:
+            object.__setattr__(self, "indoors", np.zeros(len(self.n_objects), dtype=bool))
+        if self.wall_reflectance is None:
+            object.__setattr__(self, "wall_reflectance", np.zeros_like(self.sky_spd))
         if self.circumsolar is None:
             object.__setattr__(self, "circumsolar", np.zeros(len(self.n_objects)))
         if self.wave_slope_variance is None:
@@ -160,7 +170,7 @@ class SceneBatch:
             for f in ("n_objects", "camera", "fog_density", "sun_spd", "sun_irradiance",
                       "sun_direction", "sky_spd", "sky_irradiance", "sky_radiance",
                       "illuminant", "lit", "water_spd", "water_irradiance", "circumsolar",
-                      "wave_slope_variance")
+                      "wave_slope_variance", "indoors", "wall_reflectance")
         }  # fmt: skip
         frame = None if self.frame_parts is None else self.frame_parts.chunk(start, stop, first)
         per_part = {
@@ -190,7 +200,7 @@ class SceneBatch:
         none = np.zeros(grid)
         down = (0.0, 0.0, -1.0)
         camera, fog, spds, irradiance, sun_direction, lit = [], [], [], [], [], []
-        circumsolar, waves = [], []
+        circumsolar, waves, walls = [], [], []
         water_spd, water_irradiance = [], []
         part_object, part_shape, pose, refl, emitters = [], [], [], [], []
         # Scenes lit by other lights than one sun and one sky add up their own illuminant.
@@ -202,6 +212,7 @@ class SceneBatch:
             fog.append(scene.fog_density)
             circumsolar.append(scene.circumsolar)
             waves.append(scene.wave_slope_variance)
+            walls.append(scene.water.reflectance if scene.environment == "room" else none)
             sun = sky = water = None
             for light in scene.lights:
                 if light.kind == "sun" and sun is None:
@@ -271,6 +282,8 @@ class SceneBatch:
             circumsolar=np.array(circumsolar, dtype=float),
             wave_slope_variance=np.array(waves, dtype=float),
             frame_parts=FrameParts.of_scenes(scenes),
+            indoors=np.array(indoors, dtype=bool),
+            wall_reflectance=np.array(walls, dtype=float).reshape(n_scenes, grid),
         )
 
     def check_lit(self, who: str) -> None:

@@ -9,7 +9,7 @@ from typing import Literal
 
 import numpy as np
 
-from colourgym.scene._batch import PART_SHAPES, SceneBatch, camera_row
+from colourgym.scene._batch import PART_SHAPES, FrameParts, SceneBatch, camera_row
 from colourgym.scene._lighting import (
     INDOOR_LIGHT_DRAWS,
     LAMP_AZIMUTH_DEG,
@@ -268,6 +268,9 @@ def webcam_from_draws(u: np.ndarray, config: WebcamConfig = WebcamConfig()) -> S
         part_emits=np.zeros(n, dtype=bool),
         lit=np.ones(n, dtype=bool),
         build=build,
+        frame_parts=FrameParts.of_scenes([]),
+        indoors=np.ones(n, dtype=bool),
+        wall_reflectance=np.tile(surface("wall", WALL_PAINT).reflectance, (n, 1)),
     )
 
 

@@ -41,8 +41,8 @@ def test_same_seed_same_report():
 def test_bad_input():
     with pytest.raises(ColourGymError, match="n_train"):
         replicate_paper(n_train=2)
-    with pytest.raises(ColourGymError, match="needs obs_mode='image'"):
-        replicate_paper(n_train=20, obs_mode="features")
+    with pytest.raises(ColourGymError, match="valid: features, image"):
+        replicate_paper(n_train=20, obs_mode="pixels")
     with pytest.raises(ColourGymError, match="valid: session, indoor, A"):
         replicate_paper(regime="candle")
     with pytest.raises(ColourGymError, match="valid: grey-world, daylight"):
@@ -196,22 +196,29 @@ def test_the_webcam_balances_on_the_frame():
     # nearer neutral than with the fixed daylight preset.
     a = replicate_paper(seed=5, regime="A", n_train=40, n_test=5, paints="prototypes")
     b = replicate_paper(seed=5, regime="A", n_train=40, n_test=5, paints="prototypes",
-                        white_balance="daylight", obs_mode="features")  # fmt: skip
+                        white_balance="daylight")  # fmt: skip
     assert a["parameters"]["white_balance"] == "grey-world"
+    assert a["parameters"]["obs_mode"] == "features"  # the frame's statistics computed
     from colourgym.bench._replicate import _observe
 
-    _, ((xa, *_),) = _observe(5, "prototypes", "A", "person", "image", (40,))
+    _, ((xa, *_),) = _observe(5, "prototypes", "A", "person", "features", (40,))
     _, ((xb, *_),) = _observe(5, "prototypes", "A", "person", "features", (40,), "daylight")
     cast = lambda x: np.mean(x[:, 0] - x[:, 2])  # noqa: E731  red over blue, on average
     assert cast(xb) > cast(xa) + 20
     assert b["parameters"]["white_balance"] == "daylight"
+    # Rendered frames balance the same cards as the computed frame statistics do: the
+    # same cards, their mean colours within a few levels (the bounds of the patch sampler
+    # against images, tests/render/test_camera_modes.py).
+    _, ((xi, *_),) = _observe(5, "prototypes", "A", "person", "image", (12,))
+    diff = np.abs(xi - xa[:12])
+    assert np.median(diff) < 4 and diff.max() < 20, diff
+    assert cast(xb[:12]) > cast(xi) + 20
 
 
 def test_cli_writes_both_distributions(tmp_path, capsys):
     import json
 
-    args = ["--seeds", "0", "--k-seeds", "2", "--white-balance", "daylight", "--obs-mode",
-            "features", "--json", "--out", str(tmp_path)]  # fmt: skip
+    args = ["--seeds", "0", "--k-seeds", "2", "--json", "--out", str(tmp_path)]
     assert main(["replicate", "paper", *args]) == 0
     data = json.loads(capsys.readouterr().out)
     assert set(data["distributions"]) == {"prototypes", "uniform"}

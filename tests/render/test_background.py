@@ -16,7 +16,7 @@ def _light(elevation_deg, *, circumsolar=0.0, beam=0.0, mss=0.0286, azimuth_deg=
     one = np.ones((1, 3))
     return SeaLight(sky=0 * one, sun=one, circumsolar=np.array([circumsolar]),
                     beam=np.array([beam]), towards_sun=towards, diffuse=0 * one,
-                    mss=np.array([mss]))  # fmt: skip
+                    mss=np.array([mss]), indoors=np.zeros(1, dtype=bool), wall=0 * one)  # fmt: skip
 
 
 def _sphere(n_theta=720, n_phi=1440, lower=False):

@@ -278,9 +278,37 @@ def test_metered_exposure_follows_the_frame():
     assert scale[1] > 30 * scale[0]
 
 
-def test_frame_metering_is_refused_indoors_by_the_patch_sampler():
+# The webcam's room: the frame is the card over the wall (lit by the room's light and 0.3 of
+# the lamp's). Measured over 8 cards under each lamp: the frame's mean within 9.2 % of the
+# image's, grey-world gains within 5.4 %, the card's colour under those gains within 0.6-0.9
+# dE00 (median) and 3.0 (worst) of its pixels' mean.
+def test_patch_frame_statistics_of_the_webcams_room_match_the_image():
+    import colour
+
+    from colourgym.learners import mean_rgb
     from colourgym.render import PatchSampler
 
-    scene = make_scenario("webcam").sample(np.random.default_rng(0))
-    with pytest.raises(ColourGymError, match="on the water only"):
-        PatchSampler(CameraModel(white_balance="grey-world")).observe(scene)
+    def lab(rgb):
+        return colour.XYZ_to_Lab(colour.sRGB_to_XYZ(np.clip(np.asarray(rgb) / 255.0, 0, 1)))
+
+    camera = CameraModel(white_balance="grey-world", exposure_mode="auto")
+    sampler = PatchSampler(camera)
+    des = []
+    with PyrenderRenderer(camera=camera) as r:
+        for lamp in ("A", "FL11", "window"):
+            scenes = [
+                make_scenario("webcam", regime=lamp).sample(np.random.default_rng(s))
+                for s in range(3)
+            ]
+            analytic = sampler.frame_means(scenes)
+            for i, scene in enumerate(scenes):
+                image = r.pipeline.frame_means(r.raw(scene)[0])
+                assert np.abs(analytic["mean"][i] / image["mean"] - 1).max() < 0.12
+                ours = r.pipeline.frame_gains({k: v[i] for k, v in analytic.items()})
+                assert np.abs(ours / r.pipeline.frame_gains(image) - 1).max() < 0.08
+                frame = r.render(scene)
+                seen = mean_rgb(frame.image, frame.named_masks[0])
+                patch = sampler.observe(scene).mean[0]
+                des.append(float(colour.delta_E(lab(seen), lab(patch), method="CIE 2000")))
+            assert analytic["shares"][:, :3].max() == 0.0  # no sky, water or glint indoors
+    assert np.median(des) < 1.5 and max(des) < 4.5, des
