@@ -281,7 +281,7 @@ class SceneBatch:
             water_irradiance=np.array(water_irradiance, dtype=float),
             circumsolar=np.array(circumsolar, dtype=float),
             wave_slope_variance=np.array(waves, dtype=float),
-            frame_parts=FrameParts.of_scenes(scenes),
+            frame_parts=None,  # the unnamed parts, from the scenes when first needed
             indoors=np.array(indoors, dtype=bool),
             wall_reflectance=np.array(walls, dtype=float).reshape(n_scenes, grid),
         )
