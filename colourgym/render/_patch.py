@@ -210,7 +210,9 @@ class PatchSampler:
             raw0 = weights @ basis
             if len(emitters):
                 raw0[emitters] += trans[emitters][..., None] * emitted
-            means = frame_statistics(batch, pipe, [(shaded, raw0, scene_of, g)], self.n_points)
+            means = frame_statistics(
+                batch, pipe, [(shaded, raw0, scene_of, g)], self.n_points, everything=means_only
+            )
             if means_only:
                 return means
             if pipe.metered:
@@ -410,7 +412,7 @@ def _fogged(value, rays, fog, height, sky_raw):
 
 
 def frame_statistics(
-    batch: SceneBatch, pipe: CameraPipeline, named: list, n_points: int
+    batch: SceneBatch, pipe: CameraPipeline, named: list, n_points: int, everything: bool = True
 ) -> dict[str, np.ndarray]:
     """Each scene's :meth:`CameraPipeline.frame_means`, computed without an image.
 
@@ -428,9 +430,11 @@ def frame_statistics(
 
     Besides :meth:`CameraPipeline.frame_means`' keys, ``shares`` (``(S, 4)``): the sky's,
     the water's and the parts' shares of the frame's pixels, and the glint's share of its
-    mean green signal. In a room (the webcam's) the background is the wall, lit by the
-    room's light and a share of the lamp's, as the renderer draws it; the rest of the frame
-    after the parts is the wall's, and sky, water and glint are 0.
+    mean green signal; with ``everything`` false, ``shares`` is left 0, and ``bright`` too
+    unless the camera's white balance is white patch. In a room (the webcam's) the
+    background is the wall, lit by the room's light and a share of the lamp's, as the
+    renderer draws it; the rest of the frame after the parts is the wall's, and sky, water
+    and glint are 0.
     """
     sens = pipe.response
     p = SHADES_OF_GREY_P
@@ -463,9 +467,12 @@ def frame_statistics(
         one = light.take(scenes)
         fog_args = (batch.fog_density[scenes], batch.camera[scenes, 2], one.sky)
         bg = _fogged(sea_background(rays[:, None, :], one), rays[:, None, :], *fog_args)[:, 0]
-        plain = _fogged(sea_background(rays[:, None, :], one, glint=False), rays[:, None, :],
-                        *fog_args)[:, 0]  # fmt: skip
-        point_glint.append(bg[:, 1] - plain[:, 1])
+        if everything:
+            plain = _fogged(sea_background(rays[:, None, :], one, glint=False),
+                            rays[:, None, :], *fog_args)[:, 0]  # fmt: skip
+            point_glint.append(bg[:, 1] - plain[:, 1])
+        else:
+            point_glint.append(np.zeros(len(bg)))
         point_up.append(rays[:, 2] >= 0)
         point_scene.append(scenes)
         point_pix.append(shaded.pixels[rows, cols])
@@ -501,7 +508,7 @@ def frame_statistics(
     small = pp < 1.0
     pv = np.where(small[:, None], pp[:, None] * pr + (1.0 - pp[:, None]) * pb, pr)
     pw = np.maximum(pp, 1.0)
-    obj_pow = per_scene(pw[:, None] * (np.clip(pv, 0.0, None) ** p - np.clip(pb, 0.0, None) ** p))
+    obj_pow = per_scene(pw[:, None] * (_power(pv, p) - _power(pb, p)))
     obj_cg = np.bincount(ps, pp * pc * (pr[:, 1] - pb[:, 1]), minlength=n_scenes)
     out = {"mean": np.zeros((n_scenes, 3)), "centre": np.zeros(n_scenes),
            "minkowski": np.zeros((n_scenes, 3)), "bright": np.zeros((n_scenes, 3)),
@@ -526,26 +533,25 @@ def frame_statistics(
                         sky_raw[scenes])  # fmt: skip
         n_pix = row[7] * row[8]
         out["mean"][scenes] = value.mean(axis=1) + obj_sum[scenes] / n_pix
-        out["minkowski"][scenes] = (np.clip(value, 0, None) ** p).mean(axis=1) + (
-            obj_pow[scenes] / n_pix
-        )
-        no_glint = _fogged(
-            sea_background(grid, light.take(scenes), glint=False),
-            grid,
-            batch.fog_density[scenes],
-            batch.camera[scenes, 2],
-            sky_raw[scenes],
-        )
-        glint_g = (value[..., 1] - no_glint[..., 1]).mean(axis=1) - glint_hidden[scenes] / n_pix
-        sky_share = np.where(batch.indoors[scenes], 0.0, above - sky_hidden[scenes] / n_pix)
-        part_share = part_pix[scenes] / n_pix
-        water_share = np.where(batch.indoors[scenes], 0.0, 1.0 - part_share - sky_share)
-        out["shares"][scenes] = np.stack([
-            sky_share, water_share, glint_g / out["mean"][scenes, 1], part_share
-        ], axis=1)  # fmt: skip
+        out["minkowski"][scenes] = _power(value, p).mean(axis=1) + (obj_pow[scenes] / n_pix)
         cw_total = cw_mean * n_pix
         bg_cg = (cw[None, :] * value[..., 1]).sum(axis=1) / cw.sum()
         out["centre"][scenes] = bg_cg + obj_cg[scenes] / cw_total
+        if everything:
+            no_glint = _fogged(sea_background(grid, light.take(scenes), glint=False), grid,
+                               batch.fog_density[scenes], batch.camera[scenes, 2],
+                               sky_raw[scenes])  # fmt: skip
+            glint_g = (value[..., 1] - no_glint[..., 1]).mean(axis=1) - (
+                glint_hidden[scenes] / n_pix
+            )
+            sky_share = np.where(batch.indoors[scenes], 0.0, above - sky_hidden[scenes] / n_pix)
+            part_share = part_pix[scenes] / n_pix
+            water_share = np.where(batch.indoors[scenes], 0.0, 1.0 - part_share - sky_share)
+            out["shares"][scenes] = np.stack([
+                sky_share, water_share, glint_g / out["mean"][scenes, 1], part_share
+            ], axis=1)  # fmt: skip
+        if not (everything or pipe.model.white_balance == "white-patch"):
+            continue
         # The bright level: a weighted quantile over the grid's rays (each for n_pix / m
         # pixels), the points (their pixels) and what they hide (their pixels, taken away).
         for k, s in enumerate(scenes.tolist()):
@@ -554,6 +560,15 @@ def frame_statistics(
             weights = np.concatenate([np.full(m, n_pix / m), pw[a:b], -pw[a:b]])
             out["bright"][s] = _top_quantile(values, weights, WHITE_PATCH_SHARE)
     return out
+
+
+def _power(values: np.ndarray, p: float) -> np.ndarray:
+    """``max(values, 0) ** p``, by multiplications for the sixth power."""
+    v = np.clip(values, 0.0, None)
+    if p == 6.0:
+        v *= v
+        return v * v * v
+    return v**p
 
 
 def _behind_other_objects(batch, scene, owner, x, y, depth) -> np.ndarray:

@@ -153,7 +153,7 @@ def _sun_ahead(scene, elevation_deg, azimuth_deg):
 # (the parts' pixels from the masks, the glint's part of the mean green from the background
 # with and without it). Measured: the sky's and the water's shares within 0.02, the glint's
 # within 0.03 of the frame's signal, the parts' within 25 % (the points count a few pixels
-# fewer at the silhouettes); the mean within 8 % and the white-patch level within 10 %.
+# fewer at the silhouettes); the mean within 8 % and the white-patch level within 14 %.
 SHARE_BOUNDS = {"sky": 0.02, "water": 0.03, "glint": 0.05, "parts": 0.3}
 
 
