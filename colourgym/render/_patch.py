@@ -273,7 +273,7 @@ class _Shaded:
         ``(P, n)`` the fog's transmission.
     """
 
-    __slots__ = ("weights", "basis", "w", "pixels", "trans", "_geometry")  # w, pixels settable
+    __slots__ = ("weights", "basis", "w", "pixels", "trans", "_geometry")
 
     def __init__(self, weights, basis, w, pixels, trans, geometry) -> None:
         self.weights, self.basis, self.w, self.pixels, self.trans = (
@@ -574,8 +574,8 @@ def _power(values: np.ndarray, p: float) -> np.ndarray:
 def _behind_other_objects(batch, scene, owner, x, y, depth) -> np.ndarray:
     """Which points are hidden by another object of their scene, wholly in front of them.
 
-    Each object stands for the box its visible points span in the image, from its nearest
-    to its farthest point: a point (of a part or a prop) inside another object's box and
+    Each object stands for the box its visible points span in the image and for its
+    farthest point's depth: a point (of a part or a prop) inside another object's box and
     farther than all of that object is hidden. Objects side by side, or one in another's
     depth range, do not hide each other here.
     """
@@ -585,14 +585,12 @@ def _behind_other_objects(batch, scene, owner, x, y, depth) -> np.ndarray:
         return np.zeros(len(scene), dtype=bool)
     o = owner[is_obj]
     inf = np.full(n_total, np.inf)
-    x0, y0, near = inf.copy(), inf.copy(), inf.copy()
-    x1, y1, far = -inf, -inf.copy(), -inf.copy()
+    x0, y0, x1, y1, far = inf.copy(), inf.copy(), -inf, -inf, -inf
     np.minimum.at(x0, o, x[is_obj])
     np.maximum.at(x1, o, x[is_obj])
     np.minimum.at(y0, o, y[is_obj])
     np.maximum.at(y1, o, y[is_obj])
     np.maximum.at(far, o, depth[is_obj])
-    del near
     hidden = np.zeros(len(scene), dtype=bool)
     first = batch.offsets[scene]
     count = batch.n_objects[scene]
