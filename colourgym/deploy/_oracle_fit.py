@@ -69,15 +69,19 @@ def oracle_fit(
     """
     from colourgym.oracle._fit import fit_persona, score_persona, split_answers
     from colourgym.oracle._fitted import persona_to_dict, save_persona
+    from colourgym.utils._progress import Progress
 
     srgb, outcomes = read_answers(answers, vocabulary)
     questions = np.arange(1, len(outcomes) + 1)
     train, test = split_answers(len(outcomes), held_out, seed)
+    registered = registered_personas(vocabulary)
+    progress = Progress(1 + 1 + len(registered), "oracle-fit", unit="step")
     fit = fit_persona(srgb[train], outcomes[train], vocabulary, seed=seed,
                       shift_prior=shift_prior)  # fmt: skip
+    progress.update(what=f"fitted on {len(train)} answers")
     people = {"fitted": fit.persona}
     kinds = {"fitted": (12, 6.0)}
-    for name, person in registered_personas(vocabulary).items():
+    for name, person in registered.items():
         people[name] = person.persona
         kinds[name] = (person.k, person.kernel)
     scores = []
@@ -87,6 +91,8 @@ def oracle_fit(
                           k=k, kernel=kernel, seed=seed)  # fmt: skip
         scores.append({"oracle": name, "log_likelihood": s.log_likelihood,
                        "agreement": s.agreement})  # fmt: skip
+        progress.update(what=f"scored {name}")
+    progress.close()
     scores.sort(key=lambda r: (-r["log_likelihood"], -r["agreement"], r["oracle"]))
     from colourgym.names._vocabulary import make_vocabulary
 
