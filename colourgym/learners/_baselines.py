@@ -5,6 +5,7 @@ from __future__ import annotations
 import warnings
 
 import numpy as np
+from sklearn.base import clone
 from sklearn.ensemble import RandomForestClassifier
 from sklearn.exceptions import ConvergenceWarning
 from sklearn.naive_bayes import GaussianNB
@@ -13,6 +14,7 @@ from sklearn.neural_network import MLPClassifier
 from sklearn.pipeline import make_pipeline
 from sklearn.preprocessing import PolynomialFeatures, StandardScaler
 from sklearn.svm import SVC
+from sklearn.tree import DecisionTreeClassifier
 from sklearn.utils.validation import check_is_fitted
 
 from colourgym.learners._base import (
@@ -254,6 +256,272 @@ class RBFSVMClassifier(WrappedClassifier):
         return softmax(d)
 
 
+def _lbfgsb_driver_checked() -> bool:
+    """Whether :func:`_lbfgsb` is scipy's own L-BFGS-B loop (checked against scipy 1.17)."""
+    import scipy
+
+    return scipy.__version__.split(".")[:2] == ["1", "17"]
+
+
+def _lbfgsb(fun_and_grad, x0, *, maxfun, maxiter, gtol, maxcor=10, ftol=2.2204460492503131e-09,
+            maxls=20):  # fmt: skip
+    """``scipy.optimize.minimize(fun_and_grad, x0, method="L-BFGS-B", jac=True)``, unbounded.
+
+    The loop of scipy's ``_minimize_lbfgsb`` around the same Fortran routine (``setulb``),
+    with the same arguments, evaluations (one at ``x0`` first, none repeated at the same
+    point) and stopping rules, without its function wrappers: the same iterates, bit for bit.
+
+    Returns
+    -------
+    tuple
+        ``(x, f, nit, status, message)`` as in the ``OptimizeResult``.
+    """
+    from scipy.optimize import _lbfgsb
+    from scipy.optimize._lbfgsb_py import status_messages, task_messages
+
+    def evaluate(x):
+        f, g = fun_and_grad(np.copy(x))
+        return f, np.atleast_1d(g)
+
+    (n,) = x0.shape
+    m, pgtol, factr = maxcor, gtol, ftol / np.finfo(float).eps
+    at = np.array(x0, dtype=np.float64)  # the point last evaluated
+    f_at, g_at = evaluate(at)
+    nfev = 1
+    nbd = np.zeros(n, np.int32)
+    low_bnd = np.zeros(n, np.float64)
+    upper_bnd = np.zeros(n, np.float64)
+    x = np.array(x0, dtype=np.float64)
+    f = np.array(0.0, dtype=np.float64)
+    g = np.zeros((n,), dtype=np.float64)
+    wa = np.zeros(2 * m * n + 5 * n + 11 * m * m + 8 * m, np.float64)
+    iwa = np.zeros(3 * n, dtype=np.int32)
+    task = np.zeros(2, dtype=np.int32)
+    ln_task = np.zeros(2, dtype=np.int32)
+    lsave = np.zeros(4, dtype=np.int32)
+    isave = np.zeros(44, dtype=np.int32)
+    dsave = np.zeros(29, dtype=np.float64)
+    n_iterations = 0
+    while True:
+        g = g.astype(np.float64)
+        _lbfgsb.setulb(m, x, low_bnd, upper_bnd, nbd, f, g, factr, pgtol, wa, iwa, task,
+                       lsave, isave, dsave, maxls, ln_task)  # fmt: skip
+        if task[0] == 3:
+            if not np.array_equal(x, at):
+                at = x.astype(np.float64)
+                f_at, g_at = evaluate(at)
+                nfev += 1
+            f, g = f_at, g_at
+        elif task[0] == 1:
+            n_iterations += 1
+            if n_iterations >= maxiter:
+                task[0], task[1] = 5, 504
+            elif nfev > maxfun:
+                task[0], task[1] = 5, 502
+        else:
+            break
+    if task[0] == 4:
+        status = 0
+    elif nfev > maxfun or n_iterations >= maxiter:
+        status = 1
+    else:
+        status = 2
+    return x, f, n_iterations, status, status_messages[task[0]] + ": " + task_messages[task[1]]
+
+
+class _Forest(RandomForestClassifier):
+    """``RandomForestClassifier`` whose trees, inside ``validated_input``, are built directly.
+
+    scikit-learn makes each tree by cloning its template and setting the forest's tree
+    parameters, then its ``random_state`` (one draw from the forest's generator); on a few
+    answers that costs about as much as growing the tree. Here the template's parameters are
+    read once per fit and each tree is constructed with them and the same draw, in the same
+    order: the same trees.
+    """
+
+    def fit(self, X, y, sample_weight=None):
+        """Fit as ``RandomForestClassifier.fit``."""
+        self._tree_params = None
+        try:
+            if input_validated() and self._plain_fit(sample_weight):
+                return self._fit_in_turn(X, y)
+            return super().fit(X, y, sample_weight)
+        finally:
+            del self._tree_params
+
+    def _plain_fit(self, sample_weight) -> bool:
+        return (
+            sample_weight is None and self.bootstrap is True and self.max_samples is None
+            and self.oob_score is False and self.warm_start is False
+            and self.class_weight is None and type(self.estimator) is DecisionTreeClassifier
+        )  # fmt: skip
+
+    def _fit_in_turn(self, X, y):
+        """``RandomForestClassifier.fit`` without sample weights, its trees built in turn.
+
+        The steps of scikit-learn's fit for a bootstrap forest without class or sample
+        weights, out-of-bag score or warm start, with each tree built in this thread by
+        scikit-learn's own ``_parallel_build_trees`` rather than dispatched through joblib.
+        """
+        from sklearn.ensemble._forest import _get_n_samples_bootstrap, _parallel_build_trees
+        from sklearn.utils import check_random_state
+        from sklearn.utils.validation import validate_data
+
+        X, y = validate_data(
+            self, X, y, multi_output=True, accept_sparse="csc", dtype=np.float32,
+            ensure_all_finite=False,
+        )  # fmt: skip
+        missing = type(self.estimator)(
+            criterion=self.criterion
+        )._compute_missing_values_in_feature_mask(X, estimator_name=type(self).__name__)
+        y = np.atleast_1d(y)
+        if y.ndim == 1:
+            y = np.reshape(y, (-1, 1))
+        self._n_samples, self.n_outputs_ = y.shape
+        y, self._sample_weight = self._validate_y_class_weight(y, None)
+        if getattr(y, "dtype", None) != np.float64 or not y.flags.contiguous:
+            y = np.ascontiguousarray(y, dtype=np.float64)
+        n_bootstrap = _get_n_samples_bootstrap(X.shape[0], self.max_samples, None)
+        self._n_samples_bootstrap = n_bootstrap
+        self._validate_estimator()
+        random_state = check_random_state(self.random_state)
+        trees = [
+            self._make_estimator(append=False, random_state=random_state)
+            for _ in range(self.n_estimators)
+        ]
+        self.estimators_ = [
+            _parallel_build_trees(
+                tree,
+                True,
+                X,
+                y,
+                None,
+                i,
+                len(trees),
+                verbose=self.verbose,
+                class_weight=None,
+                n_samples_bootstrap=n_bootstrap,
+                missing_values_in_feature_mask=missing,
+            )  # fmt: skip
+            for i, tree in enumerate(trees)
+        ]
+        if self.n_outputs_ == 1:
+            self.n_classes_ = self.n_classes_[0]
+            self.classes_ = self.classes_[0]
+        return self
+
+    def _make_estimator(self, append=True, random_state=None):
+        if not (
+            input_validated() and type(self.estimator_) is DecisionTreeClassifier
+            and random_state is not None and not append
+            and getattr(self, "_tree_params", False) is not False
+        ):  # fmt: skip
+            return super()._make_estimator(append=append, random_state=random_state)
+        if self._tree_params is None:
+            template = clone(self.estimator_)
+            template.set_params(**{p: getattr(self, p) for p in self.estimator_params})
+            self._tree_params = template.get_params(deep=False)
+        tree = DecisionTreeClassifier(**self._tree_params)
+        # what _set_random_states draws: a tree's one random_state parameter
+        tree.random_state = random_state.randint(np.iinfo(np.int32).max)
+        return tree
+
+
+class _MLP(MLPClassifier):
+    """``MLPClassifier`` whose L-BFGS loss and gradient, inside ``validated_input``, are fused.
+
+    The same operations as ``MLPClassifier._loss_grad_lbfgs`` (unpack, forward pass, log loss
+    with the L2 term, backpropagation, pack) in the same order, for ReLU hidden layers and no
+    sample weights, without its layers of calls: the solver's iterations are the same, bit for
+    bit. Anything else goes through scikit-learn's own.
+    """
+
+    def _fit_lbfgs(
+        self, X, y, sample_weight, activations, deltas, coef_grads, intercept_grads,
+        layer_units,
+    ):  # fmt: skip
+        if not (input_validated() and _lbfgsb_driver_checked()):
+            return super()._fit_lbfgs(
+                X, y, sample_weight, activations, deltas, coef_grads, intercept_grads,
+                layer_units,
+            )  # fmt: skip
+        from scipy.optimize import OptimizeResult
+        from sklearn.neural_network._multilayer_perceptron import _pack
+        from sklearn.utils.optimize import _check_optimize_result
+
+        # MLPClassifier._fit_lbfgs, with scipy's L-BFGS-B driven directly (_lbfgsb)
+        self._coef_indptr, self._intercept_indptr, start = [], [], 0
+        for i in range(self.n_layers_ - 1):
+            n_fan_in, n_fan_out = layer_units[i], layer_units[i + 1]
+            end = start + n_fan_in * n_fan_out
+            self._coef_indptr.append((start, end, (n_fan_in, n_fan_out)))
+            start = end
+        for i in range(self.n_layers_ - 1):
+            end = start + layer_units[i + 1]
+            self._intercept_indptr.append((start, end))
+            start = end
+        args = (X, y, sample_weight, activations, deltas, coef_grads, intercept_grads)
+        x, f, nit, status, message = _lbfgsb(
+            lambda w: self._loss_grad_lbfgs(w, *args), _pack(self.coefs_, self.intercepts_),
+            maxfun=self.max_fun, maxiter=self.max_iter, gtol=self.tol,
+        )  # fmt: skip
+        result = OptimizeResult(status=status, message=message, nit=nit)
+        self.n_iter_ = _check_optimize_result("lbfgs", result, self.max_iter)
+        self.loss_ = f
+        self._unpack(x)
+
+    def _loss_grad_lbfgs(
+        self, packed_coef_inter, X, y, sample_weight, activations, deltas, coef_grads,
+        intercept_grads,
+    ):  # fmt: skip
+        if not (
+            input_validated() and sample_weight is None and self.activation == "relu"
+            and self.loss == "log_loss" and type(X) is np.ndarray
+        ):  # fmt: skip
+            return super()._loss_grad_lbfgs(
+                packed_coef_inter, X, y, sample_weight, activations, deltas, coef_grads,
+                intercept_grads,
+            )  # fmt: skip
+        from sklearn.neural_network._base import ACTIVATIONS, LOSS_FUNCTIONS
+
+        coefs, intercepts, n_layers = self.coefs_, self.intercepts_, self.n_layers_ - 1
+        for i in range(n_layers):  # _unpack
+            start, end, shape = self._coef_indptr[i]
+            coefs[i] = np.reshape(packed_coef_inter[start:end], shape)
+            start, end = self._intercept_indptr[i]
+            intercepts[i] = packed_coef_inter[start:end]
+        for i in range(n_layers):  # _forward_pass
+            z = activations[i] @ coefs[i]
+            z += intercepts[i]
+            if i + 1 != n_layers:
+                np.maximum(z, 0, out=z)  # inplace_relu
+            activations[i + 1] = z
+        out = activations[-1]
+        ACTIVATIONS[self.out_activation_](out)
+        loss_name = "binary_log_loss" if self.out_activation_ == "logistic" else "log_loss"
+        loss = LOSS_FUNCTIONS[loss_name](y, out, None)
+        values = 0
+        for s in coefs:
+            s = s.ravel()
+            values += np.dot(s, s)
+        sw_sum = X.shape[0]
+        loss += (0.5 * self.alpha) * values / sw_sum
+        last = n_layers - 1
+        deltas[last] = out - y
+        for i in range(last, -1, -1):  # _compute_loss_grad, then the layer below
+            g = activations[i].T @ deltas[i]
+            g += self.alpha * coefs[i]
+            g /= sw_sum
+            coef_grads[i] = g
+            intercept_grads[i] = np.sum(deltas[i], axis=0) / sw_sum
+            if i > 0:
+                d = deltas[i] @ coefs[i].T
+                d[activations[i] == 0] = 0  # inplace_relu_derivative
+                deltas[i - 1] = d
+        grad = np.hstack([a.ravel() for a in coef_grads + intercept_grads])  # _pack
+        return loss, grad
+
+
 class RandomForestLearner(WrappedClassifier):
     """Random forest (scikit-learn's ``RandomForestClassifier``).
 
@@ -273,7 +541,7 @@ class RandomForestLearner(WrappedClassifier):
         self.random_state = random_state
 
     def _build(self, X, y):
-        return RandomForestClassifier(
+        return _Forest(
             n_estimators=self.n_estimators, max_depth=self.max_depth,
             random_state=self.random_state,
         )  # fmt: skip
@@ -327,7 +595,7 @@ class MLPLearner(WrappedClassifier):
     def _build(self, X, y):
         return make_pipeline(
             StandardScaler(),
-            MLPClassifier(
+            _MLP(
                 hidden_layer_sizes=self.hidden_layer_sizes, alpha=self.alpha,
                 max_iter=self.max_iter, solver="lbfgs", random_state=self.random_state,
             ),

@@ -102,3 +102,64 @@ def test_select_k_equals_one_fit_per_k(seed):
     assert select_k(X, y, k_values=range(1, 11), random_state=seed) == _select_k_refitting(
         X, y, range(1, 11), seed
     )
+
+
+def _scaled_data(seed):
+    rng = np.random.default_rng(seed)
+    n, d = int(rng.integers(2, 40)), int(rng.integers(1, 12))
+    X = rng.normal(size=(n, d))
+    if seed % 5 == 0:
+        X = np.round(X, 1)  # ties between thresholds
+    n_classes = 2 if seed % 3 == 0 else int(rng.integers(2, 7))
+    y = np.arange(n) % n_classes  # every class present, encoded as the learners encode them
+    rng.shuffle(y)
+    return X, y, rng.normal(size=(30, d))
+
+
+@pytest.mark.parametrize("seed", range(12))
+def test_forest_built_in_turn_equals_scikit_learn(seed):
+    from sklearn.ensemble import RandomForestClassifier
+
+    from colourgym.learners._baselines import _Forest
+
+    X, y, X_test = _scaled_data(seed)
+    options = {"n_estimators": 1 + seed % 12, "random_state": seed}
+    if seed % 4 == 1:
+        options["max_depth"] = 2
+    plain = RandomForestClassifier(**options).fit(X, y)
+    with validated_input():
+        fast = _Forest(**options).fit(X, y)
+    assert not hasattr(fast, "_tree_params")
+    np.testing.assert_array_equal(fast.classes_, plain.classes_)
+    assert fast.n_classes_ == plain.n_classes_ and fast.n_outputs_ == plain.n_outputs_
+    assert len(fast.estimators_) == len(plain.estimators_)
+    for a, b in zip(plain.estimators_, fast.estimators_, strict=True):
+        assert a.get_params() == b.get_params()  # the same random_state drawn for each tree
+        for field in ("feature", "threshold", "value", "children_left", "n_node_samples"):
+            np.testing.assert_array_equal(getattr(a.tree_, field), getattr(b.tree_, field))
+    np.testing.assert_array_equal(plain.predict_proba(X_test), fast.predict_proba(X_test))
+
+
+@pytest.mark.parametrize("seed", range(12))
+def test_mlp_lbfgs_driven_directly_equals_scikit_learn(seed):
+    import warnings
+
+    from sklearn.exceptions import ConvergenceWarning
+    from sklearn.neural_network import MLPClassifier
+
+    from colourgym.learners._baselines import _MLP
+
+    X, y, X_test = _scaled_data(seed)
+    layers = [(8,), (32,), (6, 5)][seed % 3]
+    options = dict(hidden_layer_sizes=layers, alpha=1e-3, solver="lbfgs", random_state=seed)
+    options["max_iter"] = [500, 7, 60][seed % 3]  # also stopped by the iteration limit
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", ConvergenceWarning)
+        plain = MLPClassifier(**options).fit(X, y)
+        with validated_input():
+            fast = _MLP(**options).fit(X, y)
+    assert fast.n_iter_ == plain.n_iter_
+    assert fast.loss_ == plain.loss_
+    for a, b in zip(plain.coefs_ + plain.intercepts_, fast.coefs_ + fast.intercepts_, strict=True):
+        np.testing.assert_array_equal(a, b)
+    np.testing.assert_array_equal(plain.predict_proba(X_test), fast.predict_proba(X_test))
