@@ -88,11 +88,17 @@ class Step(NamedTuple):
     person_seconds: float
 
 
-def _scores(model, dataset: Dataset) -> tuple[float, float, float]:
+def _class_rows(y_test: np.ndarray) -> list[np.ndarray]:
+    """The rows of each class of ``y_test``, classes in sorted order (balanced accuracy's)."""
+    return [np.flatnonzero(y_test == c) for c in np.unique(y_test)]
+
+
+def _scores(model, dataset: Dataset, rows: list[np.ndarray] | None = None):
     y_test = dataset.y_test
     pred = model.predict(dataset.X_test)
     correct = pred == y_test
-    recall = [correct[y_test == c].mean() for c in np.unique(y_test)]
+    # each class's recall over its rows in order: the same mean as over a boolean mask
+    recall = [correct[r].mean() for r in (rows if rows is not None else _class_rows(y_test))]
     said = dataset.answers_test
     acc_answers = float(np.mean(pred == said)) if said is not None else float("nan")
     return float(correct.mean()), acc_answers, float(np.mean(recall))
@@ -172,6 +178,7 @@ def run_curve(
     # model is the model scored, so each answer costs one fit.
     pool = pool_posteriors(learner, X)
     semi_supervised = learner_name in SEMI_SUPERVISED
+    rows = _class_rows(dataset.y_test)
     curve, said, elapsed = [], set(), 0.0
     for n in range(1, budget + 1):
         (idx,) = strategy.query(X, y, pool)
@@ -187,7 +194,7 @@ def run_curve(
         else:
             lab = pool.labelled_
             model = clone(learner).fit(X[lab], y[lab].astype(str))
-        acc, acc_answers, bal = _scores(model, dataset)
+        acc, acc_answers, bal = _scores(model, dataset, rows)
         curve.append(Step(n, acc, acc_answers, bal, len(said), elapsed))
     return curve
 

@@ -482,6 +482,7 @@ class _MLP(MLPClassifier):
                 packed_coef_inter, X, y, sample_weight, activations, deltas, coef_grads,
                 intercept_grads,
             )  # fmt: skip
+        from scipy.special import xlogy
         from sklearn.neural_network._base import ACTIVATIONS, LOSS_FUNCTIONS
 
         coefs, intercepts, n_layers = self.coefs_, self.intercepts_, self.n_layers_ - 1
@@ -496,15 +497,24 @@ class _MLP(MLPClassifier):
             if i + 1 != n_layers:
                 np.maximum(z, 0, out=z)  # inplace_relu
             activations[i + 1] = z
-        out = activations[-1]
-        ACTIVATIONS[self.out_activation_](out)
-        loss_name = "binary_log_loss" if self.out_activation_ == "logistic" else "log_loss"
-        loss = LOSS_FUNCTIONS[loss_name](y, out, None)
+        out, n = activations[-1], X.shape[0]
+        if self.out_activation_ == "softmax" and out.shape[1] > 1 and y.shape[1] > 1:
+            # inplace_softmax and log_loss, each reduction the ufunc's that np.max, np.sum
+            # and np.average call (np.average without weights divides the sum by n)
+            tmp = out - np.maximum.reduce(out, axis=1)[:, np.newaxis]
+            np.exp(tmp, out=out)
+            out /= np.add.reduce(out, axis=1)[:, np.newaxis]
+            eps = np.finfo(out.dtype).eps
+            loss = -np.add.reduce(np.add.reduce(xlogy(y, np.clip(out, eps, 1 - eps)), axis=0) / n)
+        else:
+            ACTIVATIONS[self.out_activation_](out)
+            loss_name = "binary_log_loss" if self.out_activation_ == "logistic" else "log_loss"
+            loss = LOSS_FUNCTIONS[loss_name](y, out, None)
         values = 0
         for s in coefs:
             s = s.ravel()
             values += np.dot(s, s)
-        sw_sum = X.shape[0]
+        sw_sum = n
         loss += (0.5 * self.alpha) * values / sw_sum
         last = n_layers - 1
         deltas[last] = out - y
@@ -513,7 +523,7 @@ class _MLP(MLPClassifier):
             g += self.alpha * coefs[i]
             g /= sw_sum
             coef_grads[i] = g
-            intercept_grads[i] = np.sum(deltas[i], axis=0) / sw_sum
+            intercept_grads[i] = np.add.reduce(deltas[i], axis=0) / sw_sum  # np.sum
             if i > 0:
                 d = deltas[i] @ coefs[i].T
                 d[activations[i] == 0] = 0  # inplace_relu_derivative
