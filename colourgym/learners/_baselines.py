@@ -329,6 +329,77 @@ def _lbfgsb(fun_and_grad, x0, *, maxfun, maxiter, gtol, maxcor=10, ftol=2.220446
     return x, f, n_iterations, status, status_messages[task[0]] + ": " + task_messages[task[1]]
 
 
+class _TreeGrower:
+    """A forest's bootstrap trees grown as ``_parallel_build_trees`` and ``tree._fit`` grow them.
+
+    For trees of a classification forest without class weights, leaf limits, monotonic
+    constraints or pruning, on the forest's checked ``X`` (float32) and encoded ``y``
+    (``(n, 1)`` float64): the bootstrap counts from the tree's seed, the encoding of ``y``
+    (found once: every tree sees the same ``y``), then the same criterion, splitter and
+    depth-first builder, built with the same arguments. The same trees, without each tree's
+    checks of its input.
+    """
+
+    def __init__(self, X, y, missing) -> None:
+        classes, codes = np.unique(y[:, 0], return_inverse=True)
+        self.X, self.missing = X, missing
+        self.classes = classes
+        self.n_classes = np.array([classes.shape[0]], dtype=np.intp)
+        self.y = np.ascontiguousarray(codes.reshape(-1, 1), dtype=np.float64)
+
+    def __call__(self, tree, n_bootstrap: int) -> None:
+        from math import ceil
+        from numbers import Integral
+
+        from sklearn.ensemble._forest import _generate_sample_indices
+        from sklearn.tree._classes import CRITERIA_CLF, DENSE_SPLITTERS
+        from sklearn.tree._tree import DepthFirstTreeBuilder, Tree
+        from sklearn.utils import check_random_state
+
+        X, n_samples = self.X, self.X.shape[0]
+        indices = _generate_sample_indices(tree.random_state, n_samples, n_bootstrap, None)
+        sample_weight = np.bincount(indices, minlength=n_samples).astype(np.float64)
+        random_state = check_random_state(tree.random_state)
+        tree.n_features_in_ = n_features = X.shape[1]
+        tree.n_outputs_ = 1
+        if isinstance(tree.min_samples_leaf, Integral):
+            min_samples_leaf = tree.min_samples_leaf
+        else:
+            min_samples_leaf = ceil(tree.min_samples_leaf * n_samples)
+        if isinstance(tree.min_samples_split, Integral):
+            min_samples_split = tree.min_samples_split
+        else:
+            min_samples_split = max(2, ceil(tree.min_samples_split * n_samples))
+        min_samples_split = max(min_samples_split, 2 * min_samples_leaf)
+        if tree.max_features == "sqrt":
+            max_features = max(1, int(np.sqrt(n_features)))
+        elif tree.max_features == "log2":
+            max_features = max(1, int(np.log2(n_features)))
+        elif tree.max_features is None:
+            max_features = n_features
+        elif isinstance(tree.max_features, Integral):
+            max_features = tree.max_features
+        elif tree.max_features > 0.0:
+            max_features = max(1, int(tree.max_features * n_features))
+        else:
+            max_features = 0
+        tree.max_features_ = max_features
+        max_depth = np.iinfo(np.int32).max if tree.max_depth is None else tree.max_depth
+        min_weight_leaf = tree.min_weight_fraction_leaf * np.sum(sample_weight)
+        n_classes = self.n_classes.copy()
+        criterion = CRITERIA_CLF[tree.criterion](1, n_classes)
+        splitter = DENSE_SPLITTERS[tree.splitter](
+            criterion, max_features, min_samples_leaf, min_weight_leaf, random_state, None
+        )
+        tree.tree_ = Tree(n_features, n_classes, 1)
+        DepthFirstTreeBuilder(
+            splitter, min_samples_split, min_samples_leaf, min_weight_leaf, max_depth,
+            tree.min_impurity_decrease,
+        ).build(tree.tree_, X, self.y, sample_weight, self.missing)  # fmt: skip
+        tree.n_classes_ = n_classes[0]
+        tree.classes_ = self.classes.copy()
+
+
 class _Forest(RandomForestClassifier):
     """``RandomForestClassifier`` whose trees, inside ``validated_input``, are built directly.
 
@@ -354,6 +425,15 @@ class _Forest(RandomForestClassifier):
             sample_weight is None and self.bootstrap is True and self.max_samples is None
             and self.oob_score is False and self.warm_start is False
             and self.class_weight is None and type(self.estimator) is DecisionTreeClassifier
+        )  # fmt: skip
+
+    def _plain_trees(self) -> bool:
+        from sklearn.tree._classes import CRITERIA_CLF
+
+        return (
+            isinstance(self.criterion, str) and self.criterion in CRITERIA_CLF
+            and self.max_leaf_nodes is None and self.monotonic_cst is None
+            and self.ccp_alpha == 0.0 and self.estimator.splitter == "best"
         )  # fmt: skip
 
     def _fit_in_turn(self, X, y):
@@ -389,22 +469,28 @@ class _Forest(RandomForestClassifier):
             self._make_estimator(append=False, random_state=random_state)
             for _ in range(self.n_estimators)
         ]
-        self.estimators_ = [
-            _parallel_build_trees(
-                tree,
-                True,
-                X,
-                y,
-                None,
-                i,
-                len(trees),
-                verbose=self.verbose,
-                class_weight=None,
-                n_samples_bootstrap=n_bootstrap,
-                missing_values_in_feature_mask=missing,
-            )  # fmt: skip
-            for i, tree in enumerate(trees)
-        ]
+        if self._plain_trees():
+            grow = _TreeGrower(X, y, missing)
+            for tree in trees:
+                grow(tree, n_bootstrap)
+            self.estimators_ = trees
+        else:
+            self.estimators_ = [
+                _parallel_build_trees(
+                    tree,
+                    True,
+                    X,
+                    y,
+                    None,
+                    i,
+                    len(trees),
+                    verbose=self.verbose,
+                    class_weight=None,
+                    n_samples_bootstrap=n_bootstrap,
+                    missing_values_in_feature_mask=missing,
+                )
+                for i, tree in enumerate(trees)
+            ]
         if self.n_outputs_ == 1:
             self.n_classes_ = self.n_classes_[0]
             self.classes_ = self.classes_[0]

@@ -126,6 +126,10 @@ def test_forest_built_in_turn_equals_scikit_learn(seed):
     options = {"n_estimators": 1 + seed % 12, "random_state": seed}
     if seed % 4 == 1:
         options["max_depth"] = 2
+    if seed % 4 == 2:
+        options.update(criterion="entropy", max_features=None, min_samples_leaf=2)
+    if seed % 4 == 3:
+        options.update(min_samples_split=0.3, min_samples_leaf=0.1, max_features=0.5)
     plain = RandomForestClassifier(**options).fit(X, y)
     with validated_input():
         fast = _Forest(**options).fit(X, y)
@@ -135,6 +139,11 @@ def test_forest_built_in_turn_equals_scikit_learn(seed):
     assert len(fast.estimators_) == len(plain.estimators_)
     for a, b in zip(plain.estimators_, fast.estimators_, strict=True):
         assert a.get_params() == b.get_params()  # the same random_state drawn for each tree
+        np.testing.assert_array_equal(a.classes_, b.classes_)
+        assert a.classes_.dtype == b.classes_.dtype
+        assert (a.n_classes_, a.n_outputs_, a.max_features_, a.n_features_in_) == (
+            b.n_classes_, b.n_outputs_, b.max_features_, b.n_features_in_
+        )  # fmt: skip
         for field in ("feature", "threshold", "value", "children_left", "n_node_samples"):
             np.testing.assert_array_equal(getattr(a.tree_, field), getattr(b.tree_, field))
     np.testing.assert_array_equal(plain.predict_proba(X_test), fast.predict_proba(X_test))
