@@ -29,12 +29,53 @@ def validated_input() -> Iterator[None]:
     pass only finite arrays they have checked, and hyperparameters checked by a fit outside
     the context.
     """
+    _answer_arrays_at_once()
     token = _VALIDATED.set(True)
     try:
         with config_context(assume_finite=True, skip_parameter_validation=True):
             yield
     finally:
         _VALIDATED.reset(token)
+
+
+def _answer_arrays_at_once() -> None:
+    """Inside :func:`validated_input`: scikit-learn's dataframe tests answer a numpy array at once.
+
+    Each of scikit-learn's input checks asks narwhals whether its input is a dataframe or a
+    series (``_nw_into_df_or_series``) and for its column names (``_get_feature_names``),
+    through about twenty static attribute lookups each time. For an object whose type is
+    exactly ``numpy.ndarray`` the answers are "no" and "none" (narwhals knows no ndarray
+    frames; checked here on one array before installing). Installed once, these two
+    functions of ``sklearn.utils.validation`` give those answers directly inside the
+    context and defer to scikit-learn's own for everything else, and everywhere outside it.
+    """
+    global _ANSWERS_INSTALLED
+    if _ANSWERS_INSTALLED:
+        return
+    _ANSWERS_INSTALLED = True
+    from sklearn.utils import validation
+
+    frame_test = getattr(validation, "_nw_into_df_or_series", None)
+    names = getattr(validation, "_get_feature_names", None)
+    sample = np.zeros((2, 2))
+    if frame_test is None or names is None or frame_test(sample) or names(sample) is not None:
+        return
+
+    def nw_into_df_or_series(x):
+        if type(x) is np.ndarray and _VALIDATED.get():
+            return False
+        return frame_test(x)
+
+    def get_feature_names(X):
+        if type(X) is np.ndarray and _VALIDATED.get():
+            return None
+        return names(X)
+
+    validation._nw_into_df_or_series = nw_into_df_or_series
+    validation._get_feature_names = get_feature_names
+
+
+_ANSWERS_INSTALLED = False
 
 
 def input_validated() -> bool:

@@ -172,3 +172,20 @@ def test_mlp_lbfgs_driven_directly_equals_scikit_learn(seed):
     for a, b in zip(plain.coefs_ + plain.intercepts_, fast.coefs_ + fast.intercepts_, strict=True):
         np.testing.assert_array_equal(a, b)
     np.testing.assert_array_equal(plain.predict_proba(X_test), fast.predict_proba(X_test))
+
+
+@pytest.mark.parametrize("name", ["logreg", "rf", "mlp"])
+def test_dataframes_keep_their_checks_inside_the_fast_path(name):
+    pd = pytest.importorskip("pandas")
+    X, y, X_test = _data(3)
+    frame = pd.DataFrame(X, columns=["r", "g", "b"])
+    learner = make_learner(name, random_state=1)
+    plain = clone(learner).fit(frame, y)
+    with validated_input():
+        fast = clone(learner).fit(frame, y)
+        np.testing.assert_array_equal(fast.feature_names_in_, ["r", "g", "b"])
+        with pytest.warns(UserWarning, match="feature names"):  # named fit, unnamed predict
+            fast.predict_proba(X_test)
+    np.testing.assert_array_equal(plain.feature_names_in_, fast.feature_names_in_)
+    test_frame = pd.DataFrame(X_test, columns=["r", "g", "b"])
+    np.testing.assert_array_equal(plain.predict_proba(test_frame), fast.predict_proba(test_frame))
