@@ -24,7 +24,8 @@ def validated_input() -> Iterator[None]:
     checks (dataframe detection, finiteness, target type, parameter constraints) cost more than
     the fits. Inside this context a learner of this package takes a C-ordered float64 ``X`` of
     two dimensions and a 1-D string ``y`` as they are, and scikit-learn runs with
-    ``assume_finite`` and ``skip_parameter_validation``. Every other input still goes through
+    ``assume_finite`` and ``skip_parameter_validation``, its dataframe tests answering numpy
+    arrays at once (:func:`_answer_arrays_at_once`). Every other input still goes through
     the full checks, and the results are those of the checked path, bit for bit. Callers must
     pass only finite arrays they have checked, and hyperparameters checked by a fit outside
     the context.
