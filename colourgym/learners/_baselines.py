@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import warnings
 
 import numpy as np
@@ -256,11 +257,24 @@ class RBFSVMClassifier(WrappedClassifier):
         return softmax(d)
 
 
+@functools.cache
 def _lbfgsb_driver_checked() -> bool:
     """Whether :func:`_lbfgsb` is scipy's own L-BFGS-B loop (checked against scipy 1.17)."""
     import scipy
 
     return scipy.__version__.split(".")[:2] == ["1", "17"]
+
+
+@functools.cache
+def _sklearn_checked() -> bool:
+    """Whether ``_Forest`` and ``_MLP`` follow this scikit-learn's fits (checked against 1.9).
+
+    Their fast paths repeat steps of scikit-learn's private code; with another version every
+    fit takes scikit-learn's own path.
+    """
+    import sklearn
+
+    return sklearn.__version__.split(".")[:2] == ["1", "9"]
 
 
 def _lbfgsb(fun_and_grad, x0, *, maxfun, maxiter, gtol, maxcor=10, ftol=2.2204460492503131e-09,
@@ -414,7 +428,7 @@ class _Forest(RandomForestClassifier):
         """Fit as ``RandomForestClassifier.fit``."""
         self._tree_params = None
         try:
-            if input_validated() and self._plain_fit(sample_weight):
+            if input_validated() and _sklearn_checked() and self._plain_fit(sample_weight):
                 return self._fit_in_turn(X, y)
             return super().fit(X, y, sample_weight)
         finally:
@@ -498,7 +512,8 @@ class _Forest(RandomForestClassifier):
 
     def _make_estimator(self, append=True, random_state=None):
         if not (
-            input_validated() and type(self.estimator_) is DecisionTreeClassifier
+            input_validated() and _sklearn_checked()
+            and type(self.estimator_) is DecisionTreeClassifier
             and random_state is not None and not append
             and getattr(self, "_tree_params", False) is not False
         ):  # fmt: skip
@@ -526,7 +541,7 @@ class _MLP(MLPClassifier):
         self, X, y, sample_weight, activations, deltas, coef_grads, intercept_grads,
         layer_units,
     ):  # fmt: skip
-        if not (input_validated() and _lbfgsb_driver_checked()):
+        if not (input_validated() and _sklearn_checked() and _lbfgsb_driver_checked()):
             return super()._fit_lbfgs(
                 X, y, sample_weight, activations, deltas, coef_grads, intercept_grads,
                 layer_units,
@@ -561,7 +576,8 @@ class _MLP(MLPClassifier):
         intercept_grads,
     ):  # fmt: skip
         if not (
-            input_validated() and sample_weight is None and self.activation == "relu"
+            input_validated() and _sklearn_checked() and sample_weight is None
+            and self.activation == "relu"
             and self.loss == "log_loss" and type(X) is np.ndarray
         ):  # fmt: skip
             return super()._loss_grad_lbfgs(

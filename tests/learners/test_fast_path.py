@@ -133,7 +133,10 @@ def test_forest_built_in_turn_equals_scikit_learn(seed):
     plain = RandomForestClassifier(**options).fit(X, y)
     with validated_input():
         fast = _Forest(**options).fit(X, y)
+        direct = _Forest(**options)._fit_in_turn(X, y)  # the fast path, whatever the version
     assert not hasattr(fast, "_tree_params")
+    assert direct._plain_fit(None) and direct._plain_trees()  # these options take it
+    np.testing.assert_array_equal(plain.predict_proba(X_test), direct.predict_proba(X_test))
     np.testing.assert_array_equal(fast.classes_, plain.classes_)
     assert fast.n_classes_ == plain.n_classes_ and fast.n_outputs_ == plain.n_outputs_
     assert len(fast.estimators_) == len(plain.estimators_)
@@ -189,3 +192,22 @@ def test_dataframes_keep_their_checks_inside_the_fast_path(name):
     np.testing.assert_array_equal(plain.feature_names_in_, fast.feature_names_in_)
     test_frame = pd.DataFrame(X_test, columns=["r", "g", "b"])
     np.testing.assert_array_equal(plain.predict_proba(test_frame), fast.predict_proba(test_frame))
+
+
+@pytest.mark.parametrize("seed", range(8))
+def test_lbfgsb_loop_equals_scipy_minimize(seed):
+    from scipy.optimize import minimize, rosen, rosen_der
+
+    from colourgym.learners._baselines import _lbfgsb
+
+    x0 = np.random.default_rng(seed).normal(size=2 + seed)
+    maxiter = [1000, 5][seed % 2]  # converged, and stopped by the iteration limit
+
+    def fun(x):
+        return rosen(x), rosen_der(x)
+
+    options = {"maxfun": 15000, "maxiter": maxiter, "gtol": 1e-5}
+    want = minimize(fun, x0, method="L-BFGS-B", jac=True, options=options)
+    x, f, nit, status, message = _lbfgsb(fun, x0, **options)
+    np.testing.assert_array_equal(x, want.x)
+    assert (f, nit, status, message) == (want.fun, want.nit, want.status, want.message)
