@@ -102,3 +102,112 @@ def test_select_k_equals_one_fit_per_k(seed):
     assert select_k(X, y, k_values=range(1, 11), random_state=seed) == _select_k_refitting(
         X, y, range(1, 11), seed
     )
+
+
+def _scaled_data(seed):
+    rng = np.random.default_rng(seed)
+    n, d = int(rng.integers(2, 40)), int(rng.integers(1, 12))
+    X = rng.normal(size=(n, d))
+    if seed % 5 == 0:
+        X = np.round(X, 1)  # ties between thresholds
+    n_classes = 2 if seed % 3 == 0 else int(rng.integers(2, 7))
+    y = np.arange(n) % n_classes  # every class present, encoded as the learners encode them
+    rng.shuffle(y)
+    return X, y, rng.normal(size=(30, d))
+
+
+@pytest.mark.parametrize("seed", range(12))
+def test_forest_built_in_turn_equals_scikit_learn(seed):
+    from sklearn.ensemble import RandomForestClassifier
+
+    from colourgym.learners._baselines import _Forest
+
+    X, y, X_test = _scaled_data(seed)
+    options = {"n_estimators": 1 + seed % 12, "random_state": seed}
+    if seed % 4 == 1:
+        options["max_depth"] = 2
+    if seed % 4 == 2:
+        options.update(criterion="entropy", max_features=None, min_samples_leaf=2)
+    if seed % 4 == 3:
+        options.update(min_samples_split=0.3, min_samples_leaf=0.1, max_features=0.5)
+    plain = RandomForestClassifier(**options).fit(X, y)
+    with validated_input():
+        fast = _Forest(**options).fit(X, y)
+        direct = _Forest(**options)._fit_in_turn(X, y)  # the fast path, whatever the version
+    assert not hasattr(fast, "_tree_params")
+    assert direct._plain_fit(None) and direct._plain_trees()  # these options take it
+    np.testing.assert_array_equal(plain.predict_proba(X_test), direct.predict_proba(X_test))
+    np.testing.assert_array_equal(fast.classes_, plain.classes_)
+    assert fast.n_classes_ == plain.n_classes_ and fast.n_outputs_ == plain.n_outputs_
+    assert len(fast.estimators_) == len(plain.estimators_)
+    for a, b in zip(plain.estimators_, fast.estimators_, strict=True):
+        assert a.get_params() == b.get_params()  # the same random_state drawn for each tree
+        np.testing.assert_array_equal(a.classes_, b.classes_)
+        assert a.classes_.dtype == b.classes_.dtype
+        assert (a.n_classes_, a.n_outputs_, a.max_features_, a.n_features_in_) == (
+            b.n_classes_, b.n_outputs_, b.max_features_, b.n_features_in_
+        )  # fmt: skip
+        for field in ("feature", "threshold", "value", "children_left", "n_node_samples"):
+            np.testing.assert_array_equal(getattr(a.tree_, field), getattr(b.tree_, field))
+    np.testing.assert_array_equal(plain.predict_proba(X_test), fast.predict_proba(X_test))
+
+
+@pytest.mark.parametrize("seed", range(12))
+def test_mlp_lbfgs_driven_directly_equals_scikit_learn(seed):
+    import warnings
+
+    from sklearn.exceptions import ConvergenceWarning
+    from sklearn.neural_network import MLPClassifier
+
+    from colourgym.learners._baselines import _MLP
+
+    X, y, X_test = _scaled_data(seed)
+    layers = [(8,), (32,), (6, 5)][seed % 3]
+    options = dict(hidden_layer_sizes=layers, alpha=1e-3, solver="lbfgs", random_state=seed)
+    options["max_iter"] = [500, 7, 60][seed % 3]  # also stopped by the iteration limit
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", ConvergenceWarning)
+        plain = MLPClassifier(**options).fit(X, y)
+        with validated_input():
+            fast = _MLP(**options).fit(X, y)
+    assert fast.n_iter_ == plain.n_iter_
+    assert fast.loss_ == plain.loss_
+    for a, b in zip(plain.coefs_ + plain.intercepts_, fast.coefs_ + fast.intercepts_, strict=True):
+        np.testing.assert_array_equal(a, b)
+    np.testing.assert_array_equal(plain.predict_proba(X_test), fast.predict_proba(X_test))
+
+
+@pytest.mark.parametrize("name", ["logreg", "rf", "mlp"])
+def test_dataframes_keep_their_checks_inside_the_fast_path(name):
+    pd = pytest.importorskip("pandas")
+    X, y, X_test = _data(3)
+    frame = pd.DataFrame(X, columns=["r", "g", "b"])
+    learner = make_learner(name, random_state=1)
+    plain = clone(learner).fit(frame, y)
+    with validated_input():
+        fast = clone(learner).fit(frame, y)
+        np.testing.assert_array_equal(fast.feature_names_in_, ["r", "g", "b"])
+        with pytest.warns(UserWarning, match="feature names"):  # named fit, unnamed predict
+            fast.predict_proba(X_test)
+    np.testing.assert_array_equal(plain.feature_names_in_, fast.feature_names_in_)
+    test_frame = pd.DataFrame(X_test, columns=["r", "g", "b"])
+    np.testing.assert_array_equal(plain.predict_proba(test_frame), fast.predict_proba(test_frame))
+
+
+@pytest.mark.parametrize("seed", range(8))
+def test_lbfgsb_loop_equals_scipy_minimize(seed):
+    from scipy.optimize import minimize, rosen, rosen_der
+
+    from colourgym.learners._baselines import _lbfgsb
+
+    x0 = np.random.default_rng(seed).normal(size=2 + seed)
+    maxiter = [1000, 5][seed % 2]  # converged, and stopped by the iteration limit
+
+    def fun(x):
+        return rosen(x), rosen_der(x)
+
+    options = {"maxfun": 15000, "maxiter": maxiter, "gtol": 1e-5}
+    want = minimize(fun, x0, method="L-BFGS-B", jac=True, options=options)
+    x, f, nit, status, message = _lbfgsb(fun, x0, **options)
+    np.testing.assert_array_equal(x, want.x)
+    assert (f, nit, status, message) == (want.fun, want.nit, want.status, want.message)
