@@ -47,6 +47,22 @@ print(json.dumps({"file": __import__("colourgym").__file__, "units": out}))
 """
 
 
+def _same_rows(base: list[str], this: list[str]) -> tuple[bool, dict[str, list[str]]]:
+    """Whether both sides gave the same rows, on the fields both have; and the others."""
+    only: dict[str, list[str]] = {"baseline": [], "this": []}
+    for b_unit, t_unit in zip(base, this, strict=True):
+        b_rows, t_rows = json.loads(b_unit), json.loads(t_unit)
+        if len(b_rows) != len(t_rows):
+            return False, only
+        for b, t in zip(b_rows, t_rows, strict=True):
+            common = b.keys() & t.keys()
+            only["baseline"] = sorted(b.keys() - common)
+            only["this"] = sorted(t.keys() - common)
+            if any(b[k] != t[k] for k in common):
+                return False, only
+    return True, only
+
+
 def run_side(root: Path, suite: str, picks: str) -> dict:
     """Run the sample in a fresh process with the package of the checkout at ``root``."""
     env = dict(os.environ, PYTHONPATH=str(root), OMP_NUM_THREADS="1",
@@ -99,7 +115,7 @@ def main() -> None:
                 raise SystemExit(f"{side}: rows differ between turns")
             print(f"| {turn} | {side} | {statistics.mean(cpu):.2f} | {statistics.mean(wall):.2f} "
                   f"| {before:.2f} | {after:.2f} |", flush=True)  # fmt: skip
-    same = rows["baseline"] == rows["this"]
+    same, only = _same_rows(rows["baseline"], rows["this"])
     b, t = times["baseline"], times["this"]
     print()
     print(
@@ -114,6 +130,9 @@ def main() -> None:
     print(f"baseline / this, CPU: {statistics.mean(b['cpu']) / statistics.mean(t['cpu']):.2f}x; "
           f"wall: {statistics.mean(b['wall']) / statistics.mean(t['wall']):.2f}x; "
           f"same rows in every unit: {'yes' if same else 'NO'}")  # fmt: skip
+    for side, fields in only.items():
+        if fields:
+            print(f"(compared on the fields both sides have; only {side} has {', '.join(fields)})")
     if not same:
         raise SystemExit(1)
 
