@@ -38,6 +38,7 @@ from colourgym.bench._runner import (
 )
 from colourgym.bench._suites import Suite
 from colourgym.utils._errors import ColourGymError
+from colourgym.utils._files import write_atomic
 
 PARTIAL = "journal.jsonl"
 SUITE_FILE = "suite.json"
@@ -55,24 +56,6 @@ def _identity(suite: Suite, base_seed: int) -> dict:
     from colourgym.bench._results import versions
 
     return {"suite": suite.to_dict(), "base_seed": base_seed, "versions": versions()}
-
-
-def _sync_dir(path: Path) -> None:
-    fd = os.open(path, os.O_RDONLY)
-    try:
-        os.fsync(fd)
-    finally:
-        os.close(fd)
-
-
-def _write_atomic(path: Path, text: str) -> None:
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    with tmp.open("w") as f:
-        f.write(text)
-        f.flush()
-        os.fsync(f.fileno())
-    tmp.replace(path)
-    _sync_dir(path.parent)
 
 
 def encode_unit(unit: Unit, rows: list[dict]) -> str:
@@ -305,12 +288,12 @@ def run_suite_resumable(
             )
         # Keep the whole units only, so that a damaged line cannot linger.
         if bad:
-            _write_atomic(partial, "".join(encode_unit(u, r) for u, r in done.items()))
+            write_atomic(partial, "".join(encode_unit(u, r) for u, r in done.items()))
         if old.get("finished"):
-            _write_atomic(ident_path, json.dumps(ident, indent=2) + "\n")
+            write_atomic(ident_path, json.dumps(ident, indent=2) + "\n")
     else:
-        _write_atomic(ident_path, json.dumps(ident, indent=2) + "\n")
-        _write_atomic(partial, "")
+        write_atomic(ident_path, json.dumps(ident, indent=2) + "\n")
+        write_atomic(partial, "")
     resumed = len(done) * suite.runs_per_unit
     if on_start is not None:
         on_start(len(done))
@@ -334,4 +317,4 @@ def finish(out: Path) -> None:
     """
     path = out / SUITE_FILE
     ident = _read_identity(path, out)
-    _write_atomic(path, json.dumps({**ident, "finished": True}, indent=2) + "\n")
+    write_atomic(path, json.dumps({**ident, "finished": True}, indent=2) + "\n")

@@ -38,6 +38,7 @@ from typing import Any
 import numpy as np
 
 from colourgym.utils._errors import ColourGymError
+from colourgym.utils._files import fsync_dir, write_atomic
 
 #: Columns of ``answers/labels.csv``, in order.
 COLUMNS = (
@@ -54,14 +55,6 @@ CROP_MARGIN = 8
 
 def _now() -> str:
     return _dt.datetime.now(_dt.UTC).isoformat(timespec="milliseconds")
-
-
-def _fsync_dir(path: Path) -> None:
-    fd = os.open(path, os.O_RDONLY)
-    try:
-        os.fsync(fd)
-    finally:
-        os.close(fd)
 
 
 def _write_synced(path: Path, data: bytes) -> None:
@@ -278,16 +271,10 @@ class TeachSession:
 
     def _write_meta(self, meta: dict[str, Any]) -> None:
         path = self.folder / "session.json"
-        tmp = path.with_name(".session.json.tmp")
-        _write_synced(tmp, (json.dumps(meta, indent=1) + "\n").encode())
-        tmp.replace(path)
-        _fsync_dir(self.folder)
+        write_atomic(path, json.dumps(meta, indent=1) + "\n")
 
     def _copy_file(self, src: Path, dst: Path) -> None:
-        tmp = dst.with_name(f".{dst.name}.tmp")
-        _write_synced(tmp, src.read_bytes())
-        tmp.replace(dst)
-        _fsync_dir(dst.parent)
+        write_atomic(dst, src.read_bytes())
 
     @property
     def labels_csv(self) -> Path:
@@ -298,7 +285,7 @@ class TeachSession:
         path = self.labels_csv
         if not path.is_file():
             _write_synced(path, (",".join(COLUMNS) + "\n").encode())
-            _fsync_dir(path.parent)
+            fsync_dir(path.parent)
             return
         data = path.read_bytes()
         if not data.endswith(b"\n"):
@@ -307,7 +294,7 @@ class TeachSession:
             tmp = path.with_name(".labels.csv.tmp")
             _write_synced(tmp, data)
             tmp.replace(path)
-            _fsync_dir(path.parent)
+            fsync_dir(path.parent)
         try:
             reader = csv.DictReader(io.StringIO(data.decode("utf-8")))
             rows = list(reader)
@@ -439,8 +426,8 @@ class TeachSession:
             answers = self.folder / "answers"
             _write_synced(answers / row["image"], _png(crop))
             _write_synced(answers / row["mask"], _png(crop_mask.astype(np.uint8) * 255))
-            _fsync_dir(answers / "images")
-            _fsync_dir(answers / "masks")
+            fsync_dir(answers / "images")
+            fsync_dir(answers / "masks")
             line = io.StringIO()
             csv.DictWriter(line, COLUMNS, lineterminator="\n").writerow(row)
             with open(self.labels_csv, "a", encoding="utf-8", newline="") as f:
@@ -471,7 +458,7 @@ class TeachSession:
             tmp = self.labels_csv.with_name(".labels.csv.tmp")
             _write_synced(tmp, out.getvalue().encode())
             tmp.replace(self.labels_csv)
-            _fsync_dir(self.labels_csv.parent)
+            fsync_dir(self.labels_csv.parent)
             for key in ("image", "mask"):
                 (self.folder / "answers" / top.row[key]).unlink(missing_ok=True)
             self.answers.pop()
