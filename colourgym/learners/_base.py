@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import contextlib
 import contextvars
+import functools
 from collections.abc import Iterator
 
 import numpy as np
@@ -184,6 +185,24 @@ def query_proba(model, X) -> np.ndarray:
     return method(X) if method is not None else model.predict_proba(X)
 
 
+@functools.cache
+def _init_parameters(cls: type) -> tuple[str, ...]:
+    return tuple(BaseEstimator._get_param_names.__func__(cls))
+
+
+class ParamNamesOnce:
+    """scikit-learn's ``_get_param_names``, read from ``__init__``'s signature once per class.
+
+    ``get_params`` reads the signature each time, twice in every ``clone``; the active loop
+    clones a learner after every answer. A class's ``__init__`` does not change, so its names
+    are kept. Put this mixin before ``BaseEstimator``.
+    """
+
+    @classmethod
+    def _get_param_names(cls) -> list[str]:
+        return list(_init_parameters(cls))
+
+
 class ProbaPredictMixin:
     """``predict`` as the most probable class of ``predict_proba``, for every learner."""
 
@@ -204,7 +223,7 @@ class ProbaPredictMixin:
         return self.classes_[np.argmax(self.predict_proba(X), axis=1)]
 
 
-class WrappedClassifier(ProbaPredictMixin, ClassifierMixin, BaseEstimator):
+class WrappedClassifier(ParamNamesOnce, ProbaPredictMixin, ClassifierMixin, BaseEstimator):
     """Base of the learners that wrap a scikit-learn classifier.
 
     The active loop refits after every answer, so a learner is fitted on one sample, then two,

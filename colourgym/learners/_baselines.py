@@ -6,6 +6,7 @@ import functools
 import warnings
 
 import numpy as np
+from scipy.special import xlogy
 from sklearn.base import clone
 from sklearn.ensemble import RandomForestClassifier
 from sklearn.exceptions import ConvergenceWarning
@@ -19,6 +20,7 @@ from sklearn.tree import DecisionTreeClassifier
 from sklearn.utils.validation import check_is_fitted
 
 from colourgym.learners._base import (
+    ParamNamesOnce,
     WrappedClassifier,
     call_estimator,
     check_fit_input,
@@ -321,7 +323,7 @@ def _lbfgsb(fun_and_grad, x0, *, maxfun, maxiter, gtol, maxcor=10, ftol=2.220446
         _lbfgsb.setulb(m, x, low_bnd, upper_bnd, nbd, f, g, factr, pgtol, wa, iwa, task,
                        lsave, isave, dsave, maxls, ln_task)  # fmt: skip
         if task[0] == 3:
-            if not np.array_equal(x, at):
+            if not (x == at).all():  # np.array_equal on arrays of one shape
                 at = x.astype(np.float64)
                 f_at, g_at = evaluate(at)
                 nfev += 1
@@ -352,6 +354,10 @@ class _TreeGrower:
     (found once: every tree sees the same ``y``), then the same criterion, splitter and
     depth-first builder, built with the same arguments. The same trees, without each tree's
     checks of its input.
+
+    scikit-learn makes two generators of each tree's seed (for its bootstrap and for its
+    splitter); making one costs about 60 times as much as seeding one, so the grower keeps
+    one and seeds it before each use: the same draws.
     """
 
     def __init__(self, X, y, missing) -> None:
@@ -360,6 +366,18 @@ class _TreeGrower:
         self.classes = classes
         self.n_classes = np.array([classes.shape[0]], dtype=np.intp)
         self.y = np.ascontiguousarray(codes.reshape(-1, 1), dtype=np.float64)
+        self.generator = np.random.RandomState()
+
+    def _seeded(self, seed) -> np.random.RandomState:
+        """The grower's generator in the state of ``check_random_state(seed)``."""
+        from numbers import Integral
+
+        if not isinstance(seed, Integral):  # None or a generator: scikit-learn's own rule
+            from sklearn.utils import check_random_state
+
+            return check_random_state(seed)
+        self.generator.seed(seed)
+        return self.generator
 
     def __call__(self, tree, n_bootstrap: int) -> None:
         from math import ceil
@@ -368,12 +386,13 @@ class _TreeGrower:
         from sklearn.ensemble._forest import _generate_sample_indices
         from sklearn.tree._classes import CRITERIA_CLF, DENSE_SPLITTERS
         from sklearn.tree._tree import DepthFirstTreeBuilder, Tree
-        from sklearn.utils import check_random_state
 
         X, n_samples = self.X, self.X.shape[0]
-        indices = _generate_sample_indices(tree.random_state, n_samples, n_bootstrap, None)
+        indices = _generate_sample_indices(
+            self._seeded(tree.random_state), n_samples, n_bootstrap, None
+        )
         sample_weight = np.bincount(indices, minlength=n_samples).astype(np.float64)
-        random_state = check_random_state(tree.random_state)
+        random_state = self._seeded(tree.random_state)  # the splitter draws from it in build
         tree.n_features_in_ = n_features = X.shape[1]
         tree.n_outputs_ = 1
         if isinstance(tree.min_samples_leaf, Integral):
@@ -414,7 +433,7 @@ class _TreeGrower:
         tree.classes_ = self.classes.copy()
 
 
-class _Forest(RandomForestClassifier):
+class _Forest(ParamNamesOnce, RandomForestClassifier):
     """``RandomForestClassifier`` whose trees, inside ``validated_input``, are built directly.
 
     scikit-learn makes each tree by cloning its template and setting the forest's tree
@@ -528,7 +547,11 @@ class _Forest(RandomForestClassifier):
         return tree
 
 
-class _MLP(MLPClassifier):
+#: Machine epsilon by dtype, for the loss's clip.
+_EPS = {np.dtype(t): np.finfo(t).eps for t in (np.float64, np.float32)}
+
+
+class _MLP(ParamNamesOnce, MLPClassifier):
     """``MLPClassifier`` whose L-BFGS loss and gradient, inside ``validated_input``, are fused.
 
     The same operations as ``MLPClassifier._loss_grad_lbfgs`` (unpack, forward pass, log loss
@@ -584,13 +607,10 @@ class _MLP(MLPClassifier):
                 packed_coef_inter, X, y, sample_weight, activations, deltas, coef_grads,
                 intercept_grads,
             )  # fmt: skip
-        from scipy.special import xlogy
-        from sklearn.neural_network._base import ACTIVATIONS, LOSS_FUNCTIONS
-
         coefs, intercepts, n_layers = self.coefs_, self.intercepts_, self.n_layers_ - 1
         for i in range(n_layers):  # _unpack
             start, end, shape = self._coef_indptr[i]
-            coefs[i] = np.reshape(packed_coef_inter[start:end], shape)
+            coefs[i] = packed_coef_inter[start:end].reshape(shape)
             start, end = self._intercept_indptr[i]
             intercepts[i] = packed_coef_inter[start:end]
         for i in range(n_layers):  # _forward_pass
@@ -606,9 +626,13 @@ class _MLP(MLPClassifier):
             tmp = out - np.maximum.reduce(out, axis=1)[:, np.newaxis]
             np.exp(tmp, out=out)
             out /= np.add.reduce(out, axis=1)[:, np.newaxis]
-            eps = np.finfo(out.dtype).eps
-            loss = -np.add.reduce(np.add.reduce(xlogy(y, np.clip(out, eps, 1 - eps)), axis=0) / n)
+            # np.clip's value, as maximum then minimum (each passes nan on as clip does)
+            eps = _EPS[out.dtype] if out.dtype in _EPS else np.finfo(out.dtype).eps
+            clipped = np.minimum(np.maximum(out, eps), 1 - eps)
+            loss = -np.add.reduce(np.add.reduce(xlogy(y, clipped), axis=0) / n)
         else:
+            from sklearn.neural_network._base import ACTIVATIONS, LOSS_FUNCTIONS
+
             ACTIVATIONS[self.out_activation_](out)
             loss_name = "binary_log_loss" if self.out_activation_ == "logistic" else "log_loss"
             loss = LOSS_FUNCTIONS[loss_name](y, out, None)
@@ -630,7 +654,7 @@ class _MLP(MLPClassifier):
                 d = deltas[i] @ coefs[i].T
                 d[activations[i] == 0] = 0  # inplace_relu_derivative
                 deltas[i - 1] = d
-        grad = np.hstack([a.ravel() for a in coef_grads + intercept_grads])  # _pack
+        grad = np.concatenate([a.ravel() for a in coef_grads + intercept_grads])  # _pack
         return loss, grad
 
 

@@ -7,6 +7,7 @@ from sklearn.base import BaseEstimator, ClassifierMixin
 from sklearn.utils.validation import check_is_fitted
 
 from colourgym.learners._base import (
+    ParamNamesOnce,
     ProbaPredictMixin,
     check_fit_input,
     check_predict_input,
@@ -14,7 +15,7 @@ from colourgym.learners._base import (
 )
 
 
-class RegularisedQDA(ProbaPredictMixin, ClassifierMixin, BaseEstimator):
+class RegularisedQDA(ParamNamesOnce, ProbaPredictMixin, ClassifierMixin, BaseEstimator):
     """QDA whose class covariances are shrunk towards the covariance of all the data.
 
     scikit-learn's ``QuadraticDiscriminantAnalysis`` refuses a class with one sample, which is

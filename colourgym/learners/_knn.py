@@ -9,7 +9,12 @@ from sklearn.base import BaseEstimator, ClassifierMixin
 from sklearn.neighbors import KNeighborsClassifier
 from sklearn.utils.validation import check_is_fitted, check_random_state
 
-from colourgym.learners._base import WrappedClassifier, check_fit_input, check_predict_input
+from colourgym.learners._base import (
+    ParamNamesOnce,
+    WrappedClassifier,
+    check_fit_input,
+    check_predict_input,
+)
 
 
 def select_k(
@@ -72,7 +77,7 @@ def select_k(
     return best, scores
 
 
-class PaperKNN(ClassifierMixin, BaseEstimator):
+class PaperKNN(ParamNamesOnce, ClassifierMixin, BaseEstimator):
     """k-NN in the input space with K picked by the seed paper's protocol.
 
     At each fit, the labelled data are split 3:1 at random; K = 1..10 are scored on the

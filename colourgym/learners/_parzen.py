@@ -8,6 +8,7 @@ from sklearn.base import BaseEstimator, ClassifierMixin
 from sklearn.utils.validation import check_array, check_is_fitted
 
 from colourgym.learners._base import (
+    ParamNamesOnce,
     ProbaPredictMixin,
     check_fit_input,
     check_predict_input,
@@ -56,7 +57,7 @@ def parzen_log_scores(
     return out
 
 
-class ParzenClassifier(ProbaPredictMixin, ClassifierMixin, BaseEstimator):
+class ParzenClassifier(ParamNamesOnce, ProbaPredictMixin, ClassifierMixin, BaseEstimator):
     """Parzen-window classifier: each class scores the sum of Gaussian kernels at its samples.
 
     The posterior of class ``k`` at ``x`` is proportional to

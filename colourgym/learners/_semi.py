@@ -11,6 +11,7 @@ from sklearn.utils.multiclass import check_classification_targets
 from sklearn.utils.validation import check_is_fitted, column_or_1d
 
 from colourgym.learners._base import (
+    ParamNamesOnce,
     ProbaPredictMixin,
     call_estimator,
     check_predict_input,
@@ -21,7 +22,7 @@ from colourgym.learners._base import (
 )
 
 
-class LabelSpreadingClassifier(ProbaPredictMixin, ClassifierMixin, BaseEstimator):
+class LabelSpreadingClassifier(ParamNamesOnce, ProbaPredictMixin, ClassifierMixin, BaseEstimator):
     """Label spreading (Zhou et al. 2004) on standardised features, scikit-learn's.
 
     Follows the pool convention: ``fit(X_pool, y_pool)`` with ``np.nan`` (or ``None``) for

@@ -6,10 +6,15 @@ import numpy as np
 from sklearn.base import BaseEstimator, ClassifierMixin
 from sklearn.utils.validation import check_is_fitted
 
-from colourgym.learners._base import ProbaPredictMixin, check_fit_input, check_predict_input
+from colourgym.learners._base import (
+    ParamNamesOnce,
+    ProbaPredictMixin,
+    check_fit_input,
+    check_predict_input,
+)
 
 
-class ClassSpheres(ProbaPredictMixin, ClassifierMixin, BaseEstimator):
+class ClassSpheres(ParamNamesOnce, ProbaPredictMixin, ClassifierMixin, BaseEstimator):
     """One isotropic Gaussian per class: a centre (the mean) and a radius (the spread).
 
     The seed paper describes its learnt colour regions as spheres with a centre and a radius

@@ -211,3 +211,19 @@ def test_lbfgsb_loop_equals_scipy_minimize(seed):
     x, f, nit, status, message = _lbfgsb(fun, x0, **options)
     np.testing.assert_array_equal(x, want.x)
     assert (f, nit, status, message) == (want.fun, want.nit, want.status, want.message)
+
+
+@pytest.mark.parametrize("name", list_learners())
+def test_parameter_names_kept_per_class_equal_scikit_learns(name):
+    from sklearn.base import BaseEstimator
+
+    from colourgym.learners._base import ParamNamesOnce
+
+    learner = make_learner(name)
+    cls = type(learner)
+    assert issubclass(cls, ParamNamesOnce)
+    read = BaseEstimator._get_param_names.__func__(cls)  # from the signature, each time
+    assert cls._get_param_names() == read
+    cls._get_param_names().append("not-a-parameter")  # a copy: the kept names stay as read
+    assert cls._get_param_names() == read
+    assert clone(learner).get_params() == learner.get_params()
