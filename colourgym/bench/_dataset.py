@@ -137,9 +137,11 @@ def name(
         who = person if people is None else people[i % len(people)]
         lab = who.percept(scene, objects)
         proba = who.name_probabilities(lab)
-        names.extend(who.vocabulary.terms[j] for j in proba.argmax(axis=1))
+        said = [who.vocabulary.terms[j] for j in proba.argmax(axis=1)]  # names_of(lab)
+        names.extend(said)
         confidence.extend(proba.max(axis=1).tolist())
-        answers.extend(who.answer(scene, objects, rng))
+        # who.answer(scene, objects, rng), from the percepts and names known already
+        answers.extend(who.answer_percepts(lab, rng, names=said))
         if timing is not None:
             seconds.extend(who.response_times(lab, timing).tolist())
     k = observed.n

@@ -69,6 +69,28 @@ def test_every_oracle_names_the_same_objects():
         np.testing.assert_array_equal(getattr(alone, field), getattr(both["deutan"], field))
 
 
+@pytest.mark.parametrize("scenario", ["totems", "webcam"])  # water in the scene, or a room
+@pytest.mark.parametrize(
+    "oracle, options",
+    [("person", {}), ("deutan", {"noise": 2.0, "lapse": 0.1}),
+     ("population", {"seed": 4, "member": 3})],  # slips only; noise and slips; fatigue too
+)  # fmt: skip
+def test_answers_are_the_persons_own_answers_frame_by_frame(scenario, oracle, options):
+    from colourgym.bench._dataset import name, observe
+
+    source = ObjectSource(make_scenario(scenario), "features")
+    try:
+        seen = observe(source, spawn_streams(3), 40)
+    finally:
+        source.close()
+    said = name(seen, make_oracle(oracle, **options), np.random.default_rng(9))
+    person, rng = make_oracle(oracle, **options), np.random.default_rng(9)
+    asked = [a for scene, objects in seen.views for a in person.answer(scene, objects, rng)]
+    truth = [n for scene, objects in seen.views for n in person.true_names(scene, objects)]
+    assert list(said.answers) == asked[: seen.n]
+    assert list(said.names) == truth[: seen.n]
+
+
 @pytest.fixture(scope="module")
 def grid_rows():
     suite = make_suite(
