@@ -19,6 +19,7 @@ on one curve are pure numpy and agree on three conventions:
 
 from __future__ import annotations
 
+import functools
 import math
 import warnings
 from collections.abc import Callable, Iterable, Sequence
@@ -151,12 +152,18 @@ def deficiency(accuracy: np.ndarray, random_accuracy: np.ndarray) -> float:
     return float(np.sum(acc_max - a)) / den
 
 
+@functools.lru_cache(maxsize=32)
 def _resample_counts(n: int, n_boot: int, seed: int) -> np.ndarray:
-    """How often each of ``n`` runs is drawn in each of ``n_boot`` resamples, ``(n_boot, n)``."""
+    """How often each of ``n`` runs is drawn in each of ``n_boot`` resamples, ``(n_boot, n)``.
+
+    A summary asks for the same counts for every group and metric (one run count, one seed),
+    so they are drawn once and kept, read-only.
+    """
     rng = np.random.default_rng(seed)
     idx = rng.integers(0, n, size=(n_boot, n))
     counts = np.zeros((n_boot, n))
     np.add.at(counts, (np.repeat(np.arange(n_boot), n), idx.ravel()), 1.0)
+    counts.flags.writeable = False
     return counts
 
 
@@ -167,7 +174,10 @@ def _percentiles(stats: np.ndarray, level: float) -> tuple[np.ndarray, np.ndarra
     lo = np.full(stats.shape[1:], np.nan)
     hi = np.full(stats.shape[1:], np.nan)
     if finite.any():
-        lo[finite], hi[finite] = np.nanpercentile(stats[:, finite], [tail, 100 - tail], axis=0)
+        kept = stats[:, finite]
+        # nanpercentile goes column by column; without nan, percentile gives the same values
+        quantiles = np.nanpercentile if np.isnan(kept).any() else np.percentile
+        lo[finite], hi[finite] = quantiles(kept, [tail, 100 - tail], axis=0)
     return lo, hi
 
 

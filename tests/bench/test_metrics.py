@@ -253,3 +253,35 @@ def test_summary_run_that_reaches_at_the_first_answer():
             for n in (1, 2)]  # fmt: skip
     (rec,) = summarise_runs(rows, n_boot=10)
     assert rec["answers_to_90"] == 1 and rec["answers_to_95"] == 1 and rec["reached_95"] == 1.0
+
+
+def test_resample_counts_are_drawn_once_and_read_only():
+    from colourgym.bench._metrics import _resample_counts
+
+    counts = _resample_counts(7, 300, 5)
+    assert _resample_counts(7, 300, 5) is counts  # kept for the next group and metric
+    assert not counts.flags.writeable
+    np.testing.assert_array_equal(counts.sum(axis=1), 7)  # each resample draws 7 runs
+    fresh = np.random.default_rng(5).integers(0, 7, size=(300, 7))
+    expected = np.stack([np.bincount(row, minlength=7) for row in fresh])
+    np.testing.assert_array_equal(counts, expected)
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_percentile_interval_with_and_without_missing_values(seed):
+    from colourgym.bench._metrics import _percentiles
+
+    rng = np.random.default_rng(seed)
+    stats = rng.random((400, 6))
+    if seed % 2:
+        stats[rng.random((400, 6)) < 0.1] = np.nan  # resamples with nothing to average
+    stats[:, 2] = np.nan  # a column no resample could compute
+    lo, hi = _percentiles(stats, 0.9)
+    for j in range(6):
+        column = stats[:, j][~np.isnan(stats[:, j])]
+        if not len(column):
+            assert np.isnan(lo[j]) and np.isnan(hi[j])
+            continue
+        # numpy's linear percentiles of the column's values, one column at a time
+        tail = 100 * (1 - 0.9) / 2
+        assert (lo[j], hi[j]) == tuple(np.percentile(column, [tail, 100 - tail]))
