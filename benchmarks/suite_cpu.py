@@ -198,11 +198,16 @@ def main() -> None:
                              capture_output=True, text=True).stdout.strip()
         for name, root in sides.items()
     }  # fmt: skip
+    dirty = subprocess.run(
+        ["git", "-C", str(here), "status", "--porcelain", "--untracked-files=no"],
+        capture_output=True, text=True,
+    ).stdout.strip()  # fmt: skip
+    state = "(+ uncommitted changes)" if dirty else "(clean)"
     what = (f"units {args.units}" if args.units is not None
             else f"colourgym bench --seeds {args.seeds} --workers {args.workers}")  # fmt: skip
     print(f"{args.suite} suite, {what}, {args.rounds} rounds; "
           f"baseline {head['baseline']} ({sides['baseline']}), this {head['this']} "
-          f"(+ working tree); {platform.platform()}, {os.cpu_count()} cores")  # fmt: skip
+          f"{state}; {platform.platform()}, {os.cpu_count()} cores")  # fmt: skip
     if args.units is None:
         main_bench(args, sides)
         return
