@@ -318,7 +318,9 @@ def spectrum_cct(spd: np.ndarray) -> np.ndarray:
     """
     colour, cmfs = _cct_tools()
     spd = np.atleast_2d(np.asarray(spd, dtype=float))
-    xyz = spd @ cmfs
+    # Summed wavelength by wavelength, not through BLAS: a spectrum's CCT must not depend on
+    # how many come with it (OpenBLAS's small-matrix kernels on AVX-512 sum in another order).
+    xyz = (spd[:, :, None] * cmfs).sum(axis=1)
     total = xyz.sum(axis=1)
     out = np.full(len(spd), np.nan)
     ok = total > 1e-12

@@ -18,6 +18,7 @@ from colourgym.scene._atmosphere import (
     ZENITH_NODES,
     clear_sky,
     clear_sky_table,
+    spectrum_cct,
     sun_position,
 )
 from colourgym.scene._lighting import LIGHT_DRAWS, outdoor_lights
@@ -63,6 +64,20 @@ def test_sunlight_at_5_degrees_in_clean_air_is_2500_to_3500_k():
 @pytest.mark.parametrize("elevation, turbidity", [(5.0, 0.05), (30.0, 0.1), (60.0, 0.1)])
 def test_the_clear_sky_is_9000_to_14000_k(elevation, turbidity):
     assert 9000.0 <= _cct(_lights(elevation, turbidity).sky_spd[0]) <= 14000.0
+
+
+def test_a_spectrums_cct_does_not_depend_on_the_others_with_it():
+    # Suns and skies of many scenes: each one's CCT alone is its CCT among any number of others,
+    # bit for bit (BLAS kernels for small matrices sum in another order), and near Ohno's.
+    u = np.random.default_rng(5).random((40, LIGHT_DRAWS))
+    lit = outdoor_lights(u, REGIMES["daylight"])
+    spds = np.concatenate([lit.sun_spd, lit.sky_spd])
+    many = spectrum_cct(spds)
+    for n in (1, 2, 3, 7, 16):
+        for i in range(0, len(spds) - n + 1, 9):
+            np.testing.assert_array_equal(spectrum_cct(spds[i : i + n]), many[i : i + n])
+    for spd, k in zip(spds[::10], many[::10], strict=True):
+        assert k == pytest.approx(_cct(spd), rel=5e-3)
 
 
 def test_irradiance_falls_with_air_mass_as_spectrl2_says():
