@@ -2,6 +2,7 @@
 
 import io
 import logging
+import re
 
 import pytest
 
@@ -18,7 +19,8 @@ def test_a_log_gets_a_line_per_stage(capsys):
     lines = [x for x in err if x.startswith("colourgym: quick suite: ")]
     assert len(lines) == 3, err  # after the first unit, the second, and at the end
     assert lines[0].startswith("colourgym: quick suite: 1/3 runs (33 %): totems")
-    assert "left" in lines[0] and "seed 0" in lines[0]
+    # The units run on parallel workers: any of the three seeds may finish first.
+    assert "left" in lines[0] and re.search(r"totems daylight seed [012], ", lines[0]), lines[0]
     assert lines[1].startswith("colourgym: quick suite: 2/3 runs (67 %)")
     assert lines[2].startswith("colourgym: quick suite: done, 3 runs in ")
     assert not [x for x in err if "debug" in x]
