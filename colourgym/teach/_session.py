@@ -291,10 +291,7 @@ class TeachSession:
         if not data.endswith(b"\n"):
             # A row torn by a crash mid-write: it was never acknowledged.
             data = data[: data.rfind(b"\n") + 1]
-            tmp = path.with_name(".labels.csv.tmp")
-            _write_synced(tmp, data)
-            tmp.replace(path)
-            fsync_dir(path.parent)
+            write_atomic(path, data)
         try:
             reader = csv.DictReader(io.StringIO(data.decode("utf-8")))
             rows = list(reader)
@@ -455,10 +452,7 @@ class TeachSession:
             w = csv.DictWriter(out, COLUMNS, lineterminator="\n")
             w.writeheader()
             w.writerows(rows)
-            tmp = self.labels_csv.with_name(".labels.csv.tmp")
-            _write_synced(tmp, out.getvalue().encode())
-            tmp.replace(self.labels_csv)
-            fsync_dir(self.labels_csv.parent)
+            write_atomic(self.labels_csv, out.getvalue())
             for key in ("image", "mask"):
                 (self.folder / "answers" / top.row[key]).unlink(missing_ok=True)
             self.answers.pop()
