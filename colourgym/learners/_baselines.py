@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import functools
 import warnings
+from math import ceil
+from numbers import Integral
 
 import numpy as np
 from scipy.special import xlogy
@@ -295,8 +297,8 @@ def _lbfgsb(fun_and_grad, x0, *, maxfun, maxiter, gtol, maxcor=10, ftol=2.220446
     from scipy.optimize import _lbfgsb
     from scipy.optimize._lbfgsb_py import status_messages, task_messages
 
-    def evaluate(x):
-        f, g = fun_and_grad(np.copy(x))
+    def evaluate(x):  # x is the loop's own copy of the point: not changed after
+        f, g = fun_and_grad(x)
         return f, np.atleast_1d(g)
 
     (n,) = x0.shape
@@ -370,8 +372,6 @@ class _TreeGrower:
 
     def _seeded(self, seed) -> np.random.RandomState:
         """The grower's generator in the state of ``check_random_state(seed)``."""
-        from numbers import Integral
-
         if not isinstance(seed, Integral):  # None or a generator: scikit-learn's own rule
             from sklearn.utils import check_random_state
 
@@ -380,9 +380,6 @@ class _TreeGrower:
         return self.generator
 
     def __call__(self, tree, n_bootstrap: int) -> None:
-        from math import ceil
-        from numbers import Integral
-
         from sklearn.ensemble._forest import _generate_sample_indices
         from sklearn.tree._classes import CRITERIA_CLF, DENSE_SPLITTERS
         from sklearn.tree._tree import DepthFirstTreeBuilder, Tree
