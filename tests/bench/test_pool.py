@@ -89,6 +89,30 @@ def test_the_readme_example_runs_with_scikit_activeml():
     assert set(predicted) <= set(make_pool(n_pool=2, n_test=2).names) and len(truth) == 3
 
 
+def test_the_readme_example_runs_with_modal():
+    readme = (Path(__file__).parents[2] / "README.md").read_text()
+    block = next(b for b in readme.split("```python\n")[1:] if "from modAL.uncertainty import" in b)
+    code = block.split("```", 1)[0]
+    printed, namespace = [], {}
+    namespace["print"] = lambda *a: printed.append(a)
+    exec(compile(code, "README.md", "exec"), namespace)
+    asked = namespace["asked"]
+    assert len(asked) == len(set(asked)) == 20  # twenty different objects asked about
+    line = printed[-1][0]
+    assert line.startswith("held-out accuracy after 20 answers: ")
+    assert float(line.rsplit(" ", 1)[1]) > 0.4  # five totem colours: chance is about 0.2
+    # The last pick: the smallest margin of the learner's probabilities among the unasked.
+    from colourgym.learners import make_learner
+
+    pool = namespace["pool"]
+    before = make_learner("knn").fit(pool.X_pool[asked[:19]], pool.y_pool[asked[:19]])
+    left = np.setdiff1d(np.arange(len(pool.X_pool)), asked[:19])
+    proba = np.sort(before.predict_proba(pool.X_pool[left]), axis=1)
+    assert proba.shape[1] > 1  # more than one name heard by then
+    margins = proba[:, -1] - proba[:, -2]
+    assert margins[np.flatnonzero(left == asked[19])[0]] == margins.min()
+
+
 def test_the_readme_loop_asks_twenty_distinct_objects():
     from skactiveml.classifier import SklearnClassifier
     from skactiveml.pool import UncertaintySampling
