@@ -60,7 +60,7 @@ def select_k(
         for k in tree:
             if k < tree[-1] and np.any(dist[:, k - 1] == dist[:, k]):
                 model.n_neighbors = k
-                pred = model.predict(X_val)
+                pred = _vote(model, X_val)
             else:
                 votes = np.zeros((len(val), len(model.classes_)), dtype=np.intp)
                 np.add.at(votes, (np.arange(len(val))[:, None], codes[:, :k]), 1)
@@ -71,10 +71,22 @@ def select_k(
         model = KNeighborsClassifier(n_neighbors=brute[0]).fit(X_train, y_train)
         for k in brute:
             model.n_neighbors = k
-            scores[k] = float(np.mean(model.predict(X_val) == y_val))
+            scores[k] = float(np.mean(_vote(model, X_val) == y_val))
     scores = {k: scores[k] for k in ks}
     best = max(scores, key=lambda k: (scores[k], -k))
     return best, scores
+
+
+def _vote(model: KNeighborsClassifier, X) -> np.ndarray:
+    """``model.predict(X)`` for a uniform k-NN of one output: the most frequent class, first.
+
+    scikit-learn's ``predict`` takes the class of the neighbours' votes from its
+    ``predict_proba`` on a brute-force fit, and from ``scipy.stats.mode`` of the same
+    neighbours' classes on a tree (about a millisecond a call on a few answers). Both are
+    the most frequent class among the K nearest, ties to the first in ``classes_``: the
+    first largest share of ``predict_proba``, which shares are the votes over K.
+    """
+    return model.classes_[np.argmax(model.predict_proba(X), axis=1)]
 
 
 class PaperKNN(ParamNamesOnce, ClassifierMixin, BaseEstimator):
@@ -155,10 +167,10 @@ class PaperKNN(ParamNamesOnce, ClassifierMixin, BaseEstimator):
         return self.knn_.predict_proba(X)
 
     def predict(self, X):
-        """The majority class of the K neighbours."""
+        """The majority class of the K neighbours (the first in ``classes_`` of a tie)."""
         check_is_fitted(self)
         X = check_predict_input(self, X)
-        return self.knn_.predict(X)
+        return _vote(self.knn_, X)
 
 
 class KNNClassifier(WrappedClassifier):

@@ -227,3 +227,19 @@ def test_parameter_names_kept_per_class_equal_scikit_learns(name):
     cls._get_param_names().append("not-a-parameter")  # a copy: the kept names stay as read
     assert cls._get_param_names() == read
     assert clone(learner).get_params() == learner.get_params()
+
+
+@pytest.mark.parametrize("seed", range(30))
+def test_k_nn_vote_equals_scikit_learns_predict(seed):
+    from colourgym.learners._knn import _vote
+
+    rng = np.random.default_rng(seed)
+    n, k = int(rng.integers(2, 40)), int(rng.integers(1, 12))
+    X = np.round(rng.normal(size=(n, 2)), 1)  # ties in distance
+    y = rng.choice(["a", "b", "c", "d"][: 2 + seed % 3], size=n)  # ties in the vote
+    X_test = np.round(rng.normal(size=(50, 2)), 1)
+    model = KNeighborsClassifier(n_neighbors=min(k, n)).fit(X, y)
+    assert model._fit_method == ("brute" if min(k, n) >= n // 2 else "kd_tree")  # both paths
+    np.testing.assert_array_equal(_vote(model, X_test), model.predict(X_test))
+    learner = make_learner("paper-knn", random_state=seed).fit(X, y)
+    np.testing.assert_array_equal(learner.predict(X_test), learner.knn_.predict(X_test))
