@@ -118,17 +118,20 @@ class Step(NamedTuple):
     query: int = -1
 
 
-def _class_rows(y_test: np.ndarray) -> list[np.ndarray]:
-    """The rows of each class of ``y_test``, classes in sorted order (balanced accuracy's)."""
-    return [np.flatnonzero(y_test == c) for c in np.unique(y_test)]
+def _class_counts(y_test: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Class codes of ``y_test`` (sorted: balanced accuracy's order) and each class's count."""
+    classes, codes = np.unique(y_test, return_inverse=True)
+    return codes, np.bincount(codes, minlength=len(classes))
 
 
-def _scores(model, dataset: Dataset, rows: list[np.ndarray] | None = None):
+def _scores(model, dataset: Dataset, classes: tuple[np.ndarray, np.ndarray] | None = None):
     y_test = dataset.y_test
     pred = model.predict(dataset.X_test)
     correct = pred == y_test
-    # each class's recall over its rows in order: the same mean as over a boolean mask
-    recall = [correct[r].mean() for r in (rows if rows is not None else _class_rows(y_test))]
+    # each class's recall: its objects named right over its objects, as a boolean mean is
+    # (an exact count over an exact count)
+    codes, counts = classes if classes is not None else _class_counts(y_test)
+    recall = np.bincount(codes[correct], minlength=len(counts)) / counts
     said = dataset.answers_test
     acc_answers = float(np.mean(pred == said)) if said is not None else float("nan")
     return float(correct.mean()), acc_answers, float(np.mean(recall))
@@ -208,7 +211,7 @@ def run_curve(
     # model is the model scored, so each answer costs one fit.
     pool = pool_posteriors(learner, X)
     semi_supervised = learner_name in SEMI_SUPERVISED
-    rows = _class_rows(dataset.y_test)
+    classes = _class_counts(dataset.y_test)
     curve, said, elapsed = [], set(), 0.0
     for n in range(1, budget + 1):
         (idx,) = strategy.query(X, y, pool)
@@ -224,7 +227,7 @@ def run_curve(
         else:
             lab = pool.labelled_
             model = clone(learner).fit(X[lab], y[lab].astype(str))
-        acc, acc_answers, bal = _scores(model, dataset, rows)
+        acc, acc_answers, bal = _scores(model, dataset, classes)
         curve.append(Step(n, acc, acc_answers, bal, len(said), elapsed, int(idx)))
     return curve
 
