@@ -164,6 +164,39 @@ def _learner(learner_name: str, seed: int, params: dict | None):
     return learner
 
 
+class SharedFits:
+    """The fits of one learner on one dataset, and their scores, by the answers fitted on.
+
+    The runs of a learner on one person's answers (one per strategy) start from the same
+    streams, so they often ask the same first questions (the first pick is the same random
+    one for every strategy; where every candidate ties, margin sampling picks at random as
+    random sampling does); some ask the same questions throughout. Their fits on the same
+    answers are the same: every learner's fit depends on its parameters (its
+    ``random_state`` is the run's seed's) and on the answers alone. Runs given one
+    :class:`SharedFits` fit and score such answers once. A key is the pool's answered mask
+    and the answers, in pool order: what the fit sees.
+    """
+
+    def __init__(self) -> None:
+        self._fits: dict[tuple, tuple] = {}
+
+    @staticmethod
+    def key(labelled: np.ndarray, y: np.ndarray) -> tuple:
+        """The key of the answers ``y[labelled]`` over a pool."""
+        return labelled.tobytes(), tuple(y[labelled].tolist())
+
+    def get(self, key: tuple):
+        """``(model, scores)`` fitted on the answers of ``key``, or ``None``."""
+        return self._fits.get(key)
+
+    def put(self, key: tuple, model, scores: tuple) -> None:
+        """Keep ``model``, fitted on the answers of ``key``, and its scores."""
+        self._fits[key] = (model, scores)
+
+    def __len__(self) -> int:
+        return len(self._fits)
+
+
 @_checked_once
 def run_curve(
     dataset: Dataset,
@@ -173,6 +206,7 @@ def run_curve(
     budget: int,
     *,
     params: dict | None = None,
+    shared: SharedFits | None = None,
 ) -> list[Step]:
     """One active-learning run: ask, refit, score on the held-out set, ``budget`` times.
 
@@ -191,6 +225,9 @@ def run_curve(
         Answers.
     params
         The learner's hyperparameters.
+    shared
+        Fits on the same answers made by other runs of this learner (same parameters and
+        seed) on this dataset, taken rather than refitted; this run's are added.
 
     Returns
     -------
@@ -220,14 +257,24 @@ def run_curve(
         if seconds is not None:
             elapsed += float(seconds[idx])
         pool.add(idx, y[idx])
-        if semi_supervised:  # learns from the unanswered pool too (nan = unanswered)
-            model = clone(learner).fit(X, y)
-        elif isinstance(pool, RefitPool):
-            model = pool.fitted()
+        key = SharedFits.key(pool.labelled_, y) if shared is not None else None
+        done = shared.get(key) if shared is not None else None
+        if done is not None:  # another run fitted and scored these answers
+            model, scores = done
+            if isinstance(pool, RefitPool) and not semi_supervised:  # the pool's own fit
+                pool.adopt(model)
         else:
-            lab = pool.labelled_
-            model = clone(learner).fit(X[lab], y[lab].astype(str))
-        acc, acc_answers, bal = _scores(model, dataset, classes)
+            if semi_supervised:  # learns from the unanswered pool too (nan = unanswered)
+                model = clone(learner).fit(X, y)
+            elif isinstance(pool, RefitPool):
+                model = pool.fitted()
+            else:
+                lab = pool.labelled_
+                model = clone(learner).fit(X[lab], y[lab].astype(str))
+            scores = _scores(model, dataset, classes)
+            if shared is not None:
+                shared.put(key, model, scores)
+        acc, acc_answers, bal = scores
         curve.append(Step(n, acc, acc_answers, bal, len(said), elapsed, int(idx)))
     return curve
 
@@ -385,8 +432,11 @@ def _run_unit(suite: Suite, unit: Unit) -> list[dict]:
                 seen = dataclasses.replace(dataset, X_pool=X_pool, X_test=X_test)
             top = ceiling(seen, base, unit.seed, params)
             before = accuracy_before(seen, base, unit.seed, params)
+            shared = SharedFits()
             for strategy in suite.strategies:
-                curve = run_curve(seen, base, strategy, unit.seed, suite.budget, params=params)
+                curve = run_curve(
+                    seen, base, strategy, unit.seed, suite.budget, params=params, shared=shared
+                )  # fmt: skip
                 head = {
                     "suite": suite.name, "scenario": unit.scenario, "regime": unit.regime,
                     "test_regime": unit.test_regime, "oracle": oracle, "learner": learner,

@@ -101,6 +101,15 @@ class RefitPool(_PoolBase):
         self._cache = None
         self._model = None
 
+    def adopt(self, model) -> None:
+        """Take ``model``, a clone of the learner fitted on this pool's answers so far, as the fit.
+
+        For a caller that has the fit already (another run with the same answers over the
+        same pool); it saves refitting, and gives what :meth:`fitted` would.
+        """
+        self._model = model
+        self._cache = None
+
     def fitted(self):
         """A clone of the learner fitted on the answers so far (one fit per answer: kept).
 
