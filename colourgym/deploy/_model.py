@@ -143,7 +143,13 @@ class ColourModel:
                 "the prior learner's prior is the model's simulated samples; "
                 "do not pass prior_X or prior_y"
             )
-        _ = self.pipeline  # an unknown estimator or space fails here, naming the valid ones
+        if self.pipeline.light_feature:  # an unknown estimator or space fails first
+            raise ColourGymError(
+                f"the feature pipeline {self.pipeline.name!r} gives the learner the frame's "
+                "light as well, which a model file does not carry (its samples, lookup table "
+                "and exports are of colours alone); benchmark it with a suite "
+                "(LEARNER@...+light), or leave +light out for a model file"
+            )
         X = np.asarray(self.X, dtype=np.float64).reshape(-1, 3)
         n = len(X)
         y = np.asarray(self.y)

@@ -340,6 +340,11 @@ def pretrain(
     from colourgym.learners._pipeline import FeaturePipeline
 
     pipeline = FeaturePipeline.parse(features)
+    if pipeline.light_feature:
+        raise ColourGymError(
+            f"--features {pipeline.name}: a model file carries colours alone, not the frame's "
+            "light beside them; leave +light out (benchmark it with a suite instead)"
+        )
     if pipeline.constancy is not None:
         check_estimators((pipeline.constancy,), obs_mode)
     cells = check_cells(scenarios, regimes, day=True)

@@ -1,9 +1,15 @@
 """The feature pipeline: an object's colour, corrected by the frame's light, in a colour space.
 
-A pipeline is named ``"<constancy>+<space>"`` (either part alone is fine): ``"rgb"`` is the
-seed paper's mean sRGB as the camera encodes it; ``"grey-world+lab"`` divides the frame's
-light, estimated by grey world, out of each object's mean colour (von Kries on the camera's
-linear channels) and gives the learner CIELAB; ``"shades-of-grey"`` is the corrected sRGB.
+A pipeline is named ``"<constancy>+<space>"`` (either part alone is fine), and
+``+light`` after them gives the learner the estimate itself as well: ``"rgb"`` is the seed
+paper's mean sRGB as the camera encodes it; ``"grey-world+lab"`` divides the frame's light,
+estimated by grey world, out of each object's mean colour (von Kries on the camera's linear
+channels) and gives the learner CIELAB; ``"shades-of-grey"`` is the corrected sRGB;
+``"grey-world+lab+light"`` is the CIELAB of the corrected colour beside the CIELAB of the
+light's own colour (:meth:`FeaturePipeline.light_colour`: a white under the light, its
+brightest channel full), so a learner can learn what the correction leaves (a person's
+names drift with the light, and an estimate is off in its own way at sunset) in the units
+of the colours themselves.
 
 The correction acts on an object's mean colour (0-255 sRGB), as the learners see it:
 decoded to linear RGB, divided channel by channel by the light (green = 1, so a white
@@ -29,6 +35,8 @@ from colourgym.utils._errors import ColourGymError, require
 #: Colour spaces a pipeline may give its learner (registered feature transforms that take
 #: sRGB in 0-255 and need no options).
 SPACES = ("rgb", "rg", "hsv", "lab", "cam16-ucs")
+#: The part of a pipeline's name that gives the learner the estimated light as well.
+LIGHT = "light"
 #: How the estimated light is divided out.
 ADAPTATION = "von-kries"
 #: Estimators the patch sampler can give without drawing the frame (features mode): grey
@@ -75,10 +83,15 @@ class FeaturePipeline:
         out of each object's colour.
     space
         One of :data:`SPACES`.
+    light_feature
+        Whether the learner also sees the estimated light: its colour
+        (:meth:`light_colour`) in the same space, after the object's. Needs a
+        :attr:`constancy`, the estimator that gives it.
     """
 
     constancy: str | None = None
     space: str = "rgb"
+    light_feature: bool = False
 
     def __post_init__(self) -> None:
         if self.constancy is not None and self.constancy not in ESTIMATORS:
@@ -90,6 +103,11 @@ class FeaturePipeline:
             raise ColourGymError(
                 f"unknown colour space {self.space!r} in a feature pipeline; valid: "
                 f"{', '.join(SPACES)}"
+            )
+        if self.light_feature and self.constancy is None:
+            raise ColourGymError(
+                "the light feature is the frame's estimated light: name its estimator too, "
+                f"as in 'grey-world+lab+light' (estimators: {', '.join(ESTIMATORS)})"
             )
 
     @classmethod
@@ -108,21 +126,29 @@ class FeaturePipeline:
         parts = [p.strip() for p in text.split("+")]
         constancy = [p for p in parts if p in ESTIMATORS]
         space = [p for p in parts if p in SPACES]
-        unknown = [p for p in parts if p not in ESTIMATORS and p not in SPACES]
-        if unknown or len(constancy) > 1 or len(space) > 1 or not parts:
+        light = [p for p in parts if p == LIGHT]
+        unknown = [p for p in parts if p not in ESTIMATORS and p not in SPACES and p != LIGHT]
+        if unknown or len(constancy) > 1 or len(space) > 1 or len(light) > 1 or not parts:
             raise ColourGymError(
-                f"feature pipeline {text!r}: write ESTIMATOR+SPACE (either alone), the "
-                f"estimator one of {', '.join(ESTIMATORS)}, the space one of "
-                f"{', '.join(SPACES)}"
+                f"feature pipeline {text!r}: write ESTIMATOR+SPACE (either alone), then "
+                f"+{LIGHT} for the estimate itself as a feature; the estimator one of "
+                f"{', '.join(ESTIMATORS)}, the space one of {', '.join(SPACES)}"
             )
-        return cls(constancy[0] if constancy else None, space[0] if space else "rgb")
+        return cls(constancy[0] if constancy else None, space[0] if space else "rgb",
+                   bool(light))  # fmt: skip
 
     @property
     def name(self) -> str:
         """The name :meth:`parse` reads back: ``"rgb"``, ``"grey-world+lab"``..."""
         if self.constancy is None:
             return self.space
-        return self.constancy if self.space == "rgb" else f"{self.constancy}+{self.space}"
+        name = self.constancy if self.space == "rgb" else f"{self.constancy}+{self.space}"
+        return f"{name}+{LIGHT}" if self.light_feature else name
+
+    @property
+    def n_inputs(self) -> int:
+        """Columns the model's estimator takes: the colour's three, and the light's three."""
+        return 6 if self.light_feature else 3
 
     @property
     def plain(self) -> bool:
@@ -147,6 +173,28 @@ class FeaturePipeline:
         flat = rgb.reshape(-1, 3)
         light = check_light(light, len(flat))
         return _encode(_decode(flat) / (light / light[:, 1:2])).reshape(rgb.shape)
+
+    def light_colour(self, light, n: int | None = None) -> np.ndarray:
+        """The colour of a white under each light, 0-255 sRGB: ``(n, 3)``.
+
+        The light (linear RGB, any scale) over its brightest channel, encoded: a light's
+        chromaticity as a colour the camera could record unclipped, whatever its strength.
+        """
+        light = check_light(light, n)
+        if n is not None and len(light) == 1:
+            light = np.repeat(light, n, axis=0)
+        return _encode(light / light.max(axis=1, keepdims=True))
+
+    def inputs(self, rgb, light=None) -> np.ndarray:
+        """What the model's estimator takes: :meth:`correct`, and the light's colour beside it.
+
+        ``(n, 3)``, or ``(n, 6)`` with :attr:`light_feature` (the corrected colour, then
+        :meth:`light_colour`), all 0-255 sRGB.
+        """
+        corrected = self.correct(rgb, light).reshape(-1, 3)
+        if not self.light_feature:
+            return corrected
+        return np.hstack([corrected, self.light_colour(light, len(corrected))])
 
     def channel_table(self, light) -> np.ndarray:
         """Each 8-bit code's corrected code, per channel: ``(256, 3)`` uint8.
@@ -187,9 +235,25 @@ class FeaturePipeline:
 
         return make_feature(self.space)
 
-    def estimator(self, learner):
-        """``learner`` behind the colour space: a ``Pipeline`` taking sRGB (0-255), or itself."""
+    def _spaces(self):
+        """The transformer of :meth:`inputs` into the learner's features, or ``None``."""
         space = self.transformer()
+        if space is None or not self.light_feature:
+            return space
+        from sklearn.base import clone
+        from sklearn.compose import ColumnTransformer
+
+        return ColumnTransformer(
+            [("colour", space, [0, 1, 2]), (LIGHT, clone(space), [3, 4, 5])]
+        )  # fmt: skip
+
+    def estimator(self, learner):
+        """``learner`` behind the colour space: a ``Pipeline`` taking :meth:`inputs`, or itself.
+
+        The pipeline's first step puts the colour (and the light's colour, with
+        :attr:`light_feature`) in :attr:`space`; its input is sRGB 0-255.
+        """
+        space = self._spaces()
         if space is None:
             return learner
         from sklearn.pipeline import Pipeline
@@ -197,10 +261,10 @@ class FeaturePipeline:
         return Pipeline([(self.space, space), ("learner", learner)])
 
     def transform(self, rgb, light=None) -> np.ndarray:
-        """What the learner itself is fitted on: :meth:`correct`, then the colour space."""
-        corrected = self.correct(rgb, light)
-        space = self.transformer()
-        return corrected if space is None else space.fit_transform(corrected)
+        """What the learner itself is fitted on: :meth:`inputs`, then the colour space."""
+        inputs = self.inputs(rgb, light)
+        space = self._spaces()
+        return inputs if space is None else space.fit_transform(inputs)
 
     def describe(self) -> dict[str, Any]:
         """The fields a model file records, beside its camera; ``input`` where corrected."""
@@ -210,6 +274,12 @@ class FeaturePipeline:
             out["input"] = (
                 "mean of the object's pixels, 8-bit sRGB (0-255), R, G, B, with the frame's "
                 f"light estimated by {self.constancy} divided out (von Kries, linear RGB)"
+            )
+        if self.light_feature:
+            out["light_feature"] = True
+            out["input"] += (
+                "; then the light's colour, R, G, B: a white under the estimated light, its "
+                "brightest channel full, 8-bit sRGB"
             )
         return out
 
@@ -222,7 +292,10 @@ class FeaturePipeline:
             raise ColourGymError(
                 f"the model's features adapt by {adaptation!r}; this version knows {ADAPTATION!r}"
             )
-        return cls(features.get("constancy"), features.get("space", "rgb"))
+        light = features.get("light_feature", False)
+        if not isinstance(light, bool):
+            raise ColourGymError(f"the model's light_feature must be true or false, got {light!r}")
+        return cls(features.get("constancy"), features.get("space", "rgb"), light)
 
 
 def split_pipeline(name: str) -> tuple[str, FeaturePipeline]:

@@ -113,3 +113,52 @@ def test_model_file_features_read_back():
     assert FeaturePipeline.of_features({}) == FeaturePipeline()
     with pytest.raises(ColourGymError, match="bradford"):
         FeaturePipeline.of_features({"constancy": "grey-world", "adaptation": "bradford"})
+
+
+@pytest.mark.parametrize(
+    "text,space", [("grey-world+lab+light", "lab"), ("light+grey-edge", "rgb"),
+                   ("grey-world+rg+light", "rg")],
+)  # fmt: skip
+def test_the_light_feature_reads_back_and_needs_an_estimator(text, space):
+    p = FeaturePipeline.parse(text)
+    assert p.light_feature and p.space == space and p.n_inputs == 6
+    assert FeaturePipeline.parse(p.name) == p
+    assert FeaturePipeline.of_features(p.describe()) == p
+    assert "light's colour" in p.describe()["input"]
+    with pytest.raises(ColourGymError, match="name its estimator"):
+        FeaturePipeline.parse("lab+light")
+    with pytest.raises(ColourGymError, match="true or false"):
+        FeaturePipeline.of_features({**p.describe(), "light_feature": "yes"})
+
+
+def test_the_light_colour_is_a_white_under_it_at_any_strength():
+    p = FeaturePipeline.parse("grey-world+light")
+    warm = np.array([1.6, 1.0, 0.5])
+    white = p.light_colour(warm * 7.0)
+    assert white.shape == (1, 3)
+    # the brightest channel full, the others as a white surface takes the light's ratios
+    np.testing.assert_allclose(white[0], _srgb8(warm / 1.6), atol=1e-9)
+    np.testing.assert_allclose(p.light_colour(warm, 4), np.repeat(white, 4, axis=0))
+    np.testing.assert_allclose(p.light_colour([2.0, 2.0, 2.0])[0], 255.0)
+
+
+@pytest.mark.parametrize("space", SPACES)
+def test_the_light_feature_sits_beside_the_corrected_colour_in_its_space(space):
+    p = FeaturePipeline("grey-world", space, light_feature=True)
+    plain = FeaturePipeline("grey-world", space)
+    rng = np.random.default_rng(3)
+    X = rng.uniform(0, 255, (40, 3))
+    lights = rng.uniform(0.4, 1.8, (40, 3))
+    features = p.transform(X, lights)
+    assert features.shape[0] == 40
+    colour_part = plain.transform(X, lights)
+    width = colour_part.shape[1]
+    np.testing.assert_allclose(features[:, :width], colour_part)
+    in_space = FeaturePipeline(None, space).transform(p.light_colour(lights))  # not corrected
+    np.testing.assert_allclose(features[:, width:], in_space)
+    # the model's estimator takes the corrected colour and the light's, and sees the same
+    y = np.where(lights[:, 0] > lights[:, 2], "warm", "cool")  # a name only the light decides
+    est = p.estimator(make_learner("knn", n_neighbors=1)).fit(p.inputs(X, lights), y)
+    direct = make_learner("knn", n_neighbors=1).fit(features, y)
+    assert np.array_equal(est.predict(p.inputs(X, lights)), direct.predict(features))
+    assert np.array_equal(direct.predict(features), y)  # the light is there to be learned
