@@ -237,7 +237,9 @@ class Suite:
         Names crossed with each other, the cells, the oracles and the seeds. A learner may
         name its feature pipeline after ``@`` (:func:`~colourgym.learners.split_pipeline`):
         ``"knn@grey-world+lab"`` is k-NN on CIELAB of each object's colour with its frame's
-        light, estimated by grey world, divided out; plain ``"knn"`` sees mean sRGB.
+        light, estimated by grey world, divided out, and ``"prior@grey-world+lab+light"``
+        the prior learner on that with the light's own colour beside it; plain ``"knn"``
+        sees mean sRGB.
     n_seeds
         Runs per combination; seed ``i`` of a suite run is ``base_seed + i``.
     budget
