@@ -11,8 +11,12 @@ rays its points hide), so the two see the same background.
   irradiance (:attr:`Scene.circumsolar`, the sun's spectrum); its radiance falls as
   ``exp(-angle / s)`` with the angle to the sun, ``s`` :data:`~colourgym.scene._lighting.
   CIRCUMSOLAR_SCALE_DEG`, normalised so that it integrates over the sphere to that irradiance
-  (the cosine of the angle is taken as 1 within the glow, where nearly all of it lies). The
-  sun's disc is not drawn (a pixel or two at 160x120, which a sensor clips).
+  (the cosine of the angle is taken as 1 within the glow, where nearly all of it lies).
+- The sun's disc in a frame (:func:`sun_disc`), inside the aureole: 0.2666 degrees in
+  radius, limb darkened by Hestroffer and Magnan's (1998) law ``mu^alpha(lambda)`` band by
+  band, carrying the beam's irradiance (the sun's less the glow's) in the sun's spectrum,
+  each pixel the disc's mean over its area (the disc is about a pixel across at 160x120,
+  4.5 at 640x480). Its reflection in the water is the glint, not drawn again.
 - The water below the horizon: its body's diffuse reflection of sun and sky (as before), the
   Fresnel reflection (n = 1.34) of the sky, glow included, in the mirror direction, and the
   sun's glint: the reflection of the beam by wave facets whose slopes are isotropic Gaussian
@@ -22,7 +26,15 @@ rays its points hide), so the two see the same background.
   5814), ``E`` the beam's normal irradiance (the sun's less its circumsolar part), ``p`` the
   slope density ``exp(-tan^2 b / mss) / (pi mss)``, times Smith's (1967) shadowing and
   masking of facets by other waves for Gaussian slopes, ``1 / (1 + L(v) + L(sun))``, which
-  keeps the glint finite at grazing views. Multiple reflections are not modelled.
+  keeps the glint finite at grazing views. Multiple reflections are not modelled. That is
+  the glint's expectation, which the patch sampler keeps; a frame (:func:`sea_frame`) draws
+  it as glitter, the sparkle of discrete facets of :data:`FACET_SIZE` (:func:`glitter`),
+  the same on average, seeded from the scene.
+
+A frame's smooth terms are evaluated on a grid of rays about half a degree apart and
+interpolated where that holds them to :data:`FRAME_TOLERANCE`, pixel by pixel elsewhere
+(:func:`sea_frame`): within 0.5 % of :func:`sea_background` everywhere
+(``tests/render/test_background.py``).
 
 In a room (the webcam's) every such ray meets the wall, lit by the room's diffuse light and
 :data:`WALL_LAMP_SHARE` of the lamp's.
@@ -38,9 +50,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from colourgym.render._geometry import look_at
 from colourgym.scene._atmosphere import fresnel_water
 from colourgym.scene._lighting import CIRCUMSOLAR_SCALE_DEG, _water_body
 from colourgym.scene._skydome import SkyDomes
+from colourgym.scene._spectral import WAVELENGTHS
 
 #: Share of the lamp's irradiance that a room's wall receives (its diffuse light is all).
 WALL_LAMP_SHARE = 0.3
@@ -53,6 +67,40 @@ def _glow_norm() -> float:
 
 
 _GLOW_NORM = _glow_norm()
+
+#: The sun's angular radius, degrees: the IAU 2015 nominal solar radius (695,700 km) seen
+#: from 1 au.
+SUN_RADIUS_DEG = 0.2666
+_SUN_SIN = math.sin(math.radians(SUN_RADIUS_DEG))
+#: The disc's solid angle, steradians (its tangent plane's, exact to 1e-5).
+SUN_SOLID_ANGLE = math.pi * _SUN_SIN**2
+#: Nodes in ``mu`` of each scene's table of the disc's raw signal.
+_LIMB_NODES = np.linspace(0.0, 1.0, 129)
+
+
+def limb_exponent(wavelength_nm) -> np.ndarray:
+    """The exponent ``alpha`` of the sun's limb darkening ``I(mu) / I(1) = mu^alpha``.
+
+    Hestroffer and Magnan's (1998, A&A 333: 338-342) one-parameter law, with their fit of
+    its wavelength dependence ``alpha = -0.023 + 0.292 / lambda`` (``lambda`` in um):
+    ``mu`` is the cosine of the angle between the line of sight and the normal of the sun's
+    surface, ``sqrt(1 - (r / R)^2)`` at a fraction ``r / R`` of the disc's radius. The limb
+    darkens more in the blue (``alpha`` 0.71 at 400 nm) than in the red (0.39 at 700 nm).
+    """
+    return -0.023 + 0.292 / (np.asarray(wavelength_nm, dtype=float) / 1000.0)
+
+
+def _limb_table(sun_spd: np.ndarray, beam: np.ndarray, response: np.ndarray) -> np.ndarray:
+    """``(A, K, 3)`` the disc's raw signal (radiance times pi) at :data:`_LIMB_NODES`.
+
+    Band by band ``mu^alpha (alpha + 2) / 2``, whose mean over the disc's area is 1, times
+    the beam's spectral irradiance over the disc's solid angle: the disc integrates to the
+    beam's irradiance at every wavelength.
+    """
+    alpha = limb_exponent(WAVELENGTHS)
+    profile = _LIMB_NODES[:, None] ** alpha[None, :] * (alpha + 2.0) / 2.0
+    spectral = beam[:, None, None] * sun_spd[:, None, :] * profile[None]
+    return (math.pi / SUN_SOLID_ANGLE) * spectral @ response
 
 
 @dataclass(frozen=True, eq=False)
@@ -80,6 +128,10 @@ class SeaLight:
         sky uniform, of :attr:`sky`.
     dome_raw
         ``(A, 3, 3)`` the raw signal of each dome's three spectra.
+    limb
+        ``(A, K, 3)`` the raw signal (radiance times pi) of the sun's disc at ``K`` values
+        of ``mu`` from 0 (the limb) to 1 (the centre), limb darkened
+        (:func:`limb_exponent`); ``None``: the disc is not drawn.
     """
 
     sky: np.ndarray
@@ -93,6 +145,7 @@ class SeaLight:
     wall: np.ndarray
     dome: SkyDomes | None = None
     dome_raw: np.ndarray | None = None
+    limb: np.ndarray | None = None
 
     @classmethod
     def of_batch(cls, batch, response: np.ndarray) -> SeaLight:
@@ -110,6 +163,7 @@ class SeaLight:
             mss=np.asarray(batch.wave_slope_variance, dtype=float), indoors=batch.indoors,
             wall=(batch.wall_reflectance * (sky_spd + WALL_LAMP_SHARE * sun_spd)) @ response,
             dome=batch.sky_dome, dome_raw=batch.sky_dome.spectra @ response,
+            limb=_limb_table(batch.sun_spd, beam, response),
         )  # fmt: skip
 
     def take(self, index: np.ndarray) -> SeaLight:
@@ -192,7 +246,19 @@ def sea_background(rays: np.ndarray, light: SeaLight, glint: bool = True) -> np.
 
 def _glint(rays, below, cos_view, light: SeaLight) -> np.ndarray:
     """``(A, M)`` the glint's level (times the sun's raw colour) along ``rays``."""
+    return _glint_terms(rays, below, cos_view, light)[0]
+
+
+def _glint_terms(rays, below, cos_view, light: SeaLight) -> tuple[np.ndarray, np.ndarray]:
+    """The glint's level and the chance that one facet glints, each ``(A, M)``.
+
+    The chance is that of a facet's slope sending some of the sun's disc along the ray, and
+    of the facet being neither shadowed nor masked: the slope density times the solid angle
+    of normals that reflect the disc, ``SUN_SOLID_ANGLE / (4 cos(w))``, over ``cos^3(b)``
+    (solid angle to slope), times Smith's term.
+    """
     out = np.zeros(rays.shape[:2])
+    chance = np.zeros(rays.shape[:2])
     # The facet that sends the beam along the ray: normal along (to camera + to sun).
     half = light.towards_sun[:, None, :] - rays
     norm = np.sqrt(np.einsum("ami,ami->am", half, half))
@@ -201,7 +267,7 @@ def _glint(rays, below, cos_view, light: SeaLight) -> np.ndarray:
     ok = below & (ct > 1e-3) & (light.beam > 0)[:, None]
     ok &= (1.0 - ct * ct) < _GLINT_REACH * mss * ct * ct
     if not ok.any():
-        return out
+        return out, chance
     rows = np.nonzero(ok)[0]
     ctg, mg, cv = ct[ok], light.mss[rows], cos_view[ok]
     tan2 = (1.0 - ctg * ctg) / (ctg * ctg)
@@ -210,7 +276,8 @@ def _glint(rays, below, cos_view, light: SeaLight) -> np.ndarray:
     shadow = 1.0 / (1.0 + _smith(cv, mg) + _smith(light.towards_sun[rows, 2], mg))
     radiance = light.beam[rows] * fresnel_water(cos_inc) * density * shadow / (4.0 * cv * ctg**4)
     out[ok] = math.pi * radiance
-    return out
+    chance[ok] = density * shadow * SUN_SOLID_ANGLE / (4.0 * cos_inc * ctg**3)
+    return out, chance
 
 
 def _smith(cos_zenith: np.ndarray, mss: np.ndarray) -> np.ndarray:
@@ -225,3 +292,254 @@ def _smith(cos_zenith: np.ndarray, mss: np.ndarray) -> np.ndarray:
     c = np.clip(cos_zenith, 1e-6, 1.0 - 1e-12)
     nu = c / np.sqrt(1.0 - c * c) / np.sqrt(mss)
     return 0.5 * (np.exp(-nu * nu) / (nu * math.sqrt(math.pi)) - erfc(nu))
+
+
+#: Samples across the sun's disc (at least) when its coverage of each pixel is integrated.
+_DISC_SAMPLES = 24
+
+
+def sun_disc(camera, rays: np.ndarray, visible: np.ndarray, light: SeaLight):
+    """The sun's disc in a frame: the pixels it covers and what it adds to each.
+
+    Parameters
+    ----------
+    camera
+        The frame's :class:`~colourgym.scene.CameraPose`.
+    rays
+        ``(h, w, 3)`` its pixels' rays (:func:`~colourgym.render._geometry.camera_rays`).
+    visible
+        ``(h, w)`` the pixels where the open sky shows (no part drawn, the ray above the
+        horizon).
+    light
+        One scene's terms (its first row is used).
+
+    Returns
+    -------
+    index, value
+        The flat indices of the pixels the disc covers, ``(k,)``, and the raw signal it
+        adds to each, ``(k, 3)``: the mean of the limb-darkened disc (:attr:`SeaLight.limb`)
+        over the pixel, each pixel sampled on a grid of :data:`_DISC_SAMPLES` samples or
+        more across the disc, the samples below the horizon left out (the sea hides them).
+        Its sum times each pixel's solid angle is the beam's irradiance (times pi).
+    """
+    none = (np.zeros(0, dtype=np.int64), np.zeros((0, 3)))
+    if light.limb is None or not light.beam[0] > 0 or light.indoors[0]:
+        return none
+    h, w = visible.shape
+    rot = look_at(camera.position, camera.target)[:3, :3]
+    s = rot.T @ light.towards_sun[0]  # in the camera's frame, which looks along -z
+    if s[2] >= 0.0:
+        return none
+    t = math.tan(camera.yfov / 2.0)
+    pitch = 2.0 * t / h  # the image plane's units a pixel
+    gx, gy = s[0] / -s[2], s[1] / -s[2]
+    col = (gx / (t * w / h) + 1.0) / 2.0 * w - 0.5
+    row = (1.0 - gy / t) / 2.0 * h - 0.5
+    # The disc's radius in pixels, bounded above (it grows off the axis).
+    radius = math.tan(math.radians(SUN_RADIUS_DEG)) * (1.0 + gx * gx + gy * gy) / pitch
+    r0, r1 = max(0, math.floor(row - radius) - 1), min(h - 1, math.ceil(row + radius) + 1)
+    c0, c1 = max(0, math.floor(col - radius) - 1), min(w - 1, math.ceil(col + radius) + 1)
+    if r0 > r1 or c0 > c1:
+        return none
+    n = max(4, math.ceil(_DISC_SAMPLES / (2.0 * radius)))
+    sub = (np.arange(n) + 0.5) / n - 0.5
+    rows = (np.arange(r0, r1 + 1)[:, None] + sub[None, :]).ravel()
+    cols = (np.arange(c0, c1 + 1)[:, None] + sub[None, :]).ravel()
+    px, py = np.meshgrid(((cols + 0.5) / w * 2.0 - 1.0) * t * w / h,
+                         (1.0 - (rows + 0.5) / h * 2.0) * t)  # fmt: skip
+    d = np.stack([px, py, -np.ones_like(px)], axis=-1)
+    d /= np.linalg.norm(d, axis=-1, keepdims=True)
+    cos = d @ s
+    x2 = (1.0 - cos * cos) / (_SUN_SIN * _SUN_SIN)
+    inside = (cos > 0.0) & (x2 < 1.0) & ((d @ rot.T)[..., 2] >= 0.0)
+    mu = np.sqrt(np.clip(1.0 - x2, 0.0, 1.0))
+    limb = light.limb[0]
+    value = np.stack([np.interp(mu, _LIMB_NODES, limb[:, c]) for c in range(3)], axis=-1)
+    value *= inside[..., None]
+    nr, nc = r1 - r0 + 1, c1 - c0 + 1
+    pixel = value.reshape(nr, n, nc, n, 3).mean(axis=(1, 3))
+    keep = visible[r0 : r1 + 1, c0 : c1 + 1] & (pixel.max(axis=-1) > 0.0)
+    rr, cc = np.nonzero(keep)
+    return (rr + r0) * w + (cc + c0), pixel[rr, cc]
+
+
+#: The widest cell, degrees, between the nodes at which a frame's background is evaluated
+#: (a whole number of pixels; a frame whose pixels are wider is evaluated at each), and the
+#: relative error at a cell's centre above which the whole cell is evaluated pixel by pixel.
+FRAME_CELL_DEG = 0.5
+FRAME_TOLERANCE = 2e-3
+#: The side of a wave facet, metres: the capillary waves' scale (their wavelength at the
+#: least phase speed, where gravity and surface tension balance, is 1.7 cm).
+FACET_SIZE = 0.01
+
+
+def sea_frame(camera, rays: np.ndarray, empty: np.ndarray, light: SeaLight):
+    """The background of a whole frame at sea: sky, water, glitter and the sun's disc.
+
+    :func:`sea_background` as a frame's pixels see it, ``(h, w, 3)`` (meaningful where
+    ``empty``, the pixels no part covers), for one scene (``light``'s first row):
+
+    - the background with its smooth glint, and each facet's chance to glint, are
+      evaluated at nodes :data:`FRAME_CELL_DEG` or less apart (at every pixel of a frame
+      whose pixels are wider) and interpolated bilinearly; a cell whose centre misses its
+      exact background by more than :data:`FRAME_TOLERANCE` (relative, in any channel),
+      one that the horizon crosses, and their neighbours are evaluated pixel by pixel;
+    - the glint is drawn as the sparkle of discrete facets (:func:`glitter`);
+    - the sun's disc is added where the open sky shows (:func:`sun_disc`); its reflection
+      is the glint's.
+
+    Returns the frame and what the sparkle and the disc add to the smooth background on
+    the ``empty`` pixels, as flat pixel indices ``(k,)`` and raw signals ``(k, 3)``: what
+    a camera's meter does not read (the disc saturates the sensor; the sparkle changes
+    from frame to frame as the waves move, and the meter settles over many frames).
+    """
+    one = light.take(np.zeros(1, dtype=np.int64))
+    below = rays[..., 2] < 0
+    fields = _interpolated(lambda r: _sea_fields(r, one), camera, rays, empty, below, one.sun[0])
+    out = np.ascontiguousarray(fields[..., :3])
+    index, excess = np.zeros(0, dtype=np.int64), np.zeros((0, 3))
+    if one.beam[0] > 0:
+        where = below & (fields[..., 3] > 0)
+        level = fields[..., 3][where]
+        sparkle = glitter(camera, rays[where], level, fields[..., 4][where], one)
+        out[where] += sparkle[:, None] * one.sun[0]
+        seen = empty[where]
+        index = np.flatnonzero(where)[seen]
+        excess = (sparkle - level)[seen, None] * one.sun[0]
+    disc, value = sun_disc(camera, rays, empty & ~below, one)
+    out.reshape(-1, 3)[disc] += value
+    return out, (np.concatenate([index, disc]), np.concatenate([excess, value]))
+
+
+def _sea_fields(rays: np.ndarray, light: SeaLight) -> np.ndarray:
+    """``(M, 5)`` the background's fields along ``rays`` ``(M, 3)``.
+
+    The background without the glint (3), the glint's level and each facet's chance to
+    glint (:func:`_glint_terms`).
+    """
+    out = np.zeros((len(rays), 5))
+    out[:, :3] = sea_background(rays[None], light, glint=False)[0]
+    if light.beam[0] > 0:
+        below = rays[:, 2] < 0
+        level, chance = _glint_terms(rays[None], below[None],
+                                     np.where(below, -rays[:, 2], 1.0)[None], light)  # fmt: skip
+        out[:, 3], out[:, 4] = level[0], chance[0]
+    return out
+
+
+def _node_rays(camera, rows: np.ndarray, cols: np.ndarray) -> np.ndarray:
+    """``(len(rows), len(cols), 3)`` the rays through pixels ``rows`` x ``cols``.
+
+    Any pixels, in or beyond the frame, as :func:`~colourgym.render._geometry.camera_rays`
+    makes them.
+    """
+    pose = look_at(camera.position, camera.target)
+    aspect = camera.width / camera.height
+    t = math.tan(camera.yfov / 2)
+    gx = ((cols + 0.5) / camera.width * 2 - 1) * t * aspect
+    gy = (1 - (rows + 0.5) / camera.height * 2) * t
+    x, y = np.meshgrid(gx, gy)
+    d = np.stack([x, y, -np.ones_like(x)], axis=-1) @ pose[:3, :3].T
+    return d / np.linalg.norm(d, axis=-1, keepdims=True)
+
+
+def _grow(flag: np.ndarray) -> np.ndarray:
+    """Cells ``flag`` and their eight neighbours."""
+    out = flag.copy()
+    out[1:] |= flag[:-1]
+    out[:-1] |= flag[1:]
+    grown = out.copy()
+    grown[:, 1:] |= out[:, :-1]
+    grown[:, :-1] |= out[:, 1:]
+    return grown
+
+
+def _stride(camera) -> int:
+    """Pixels between a frame's nodes: the most whose cell is :data:`FRAME_CELL_DEG` wide."""
+    return max(1, int(FRAME_CELL_DEG / math.degrees(camera.yfov / camera.height)))
+
+
+def _upsample(at: np.ndarray, h: int, w: int, k: int) -> np.ndarray:
+    """Bilinear from nodes every ``k`` pixels (``(ny, nx, C)``) to pixels."""
+    f = (np.arange(k) / k)[:, None]
+    ny, nx, c = at.shape
+    across = at[:, :-1, None] * (1.0 - f) + at[:, 1:, None] * f  # (ny, nx - 1, k, C)
+    across = across.reshape(ny, (nx - 1) * k, c)[:, :w]
+    out = across[:-1, None] * (1.0 - f)[..., None] + across[1:, None] * f[..., None]
+    return out.reshape((ny - 1) * k, w, c)[:h]
+
+
+def _interpolated(f, camera, rays, need, below, sun) -> np.ndarray:
+    """``f`` (``(M, 5)`` of rays, :func:`_sea_fields`) over a frame, ``(h, w, 5)``.
+
+    From a grid of nodes, exact where interpolation is not (``need``: the pixels that
+    matter; ``below``: those whose rays meet the water; ``sun``: the sun's raw colour).
+    """
+    h, w = need.shape
+    k = _stride(camera)
+    if k == 1:
+        return f(rays.reshape(-1, 3)).reshape(h, w, -1)
+    ny, nx = -(-(h - 1) // k) + 1, -(-(w - 1) // k) + 1
+    ys, xs = np.arange(ny) * k, np.arange(nx) * k
+    at = f(_node_rays(camera, ys, xs).reshape(-1, 3)).reshape(ny, nx, -1)
+    out = _upsample(at, h, w, k)
+    # The cells' centres: the background with its glint, exact against interpolated.
+    my, mx = ys[:-1] + k // 2, xs[:-1] + k // 2
+    exact = f(_node_rays(camera, my, mx).reshape(-1, 3)).reshape(ny - 1, nx - 1, -1)
+    guess = (at[:-1, :-1] + at[1:, :-1] + at[:-1, 1:] + at[1:, 1:]) / 4.0  # bilinear there
+
+    def total(v):
+        return v[..., :3] + v[..., 3:4] * sun
+
+    flag = (np.abs(total(guess) - total(exact)) > FRAME_TOLERANCE * np.abs(total(exact))).any(-1)
+    # Cells the horizon crosses: sky on one side, water on the other.
+    rows_below = below.any(axis=1), (~below).any(axis=1)
+    cell_of_row = np.arange(h) // k
+    cross = np.zeros(ny - 1, dtype=bool)
+    cross[cell_of_row[rows_below[0]]] = True
+    side = np.zeros(ny - 1, dtype=bool)
+    side[cell_of_row[rows_below[1]]] = True
+    flag |= (cross & side)[:, None]
+    redo = _grow(flag)[cell_of_row[:, None], (np.arange(w) // k)[None, :]] & need
+    if redo.any():
+        out[redo] = f(rays[redo])
+    return out
+
+
+def glitter_seed(camera, light: SeaLight) -> int:
+    """The seed of a frame's facets: from its camera and its sun and waves, nothing else.
+
+    The same scene gives the same sparkle, frame after frame, whatever the sensor's noise.
+    """
+    import hashlib
+
+    key = np.concatenate([np.asarray(camera.position, dtype=float),
+                          np.asarray(camera.target, dtype=float),
+                          [camera.yfov, camera.width, camera.height],
+                          light.towards_sun[0], light.mss[:1], light.beam[:1]])  # fmt: skip
+    return int.from_bytes(hashlib.sha256(key.tobytes()).digest()[:8], "little")
+
+
+def glitter(camera, rays: np.ndarray, level: np.ndarray, chance: np.ndarray, light: SeaLight):
+    """The glint on pixels of the water as the sparkle of discrete wave facets, ``(M,)``.
+
+    ``rays`` ``(M, 3)`` meet the water; ``level`` and ``chance`` are the smooth glint
+    along them and each facet's chance to glint (:func:`_glint_terms`). A pixel's
+    footprint on the water holds ``n = Omega h^2 / (cos^3(v) FACET_SIZE^2)`` facets
+    (``Omega`` the pixel's solid angle, ``h`` the camera's height, ``v`` the ray's zenith
+    angle). The pixel then shows ``N`` glinting facets, Poisson with mean ``lam = n q``,
+    and its level is the smooth glint's times ``N / lam``: the same on average, sparkling
+    where ``lam`` is small (few facets in a pixel, or few that can glint) and smooth where
+    it is large. The draws come from :func:`glitter_seed`, one for each pixel whose ray
+    meets the water where the glint is not 0, parts or not, in the frame's order: the
+    pattern is the scene's.
+    """
+    cv = -rays[:, 2]
+    forward = np.asarray(camera.target, dtype=float) - np.asarray(camera.position, dtype=float)
+    forward /= np.linalg.norm(forward)
+    pixel = (2.0 * math.tan(camera.yfov / 2.0) / camera.height) ** 2 * (rays @ forward) ** 3
+    facets = pixel * camera.position[2] ** 2 / cv**3 / FACET_SIZE**2
+    lam = facets * chance
+    rng = np.random.default_rng(glitter_seed(camera, light))
+    count = rng.poisson(np.maximum(lam, 0.0))
+    return np.where(lam > 0, level * count / np.where(lam > 0, lam, 1.0), 0.0)

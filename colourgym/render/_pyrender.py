@@ -21,7 +21,7 @@ import os
 import numpy as np
 
 from colourgym.optics._camera import CameraModel, CameraPipeline
-from colourgym.render._background import WALL_LAMP_SHARE, SeaLight, sea_background
+from colourgym.render._background import WALL_LAMP_SHARE, SeaLight, sea_frame
 from colourgym.render._frame import Frame
 from colourgym.render._geometry import camera_rays, look_at, scene_parts, unit_mesh
 from colourgym.render._gl import egl_device_index, gl_open_error, select_platform
@@ -243,6 +243,11 @@ class PyrenderRenderer:
         self._meshes: dict[str, object] = {}
         self._rays: dict[tuple, np.ndarray] = {}
         self._stage_nodes = None
+        # What the last frame at sea adds to its smooth background, which the meter does
+        # not read (:meth:`_metered`), and the scene it belongs to.
+        self._unmetered: tuple[np.ndarray, np.ndarray] = (np.zeros(0, dtype=np.int64),
+                                                          np.zeros((0, 3)))  # fmt: skip
+        self._unmetered_scene: Scene | None = None
 
     @property
     def backend(self) -> str:
@@ -360,7 +365,7 @@ class PyrenderRenderer:
         indoors = scene.environment == "room"
         mode = pipe.exposure_mode_for(indoors)
         if pipe.metered(indoors) or pipe.frame_white_balance:
-            means = pipe.frame_means(raw)
+            means = pipe.frame_means(self._metered(scene, raw, depth))
         if pipe.metered(indoors):
             scale = float(pipe.frame_exposure(means, mode))
         else:
@@ -377,6 +382,29 @@ class PyrenderRenderer:
             image=image, masks=masks, named_masks=named, depth=depth, backend=self.backend
         )
         return frame, gains, scale
+
+    def _metered(self, scene: Scene, raw: np.ndarray, depth: np.ndarray) -> np.ndarray:
+        """The raw frame as the meter and white balance read it.
+
+        Without the sun's disc, and with the glint smooth instead of sparkling (what
+        :func:`~colourgym.render._background.sea_frame` returned for ``scene``, through the
+        fog as the frame is). The disc's few pixels saturate the sensor at any exposure a
+        frame is metered to: a meter reading the sensor sees them at full scale, which
+        weighs nothing beside the rest of the frame, where their raw signal (thousands of
+        times the sky's) would rule it. The sparkle moves with the waves from one frame to
+        the next (capillary waves live for tenths of a second), and a camera's exposure and
+        white balance settle over many frames: they see the glint's mean.
+        """
+        if self._unmetered_scene is not scene or not len(self._unmetered[0]):
+            return raw
+        index, excess = self._unmetered
+        if scene.fog_density > 0:
+            rays = self._camera_rays(scene.camera).reshape(-1, 3)[index]
+            d = depth.reshape(-1)[index] / np.clip(rays @ self._forward(scene.camera), 1e-6, None)
+            excess = excess * np.exp(-scene.fog_density * np.where(d > 0, d, np.inf))[:, None]
+        out = raw.copy()
+        out.reshape(-1, 3)[index] -= excess
+        return out
 
     def raw(
         self, scene: Scene, *, light: bool = False
@@ -487,7 +515,8 @@ class PyrenderRenderer:
             wall_light = sky.irradiance * sky.spd + WALL_LAMP_SHARE * sun.irradiance * sun.spd
             raw[empty] = pipe.raw(scene.water.reflectance, wall_light)
         else:
-            raw[empty] = sea_background(rays[empty][None], _sea_light(scene, pipe))[0]
+            sea, self._unmetered = sea_frame(scene.camera, rays, empty, _sea_light(scene, pipe))
+            raw[empty], self._unmetered_scene = sea[empty], scene
         if scene.environment != "room":
             below = empty & (rays[..., 2] < 0)
             t = scene.camera.position[2] / np.clip(-rays[..., 2], 1e-9, None)

@@ -101,3 +101,177 @@ def test_the_sky_at_the_top_of_the_frame_differs_from_the_sky_at_the_horizon():
         assert (np.abs(top / horizon - 1.0) > 0.1).all(), regime
         if brighter_top is not None:
             assert ((top > horizon) == brighter_top).all(), regime
+
+
+# The sun's disc, the glitter of the glint and the frame's background against the exact one.
+
+
+def _sun_ahead(scene, elevation_deg, azimuth_deg, **camera):
+    """``scene`` with the sun at an elevation and azimuth (its camera changed by ``camera``)."""
+    import dataclasses
+
+    e, a = math.radians(elevation_deg), math.radians(azimuth_deg)
+    d = (-math.cos(e) * math.cos(a), -math.cos(e) * math.sin(a), -math.sin(e))
+    lights = tuple(dataclasses.replace(light, direction=d) if light.kind == "sun" else light
+                   for light in scene.lights)  # fmt: skip
+    return dataclasses.replace(scene, lights=lights,
+                               camera=dataclasses.replace(scene.camera, **camera))  # fmt: skip
+
+
+def _golden(width=160, height=120, seed=0):
+    from colourgym.scene import make_scenario
+
+    scenario = make_scenario("totems", regime="golden-hour", width=width, height=height)
+    return scenario.sample(np.random.default_rng(seed))
+
+
+def _towards(scene):
+    sun = next(light for light in scene.lights if light.kind == "sun")
+    return -np.asarray(sun.direction, dtype=float)
+
+
+def _aim(scene, elevation_deg, azimuth_deg, **camera):
+    """The sun placed there and the camera turned to look straight at it."""
+    scene = _sun_ahead(scene, elevation_deg, azimuth_deg)
+    position = np.asarray(scene.camera.position, dtype=float)
+    target = tuple(position + 10.0 * _towards(scene))
+    return _sun_ahead(scene, elevation_deg, azimuth_deg, target=target, **camera)
+
+
+def _pixel_solid_angles(rays):
+    """Each pixel's solid angle from its neighbours' rays (the frame's inner pixels)."""
+    dx = rays[1:-1, 2:] - rays[1:-1, :-2]
+    dy = rays[2:, 1:-1] - rays[:-2, 1:-1]
+    out = np.zeros(rays.shape[:2])
+    out[1:-1, 1:-1] = np.linalg.norm(np.cross(dx, dy), axis=-1) / 4.0
+    return out
+
+
+@pytest.mark.parametrize("size", [(160, 120), (640, 480)])
+def test_the_suns_disc_integrates_to_the_beam_where_the_sun_is(size):
+    from colourgym.optics import CameraPipeline
+    from colourgym.render._background import sun_disc
+    from colourgym.render._geometry import camera_rays
+    from colourgym.render._pyrender import _sea_light
+
+    pipe = CameraPipeline()
+    for k, (elevation, offset) in enumerate(((8.0, 0.0), (15.0, 3.3), (5.0, -6.1))):
+        scene = _aim(_golden(*size, seed=k), elevation, 90.0 + offset)
+        # Then the camera turned away a little: the sun is off the axis, between pixels.
+        scene = _sun_ahead(scene, elevation, 90.0 + offset + 7.77, target=scene.camera.target)
+        rays = camera_rays(scene.camera)
+        index, value = sun_disc(scene.camera, rays, rays[..., 2] >= 0, _sea_light(scene, pipe))
+        assert 0 < len(index) < 60
+        omega = _pixel_solid_angles(rays).reshape(-1)[index]
+        sun = next(light for light in scene.lights if light.kind == "sun")
+        beam = (sun.irradiance - scene.circumsolar) * pipe.raw(np.ones(81), sun.spd)
+        total = (value * omega[:, None]).sum(axis=0) / math.pi
+        np.testing.assert_allclose(total, beam, rtol=0.02)
+        # Centred on the sun: the disc's weighted mean ray points at it.
+        centre = (value[:, 1, None] * rays.reshape(-1, 3)[index]).sum(axis=0)
+        angle = math.degrees(math.acos(centre @ _towards(scene) / np.linalg.norm(centre)))
+        assert angle < 0.02
+
+
+def test_the_suns_limb_is_darker_than_its_centre_by_the_law():
+    from colourgym.optics import CameraPipeline
+    from colourgym.render._background import SUN_RADIUS_DEG, sun_disc
+    from colourgym.render._geometry import camera_rays
+    from colourgym.render._pyrender import _sea_light
+    from colourgym.scene._spectral import WAVELENGTHS
+
+    # A long lens (2 degrees across 120 pixels): the disc is 32 pixels wide.
+    pipe = CameraPipeline()
+    scene = _aim(_golden(), 20.0, 90.0, yfov=math.radians(2.0))
+    rays = camera_rays(scene.camera)
+    index, value = sun_disc(scene.camera, rays, rays[..., 2] >= 0, _sea_light(scene, pipe))
+    angle = np.degrees(np.arccos(np.clip(rays.reshape(-1, 3)[index] @ _towards(scene), -1, 1)))
+    sun = next(light for light in scene.lights if light.kind == "sun")
+    # Hestroffer and Magnan's law, I(mu) / I(1) = mu^alpha with alpha = -0.023 + 0.292 / um.
+    alpha = -0.023 + 0.292 / (WAVELENGTHS / 1000.0)
+    centre = value[np.argmin(angle), 1]
+    for fraction in (0.5, 0.8, 0.9):
+        k = np.argmin(np.abs(angle - fraction * SUN_RADIUS_DEG))
+        mu = math.sqrt(1.0 - (angle[k] / SUN_RADIUS_DEG) ** 2)
+        law = pipe.raw(mu**alpha, sun.spd)[1] / pipe.raw(np.ones(81), sun.spd)[1]
+        assert value[k, 1] / centre == pytest.approx(law, rel=0.02), fraction
+    assert value[np.argmin(np.abs(angle - 0.9 * SUN_RADIUS_DEG)), 1] < 0.75 * centre
+
+
+def test_a_frame_without_the_sun_in_view_is_the_background_and_nothing_else():
+    from colourgym.render import PyrenderRenderer
+    from colourgym.render._pyrender import _sea_light
+
+    scene = _sun_ahead(_golden(), 10.0, -90.0)  # behind the camera
+    with PyrenderRenderer() as r:
+        raw, masks, _, _ = r.raw(scene)
+        rays = r._camera_rays(scene.camera)
+        empty = ~masks.any(axis=0)
+        exact = sea_background(rays[empty][None], _sea_light(scene, r.pipeline))[0]
+    assert len(r._unmetered[0]) == 0
+    np.testing.assert_allclose(raw[empty], exact, rtol=1e-12)
+
+
+@pytest.mark.parametrize("elevation, size", [(4.0, (640, 480)), (12.0, (640, 480)),
+                                             (25.0, (320, 240))])  # fmt: skip
+def test_the_frames_background_is_the_exact_one_within_half_a_percent(elevation, size):
+    from colourgym.optics import CameraPipeline
+    from colourgym.render._background import _interpolated, _sea_fields
+    from colourgym.render._geometry import camera_rays
+    from colourgym.render._pyrender import _sea_light
+
+    # The sun low ahead, glow and glint in view: the hardest frame to interpolate.
+    scene = _sun_ahead(_golden(*size), elevation, 80.0)
+    light = _sea_light(scene, CameraPipeline())
+    rays = camera_rays(scene.camera)
+    everywhere = np.ones(rays.shape[:2], dtype=bool)
+    fields = _interpolated(lambda r: _sea_fields(r, light), scene.camera, rays, everywhere,
+                           rays[..., 2] < 0, light.sun[0])  # fmt: skip
+    ours = fields[..., :3] + fields[..., 3:4] * light.sun[0]
+    exact = sea_background(rays.reshape(1, -1, 3), light)[0].reshape(ours.shape)
+    assert np.abs(ours / exact - 1.0).max() < 0.005
+
+
+def test_glitter_is_poisson_about_the_smooth_glint():
+    from colourgym.render._background import FACET_SIZE, glitter
+
+    scene = _sun_ahead(_golden(), 10.0, 90.0)
+    light = _light(10.0, beam=1.0)
+    camera = scene.camera
+    forward = np.asarray(camera.target) - np.asarray(camera.position)
+    forward /= np.linalg.norm(forward)
+    n = 200_000
+    for depression, chance in ((20.0, 1e-3), (3.0, 1e-4), (3.0, 1e-1)):
+        # Rays through one pixel of the frame, looking down at the water by ``depression``.
+        d = math.radians(depression)
+        ray = np.array([0.0, math.cos(d), -math.sin(d)])
+        omega = (2 * math.tan(camera.yfov / 2) / camera.height) ** 2 * (ray @ forward) ** 3
+        facets = omega * camera.position[2] ** 2 / math.sin(d) ** 3 / FACET_SIZE**2
+        lam = facets * chance
+        out = glitter(camera, np.tile(ray, (n, 1)), np.full(n, 2.0), np.full(n, chance), light)
+        # The smooth glint on average, with Poisson's variance: (2^2 / lam), and sparkle
+        # (most pixels dark) where lam is small.
+        assert out.mean() == pytest.approx(2.0, abs=4 * 2.0 / math.sqrt(lam * n)), lam
+        assert out.var() == pytest.approx(4.0 / lam, rel=0.05), lam
+        assert (out == 0).mean() == pytest.approx(math.exp(-lam), abs=0.01), lam
+    # No glint, no glitter.
+    none = glitter(camera, np.tile(ray, (10, 1)), np.zeros(10), np.zeros(10), light)
+    assert (none == 0).all()
+
+
+def test_glitter_is_the_scenes_whatever_the_noise_and_differs_between_scenes():
+    from colourgym.render import PyrenderRenderer
+
+    scene = _sun_ahead(_golden(), 8.0, 85.0)
+    other = _sun_ahead(scene, 8.5, 85.0)
+    with PyrenderRenderer() as r:
+        a, b = r.raw(scene)[0], r.raw(scene)[0]
+        r.render(scene, np.random.default_rng(1))
+        c = r.raw(scene)[0]
+        d = r.raw(other)[0]
+        rays = r._camera_rays(scene.camera)
+    np.testing.assert_array_equal(a, b)
+    np.testing.assert_array_equal(a, c)
+    water = rays[..., 2] < 0
+    ratio = a[water, 1] / d[water, 1]
+    assert np.ptp(ratio) > 0.5  # another sun, another sparkle

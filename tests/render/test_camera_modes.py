@@ -177,8 +177,8 @@ def test_patch_frame_shares_of_sky_water_glint_and_parts_match_the_image(name):
     glints = []
     with PyrenderRenderer(camera=camera) as r:
         for i, scene in enumerate(scenes):
-            raw, masks, _, _ = r.raw(scene)
-            image = r.pipeline.frame_means(raw)
+            raw, masks, _, depth = r.raw(scene)
+            image = r.pipeline.frame_means(r._metered(scene, raw, depth))
             rays = r._camera_rays(scene.camera)
             parts = masks.any(axis=0)
             light = _sea_light(scene, r.pipeline)
