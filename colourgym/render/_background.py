@@ -396,18 +396,18 @@ def sea_frame(camera, rays: np.ndarray, empty: np.ndarray, light: SeaLight):
     one = light.take(np.zeros(1, dtype=np.int64))
     below = rays[..., 2] < 0
     fields = _interpolated(lambda r: _sea_fields(r, one), camera, rays, empty, below, one.sun[0])
-    out = np.ascontiguousarray(fields[..., :3])
+    out = fields[..., :3]
     index, excess = np.zeros(0, dtype=np.int64), np.zeros((0, 3))
     if one.beam[0] > 0:
-        where = below & (fields[..., 3] > 0)
-        level = fields[..., 3][where]
-        sparkle = glitter(camera, rays[where], level, fields[..., 4][where], one)
-        out[where] += sparkle[:, None] * one.sun[0]
-        seen = empty[where]
-        index = np.flatnonzero(where)[seen]
-        excess = (sparkle - level)[seen, None] * one.sun[0]
+        index = np.flatnonzero(below & (fields[..., 3] > 0))
+        rows, cols = np.unravel_index(index, below.shape)
+        level = fields[rows, cols, 3]
+        sparkle = glitter(camera, rays[rows, cols], level, fields[rows, cols, 4], one)
+        out[rows, cols] += sparkle[:, None] * one.sun[0]
+        seen = empty[rows, cols]
+        index, excess = index[seen], (sparkle - level)[seen, None] * one.sun[0]
     disc, value = sun_disc(camera, rays, empty & ~below, one)
-    out.reshape(-1, 3)[disc] += value
+    out[np.unravel_index(disc, below.shape)] += value
     return out, (np.concatenate([index, disc]), np.concatenate([excess, value]))
 
 
@@ -479,7 +479,7 @@ def _interpolated(f, camera, rays, need, below, sun) -> np.ndarray:
     k = _stride(camera)
     if k == 1:
         return f(rays.reshape(-1, 3)).reshape(h, w, -1)
-    ny, nx = -(-(h - 1) // k) + 1, -(-(w - 1) // k) + 1
+    ny, nx = -(-h // k) + 1, -(-w // k) + 1  # the last cells may overhang the frame
     ys, xs = np.arange(ny) * k, np.arange(nx) * k
     at = f(_node_rays(camera, ys, xs).reshape(-1, 3)).reshape(ny, nx, -1)
     out = _upsample(at, h, w, k)

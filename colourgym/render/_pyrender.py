@@ -516,7 +516,8 @@ class PyrenderRenderer:
             raw[empty] = pipe.raw(scene.water.reflectance, wall_light)
         else:
             sea, self._unmetered = sea_frame(scene.camera, rays, empty, _sea_light(scene, pipe))
-            raw[empty], self._unmetered_scene = sea[empty], scene
+            np.copyto(raw, sea, where=empty[..., None])
+            self._unmetered_scene = scene
         if scene.environment != "room":
             below = empty & (rays[..., 2] < 0)
             t = scene.camera.position[2] / np.clip(-rays[..., 2], 1e-9, None)
