@@ -15,7 +15,9 @@ Cases (each over the same pre-sampled totems scenes):
   frame, whose statistics the sampler then computes too;
 - scene sampling: make_scenario("totems").sample alone.
 The ratio frame / baseline is what the spectral pipeline costs; it is comparable across
-machines where absolute times are not.
+machines where absolute times are not. Each size also reports per-frame medians of the raw
+pass and of the frame's stages (GL passes, compositing, camera), which hold steadier than
+the means where other work shares the machine.
 """
 
 from __future__ import annotations
@@ -33,6 +35,34 @@ def _time(fn, items) -> float:
     for item in items:
         fn(item)
     return (time.perf_counter() - start) / len(items)
+
+
+def _stages(renderer, scenes, baseline) -> dict:
+    """Per-frame medians (ms) of the raw pass and of the frame's stages, scene by scene.
+
+    The stages: the GL passes (shading, segmentation), the compositing (spectra, the sky and
+    the water), the camera (metering, noise, encoding). Medians of each scene's time, one
+    stage after another on the same scene, are steadier than means on a shared machine.
+    """
+    names = ("baseline", "passes", "compose", "camera")
+    times = {k: [] for k in names}
+    noise = np.random.default_rng(1)
+    for scene in scenes:
+        t0 = time.perf_counter()
+        baseline(scene)
+        t1 = time.perf_counter()
+        passes = renderer._passes(scene)
+        t2 = time.perf_counter()
+        composed = renderer._compose(scene, passes)
+        t3 = time.perf_counter()
+        renderer._finish(scene, composed, noise)
+        t4 = time.perf_counter()
+        for k, dt in zip(names, (t1 - t0, t2 - t1, t3 - t2, t4 - t3), strict=True):
+            times[k].append(dt * 1e3)
+    out = {k: round(float(np.median(v)), 1) for k, v in times.items()}
+    out["frame"] = round(out["passes"] + out["compose"] + out["camera"], 1)
+    out["ratio"] = round(out["frame"] / out["baseline"], 2)
+    return out
 
 
 def measure(width: int, height: int, frames: int) -> dict:
@@ -55,6 +85,7 @@ def measure(width: int, height: int, frames: int) -> dict:
     noise = np.random.default_rng(1)
     t_base = _time(baseline, scenes)
     t_frame = _time(lambda s: renderer.render(s, noise), scenes)
+    stages = _stages(renderer, scenes, baseline)
     renderer.close()
     return {
         "size": f"{width}x{height}",
@@ -63,6 +94,7 @@ def measure(width: int, height: int, frames: int) -> dict:
         "frame_ms": round(t_frame * 1e3, 2),
         "frame_fps": round(1.0 / t_frame, 1),
         "ratio_frame_to_baseline": round(t_frame / t_base, 2),
+        "median_ms": stages,
         "gl_renderer": gl["renderer"],
         "platform": renderer.platform,
     }
@@ -159,7 +191,7 @@ def main() -> None:
         print(
             f"{r['size']:>8s} {r['platform']}: baseline {r['baseline_ms']:6.2f} ms, "
             f"frame {r['frame_ms']:6.2f} ms ({r['frame_fps']} fps), ratio "
-            f"{r['ratio_frame_to_baseline']}"
+            f"{r['ratio_frame_to_baseline']}; per-frame medians {r['median_ms']}"
         )
     for k, v in extra.items():
         print(f"{k}: {v}")

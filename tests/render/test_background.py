@@ -213,7 +213,7 @@ def test_a_frame_without_the_sun_in_view_is_the_background_and_nothing_else():
 
 
 @pytest.mark.parametrize("elevation, size", [(4.0, (640, 480)), (12.0, (640, 480)),
-                                             (25.0, (320, 240))])  # fmt: skip
+                                             (25.0, (320, 240)), (8.0, (500, 370))])  # fmt: skip
 def test_the_frames_background_is_the_exact_one_within_half_a_percent(elevation, size):
     from colourgym.optics import CameraPipeline
     from colourgym.render._background import _interpolated, _sea_fields
