@@ -1,11 +1,12 @@
 """The analytic patch sampler: an object's visible pixels without a rasteriser.
 
 Each named part is covered by a fixed set of points, area-uniform on its primitive. For a
-scene, the points are posed, those facing the camera and in its view are kept, and each is
-given the colour the renderer would give it: the same sun, sky and water shading terms (the
-sun's cosine, the sky dome's irradiance at the point's normal, or the uniform sky's
-(1 + n_z) / 2, and the water's (1 - n_z) / 2), the same spectral
-response of its surface to each light, emission, fog and camera pipeline. A point stands for
+scene, the points are posed, those facing the camera, in its view and (at sea) above the
+water's surface are kept, as the renderer's waterline hides what lies below z = 0, and each
+is given the colour the renderer would give it: the same sun, sky and water shading terms
+(the sun's cosine, the sky dome's irradiance at the point's normal, or the uniform sky's
+(1 + n_z) / 2, and the water's (1 - n_z) / 2), the same spectral response of its surface to
+each light, emission, fog and camera pipeline. A point stands for
 the pixels around it, weighted by its area's projection, foreshortening over distance
 squared; its colour is their average, so its sensor noise is a pixel's over the square root
 of their number. Shadows cast by other objects, occlusion by other objects and specular
@@ -368,7 +369,10 @@ def _shade(batch: SceneBatch, sens, n, scene_of, shape_of, params, refl) -> _Sha
         & (np.abs(local[..., 1]) <= tan)
         & (np.abs(local[..., 0]) <= tan * aspect[scene_of][:, None])
     )
-    w = np.where((cos_view > 0) & inside, area * cos_view / dist**2, 0.0)
+    # Points under the water's surface (z < 0) are not seen at sea: the water is, there.
+    z = t[:, 2][:, None] + np.einsum("pnj,pj->pn", P_all[shape_of] * size[:, None, :], R[:, 2])
+    dry = (z >= 0.0) | batch.indoors[scene_of][:, None]
+    w = np.where((cos_view > 0) & inside & dry, area * cos_view / dist**2, 0.0)
     # Pixels a point stands for: its share of the unit area, as solid angle, over a pixel's.
     focal = height / 2 / np.tan(yfov / 2)
     point_pixels = w * (area_all[shape_of] * focal[scene_of] ** 2)[:, None]
@@ -467,7 +471,8 @@ def frame_statistics(
     along its ray, so a part that hides the glint hides it here too. Points inside a named
     part of their object (a body's top inside its cover) are not seen, nor points behind
     another object that lies wholly in front of them (:func:`_behind_other_objects`); other
-    occlusion between parts, cast shadows and glossy highlights on parts are not modelled.
+    occlusion between parts, cast shadows and glossy highlights on parts are not modelled,
+    nor the parts' reflections in the water (the water there reflects the sky).
 
     Besides :meth:`CameraPipeline.frame_means`' keys, ``shares`` (``(S, 4)``): the sky's,
     the water's and the parts' shares of the frame's pixels, and the glint's share of its

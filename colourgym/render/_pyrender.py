@@ -21,10 +21,11 @@ import os
 import numpy as np
 
 from colourgym.optics._camera import CameraModel, CameraPipeline
-from colourgym.render._background import WALL_LAMP_SHARE, SeaLight, sea_background
+from colourgym.render._background import WALL_LAMP_SHARE, SeaLight, sea_background, sky_glow
 from colourgym.render._frame import Frame
 from colourgym.render._geometry import camera_rays, look_at, scene_parts, unit_mesh
 from colourgym.render._gl import egl_device_index, gl_open_error, select_platform
+from colourgym.scene._atmosphere import fresnel_water
 from colourgym.scene._scene import CameraPose, Scene
 from colourgym.scene._skydome import sh_basis
 from colourgym.utils._errors import ColourGymError, require
@@ -162,6 +163,18 @@ def _far_faces_renderer():
 
     class FarFacesRenderer(Renderer):
         _rgba = False
+        _loaded: frozenset = frozenset()
+
+        def _update_context(self, scene, flags):
+            # Meshes stay in the context once loaded: the glossy and the mirrored meshes
+            # come and go every frame, and pyrender would upload them again each time.
+            # They are few (a shape's matte, glossy and mirrored mesh) and freed with the
+            # renderer.
+            in_scene = scene.meshes
+            self._meshes = set(self._loaded & in_scene)
+            super()._update_context(scene, flags)
+            self._loaded = self._loaded | in_scene
+            self._meshes = set(self._loaded)
 
         def _shadow_mapping_pass(self, *args, **kwargs):
             GL.glFrontFace(GL.GL_CW)
@@ -204,6 +217,50 @@ def _release_offscreen(offscreen) -> None:
         platform._egl_display = None
     else:
         offscreen.delete()
+
+
+#: The mirror in the water plane, ``z -> -z``; also a mirrored mesh's own (:meth:`_mesh`).
+_MIRROR_LOCAL = np.diag([1.0, 1.0, -1.0, 1.0])
+
+
+def _mirror_pose(pose: np.ndarray) -> np.ndarray:
+    """The pose of a part's mirror image in the water, for its mirrored mesh.
+
+    The image of a part of pose ``A`` is ``S A`` of its mesh, ``S`` the mirror in z = 0; that
+    is ``(S A S)`` of the mesh mirrored in its own z, and ``S A S`` is a proper pose (a
+    rotation, a positive scale and a translation), which pyrender's nodes take apart.
+    """
+    return _MIRROR_LOCAL @ pose @ _MIRROR_LOCAL
+
+
+def _slope_kernel(elevation: np.ndarray, sigma: float) -> np.ndarray:
+    """``(h, h)`` the share of row ``r``'s reflected light that comes from row ``r'``.
+
+    The waves tilt the ray each pixel reflects by a Gaussian angle of deviation ``sigma``
+    in elevation; row ``r'`` covers the elevations between its edges (halfway to its
+    neighbours) of the camera's rays ``elevation`` (radians, a row each, top first).
+    """
+    from scipy.special import ndtr
+
+    h = len(elevation)
+    if sigma <= 0.0 or h < 2:
+        return np.eye(h)
+    mid = 0.5 * (elevation[1:] + elevation[:-1])
+    edges = np.concatenate([[2 * elevation[0] - mid[0]], mid, [2 * elevation[-1] - mid[-1]]])
+    cdf = ndtr((edges[None, :] - elevation[:, None]) / sigma)
+    return np.abs(np.diff(cdf, axis=1))
+
+
+def wave_blur(mss: float) -> float:
+    """Deviation (radians) of the elevation of a ray reflected by waves of slope ``mss``.
+
+    A facet tilted by a slope ``s`` in the plane of incidence turns the reflected ray by
+    ``2 atan(s)``, about ``2 s``; the slopes along one direction have variance ``mss / 2``
+    (isotropic Gaussian slopes, Cox and Munk 1954), so the reflection is spread in elevation
+    by ``2 sqrt(mss / 2) = sqrt(2 mss)``. Tilts across the plane turn it much less at the
+    low views of a boat's camera and are not modelled.
+    """
+    return math.sqrt(2.0 * max(float(mss), 0.0))
 
 
 def _sea_light(scene: Scene, pipe: CameraPipeline) -> SeaLight:
@@ -249,11 +306,19 @@ class PyrenderRenderer:
         """``"pyrender/<platform>"``."""
         return f"pyrender/{self.platform}"
 
-    def _mesh(self, shape: str, glossy: bool = False):
-        key = (shape, glossy)
+    def _mesh(self, shape: str, glossy: bool = False, mirrored: bool = False):
+        """The pyrender mesh of a unit primitive; ``mirrored``: its image in ``z -> -z``.
+
+        A mirrored mesh has its faces wound the other way, so that they still face out, and
+        :data:`_MIRROR_LOCAL` undoes its mirror in a part's pose (:func:`_mirror_pose`).
+        """
+        key = (shape, glossy, mirrored)
         if key not in self._meshes:
             pr = self._pyrender
             geom = unit_mesh(shape)
+            if mirrored:
+                geom.vertices = geom.vertices * (1.0, 1.0, -1.0)
+                geom.faces = geom.faces[:, ::-1]
             material = pr.MetallicRoughnessMaterial(
                 baseColorFactor=(1.0, 1.0, 1.0, 1.0),
                 metallicFactor=0.0,
@@ -321,7 +386,7 @@ class PyrenderRenderer:
         if not seg_map:  # nothing to draw: only water and sky (or the wall)
             zeros = np.zeros((self.height, self.width))
             return (zeros, zeros, zeros, None, zeros.astype(np.int64), zeros.astype(np.float32),
-                    None)  # fmt: skip
+                    None, None)  # fmt: skip
         flags = pr.RenderFlags
         sun = next(light for light in scene.lights if light.kind == "sun")
         prs.set_pose(light_node, _light_pose(sun.direction))
@@ -333,6 +398,14 @@ class PyrenderRenderer:
             prs, flags=flags.SEG | flags.RGBA, seg_node_map=seg_map
         )
         code = seg_img[..., 0].astype(np.int64) + (seg_img[..., 1].astype(np.int64) << 8)
+        depth = depth.astype(np.float32)
+        at_sea = scene.environment != "room"
+        if at_sea:
+            # The waterline: what lies below z = 0 is under the water's surface, which the
+            # ray meets first; the pixel shows the water (the background's).
+            under = (code > 0) & (self._height_of(cam, depth) < 0.0)
+            code[under] = 0
+            depth[under] = 0.0
         sun_shade, sky_shade = _linear(shade_img[..., 0]), _linear(shade_img[..., 1])
         water_shade = _linear(shade_img[..., 2])
         specular = None
@@ -345,7 +418,42 @@ class PyrenderRenderer:
             gloss_img, _ = self._renderer.render(prs, flags=flags.SHADOWS_DIRECTIONAL)
             specular = np.clip(_linear(gloss_img[..., 0]) - sun_shade, 0.0, None)
         normals = seg_img[..., 2:4]
-        return sun_shade, sky_shade, water_shade, specular, code, depth.astype(np.float32), normals
+        mirror = self._mirror_pass(scene, prs) if at_sea else None
+        return sun_shade, sky_shade, water_shade, specular, code, depth, normals, mirror
+
+    def _mirror_pass(self, scene: Scene, prs):
+        """The parts' mirror images in the water plane: their codes, normals and depth.
+
+        Every part is drawn mirrored in z = 0 (:func:`_mirror_pose`), the others hidden, in
+        one segmentation pass; each camera ray that goes on through the plane then meets
+        what its reflection off calm water would. The images of parts' underwater pieces
+        come out above the plane and are dropped in :meth:`_compose` (their depth says
+        where they lie). Returns the codes, the octahedral normals (of the mirrored
+        surface) and the depth.
+        """
+        pr = self._pyrender
+        real = {node.mesh for node in prs.mesh_nodes}
+        seg_map = {}
+        for code, part, pose, _, _ in scene_parts(scene):
+            node = prs.add(self._mesh(part.shape, mirrored=True), pose=_mirror_pose(pose))
+            seg_map[node] = (code & 255, code >> 8, 0)
+        for mesh in real:
+            mesh.is_visible = False
+        try:
+            seg_img, depth = self._renderer.render(
+                prs, flags=pr.RenderFlags.SEG | pr.RenderFlags.RGBA, seg_node_map=seg_map
+            )
+        finally:
+            for mesh in real:
+                mesh.is_visible = True
+        code = seg_img[..., 0].astype(np.int64) + (seg_img[..., 1].astype(np.int64) << 8)
+        return code, seg_img[..., 2:4], depth.astype(np.float32)
+
+    def _height_of(self, camera: CameraPose, depth: np.ndarray) -> np.ndarray:
+        """``(h, w)`` the height z of what each pixel shows at ``depth`` along the view."""
+        rays = self._camera_rays(camera)
+        along = np.clip(rays @ self._forward(camera), 1e-6, None)
+        return camera.position[2] + rays[..., 2] * (depth / along)
 
     def render(self, scene: Scene, rng: np.random.Generator | None = None) -> Frame:
         """Render ``scene``; ``rng`` (the render stream) draws sensor noise, none if ``None``."""
@@ -409,7 +517,7 @@ class PyrenderRenderer:
 
     def _compose(self, scene: Scene, passes, *, white: bool = False):
         """The raw image from the shading passes (``white``: of a matte white everywhere)."""
-        sun_shade, sky_shade, water_shade, specular, code, depth, normals = passes
+        sun_shade, sky_shade, water_shade, specular, code, depth, normals, mirror = passes
         sun = next(light for light in scene.lights if light.kind == "sun")
         sky = next(light for light in scene.lights if light.kind == "sky")
         water_light = next((light for light in scene.lights if light.kind == "water"), None)
@@ -464,11 +572,13 @@ class PyrenderRenderer:
             # The isotropic sky, (1 + n_z) / 2 (or (1 + max(n_z, 0)) / 2 without water).
             sky_table = sky.irradiance * pipe.raw(refl, sky.spd)
             raw += sky_shade[..., None] * sky_table[code]
+        water_table = None
         if water_light is not None and water_light.irradiance > 0:
             water_table = water_light.irradiance * pipe.raw(refl, water_light.spd)
             raw += water_shade[..., None] * water_table[code]
         if emit_table is not None:
             raw += emit_table[code]
+        tables = (refl, sun_table, emit_table, water_table, owner)
         if specular is not None:
             white_sun = sun.irradiance * pipe.raw(ones, sun.spd)
             raw += (gloss[code] * specular)[..., None] * white_sun
@@ -487,7 +597,10 @@ class PyrenderRenderer:
             wall_light = sky.irradiance * sky.spd + WALL_LAMP_SHARE * sun.irradiance * sun.spd
             raw[empty] = pipe.raw(scene.water.reflectance, wall_light)
         else:
-            raw[empty] = sea_background(rays[empty][None], _sea_light(scene, pipe))[0]
+            sea = _sea_light(scene, pipe)
+            raw[empty] = sea_background(rays[empty][None], sea)[0]
+            if mirror is not None:
+                self._reflect(scene, raw, empty & (rays[..., 2] < 0), mirror, sea, tables)
         if scene.environment != "room":
             below = empty & (rays[..., 2] < 0)
             t = scene.camera.position[2] / np.clip(-rays[..., 2], 1e-9, None)
@@ -501,6 +614,88 @@ class PyrenderRenderer:
             raw = raw * transmission + (1.0 - transmission) * sky_raw
 
         return raw, masks, named, depth
+
+    def _reflect(self, scene: Scene, raw, water, mirror, sea: SeaLight, tables) -> None:
+        """Add to the ``water`` pixels of ``raw`` the parts their reflection meets.
+
+        The background (:func:`~colourgym.render._background.sea_background`) reflects the
+        sky along each pixel's mirror ray; where that ray meets a part's mirror image
+        (:meth:`_mirror_pass`) the water reflects the part instead, by the same Fresnel
+        factor. The part's radiance is its own, lit as in the image by the sun (its
+        cosine, without cast shadows), the sky (the dome at its normal, or the isotropic
+        sky), the water's light and its emission; not its glossy highlight. The waves smear
+        the reflection along the vertical (:func:`wave_blur`, :func:`_slope_kernel`), the
+        parts' and the sky's alike, so only the difference between the two is smeared and
+        added, onto the water nearer than the part (water beyond it never reflects it); the
+        parallax between the water's points is otherwise neglected. Fog acts on the result
+        along the water's distance.
+        """
+        code_m, normals_m, depth_m = mirror
+        refl, sun_table, emit_table, water_table, owner = tables
+        cam = scene.camera
+        # Hits of images of the parts above the water; those of underwater pieces come out
+        # above the plane, on the near side of the mirror.
+        hit = (code_m > 0) & (code_m < len(refl)) & (self._height_of(cam, depth_m) < 0.0)
+        if not hit.any() or not water.any():
+            return
+        pipe = self.pipeline
+        rows, cols = np.nonzero(hit)
+        at = code_m[rows, cols]
+        normal = _unit_normals(normals_m[rows, cols]) * (1.0, 1.0, -1.0)  # the part's own
+        sun = next(light for light in scene.lights if light.kind == "sun")
+        sky = next(light for light in scene.lights if light.kind == "sky")
+        cos_sun = np.clip(normal @ -np.asarray(sun.direction, dtype=float), 0.0, None)
+        part = cos_sun[:, None] * sun_table[at]
+        dome = scene.sky_dome
+        if dome is not None and dome.domed[0]:
+            basis = sh_basis(normal)
+            part += sum((basis @ sh)[:, None] * pipe.raw(refl, b)[at]
+                        for sh, b in zip(dome.sh[0], dome.spectra[0], strict=True))  # fmt: skip
+        else:
+            up = normal[:, 2] if water_table is not None else np.clip(normal[:, 2], 0.0, None)
+            part += (0.5 + 0.5 * up)[:, None] * (sky.irradiance * pipe.raw(refl, sky.spd))[at]
+        if water_table is not None:
+            part += (0.5 - 0.5 * normal[:, 2])[:, None] * water_table[at]
+        if emit_table is not None:
+            part += emit_table[at]
+        rays = self._camera_rays(cam)
+        mirrored = rays[rows, cols] * (1.0, 1.0, -1.0)
+        change = part - sky_glow(mirrored[None], sea)[0]
+        sigma = wave_blur(scene.wave_slope_variance)
+        # How far out each water pixel's point lies, and each image point: water beyond a
+        # part (farther than the part, seen above it) does not reflect it, whatever the
+        # waves' tilt; the smear reaches only the nearer water, each part's by its own
+        # farthest point in the column.
+        flat = np.hypot(rays[..., 0], rays[..., 1])
+        reach = np.where(water, cam.position[2] * flat / np.clip(-rays[..., 2], 1e-9, None), 0.0)
+        seen = depth_m[rows, cols] / np.clip(rays[rows, cols] @ self._forward(cam), 1e-6, None)
+        seen *= flat[rows, cols]
+        kernel = self._smear_kernel(cam, sigma) if sigma > 0.0 else None
+        total = np.zeros_like(raw)
+        group = owner[at]
+        for g in np.unique(group):
+            mine = group == g
+            used, col = np.unique(cols[mine], return_inverse=True)
+            image = np.zeros((raw.shape[0], len(used), 3))
+            image[rows[mine], col] = change[mine]
+            far = np.zeros(len(used))
+            np.maximum.at(far, col, seen[mine])
+            if kernel is not None:
+                image = (kernel @ image.reshape(len(kernel), -1)).reshape(image.shape)
+            total[:, used] += image * (reach[:, used] < far[None, :])[..., None]
+        raw[water] += fresnel_water(-rays[water][:, 2])[:, None] * total[water]
+
+    def _smear_kernel(self, camera: CameraPose, sigma: float) -> np.ndarray:
+        """:func:`_slope_kernel` of the camera's rows (its middle column's rays), cached."""
+        key = ("smear", camera.position, camera.target, camera.yfov, camera.width,
+               camera.height, sigma)  # fmt: skip
+        if key not in self._rays:
+            if len(self._rays) > 64:  # cameras that move every scene
+                self._rays.clear()
+            column = self._camera_rays(camera)[:, camera.width // 2]
+            elevation = np.arcsin(np.clip(column[:, 2], -1.0, 1.0))
+            self._rays[key] = _slope_kernel(elevation, sigma)
+        return self._rays[key]
 
     def _camera_rays(self, camera: CameraPose) -> np.ndarray:
         key = (camera.position, camera.target, camera.yfov, camera.width, camera.height)
