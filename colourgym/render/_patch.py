@@ -39,6 +39,7 @@ from colourgym.optics._camera import (
 )
 from colourgym.render._background import SeaLight, sea_background
 from colourgym.render._geometry import camera_rays, unit_mesh
+from colourgym.render._water import WET_BAND, wet, wet_reflectance
 from colourgym.scene._batch import PART_SHAPES, SceneBatch
 from colourgym.scene._scene import Scene
 from colourgym.scene._skydome import sh_basis
@@ -369,9 +370,21 @@ def _shade(batch: SceneBatch, sens, n, scene_of, shape_of, params, refl) -> _Sha
         & (np.abs(local[..., 1]) <= tan)
         & (np.abs(local[..., 0]) <= tan * aspect[scene_of][:, None])
     )
-    # Points under the water's surface (z < 0) are not seen at sea: the water is, there.
+    # The waterline: at sea a point under the water's surface (z < 0) is not seen, and one
+    # in the wet band above it is wet in part. A point stands for a patch of its part (its
+    # share of the area), as tall as it is wide where the surface is upright: the share of
+    # the patch's dry part in the band is wet, so that the points resolve the thin band as
+    # the pixels do. (The line itself is taken at the point: the lowest points' patches
+    # reach past the bottom of a part that ends just under the water.)
     z = t[:, 2][:, None] + np.einsum("pnj,pj->pn", P_all[shape_of] * size[:, None, :], R[:, 2])
-    dry = (z >= 0.0) | batch.indoors[scene_of][:, None]
+    upright = 1.0 - np.minimum(cosines[..., 1] ** 2, 1.0)
+    tall = np.sqrt(area * area_all[shape_of][:, None] * upright)
+    indoors = batch.indoors[scene_of][:, None]
+    dry = (z >= 0.0) | indoors
+    top, bottom = z + 0.5 * tall, np.maximum(z - 0.5 * tall, 0.0)
+    damp = (np.minimum(top, WET_BAND) - bottom) / np.maximum(top - bottom, 1e-9)
+    damp = np.where(tall < 1e-6, wet(z), np.clip(damp, 0.0, 1.0))
+    damp = np.where(dry & ~indoors, damp, 0.0)
     w = np.where((cos_view > 0) & inside & dry, area * cos_view / dist**2, 0.0)
     # Pixels a point stands for: its share of the unit area, as solid angle, over a pixel's.
     focal = height / 2 / np.tan(yfov / 2)
@@ -397,16 +410,16 @@ def _shade(batch: SceneBatch, sens, n, scene_of, shape_of, params, refl) -> _Sha
     # Each point's signal is a weighted sum of four per-part colours, the surface's
     # response to the sun, to the sky and to the water and the fog's airlight, weighted
     # by the shading terms and the fog's transmission: one small matrix product per part.
+    # Points in the wet band above the waterline take their paint under a film of water
+    # (:mod:`~colourgym.render._water`): their weights move to a second set of columns,
+    # the same colours of the wet paint.
+    band = np.where(w > 0, damp, 0.0)  # the share of each seen point that is wet
+    wet_rows = np.flatnonzero((band > 0).any(axis=1))
     weights = np.empty((*trans.shape, n_cols))
     np.multiply(sun_cos, trans, out=weights[..., 0])
     np.multiply(sky_term, trans, out=weights[..., 1])
     np.subtract(1.0, trans, out=weights[..., 2])
     np.subtract(trans, weights[..., 1], out=weights[..., 3])  # (1 - sky term) x trans
-    basis = np.empty((len(scene_of), n_cols, 3))
-    basis[:, 0] = (refl * sun_spd[scene_of]) @ sens
-    basis[:, 1] = (refl * sky_spd[scene_of]) @ sens
-    basis[:, 2] = (batch.sky_radiance @ sens)[scene_of]
-    basis[:, 3] = (refl * water_spd[scene_of]) @ sens
     if n_cols == 6:
         rows = np.flatnonzero(domed)
         world = np.einsum("pnj,pij->pni", Ns[rows], R[rows]) / n_len[rows][..., None]
@@ -414,10 +427,32 @@ def _shade(batch: SceneBatch, sens, n, scene_of, shape_of, params, refl) -> _Sha
         e *= trans[rows][..., None]
         weights[rows, :, 1], weights[rows, :, 4:6] = e[..., 0], e[..., 1:]
         weights[~domed, :, 4:6] = 0.0
-        spectra = dome.spectra[scene_of[rows]]
-        basis[rows, 1] = (refl[rows] * spectra[:, 0]) @ sens
-        basis[rows, 4:6] = (refl[rows][:, None] * spectra[:, 1:]) @ sens
-        basis[~domed, 4:6] = 0.0
+
+    def colours(paint, parts):
+        """``(len(parts), n_cols, 3)`` the colours of ``paint`` on parts ``parts``."""
+        scenes = scene_of[parts]
+        out = np.empty((len(parts), n_cols, 3))
+        out[:, 0] = (paint * sun_spd[scenes]) @ sens
+        out[:, 1] = (paint * sky_spd[scenes]) @ sens
+        out[:, 2] = (batch.sky_radiance @ sens)[scenes]
+        out[:, 3] = (paint * water_spd[scenes]) @ sens
+        if n_cols == 6:
+            on = domed[parts]
+            spectra = dome.spectra[scenes[on]]
+            out[on, 1] = (paint[on] * spectra[:, 0]) @ sens
+            out[on, 4:6] = (paint[on][:, None] * spectra[:, 1:]) @ sens
+            out[~on, 4:6] = 0.0
+        return out
+
+    basis = colours(refl, np.arange(len(scene_of)))
+    if len(wet_rows):
+        both = np.zeros((len(scene_of), 2 * n_cols, 3))
+        both[:, :n_cols] = basis
+        both[wet_rows, n_cols:] = colours(wet_reflectance(refl[wet_rows]), wet_rows)
+        split = np.zeros((*weights.shape[:2], 2 * n_cols))
+        np.multiply(weights, 1.0 - band[..., None], out=split[..., :n_cols])
+        np.multiply(weights, band[..., None], out=split[..., n_cols:])
+        weights, basis = split, both
     return _Shaded(weights, basis, w, point_pixels, trans, (R, d, dist, local, depth, tan))
 
 

@@ -25,6 +25,7 @@ from colourgym.render._background import WALL_LAMP_SHARE, SeaLight, sea_backgrou
 from colourgym.render._frame import Frame
 from colourgym.render._geometry import camera_rays, look_at, scene_parts, unit_mesh
 from colourgym.render._gl import egl_device_index, gl_open_error, select_platform
+from colourgym.render._water import wet, wet_reflectance
 from colourgym.scene._atmosphere import fresnel_water
 from colourgym.scene._scene import CameraPose, Scene
 from colourgym.scene._skydome import sh_basis
@@ -549,8 +550,17 @@ class PyrenderRenderer:
             if part.emission is not None:
                 emission[c] = part.emission
         code = np.minimum(code, n_codes - 1)
+        wet_codes = not white and scene.environment != "room"
         if white:
             refl[1:], emission[:], specular = 1.0, 0.0, None
+        elif wet_codes:
+            # The wet band above the waterline: each part's code plus n_codes is its paint
+            # under a film of water (:mod:`~colourgym.render._water`).
+            refl = np.concatenate([refl, wet_reflectance(refl)])
+            emission, gloss = np.tile(emission, (2, 1)), np.tile(gloss, 2)
+            owner, is_named = np.tile(owner, 2), np.tile(is_named, 2)
+            band = wet(self._height_of(scene.camera, depth)) & (code > 0)
+            code = np.where(band, code + n_codes, code)
         sun_table = sun.irradiance * pipe.raw(refl, sun.spd)
         emit_table = pipe.raw(ones, emission) if emission.any() else None
         raw = sun_shade[..., None] * sun_table[code]
@@ -578,7 +588,7 @@ class PyrenderRenderer:
             raw += water_shade[..., None] * water_table[code]
         if emit_table is not None:
             raw += emit_table[code]
-        tables = (refl, sun_table, emit_table, water_table, owner)
+        tables = (refl, sun_table, emit_table, water_table, owner, n_codes if wet_codes else 0)
         if specular is not None:
             white_sun = sun.irradiance * pipe.raw(ones, sun.spd)
             raw += (gloss[code] * specular)[..., None] * white_sun
@@ -631,16 +641,20 @@ class PyrenderRenderer:
         along the water's distance.
         """
         code_m, normals_m, depth_m = mirror
-        refl, sun_table, emit_table, water_table, owner = tables
+        refl, sun_table, emit_table, water_table, owner, wet_offset = tables
         cam = scene.camera
         # Hits of images of the parts above the water; those of underwater pieces come out
         # above the plane, on the near side of the mirror.
-        hit = (code_m > 0) & (code_m < len(refl)) & (self._height_of(cam, depth_m) < 0.0)
+        image_z = self._height_of(cam, depth_m)
+        n_codes = len(refl) // 2 if wet_offset else len(refl)
+        hit = (code_m > 0) & (code_m < n_codes) & (image_z < 0.0)
         if not hit.any() or not water.any():
             return
         pipe = self.pipeline
         rows, cols = np.nonzero(hit)
         at = code_m[rows, cols]
+        if wet_offset:  # the wet band's image, as wet as the band
+            at = np.where(wet(-image_z[rows, cols]), at + wet_offset, at)
         normal = _unit_normals(normals_m[rows, cols]) * (1.0, 1.0, -1.0)  # the part's own
         sun = next(light for light in scene.lights if light.kind == "sun")
         sky = next(light for light in scene.lights if light.kind == "sky")

@@ -46,6 +46,7 @@ def test_the_light_is_what_a_matte_white_there_would_show():
 
     from colourgym.optics import CameraModel
     from colourgym.render import PyrenderRenderer
+    from colourgym.render._water import WET_BAND
     from colourgym.scene._scene import Surface
 
     with PyrenderRenderer(camera=CameraModel(exposure_mode="auto")) as renderer:
@@ -61,7 +62,11 @@ def test_the_light_is_what_a_matte_white_there_would_show():
             for o in scene.objects
         ]  # fmt: skip
         painted = renderer.render(dataclasses.replace(scene, objects=objects, fog_density=0.0))
-        drawn = frame.masks.any(axis=0)
+        # The wet band above the waterline is darker paint, not less light: left out.
+        rays = renderer._camera_rays(scene.camera)
+        along = rays @ renderer._forward(scene.camera)
+        height = scene.camera.position[2] + rays[..., 2] * frame.depth / along
+        drawn = frame.masks.any(axis=0) & (height >= WET_BAND)
         encoded = renderer.pipeline.encode8(np.nan_to_num(light)).astype(int)
     close = np.abs(encoded[drawn] - painted.image[drawn].astype(int)) <= 1
     assert close.mean() > 0.99

@@ -119,10 +119,9 @@ def _sun_ahead(scene, seed):
 # the exposure, where that highlight sets it, follows it. Measured at 160x120 over seeds 0-3
 # of every daylight regime and of golden hour and sunset with the sun ahead, under the sky
 # dome: medians 2.0-2.4 %, worst 10 % (totems), 33 % (buoys at sunset, where a buoy's lit
-# top is the frame's brightest 1 %) and 8 % (dock). The image's water reflects the parts, the
-# sampler's statistics do not: the median for buoys went from under 4 % to 4.2 %.
+# top is the frame's brightest 1 %) and 8 % (dock).
 EXPOSURE_BOUNDS = {"totems": 0.15, "buoys": 0.36, "dock": 0.12}
-EXPOSURE_MEDIAN = 0.045
+EXPOSURE_MEDIAN = 0.04
 
 
 @pytest.mark.parametrize("name", ["totems", "buoys", "dock"])

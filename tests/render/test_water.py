@@ -211,3 +211,45 @@ def test_sampler_sees_only_the_part_above_the_water(still, sea):
         assert abs(obs.pixels[0] / frame.masks[0].sum() - 1) < 0.1, (bottom, obs.pixels)
         image_mean = frame.image[frame.masks[0]].astype(float).mean(axis=0)
         assert np.abs(obs.mean[0] - image_mean).max() < 6, (obs.mean[0], image_mean)
+
+
+def _lekner_dorf(albedo, r_out=0.066, index=1.34):
+    """Albedo under a film of water (Lekner and Dorf 1988), written out here."""
+    r_in = 1.0 - (1.0 - r_out) / index**2
+    return (1.0 - r_out) * (1.0 - r_in) * albedo / (1.0 - r_in * albedo)
+
+
+def test_the_wet_band_above_the_waterline_is_the_paint_under_a_film(still, sea, monkeypatch):
+    """A grey box's face: darker just above the water, by Lekner and Dorf's ratio."""
+    from colourgym.render._water import WET_BAND
+    from colourgym.scene._scene import Surface
+
+    grey = Surface("grey", (0.8, 0.8, 0.8), np.full(81, 0.8))
+    camera = CameraPose((0.0, 0.0, 0.3), (0.0, 2.0, 0.1), 0.5, 160, 120)
+    part = Part("box", (1.0, 1.0, 1.0), (0.0, 0.0, 0.2), grey, named=True)
+    box = SceneObject(index=0, kind="box", position=(0.0, 2.5, 0.0), yaw=0.0, parts=(part,))
+    scene = dataclasses.replace(sea, objects=(box,), camera=camera, fog_density=0.0)
+    raw, masks, _, _ = still.raw(scene)
+    rays = camera_rays(camera)
+    cam = np.asarray(camera.position)
+    t = _hit_box(cam, rays, (-0.5, 2.0, -0.3), (0.5, 3.0, 0.7))
+    z = cam[2] + rays[..., 2] * np.where(np.isfinite(t), t, 0.0)
+    front = np.isfinite(t) & (np.abs(cam[1] + rays[..., 1] * t - 2.0) < 1e-6)
+    band = front & (z > 0.005) & (z < WET_BAND - 0.005) & masks[0]
+    above = front & (z > WET_BAND + 0.02) & (z < 0.2)
+    assert band.sum() > 30 and above.sum() > 30
+    ratio = raw[band][:, 1].mean() / raw[above][:, 1].mean()
+    assert abs(ratio - _lekner_dorf(0.8) / 0.8) < 0.02, (ratio, _lekner_dorf(0.8) / 0.8)
+    # The sampler's points in the band darken its mean as much as the image's pixels do.
+    sampler = PatchSampler(STILL, n_points=4096)
+    wet_image = still.render(scene).image[masks[0]].astype(float).mean()
+    wet_points = sampler.observe(scene).mean[0].mean()
+    monkeypatch.setattr("colourgym.render._water.WET_BAND", 0.0)
+    monkeypatch.setattr("colourgym.render._patch.WET_BAND", 0.0)
+    dry_image = still.render(scene).image[masks[0]].astype(float).mean()
+    dry_points = sampler.observe(scene).mean[0].mean()
+    assert dry_image - wet_image > 0.8, (dry_image, wet_image)
+    assert abs((dry_points - wet_points) / (dry_image - wet_image) - 1) < 0.3, (
+        dry_points - wet_points,
+        dry_image - wet_image,
+    )
