@@ -22,7 +22,10 @@ rays its points hide), so the two see the same background.
   5814), ``E`` the beam's normal irradiance (the sun's less its circumsolar part), ``p`` the
   slope density ``exp(-tan^2 b / mss) / (pi mss)``, times Smith's (1967) shadowing and
   masking of facets by other waves for Gaussian slopes, ``1 / (1 + L(v) + L(sun))``, which
-  keeps the glint finite at grazing views. Multiple reflections are not modelled.
+  keeps the glint finite at grazing views. Multiple reflections are not modelled. The
+  parts' reflections, where the mirror ray meets a part rather than the sky, and the
+  waterline are the renderer's (:mod:`colourgym.render._pyrender`): this function sees
+  only the sky in the water.
 
 In a room (the webcam's) every such ray meets the wall, lit by the room's diffuse light and
 :data:`WALL_LAMP_SHARE` of the lamp's.

@@ -286,10 +286,13 @@ class _Shaded:
         the sky's, the fog's airlight and the water's, each times the fog's transmission;
         ``(P, n, 6)`` where a scene has a sky dome, the sky's then the dome's irradiance
         on the point's face of its first spectrum, and of the other two after the water.
+        Where a point of the chunk lies in the wet band, twice as many: the same weights
+        for the dry paint, then for the wet paint, split by the point's wet share.
     basis
         ``(P, 4, 3)`` those colours: the surface's raw response to the sun, to the sky, the
         airlight and the surface's response to the water's light; ``(P, 6, 3)`` with a
-        dome, its response to the dome's three spectra in the sky's place and last.
+        dome, its response to the dome's three spectra in the sky's place and last; with
+        the wet band, the same colours of the wet paint after them.
     w
         ``(P, n)`` each point's weight (its area's projection over distance squared; 0 if
         unseen).

@@ -10,6 +10,24 @@ pixel's world normal, at which the sky's dome gives the face its irradiance
 camera ray below the horizon meets the water plane z = 0 (lit by sun and sky, reflecting the
 sky by Fresnel's law, and the sun's glint off its waves), the others see the sky and its
 glow about the sun (:mod:`colourgym.render._background`, which the patch sampler shares).
+
+At sea the water's surface also stands in front of whatever lies below it, and mirrors what
+stands above it:
+
+- The waterline. Each drawn pixel's height, from its depth along its camera ray, says
+  whether the ray met the water first: a part's pixel below z = 0 shows the water instead,
+  and the masks (the ground truth of which pixels show an object) cover only what is above
+  it. What is under the water is not seen through it. The last :data:`~colourgym.render.
+  _water.WET_BAND` above the line is paint under a film of water, darker
+  (:mod:`colourgym.render._water`).
+- Reflections. A second segmentation pass draws the parts from the camera's mirror image
+  in z = 0 (:meth:`PyrenderRenderer._mirror_pass`); where a water pixel's mirror ray meets a part's
+  image, the water reflects the part's radiance (lit by the sun at its cosine, the sky at
+  its normal, the water's light, its emission; no cast shadows, no highlight) instead of
+  the sky's, by the same Fresnel factor. The waves smear the reflection in elevation by
+  ``sqrt(2 mss)`` (:func:`wave_blur`: a slope ``s`` tilts the reflected ray by ``2 s``, and
+  one direction's slopes have variance ``mss / 2``), onto the water nearer than the part:
+  a clear image on calm water, a streak on a rough sea.
 """
 
 from __future__ import annotations
@@ -164,18 +182,8 @@ def _far_faces_renderer():
 
     class FarFacesRenderer(Renderer):
         _rgba = False
-        _loaded: frozenset = frozenset()
-
-        def _update_context(self, scene, flags):
-            # Meshes stay in the context once loaded: the glossy and the mirrored meshes
-            # come and go every frame, and pyrender would upload them again each time.
-            # They are few (a shape's matte, glossy and mirrored mesh) and freed with the
-            # renderer.
-            in_scene = scene.meshes
-            self._meshes = set(self._loaded & in_scene)
-            super()._update_context(scene, flags)
-            self._loaded = self._loaded | in_scene
-            self._meshes = set(self._loaded)
+        #: Whether the camera's pose is a mirror image (:meth:`PyrenderRenderer._mirror_pass`).
+        mirrored = False
 
         def _shadow_mapping_pass(self, *args, **kwargs):
             GL.glFrontFace(GL.GL_CW)
@@ -186,7 +194,14 @@ def _far_faces_renderer():
 
         def render(self, scene, flags, seg_node_map=None):
             self._rgba = bool(flags & RenderFlags.RGBA)
-            return super().render(scene, flags, seg_node_map)
+            if not self.mirrored:
+                return super().render(scene, flags, seg_node_map)
+            # A view through a mirror winds every face the other way.
+            GL.glFrontFace(GL.GL_CW)
+            try:
+                return super().render(scene, flags, seg_node_map)
+            finally:
+                GL.glFrontFace(GL.GL_CCW)
 
         def read_color_buf(self):
             if not self._rgba:
@@ -220,36 +235,37 @@ def _release_offscreen(offscreen) -> None:
         offscreen.delete()
 
 
-#: The mirror in the water plane, ``z -> -z``; also a mirrored mesh's own (:meth:`_mesh`).
-_MIRROR_LOCAL = np.diag([1.0, 1.0, -1.0, 1.0])
+#: The mirror in the water plane, ``z -> -z``.
+_MIRROR = np.diag([1.0, 1.0, -1.0, 1.0])
+#: Heights (m) within which a part's mirror image lies in the water plane itself.
+_IN_PLANE = 0.005
 
 
-def _mirror_pose(pose: np.ndarray) -> np.ndarray:
-    """The pose of a part's mirror image in the water, for its mirrored mesh.
-
-    The image of a part of pose ``A`` is ``S A`` of its mesh, ``S`` the mirror in z = 0; that
-    is ``(S A S)`` of the mesh mirrored in its own z, and ``S A S`` is a proper pose (a
-    rotation, a positive scale and a translation), which pyrender's nodes take apart.
-    """
-    return _MIRROR_LOCAL @ pose @ _MIRROR_LOCAL
-
-
-def _slope_kernel(elevation: np.ndarray, sigma: float) -> np.ndarray:
-    """``(h, h)`` the share of row ``r``'s reflected light that comes from row ``r'``.
+def _slope_kernel(elevation: np.ndarray, sigma: float) -> tuple[np.ndarray, np.ndarray] | None:
+    """The share of each row's reflected light that comes from each band of rows.
 
     The waves tilt the ray each pixel reflects by a Gaussian angle of deviation ``sigma``
     in elevation; row ``r'`` covers the elevations between its edges (halfway to its
-    neighbours) of the camera's rays ``elevation`` (radians, a row each, top first).
+    neighbours) of the camera's rays ``elevation`` (radians, a row each, top first). The
+    source rows are taken in bands of about a third of ``sigma`` (one row where that is
+    less), whose light is spread as their mean row's: returns each band's first row and
+    ``(h, bands)`` the shares, of the band's mean row, each row receives; ``None`` where
+    ``sigma`` is under a third of a row, too little to smear.
     """
     from scipy.special import ndtr
 
     h = len(elevation)
-    if sigma <= 0.0 or h < 2:
-        return np.eye(h)
+    spacing = float(np.abs(np.diff(elevation)).mean()) if h > 1 else 1.0
+    if sigma < spacing / 3.0 or h < 2:
+        return None
     mid = 0.5 * (elevation[1:] + elevation[:-1])
     edges = np.concatenate([[2 * elevation[0] - mid[0]], mid, [2 * elevation[-1] - mid[-1]]])
-    cdf = ndtr((edges[None, :] - elevation[:, None]) / sigma)
-    return np.abs(np.diff(cdf, axis=1))
+    rows = max(1, int(sigma / spacing / 3.0))
+    starts = np.arange(0, h, rows)
+    bounds = edges[np.append(starts, h)]
+    cdf = ndtr((bounds[None, :] - elevation[:, None]) / sigma)
+    counts = np.diff(np.append(starts, h))
+    return starts, np.abs(np.diff(cdf, axis=1)) / counts[None, :]
 
 
 def wave_blur(mss: float) -> float:
@@ -307,19 +323,11 @@ class PyrenderRenderer:
         """``"pyrender/<platform>"``."""
         return f"pyrender/{self.platform}"
 
-    def _mesh(self, shape: str, glossy: bool = False, mirrored: bool = False):
-        """The pyrender mesh of a unit primitive; ``mirrored``: its image in ``z -> -z``.
-
-        A mirrored mesh has its faces wound the other way, so that they still face out, and
-        :data:`_MIRROR_LOCAL` undoes its mirror in a part's pose (:func:`_mirror_pose`).
-        """
-        key = (shape, glossy, mirrored)
+    def _mesh(self, shape: str, glossy: bool = False):
+        key = (shape, glossy)
         if key not in self._meshes:
             pr = self._pyrender
             geom = unit_mesh(shape)
-            if mirrored:
-                geom.vertices = geom.vertices * (1.0, 1.0, -1.0)
-                geom.faces = geom.faces[:, ::-1]
             material = pr.MetallicRoughnessMaterial(
                 baseColorFactor=(1.0, 1.0, 1.0, 1.0),
                 metallicFactor=0.0,
@@ -401,6 +409,7 @@ class PyrenderRenderer:
         code = seg_img[..., 0].astype(np.int64) + (seg_img[..., 1].astype(np.int64) << 8)
         depth = depth.astype(np.float32)
         at_sea = scene.environment != "room"
+        mirror = self._mirror_pass(scene, prs, seg_map, self._stage()[2]) if at_sea else None
         if at_sea:
             # The waterline: what lies below z = 0 is under the water's surface, which the
             # ray meets first; the pixel shows the water (the background's).
@@ -419,34 +428,31 @@ class PyrenderRenderer:
             gloss_img, _ = self._renderer.render(prs, flags=flags.SHADOWS_DIRECTIONAL)
             specular = np.clip(_linear(gloss_img[..., 0]) - sun_shade, 0.0, None)
         normals = seg_img[..., 2:4]
-        mirror = self._mirror_pass(scene, prs) if at_sea else None
         return sun_shade, sky_shade, water_shade, specular, code, depth, normals, mirror
 
-    def _mirror_pass(self, scene: Scene, prs):
+    def _mirror_pass(self, scene: Scene, prs, seg_map, cam_node):
         """The parts' mirror images in the water plane: their codes, normals and depth.
 
-        Every part is drawn mirrored in z = 0 (:func:`_mirror_pose`), the others hidden, in
-        one segmentation pass; each camera ray that goes on through the plane then meets
-        what its reflection off calm water would. The images of parts' underwater pieces
-        come out above the plane and are dropped in :meth:`_compose` (their depth says
-        where they lie). Returns the codes, the octahedral normals (of the mirrored
-        surface) and the depth.
+        The parts are drawn once more, in a segmentation pass, from the camera's own mirror
+        image in z = 0: its view of a point is the camera's view of the point's mirror
+        image, so each camera ray that goes on through the water plane meets what its
+        reflection off calm water would. The mirror turns the faces' winding, so the pass
+        takes clockwise faces for the front ones, and the shader's normals are the parts'
+        own, unmirrored. The images of parts' underwater pieces come
+        out above the plane and are dropped in :meth:`_reflect` (their depth says where
+        they lie). Returns the codes, the octahedral normals and the depth.
         """
-        pr = self._pyrender
-        real = {node.mesh for node in prs.mesh_nodes}
-        seg_map = {}
-        for code, part, pose, _, _ in scene_parts(scene):
-            node = prs.add(self._mesh(part.shape, mirrored=True), pose=_mirror_pose(pose))
-            seg_map[node] = (code & 255, code >> 8, 0)
-        for mesh in real:
-            mesh.is_visible = False
+        flags = self._pyrender.RenderFlags
+        pose = prs.get_pose(cam_node)
+        prs.set_pose(cam_node, _MIRROR @ pose)
+        self._renderer._renderer.mirrored = True
         try:
             seg_img, depth = self._renderer.render(
-                prs, flags=pr.RenderFlags.SEG | pr.RenderFlags.RGBA, seg_node_map=seg_map
+                prs, flags=flags.SEG | flags.RGBA, seg_node_map=seg_map
             )
         finally:
-            for mesh in real:
-                mesh.is_visible = True
+            self._renderer._renderer.mirrored = False
+            prs.set_pose(cam_node, pose)
         code = seg_img[..., 0].astype(np.int64) + (seg_img[..., 1].astype(np.int64) << 8)
         return code, seg_img[..., 2:4], depth.astype(np.float32)
 
@@ -644,10 +650,12 @@ class PyrenderRenderer:
         refl, sun_table, emit_table, water_table, owner, wet_offset = tables
         cam = scene.camera
         # Hits of images of the parts above the water; those of underwater pieces come out
-        # above the plane, on the near side of the mirror.
+        # above the plane, on the near side of the mirror, and a face in the plane (a
+        # part's flat bottom at the waterline) is no reflection: 5 mm keeps clear of the
+        # depth's rounding.
         image_z = self._height_of(cam, depth_m)
         n_codes = len(refl) // 2 if wet_offset else len(refl)
-        hit = (code_m > 0) & (code_m < n_codes) & (image_z < 0.0)
+        hit = (code_m > 0) & (code_m < n_codes) & (image_z < -_IN_PLANE)
         if not hit.any() or not water.any():
             return
         pipe = self.pipeline
@@ -655,7 +663,7 @@ class PyrenderRenderer:
         at = code_m[rows, cols]
         if wet_offset:  # the wet band's image, as wet as the band
             at = np.where(wet(-image_z[rows, cols]), at + wet_offset, at)
-        normal = _unit_normals(normals_m[rows, cols]) * (1.0, 1.0, -1.0)  # the part's own
+        normal = _unit_normals(normals_m[rows, cols])
         sun = next(light for light in scene.lights if light.kind == "sun")
         sky = next(light for light in scene.lights if light.kind == "sky")
         cos_sun = np.clip(normal @ -np.asarray(sun.direction, dtype=float), 0.0, None)
@@ -680,26 +688,54 @@ class PyrenderRenderer:
         # part (farther than the part, seen above it) does not reflect it, whatever the
         # waves' tilt; the smear reaches only the nearer water, each part's by its own
         # farthest point in the column.
-        flat = np.hypot(rays[..., 0], rays[..., 1])
-        reach = np.where(water, cam.position[2] * flat / np.clip(-rays[..., 2], 1e-9, None), 0.0)
+        flat, reach, fresnel = self._water_terms(cam)
         seen = depth_m[rows, cols] / np.clip(rays[rows, cols] @ self._forward(cam), 1e-6, None)
         seen *= flat[rows, cols]
-        kernel = self._smear_kernel(cam, sigma) if sigma > 0.0 else None
-        total = np.zeros_like(raw)
-        group = owner[at]
-        for g in np.unique(group):
-            mine = group == g
-            used, col = np.unique(cols[mine], return_inverse=True)
-            image = np.zeros((raw.shape[0], len(used), 3))
-            image[rows[mine], col] = change[mine]
-            far = np.zeros(len(used))
-            np.maximum.at(far, col, seen[mine])
-            if kernel is not None:
-                image = (kernel @ image.reshape(len(kernel), -1)).reshape(image.shape)
-            total[:, used] += image * (reach[:, used] < far[None, :])[..., None]
-        raw[water] += fresnel_water(-rays[water][:, 2])[:, None] * total[water]
+        kernel = self._smear_kernel(cam, sigma)
+        # One column of the smear per part's owner and image column (owners sorted within
+        # each column), all in one product with the kernel.
+        group = owner[at] + 1
+        n_groups = int(group.max()) + 1
+        pairs, pair = np.unique(cols * n_groups + group, return_inverse=True)
+        pair_col = pairs // n_groups
+        image = np.zeros((raw.shape[0], len(pairs), 3))
+        image[rows, pair] = change
+        far = np.zeros(len(pairs))
+        np.maximum.at(far, pair, seen)
+        if kernel is not None:
+            # Each band's light, then its spread; only the bands that hold any (a product
+            # in numpy's own loops: BLAS threads cost more than such a small one).
+            starts, shares = kernel
+            bands = np.add.reduceat(image, starts, axis=0).reshape(len(starts), -1)
+            full = np.flatnonzero(np.abs(bands).max(axis=1) > 0)
+            image = np.einsum("rb,bk->rk", shares[:, full], bands[full], optimize=False)
+            image = image.reshape(raw.shape[0], len(pairs), 3)
+        image *= (reach[:, pair_col] < far[None, :])[..., None]
+        used, first = np.unique(pair_col, return_index=True)
+        total = np.add.reduceat(image, first, axis=1)
+        on = water[:, used]
+        block = raw[:, used]
+        block[on] += fresnel[:, used][on][:, None] * total[on]
+        raw[:, used] = block
 
-    def _smear_kernel(self, camera: CameraPose, sigma: float) -> np.ndarray:
+    def _water_terms(self, camera: CameraPose) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Each ray's horizontal share, how far out it meets the water, and Fresnel's factor.
+
+        ``inf`` and 0 for rays that never meet the water (above the horizon); cached.
+        """
+        key = ("water", camera.position, camera.target, camera.yfov, camera.width,
+               camera.height)  # fmt: skip
+        if key not in self._rays:
+            rays = self._camera_rays(camera)
+            flat = np.hypot(rays[..., 0], rays[..., 1])
+            down = rays[..., 2] < 0
+            depth = -np.where(down, rays[..., 2], -1.0)
+            reach = np.where(down, camera.position[2] * flat / depth, np.inf)
+            fresnel = np.where(down, fresnel_water(depth), 0.0)
+            self._rays[key] = (flat, reach, fresnel)
+        return self._rays[key]
+
+    def _smear_kernel(self, camera: CameraPose, sigma: float):
         """:func:`_slope_kernel` of the camera's rows (its middle column's rays), cached."""
         key = ("smear", camera.position, camera.target, camera.yfov, camera.width,
                camera.height, sigma)  # fmt: skip
