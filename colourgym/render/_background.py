@@ -34,7 +34,9 @@ rays its points hide), so the two see the same background.
 A frame's smooth terms are evaluated on a grid of rays about half a degree apart and
 interpolated where that holds them to :data:`FRAME_TOLERANCE`, pixel by pixel elsewhere
 (:func:`sea_frame`): within 0.5 % of :func:`sea_background` everywhere
-(``tests/render/test_background.py``).
+(``tests/render/test_background.py``). The parts' reflections, where the mirror ray meets
+a part rather than the sky, and the waterline are the renderer's
+(:mod:`colourgym.render._pyrender`): these functions see only the sky in the water.
 
 In a room (the webcam's) every such ray meets the wall, lit by the room's diffuse light and
 :data:`WALL_LAMP_SHARE` of the lamp's.

@@ -10,6 +10,24 @@ pixel's world normal, at which the sky's dome gives the face its irradiance
 camera ray below the horizon meets the water plane z = 0 (lit by sun and sky, reflecting the
 sky by Fresnel's law, and the sun's glint off its waves), the others see the sky and its
 glow about the sun (:mod:`colourgym.render._background`, which the patch sampler shares).
+
+At sea the water's surface also stands in front of whatever lies below it, and mirrors what
+stands above it:
+
+- The waterline. Each drawn pixel's height, from its depth along its camera ray, says
+  whether the ray met the water first: a part's pixel below z = 0 shows the water instead,
+  and the masks (the ground truth of which pixels show an object) cover only what is above
+  it. What is under the water is not seen through it. The last :data:`~colourgym.render.
+  _water.WET_BAND` above the line is paint under a film of water, darker
+  (:mod:`colourgym.render._water`).
+- Reflections. A second segmentation pass draws the parts from the camera's mirror image
+  in z = 0 (:meth:`PyrenderRenderer._mirror_pass`); where a water pixel's mirror ray meets a part's
+  image, the water reflects the part's radiance (lit by the sun at its cosine, the sky at
+  its normal, the water's light, its emission; no cast shadows, no highlight) instead of
+  the sky's, by the same Fresnel factor. The waves smear the reflection in elevation by
+  ``sqrt(2 mss)`` (:func:`wave_blur`: a slope ``s`` tilts the reflected ray by ``2 s``, and
+  one direction's slopes have variance ``mss / 2``), onto the water nearer than the part:
+  a clear image on calm water, a streak on a rough sea.
 """
 
 from __future__ import annotations
@@ -21,10 +39,12 @@ import os
 import numpy as np
 
 from colourgym.optics._camera import CameraModel, CameraPipeline
-from colourgym.render._background import WALL_LAMP_SHARE, SeaLight, sea_frame
+from colourgym.render._background import WALL_LAMP_SHARE, SeaLight, sea_frame, sky_glow
 from colourgym.render._frame import Frame
 from colourgym.render._geometry import camera_rays, look_at, scene_parts, unit_mesh
 from colourgym.render._gl import egl_device_index, gl_open_error, select_platform
+from colourgym.render._water import wet, wet_reflectance
+from colourgym.scene._atmosphere import fresnel_water
 from colourgym.scene._scene import CameraPose, Scene
 from colourgym.scene._skydome import sh_basis
 from colourgym.utils._errors import ColourGymError, require
@@ -162,6 +182,8 @@ def _far_faces_renderer():
 
     class FarFacesRenderer(Renderer):
         _rgba = False
+        #: Whether the camera's pose is a mirror image (:meth:`PyrenderRenderer._mirror_pass`).
+        mirrored = False
 
         def _shadow_mapping_pass(self, *args, **kwargs):
             GL.glFrontFace(GL.GL_CW)
@@ -172,7 +194,14 @@ def _far_faces_renderer():
 
         def render(self, scene, flags, seg_node_map=None):
             self._rgba = bool(flags & RenderFlags.RGBA)
-            return super().render(scene, flags, seg_node_map)
+            if not self.mirrored:
+                return super().render(scene, flags, seg_node_map)
+            # A view through a mirror winds every face the other way.
+            GL.glFrontFace(GL.GL_CW)
+            try:
+                return super().render(scene, flags, seg_node_map)
+            finally:
+                GL.glFrontFace(GL.GL_CCW)
 
         def read_color_buf(self):
             if not self._rgba:
@@ -204,6 +233,51 @@ def _release_offscreen(offscreen) -> None:
         platform._egl_display = None
     else:
         offscreen.delete()
+
+
+#: The mirror in the water plane, ``z -> -z``.
+_MIRROR = np.diag([1.0, 1.0, -1.0, 1.0])
+#: Heights (m) within which a part's mirror image lies in the water plane itself.
+_IN_PLANE = 0.005
+
+
+def _slope_kernel(elevation: np.ndarray, sigma: float) -> tuple[np.ndarray, np.ndarray] | None:
+    """The share of each row's reflected light that comes from each band of rows.
+
+    The waves tilt the ray each pixel reflects by a Gaussian angle of deviation ``sigma``
+    in elevation; row ``r'`` covers the elevations between its edges (halfway to its
+    neighbours) of the camera's rays ``elevation`` (radians, a row each, top first). The
+    source rows are taken in bands of about a third of ``sigma`` (one row where that is
+    less), whose light is spread as their mean row's: returns each band's first row and
+    ``(h, bands)`` the shares, of the band's mean row, each row receives; ``None`` where
+    ``sigma`` is under a third of a row, too little to smear.
+    """
+    from scipy.special import ndtr
+
+    h = len(elevation)
+    spacing = float(np.abs(np.diff(elevation)).mean()) if h > 1 else 1.0
+    if sigma < spacing / 3.0 or h < 2:
+        return None
+    mid = 0.5 * (elevation[1:] + elevation[:-1])
+    edges = np.concatenate([[2 * elevation[0] - mid[0]], mid, [2 * elevation[-1] - mid[-1]]])
+    rows = max(1, int(sigma / spacing / 3.0))
+    starts = np.arange(0, h, rows)
+    bounds = edges[np.append(starts, h)]
+    cdf = ndtr((bounds[None, :] - elevation[:, None]) / sigma)
+    counts = np.diff(np.append(starts, h))
+    return starts, np.abs(np.diff(cdf, axis=1)) / counts[None, :]
+
+
+def wave_blur(mss: float) -> float:
+    """Deviation (radians) of the elevation of a ray reflected by waves of slope ``mss``.
+
+    A facet tilted by a slope ``s`` in the plane of incidence turns the reflected ray by
+    ``2 atan(s)``, about ``2 s``; the slopes along one direction have variance ``mss / 2``
+    (isotropic Gaussian slopes, Cox and Munk 1954), so the reflection is spread in elevation
+    by ``2 sqrt(mss / 2) = sqrt(2 mss)``. Tilts across the plane turn it much less at the
+    low views of a boat's camera and are not modelled.
+    """
+    return math.sqrt(2.0 * max(float(mss), 0.0))
 
 
 def _sea_light(scene: Scene, pipe: CameraPipeline) -> SeaLight:
@@ -326,7 +400,7 @@ class PyrenderRenderer:
         if not seg_map:  # nothing to draw: only water and sky (or the wall)
             zeros = np.zeros((self.height, self.width))
             return (zeros, zeros, zeros, None, zeros.astype(np.int64), zeros.astype(np.float32),
-                    None)  # fmt: skip
+                    None, None)  # fmt: skip
         flags = pr.RenderFlags
         sun = next(light for light in scene.lights if light.kind == "sun")
         prs.set_pose(light_node, _light_pose(sun.direction))
@@ -338,6 +412,15 @@ class PyrenderRenderer:
             prs, flags=flags.SEG | flags.RGBA, seg_node_map=seg_map
         )
         code = seg_img[..., 0].astype(np.int64) + (seg_img[..., 1].astype(np.int64) << 8)
+        depth = depth.astype(np.float32)
+        at_sea = scene.environment != "room"
+        mirror = self._mirror_pass(scene, prs, seg_map, self._stage()[2]) if at_sea else None
+        if at_sea:
+            # The waterline: what lies below z = 0 is under the water's surface, which the
+            # ray meets first; the pixel shows the water (the background's).
+            under = (code > 0) & (self._height_of(cam, depth) < 0.0)
+            code[under] = 0
+            depth[under] = 0.0
         sun_shade, sky_shade = _linear(shade_img[..., 0]), _linear(shade_img[..., 1])
         water_shade = _linear(shade_img[..., 2])
         specular = None
@@ -350,7 +433,39 @@ class PyrenderRenderer:
             gloss_img, _ = self._renderer.render(prs, flags=flags.SHADOWS_DIRECTIONAL)
             specular = np.clip(_linear(gloss_img[..., 0]) - sun_shade, 0.0, None)
         normals = seg_img[..., 2:4]
-        return sun_shade, sky_shade, water_shade, specular, code, depth.astype(np.float32), normals
+        return sun_shade, sky_shade, water_shade, specular, code, depth, normals, mirror
+
+    def _mirror_pass(self, scene: Scene, prs, seg_map, cam_node):
+        """The parts' mirror images in the water plane: their codes, normals and depth.
+
+        The parts are drawn once more, in a segmentation pass, from the camera's own mirror
+        image in z = 0: its view of a point is the camera's view of the point's mirror
+        image, so each camera ray that goes on through the water plane meets what its
+        reflection off calm water would. The mirror turns the faces' winding, so the pass
+        takes clockwise faces for the front ones, and the shader's normals are the parts'
+        own, unmirrored. The images of parts' underwater pieces come
+        out above the plane and are dropped in :meth:`_reflect` (their depth says where
+        they lie). Returns the codes, the octahedral normals and the depth.
+        """
+        flags = self._pyrender.RenderFlags
+        pose = prs.get_pose(cam_node)
+        prs.set_pose(cam_node, _MIRROR @ pose)
+        self._renderer._renderer.mirrored = True
+        try:
+            seg_img, depth = self._renderer.render(
+                prs, flags=flags.SEG | flags.RGBA, seg_node_map=seg_map
+            )
+        finally:
+            self._renderer._renderer.mirrored = False
+            prs.set_pose(cam_node, pose)
+        code = seg_img[..., 0].astype(np.int64) + (seg_img[..., 1].astype(np.int64) << 8)
+        return code, seg_img[..., 2:4], depth.astype(np.float32)
+
+    def _height_of(self, camera: CameraPose, depth: np.ndarray) -> np.ndarray:
+        """``(h, w)`` the height z of what each pixel shows at ``depth`` along the view."""
+        rays = self._camera_rays(camera)
+        along = np.clip(rays @ self._forward(camera), 1e-6, None)
+        return camera.position[2] + rays[..., 2] * (depth / along)
 
     def render(self, scene: Scene, rng: np.random.Generator | None = None) -> Frame:
         """Render ``scene``; ``rng`` (the render stream) draws sensor noise, none if ``None``."""
@@ -437,7 +552,7 @@ class PyrenderRenderer:
 
     def _compose(self, scene: Scene, passes, *, white: bool = False):
         """The raw image from the shading passes (``white``: of a matte white everywhere)."""
-        sun_shade, sky_shade, water_shade, specular, code, depth, normals = passes
+        sun_shade, sky_shade, water_shade, specular, code, depth, normals, mirror = passes
         sun = next(light for light in scene.lights if light.kind == "sun")
         sky = next(light for light in scene.lights if light.kind == "sky")
         water_light = next((light for light in scene.lights if light.kind == "water"), None)
@@ -469,8 +584,17 @@ class PyrenderRenderer:
             if part.emission is not None:
                 emission[c] = part.emission
         code = np.minimum(code, n_codes - 1)
+        wet_codes = not white and scene.environment != "room"
         if white:
             refl[1:], emission[:], specular = 1.0, 0.0, None
+        elif wet_codes:
+            # The wet band above the waterline: each part's code plus n_codes is its paint
+            # under a film of water (:mod:`~colourgym.render._water`).
+            refl = np.concatenate([refl, wet_reflectance(refl)])
+            emission, gloss = np.tile(emission, (2, 1)), np.tile(gloss, 2)
+            owner, is_named = np.tile(owner, 2), np.tile(is_named, 2)
+            band = wet(self._height_of(scene.camera, depth)) & (code > 0)
+            code = np.where(band, code + n_codes, code)
         sun_table = sun.irradiance * pipe.raw(refl, sun.spd)
         emit_table = pipe.raw(ones, emission) if emission.any() else None
         raw = sun_shade[..., None] * sun_table[code]
@@ -492,11 +616,13 @@ class PyrenderRenderer:
             # The isotropic sky, (1 + n_z) / 2 (or (1 + max(n_z, 0)) / 2 without water).
             sky_table = sky.irradiance * pipe.raw(refl, sky.spd)
             raw += sky_shade[..., None] * sky_table[code]
+        water_table = None
         if water_light is not None and water_light.irradiance > 0:
             water_table = water_light.irradiance * pipe.raw(refl, water_light.spd)
             raw += water_shade[..., None] * water_table[code]
         if emit_table is not None:
             raw += emit_table[code]
+        tables = (refl, sun_table, emit_table, water_table, owner, n_codes if wet_codes else 0)
         if specular is not None:
             white_sun = sun.irradiance * pipe.raw(ones, sun.spd)
             raw += (gloss[code] * specular)[..., None] * white_sun
@@ -515,9 +641,12 @@ class PyrenderRenderer:
             wall_light = sky.irradiance * sky.spd + WALL_LAMP_SHARE * sun.irradiance * sun.spd
             raw[empty] = pipe.raw(scene.water.reflectance, wall_light)
         else:
-            sea, self._unmetered = sea_frame(scene.camera, rays, empty, _sea_light(scene, pipe))
-            np.copyto(raw, sea, where=empty[..., None])
+            sea = _sea_light(scene, pipe)
+            frame_sea, self._unmetered = sea_frame(scene.camera, rays, empty, sea)
+            np.copyto(raw, frame_sea, where=empty[..., None])
             self._unmetered_scene = scene
+            if mirror is not None:
+                self._reflect(scene, raw, empty & (rays[..., 2] < 0), mirror, sea, tables)
         if scene.environment != "room":
             below = empty & (rays[..., 2] < 0)
             t = scene.camera.position[2] / np.clip(-rays[..., 2], 1e-9, None)
@@ -531,6 +660,122 @@ class PyrenderRenderer:
             raw = raw * transmission + (1.0 - transmission) * sky_raw
 
         return raw, masks, named, depth
+
+    def _reflect(self, scene: Scene, raw, water, mirror, sea: SeaLight, tables) -> None:
+        """Add to the ``water`` pixels of ``raw`` the parts their reflection meets.
+
+        The background (:func:`~colourgym.render._background.sea_background`) reflects the
+        sky along each pixel's mirror ray; where that ray meets a part's mirror image
+        (:meth:`_mirror_pass`) the water reflects the part instead, by the same Fresnel
+        factor. The part's radiance is its own, lit as in the image by the sun (its
+        cosine, without cast shadows), the sky (the dome at its normal, or the isotropic
+        sky), the water's light and its emission; not its glossy highlight. The waves smear
+        the reflection along the vertical (:func:`wave_blur`, :func:`_slope_kernel`), the
+        parts' and the sky's alike, so only the difference between the two is smeared and
+        added, onto the water nearer than the part (water beyond it never reflects it); the
+        parallax between the water's points is otherwise neglected. Fog acts on the result
+        along the water's distance.
+        """
+        code_m, normals_m, depth_m = mirror
+        refl, sun_table, emit_table, water_table, owner, wet_offset = tables
+        cam = scene.camera
+        # Hits of images of the parts above the water; those of underwater pieces come out
+        # above the plane, on the near side of the mirror, and a face in the plane (a
+        # part's flat bottom at the waterline) is no reflection: 5 mm keeps clear of the
+        # depth's rounding.
+        image_z = self._height_of(cam, depth_m)
+        n_codes = len(refl) // 2 if wet_offset else len(refl)
+        hit = (code_m > 0) & (code_m < n_codes) & (image_z < -_IN_PLANE)
+        if not hit.any() or not water.any():
+            return
+        pipe = self.pipeline
+        rows, cols = np.nonzero(hit)
+        at = code_m[rows, cols]
+        if wet_offset:  # the wet band's image, as wet as the band
+            at = np.where(wet(-image_z[rows, cols]), at + wet_offset, at)
+        normal = _unit_normals(normals_m[rows, cols])
+        sun = next(light for light in scene.lights if light.kind == "sun")
+        sky = next(light for light in scene.lights if light.kind == "sky")
+        cos_sun = np.clip(normal @ -np.asarray(sun.direction, dtype=float), 0.0, None)
+        part = cos_sun[:, None] * sun_table[at]
+        dome = scene.sky_dome
+        if dome is not None and dome.domed[0]:
+            basis = sh_basis(normal)
+            part += sum((basis @ sh)[:, None] * pipe.raw(refl, b)[at]
+                        for sh, b in zip(dome.sh[0], dome.spectra[0], strict=True))  # fmt: skip
+        else:
+            up = normal[:, 2] if water_table is not None else np.clip(normal[:, 2], 0.0, None)
+            part += (0.5 + 0.5 * up)[:, None] * (sky.irradiance * pipe.raw(refl, sky.spd))[at]
+        if water_table is not None:
+            part += (0.5 - 0.5 * normal[:, 2])[:, None] * water_table[at]
+        if emit_table is not None:
+            part += emit_table[at]
+        rays = self._camera_rays(cam)
+        mirrored = rays[rows, cols] * (1.0, 1.0, -1.0)
+        change = part - sky_glow(mirrored[None], sea)[0]
+        sigma = wave_blur(scene.wave_slope_variance)
+        # How far out each water pixel's point lies, and each image point: water beyond a
+        # part (farther than the part, seen above it) does not reflect it, whatever the
+        # waves' tilt; the smear reaches only the nearer water, each part's by its own
+        # farthest point in the column.
+        flat, reach, fresnel = self._water_terms(cam)
+        seen = depth_m[rows, cols] / np.clip(rays[rows, cols] @ self._forward(cam), 1e-6, None)
+        seen *= flat[rows, cols]
+        kernel = self._smear_kernel(cam, sigma)
+        # One column of the smear per part's owner and image column (owners sorted within
+        # each column), all in one product with the kernel.
+        group = owner[at] + 1
+        n_groups = int(group.max()) + 1
+        pairs, pair = np.unique(cols * n_groups + group, return_inverse=True)
+        pair_col = pairs // n_groups
+        image = np.zeros((raw.shape[0], len(pairs), 3))
+        image[rows, pair] = change
+        far = np.zeros(len(pairs))
+        np.maximum.at(far, pair, seen)
+        if kernel is not None:
+            # Each band's light, then its spread; only the bands that hold any (a product
+            # in numpy's own loops: BLAS threads cost more than such a small one).
+            starts, shares = kernel
+            bands = np.add.reduceat(image, starts, axis=0).reshape(len(starts), -1)
+            full = np.flatnonzero(np.abs(bands).max(axis=1) > 0)
+            image = np.einsum("rb,bk->rk", shares[:, full], bands[full], optimize=False)
+            image = image.reshape(raw.shape[0], len(pairs), 3)
+        image *= (reach[:, pair_col] < far[None, :])[..., None]
+        used, first = np.unique(pair_col, return_index=True)
+        total = np.add.reduceat(image, first, axis=1)
+        on = water[:, used]
+        block = raw[:, used]
+        block[on] += fresnel[:, used][on][:, None] * total[on]
+        raw[:, used] = block
+
+    def _water_terms(self, camera: CameraPose) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Each ray's horizontal share, how far out it meets the water, and Fresnel's factor.
+
+        ``inf`` and 0 for rays that never meet the water (above the horizon); cached.
+        """
+        key = ("water", camera.position, camera.target, camera.yfov, camera.width,
+               camera.height)  # fmt: skip
+        if key not in self._rays:
+            rays = self._camera_rays(camera)
+            flat = np.hypot(rays[..., 0], rays[..., 1])
+            down = rays[..., 2] < 0
+            depth = -np.where(down, rays[..., 2], -1.0)
+            reach = np.where(down, camera.position[2] * flat / depth, np.inf)
+            fresnel = np.where(down, fresnel_water(depth), 0.0)
+            self._rays[key] = (flat, reach, fresnel)
+        return self._rays[key]
+
+    def _smear_kernel(self, camera: CameraPose, sigma: float):
+        """:func:`_slope_kernel` of the camera's rows (its middle column's rays), cached."""
+        key = ("smear", camera.position, camera.target, camera.yfov, camera.width,
+               camera.height, sigma)  # fmt: skip
+        if key not in self._rays:
+            if len(self._rays) > 64:  # cameras that move every scene
+                self._rays.clear()
+            column = self._camera_rays(camera)[:, camera.width // 2]
+            elevation = np.arcsin(np.clip(column[:, 2], -1.0, 1.0))
+            self._rays[key] = _slope_kernel(elevation, sigma)
+        return self._rays[key]
 
     def _camera_rays(self, camera: CameraPose) -> np.ndarray:
         key = (camera.position, camera.target, camera.yfov, camera.width, camera.height)
