@@ -1,5 +1,6 @@
 """The sky's glow about the sun and the sun's glint on the water, against their physics."""
 
+import dataclasses
 import math
 
 import numpy as np
@@ -203,6 +204,8 @@ def test_a_frame_without_the_sun_in_view_is_the_background_and_nothing_else():
     from colourgym.render._pyrender import _sea_light
 
     scene = _sun_ahead(_golden(), 10.0, -90.0)  # behind the camera
+    # No parts, whose reflections in the water are the renderer's, not the background's.
+    scene = dataclasses.replace(scene, objects=type(scene.objects)())
     with PyrenderRenderer() as r:
         raw, masks, _, _ = r.raw(scene)
         rays = r._camera_rays(scene.camera)
