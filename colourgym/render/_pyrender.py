@@ -28,6 +28,11 @@ stands above it:
   ``sqrt(2 mss)`` (:func:`wave_blur`: a slope ``s`` tilts the reflected ray by ``2 s``, and
   one direction's slopes have variance ``mss / 2``), onto the water nearer than the part:
   a clear image on calm water, a streak on a rough sea.
+
+In view, the sun's disc is drawn in its aureole, limb darkened, and the glint as glitter
+(:func:`~colourgym.render._background.sea_frame`); the meter and white balance read the
+frame without the disc and with the glint's mean (:meth:`PyrenderRenderer._metered`), as
+a camera settling over frames sees it, which is what the patch sampler computes.
 """
 
 from __future__ import annotations
