@@ -37,6 +37,7 @@ def test_bad_input_is_one_line_with_valid_values(argv, match, capsys):
     assert match in err
 
 
+@pytest.mark.slow  # the quick suite end to end; in CI
 def test_bench_json_and_out(tmp_path, capsys):
     assert main(["bench", *SMALL, "--json", "--out", str(tmp_path / "r")]) == 0
     payload = json.loads(capsys.readouterr().out)
@@ -58,6 +59,7 @@ def test_bench_csv_is_byte_identical_for_the_same_seed(tmp_path, capsys):
     assert a == b and a != c
 
 
+@pytest.mark.slow  # the quick suite end to end; in CI
 def test_bench_table(capsys):
     assert main(["bench", *SMALL]) == 0
     out = capsys.readouterr().out

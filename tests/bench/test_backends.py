@@ -38,6 +38,7 @@ def local(suite):
     return rows_to_csv(run_suite(suite, base_seed=11)[0])
 
 
+@pytest.mark.slow  # a two-worker pool run; in CI
 def test_local_workers_give_the_same_table(suite, local):
     assert rows_to_csv(run_suite(suite, base_seed=11, workers=2)[0]) == local
 

@@ -35,6 +35,7 @@ def test_rows_cover_the_grid(small, rows):
     assert all(0.0 <= r["accuracy"] <= 1.0 for r in rows)
 
 
+@pytest.mark.slow  # a second whole run; in CI
 def test_same_seed_same_csv_bytes(small, rows):
     again = run_suite(small, base_seed=7)[0]
     assert rows_to_csv(rows).encode() == rows_to_csv(again).encode()

@@ -26,7 +26,13 @@ def _make(env_id, mode):
     return gym.make(env_id, obs_mode=mode, **SMALL.get(env_id, {}))
 
 
-@pytest.fixture(params=[(e, m) for e in sorted(ENV_SPECS) for m in MODES[e]], ids=str)
+def _param(env_id, mode):
+    # The pool's image mode renders its whole pool at reset: in CI, not the quick run.
+    slow = mode == "image" and env_id.startswith("colourgym/ColourPool")
+    return pytest.param((env_id, mode), marks=pytest.mark.slow) if slow else (env_id, mode)
+
+
+@pytest.fixture(params=[_param(e, m) for e in sorted(ENV_SPECS) for m in MODES[e]], ids=str)
 def env_mode(request):
     return request.param
 

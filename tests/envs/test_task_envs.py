@@ -340,6 +340,7 @@ _MEDIAN_PIXELS = {"colourgym/Dock-v0": 85, "colourgym/DetectDeliver-v0": 550,
                   "colourgym/Totems-v0": 250}  # fmt: skip
 
 
+@pytest.mark.slow  # episodes twice over; in CI
 @pytest.mark.parametrize("env_id", ["colourgym/Dock-v0", "colourgym/DetectDeliver-v0",
                                     "colourgym/Totems-v0"])  # fmt: skip
 @pytest.mark.parametrize(

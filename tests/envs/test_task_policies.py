@@ -44,6 +44,7 @@ def score(env, act, episodes, seed):
     return right / named if named else total / episodes
 
 
+@pytest.mark.slow  # whole episodes; in CI
 @pytest.mark.parametrize("env_id", TASK_ENV_IDS)
 def test_a_bench_learner_scores_clearly_above_a_random_agent(env_id, task_learners):
     env = gym.make(env_id, obs_mode="features")

@@ -116,6 +116,7 @@ def test_bad_moments_fail_in_a_batch_too():
     assert rng.bit_generator.state == state  # refused before drawing anything
 
 
+@pytest.mark.slow  # a draw-count sweep; in CI
 def test_every_sequence_is_drawn_as_often():
     sequences = light_sequences()
     batch = make_scenario("light-buoy").sample_batch(np.random.default_rng(1), 200 * 36)
