@@ -273,6 +273,16 @@ def _slope_kernel(elevation: np.ndarray, sigma: float) -> tuple[np.ndarray, np.n
     return starts, np.abs(np.diff(cdf, axis=1)) / counts[None, :]
 
 
+def _dome_on_faces(basis: np.ndarray, at: np.ndarray, dome, tables) -> np.ndarray:
+    """The dome's light on faces: their normals' harmonics ``basis`` by the parts' ``tables``.
+
+    Each spectrum's irradiance at the normal times the part's (code ``at``) response to it,
+    summed (matrix-vector products: a (m, 9) @ (9, 3) product is many times slower in BLAS).
+    """
+    return sum((basis @ sh)[:, None] * table[at]
+               for sh, table in zip(dome.sh[0], tables, strict=True))  # fmt: skip
+
+
 def wave_blur(mss: float) -> float:
     """Deviation (radians) of the elevation of a ray reflected by waves of slope ``mss``.
 
@@ -604,7 +614,12 @@ class PyrenderRenderer:
         emit_table = pipe.raw(ones, emission) if emission.any() else None
         raw = sun_shade[..., None] * sun_table[code]
         dome = scene.sky_dome
-        if dome is not None and dome.domed[0] and normals is not None:
+        domed = dome is not None and bool(dome.domed[0])
+        # The parts' response to each of the dome's spectra, or to the isotropic sky: the
+        # image's faces and their reflections both take them.
+        dome_tables = [pipe.raw(refl, b) for b in dome.spectra[0]] if domed else None
+        sky_table = None if domed else sky.irradiance * pipe.raw(refl, sky.spd)
+        if domed and normals is not None:
             # Each face lit by the part of the dome it faces: the dome's irradiance at the
             # pixel's normal (its three spectra's harmonics), unshadowed as the isotropic
             # sky was; parts only, the rest is the background's.
@@ -614,12 +629,11 @@ class PyrenderRenderer:
             basis, at = _sh_of_codes()[index], code.ravel()[drawn]
             # Each spectrum's irradiance times the parts' response to it (matrix-vector
             # products: a (m, 9) @ (9, 3) product is many times slower in BLAS).
-            dome_raw = sum((basis @ sh)[:, None] * pipe.raw(refl, b)[at]
-                           for sh, b in zip(dome.sh[0], dome.spectra[0], strict=True))  # fmt: skip
-            raw.reshape(-1, 3)[drawn] += dome_raw
+            raw.reshape(-1, 3)[drawn] += _dome_on_faces(basis, at, dome, dome_tables)
         else:
             # The isotropic sky, (1 + n_z) / 2 (or (1 + max(n_z, 0)) / 2 without water).
-            sky_table = sky.irradiance * pipe.raw(refl, sky.spd)
+            if sky_table is None:
+                sky_table = sky.irradiance * pipe.raw(refl, sky.spd)
             raw += sky_shade[..., None] * sky_table[code]
         water_table = None
         if water_light is not None and water_light.irradiance > 0:
@@ -627,7 +641,8 @@ class PyrenderRenderer:
             raw += water_shade[..., None] * water_table[code]
         if emit_table is not None:
             raw += emit_table[code]
-        tables = (refl, sun_table, emit_table, water_table, owner, n_codes if wet_codes else 0)
+        tables = (refl, sun_table, emit_table, water_table, owner, n_codes if wet_codes else 0,
+                  dome_tables, sky_table)  # fmt: skip
         if specular is not None:
             white_sun = sun.irradiance * pipe.raw(ones, sun.spd)
             raw += (gloss[code] * specular)[..., None] * white_sun
@@ -682,7 +697,7 @@ class PyrenderRenderer:
         along the water's distance.
         """
         code_m, normals_m, depth_m = mirror
-        refl, sun_table, emit_table, water_table, owner, wet_offset = tables
+        refl, sun_table, emit_table, water_table, owner, wet_offset, dome_tables, sky_table = tables
         cam = scene.camera
         # Hits of images of the parts above the water; those of underwater pieces come out
         # above the plane, on the near side of the mirror, and a face in the plane (a
@@ -693,24 +708,19 @@ class PyrenderRenderer:
         hit = (code_m > 0) & (code_m < n_codes) & (image_z < -_IN_PLANE)
         if not hit.any() or not water.any():
             return
-        pipe = self.pipeline
         rows, cols = np.nonzero(hit)
         at = code_m[rows, cols]
         if wet_offset:  # the wet band's image, as wet as the band
             at = np.where(wet(-image_z[rows, cols]), at + wet_offset, at)
         normal = _unit_normals(normals_m[rows, cols])
         sun = next(light for light in scene.lights if light.kind == "sun")
-        sky = next(light for light in scene.lights if light.kind == "sky")
         cos_sun = np.clip(normal @ -np.asarray(sun.direction, dtype=float), 0.0, None)
         part = cos_sun[:, None] * sun_table[at]
-        dome = scene.sky_dome
-        if dome is not None and dome.domed[0]:
-            basis = sh_basis(normal)
-            part += sum((basis @ sh)[:, None] * pipe.raw(refl, b)[at]
-                        for sh, b in zip(dome.sh[0], dome.spectra[0], strict=True))  # fmt: skip
+        if dome_tables is not None:
+            part += _dome_on_faces(sh_basis(normal), at, scene.sky_dome, dome_tables)
         else:
             up = normal[:, 2] if water_table is not None else np.clip(normal[:, 2], 0.0, None)
-            part += (0.5 + 0.5 * up)[:, None] * (sky.irradiance * pipe.raw(refl, sky.spd))[at]
+            part += (0.5 + 0.5 * up)[:, None] * sky_table[at]
         if water_table is not None:
             part += (0.5 - 0.5 * normal[:, 2])[:, None] * water_table[at]
         if emit_table is not None:
