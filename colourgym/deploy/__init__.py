@@ -9,7 +9,7 @@ private ``_ros`` package) and names as VRX's scoring takes them (:func:`scan_the
 
 from colourgym.deploy._data import Samples, export_dataset, read_samples
 from colourgym.deploy._export import EXPORT_FORMATS, export_lut, export_onnx, onnx_learners
-from colourgym.deploy._lut import LUT_SIZES, LookupTable
+from colourgym.deploy._lut import LUT_SIZES, FilledTable, LookupTable
 from colourgym.deploy._model import (
     FORMAT_VERSION,
     ColourModel,
@@ -34,6 +34,7 @@ from colourgym.deploy._vrx import (
 
 __all__ = [
     "LUT_SIZES",
+    "FilledTable",
     "LookupTable",
     "ColourNamer",
     "Naming",

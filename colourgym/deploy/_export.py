@@ -28,9 +28,15 @@ def _sklearn_model(namer: ColourNamer):
     from colourgym.learners._knn import PaperKNN
 
     if namer.pipeline.space != "rgb":
+        other = (
+            "pre-train it in sRGB (--features grey-world+light) for ONNX, or name frames with "
+            "ColourNamer"
+            if namer.pipeline.light_feature
+            else "--format lut works for every pipeline"
+        )
         raise ColourGymError(
             f"the model's learner sees {namer.pipeline.space}, a colour space ONNX export does "
-            "not build into the graph; --format lut works for every pipeline"
+            f"not build into the graph; {other}"
         )
     est = namer.estimator
     if isinstance(est, PaperKNN):
@@ -60,6 +66,12 @@ def export_lut(namer: ColourNamer, out: str | Path, *, cells: int = 256) -> dict
             f"--cells must be one of {', '.join(map(str, LUT_SIZES))}, not {cells!r}"
         )
     _check_out(out)
+    if namer.pipeline.light_feature:
+        raise ColourGymError(
+            f"--format lut: the model's pipeline {namer.pipeline.name!r} names a colour by the "
+            "frame's light as well, so no one table holds it; export --format onnx (its graph "
+            "takes the light's colour beside the colour's) or name frames with ColourNamer"
+        )
     lut = namer.lut if cells == namer.lut_cells else LookupTable.from_estimator(
         namer.estimator, namer.names, cells=cells, samples=namer.model.X,
         meta={"model": namer.info()},
@@ -73,7 +85,8 @@ def export_onnx(namer: ColourNamer, out: str | Path, *, check_n: int = 20_000, s
 
     The graph takes ``input``, float32 ``(n, 3)`` mean sRGB 0-255 (with the frame's light
     divided out first for a model whose pipeline does: :meth:`ColourNamer.correct`; the
-    metadata's ``colourgym_model`` records the pipeline), and gives ``label``
+    metadata's ``colourgym_model`` records the pipeline; ``(n, 6)`` with the light's colour
+    beside each for a model that sees the light: :meth:`ColourNamer.inputs`), and gives ``label``
     (the name, for ``paper-knn``; for the others an int64 index into the list of names in
     the graph's metadata under ``colourgym_names``) and ``probabilities`` (float32,
     ``(n, classes)``, columns in that list's order). It is checked on
@@ -90,14 +103,15 @@ def export_onnx(namer: ColourNamer, out: str | Path, *, check_n: int = 20_000, s
     ort = require("onnxruntime", "onnxruntime")
     from skl2onnx.common.data_types import FloatTensorType
 
-    from colourgym.deploy._model import probe_grid
+    from colourgym.deploy._model import probe_inputs
 
     _check_out(out)
     est, classes = _sklearn_model(namer)
     options = {id(est): {"zipmap": False}} if hasattr(est, "predict_proba") else None
+    width = namer.pipeline.n_inputs
     try:
         onx = skl2onnx.convert_sklearn(
-            est, initial_types=[("input", FloatTensorType([None, 3]))], options=options,
+            est, initial_types=[("input", FloatTensorType([None, width]))], options=options,
             target_opset=17,
         )  # fmt: skip
     except Exception as exc:  # skl2onnx raises many kinds for unsupported models
@@ -108,7 +122,11 @@ def export_onnx(namer: ColourNamer, out: str | Path, *, check_n: int = 20_000, s
     meta.key, meta.value = "colourgym_model", json.dumps(namer.info(), default=str)
     blob = onx.SerializeToString()
     rng = np.random.default_rng(seed)
-    X = np.vstack([probe_grid(), namer.model.X, rng.uniform(0, 255, (check_n, 3))])[:check_n]
+    uniform = rng.uniform(0, 255, (check_n, 3))
+    if width == 6:  # random colours under the lights of the model's own samples
+        lights = namer.model.X[rng.integers(0, len(namer.model), check_n), 3:]
+        uniform = np.hstack([uniform, lights])
+    X = np.vstack([probe_inputs(namer.pipeline), namer.model.X, uniform])[:check_n]
     X32 = X.astype(np.float32)
     session = ort.InferenceSession(blob, providers=["CPUExecutionProvider"])
     outputs = session.run(None, {session.get_inputs()[0].name: X32})

@@ -107,18 +107,7 @@ class LookupTable:
         names = tuple(names)
         if len(names) > 255:
             raise ColourGymError(f"a table holds at most 255 classes, not {len(names)}")
-        cols = np.array([names.index(str(k)) for k in estimator.classes_])
-
-        def answer(points):
-            labels = np.empty(len(points), np.uint8)
-            conf = np.empty(len(points), np.float32)
-            for start in range(0, len(points), chunk):
-                p = estimator.predict_proba(points[start : start + chunk])
-                best = p.argmax(axis=1)
-                labels[start : start + chunk] = cols[best]
-                conf[start : start + chunk] = p[np.arange(len(p)), best]
-            return labels, conf
-
+        answer = answerer(estimator.predict_proba, estimator.classes_, names, chunk)
         grid_cells = REFINE_FROM if cells == 256 else cells
         c = cell_centres(grid_cells)
         r, g, b = np.meshgrid(c, c, c, indexing="ij")
@@ -204,6 +193,78 @@ class LookupTable:
                 f"colourgym; this one reads {LUT_FORMAT_VERSION}"
             )
         return cls(labels, conf, names, meta)
+
+
+def answerer(proba, classes, names, chunk: int = 32768):
+    """A function of colours ``(m, 3)`` to the name (index into ``names``) and probability.
+
+    ``proba`` gives the probabilities of ``classes`` (an estimator's ``predict_proba``);
+    the best class wins, ties to the first, as in every table.
+    """
+    cols = np.array([tuple(names).index(str(k)) for k in classes])
+
+    def answer(points):
+        labels = np.empty(len(points), np.uint8)
+        conf = np.empty(len(points), np.float32)
+        for start in range(0, len(points), chunk):
+            p = proba(points[start : start + chunk])
+            best = p.argmax(axis=1)
+            labels[start : start + chunk] = cols[best]
+            conf[start : start + chunk] = p[np.arange(len(p)), best]
+        return labels, conf
+
+    return answer
+
+
+class FilledTable(LookupTable):
+    """A lookup table filled as it is asked: each cell the first time a colour falls in it.
+
+    For a model whose names depend on more than the colour (one that sees the frame's
+    light as well), a whole table for each frame's light would cost the model's answer at
+    every cell; this one asks the model (``answer``, as :func:`answerer` makes it) only at
+    the cells the frame's pixels fall in, at each cell's centre, as
+    :meth:`LookupTable.from_estimator` does on its grid, and keeps the answers for the next
+    frame under the same light. Lookups then agree with the model at every colour asked,
+    up to the cell's width (exactly with 256 cells).
+    """
+
+    def __init__(self, answer, names, cells: int) -> None:
+        if cells not in LUT_SIZES:
+            raise ColourGymError(
+                f"a table has {', '.join(map(str, LUT_SIZES))} cells per channel, not {cells!r}"
+            )
+        n = cells**3
+        super().__init__(np.zeros((cells,) * 3, np.uint8), np.zeros((cells,) * 3, np.uint8),
+                         tuple(names), {})  # fmt: skip
+        # The table's arrays fill in place; which cells hold an answer is kept beside them.
+        object.__setattr__(self, "_known", np.zeros(n, bool))
+        object.__setattr__(self, "_answer", answer)
+
+    def lookup_codes(self, image: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        image = np.asarray(image)
+        if image.dtype != np.uint8 or image.ndim < 1 or image.shape[-1] != 3:
+            raise ColourGymError(
+                f"expected 8-bit RGB pixels, (..., 3) uint8; got {image.dtype} {image.shape}"
+            )
+        i = self._index(image)
+        flat = i.reshape(-1)
+        new = np.unique(flat[~self._known.take(flat)])
+        if len(new):
+            bits = int(np.log2(self.cells))
+            mask = self.cells - 1
+            centres = cell_centres(self.cells)
+            cells = np.stack([new >> (2 * bits), (new >> bits) & mask, new & mask], axis=1)
+            labels, conf = self._answer(centres[cells])
+            self.labels.reshape(-1)[new] = labels
+            self.confidence.reshape(-1)[new] = np.round(conf * 255).astype(np.uint8)
+            self._known[new] = True
+        return super().lookup_codes(image)
+
+    def save(self, path: str | Path) -> Path:
+        raise ColourGymError(
+            "this table is filled only where frames asked; a model that sees the frame's "
+            "light has no one table to save"
+        )
 
 
 def _refine(labels, conf, grid_cells: int, answer, samples=None):

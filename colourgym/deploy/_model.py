@@ -6,11 +6,14 @@ A model file holds no code and no pickled object. It is a ZIP archive of
   were taken with, the learner and its parameters, provenance, and the SHA-256 of each array);
 - ``header.sha256``: the SHA-256 of ``model.json``'s bytes;
 - ``.npy`` arrays, read with ``allow_pickle=False`` and checked for dtype, shape and range:
-  ``X`` (mean sRGB 0-255 of each sample's pixels, ``(n, 3)`` float64), ``y`` (class index
+  ``X`` (mean sRGB 0-255 of each sample's pixels, ``(n, 3)`` float64, as the feature
+  pipeline corrects them; ``(n, 6)`` with the light's colour beside each where the pipeline
+  gives the learner the frame's light), ``y`` (class index
   into the vocabulary, ``(n,)`` int16), ``real`` (``True`` for answers of a real person,
   ``(n,)`` bool), ``group`` (index into the header's ``groups``: the scenario, regime and
   oracle each sample came from, ``(n,)`` int16) and ``probe`` (the fitted model's class index
-  at each colour of an 8 x 8 x 8 grid of the RGB cube, ``(512,)`` int16).
+  at each colour of an 8 x 8 x 8 grid of the RGB cube, ``(512,)`` int16; under each of three
+  lights, ``(1536,)``, for a model that sees the light).
 
 The archive's comment, its last 64 bytes, is the SHA-256 of every byte before it.
 
@@ -79,6 +82,25 @@ def probe_grid() -> np.ndarray:
     return np.stack([r.ravel(), g.ravel(), b.ravel()], axis=1)
 
 
+#: The lights a model that sees the frame's light (``+light``) is probed under: the colour
+#: of a white under a neutral, a warm (low sun) and a cool (blue hour) light, brightest
+#: channel full, 8-bit sRGB, as :meth:`~colourgym.learners.FeaturePipeline.light_colour`
+#: gives it.
+PROBE_LIGHTS = np.array([[255.0, 255.0, 255.0], [255.0, 200.0, 140.0], [200.0, 225.0, 255.0]])
+
+
+def probe_inputs(pipeline) -> np.ndarray:
+    """What a model file's ``probe`` names: :func:`probe_grid`, as the model takes it.
+
+    ``(512, 3)``; for a pipeline with the light as a feature, the grid under each of
+    :data:`PROBE_LIGHTS` in turn, ``(1536, 6)``.
+    """
+    grid = probe_grid()
+    if not pipeline.light_feature:
+        return grid
+    return np.vstack([np.hstack([grid, np.tile(light, (len(grid), 1))]) for light in PROBE_LIGHTS])
+
+
 def _json_scalar(value) -> bool:
     return value is None or isinstance(value, bool | int | float | str)
 
@@ -96,7 +118,9 @@ class ColourModel:
     vocabulary
         The names, in class-index order.
     X
-        Mean sRGB (0-255) of each sample, ``(n, 3)``.
+        Mean sRGB (0-255) of each sample, ``(n, 3)``, as the feature pipeline corrects it;
+        ``(n, 6)``, the light's colour beside each, where the pipeline gives the learner the
+        frame's light (:meth:`~colourgym.learners.FeaturePipeline.inputs`).
     y
         Each sample's class index into ``vocabulary.terms``, ``(n,)``.
     real
@@ -143,14 +167,13 @@ class ColourModel:
                 "the prior learner's prior is the model's simulated samples; "
                 "do not pass prior_X or prior_y"
             )
-        if self.pipeline.light_feature:  # an unknown estimator or space fails first
+        width = self.pipeline.n_inputs  # an unknown estimator or space fails here
+        X = np.asarray(self.X, dtype=np.float64)
+        if X.ndim != 2 or X.shape[1] != width:
             raise ColourGymError(
-                f"the feature pipeline {self.pipeline.name!r} gives the learner the frame's "
-                "light as well, which a model file does not carry (its samples, lookup table "
-                "and exports are of colours alone); benchmark it with a suite "
-                "(LEARNER@...+light), or leave +light out for a model file"
+                f"the feature pipeline {self.pipeline.name!r} takes {width} columns per sample "
+                f"({_columns(self.pipeline)}); got samples of shape {X.shape}"
             )
-        X = np.asarray(self.X, dtype=np.float64).reshape(-1, 3)
         n = len(X)
         y = np.asarray(self.y)
         real = np.asarray(self.real, dtype=bool)
@@ -163,7 +186,9 @@ class ColourModel:
         if n == 0:
             raise ColourGymError("a model needs at least one sample")
         if not np.all(np.isfinite(X)) or X.min() < 0 or X.max() > 255:
-            raise ColourGymError("sample colours must be finite mean RGB values within 0-255")
+            raise ColourGymError(
+                f"sample colours must be finite values within 0-255 ({_columns(self.pipeline)})"
+            )
         if y.dtype.kind not in "iu" or y.min() < 0 or y.max() >= len(self.vocabulary):
             raise ColourGymError(
                 f"labels must be class indices 0-{len(self.vocabulary) - 1} of vocabulary "
@@ -194,8 +219,12 @@ class ColourModel:
     def with_samples(
         self, X, names: Sequence[str], *, real: bool = True, group: Mapping[str, Any] | None = None
     ) -> ColourModel:
-        """The model with more samples (a person's answers by default), names normalised."""
-        X = np.asarray(X, dtype=np.float64).reshape(-1, 3)
+        """The model with more samples (a person's answers by default), names normalised.
+
+        ``X`` is as the model takes it: ``(n, 3)`` colours, or ``(n, 6)`` with the light's
+        colour beside each for a pipeline with the light as a feature.
+        """
+        X = np.asarray(X, dtype=np.float64).reshape(-1, self.pipeline.n_inputs)
         if len(names) != len(X):
             raise ColourGymError(f"{len(names)} names for {len(X)} samples")
         idx = np.array([self.vocabulary.index(self.vocabulary.normalise(n)) for n in names],
@@ -231,7 +260,7 @@ class ColourModel:
 
         params = dict(self.params)
         labels = self.labels
-        space = self.pipeline.transformer()
+        space = self.pipeline.input_transformer()
         X = self.X if space is None else space.fit_transform(self.X)
         try:
             with warnings.catch_warnings():
@@ -269,18 +298,27 @@ class ColourModel:
     def pipeline(self):
         """The :class:`~colourgym.learners.FeaturePipeline` its ``features`` record.
 
-        The samples ``X`` are the colours as the pipeline corrects them (sRGB 0-255); the
-        estimator puts them in its colour space itself.
+        The samples ``X`` are the colours as the pipeline corrects them (sRGB 0-255), with
+        the light's colour beside each where the pipeline gives the learner the light
+        (:meth:`~colourgym.learners.FeaturePipeline.inputs`); the estimator puts them in
+        its colour space itself.
         """
         from colourgym.learners._pipeline import FeaturePipeline
 
         return FeaturePipeline.of_features(self.features)
 
     def probe(self, estimator=None) -> np.ndarray:
-        """The fitted model's class index at each colour of :func:`probe_grid`."""
+        """The fitted model's class index at each input of :func:`probe_inputs`."""
         est = self.estimator() if estimator is None else estimator
-        pred = est.predict(probe_grid())
+        pred = est.predict(probe_inputs(self.pipeline))
         return np.array([self.vocabulary.index(str(p)) for p in pred], dtype=np.int16)
+
+
+def _columns(pipeline) -> str:
+    """What a pipeline's sample columns are, in words."""
+    if pipeline.light_feature:
+        return "the colour's R, G, B, then the light's colour's R, G, B, 0-255"
+    return "mean R, G, B, 0-255"
 
 
 def provenance(**fields) -> dict[str, Any]:
@@ -570,7 +608,8 @@ def _load(path: Path, verify: bool) -> tuple[ColourModel, dict[str, Any]]:
     if len(model) != header["samples"]["n"]:
         raise _refuse(path, f"says {header['samples']['n']} samples but holds {len(model)}")
     probe = arrays["probe"]
-    if probe.shape != (PROBE_LEVELS**3,) or probe.min() < 0 or probe.max() >= len(vocabulary):
+    n_probe = len(probe_inputs(model.pipeline))
+    if probe.shape != (n_probe,) or probe.min() < 0 or probe.max() >= len(vocabulary):
         raise _refuse(path, "holds a probe of names out of range")
     if verify:
         try:

@@ -8,7 +8,7 @@ from typing import Any
 
 import numpy as np
 
-from colourgym.deploy._lut import LookupTable
+from colourgym.deploy._lut import FilledTable, LookupTable, answerer
 from colourgym.deploy._model import ColourModel, load_model, save_model
 from colourgym.utils._errors import ColourGymError
 
@@ -132,7 +132,14 @@ class ColourNamer:
     lut
         A table exported from this model (``colourgym export --format lut``) to use
         instead of building one.
+
+    A model whose pipeline gives the learner the frame's light (``+light``) names a colour
+    by the light as well: it has no one table, and names pixels and regions by a table for
+    each frame's light, filled where the frame's pixels ask (:meth:`table_at`).
     """
+
+    #: Lights whose tables a namer of a ``+light`` model keeps (the latest frames').
+    LIGHT_TABLES = 4
 
     def __init__(
         self, model: ColourModel, *, lut_cells: int = 256, lut: LookupTable | None = None
@@ -148,6 +155,9 @@ class ColourNamer:
         self._coarse: LookupTable | None = None
         self._cols = np.array([model.names.index(str(c)) for c in self._estimator.classes_])
         self.pipeline = model.pipeline
+        if lut is not None and self.pipeline.light_feature:
+            raise ColourGymError(self._no_table())
+        self._at_light: dict[tuple, dict[int, FilledTable]] = {}
 
     @classmethod
     def load(
@@ -171,9 +181,22 @@ class ColourNamer:
         """The fitted scikit-learn classifier."""
         return self._estimator
 
+    def _no_table(self) -> str:
+        return (
+            f"the model's pipeline {self.pipeline.name!r} gives the learner the frame's light: "
+            "its name for a colour changes with the light, so it has no one lookup table; "
+            "ColourNamer names frames by a table for each frame's light (table_at), and "
+            "ONNX export takes the light's colour as input"
+        )
+
     @property
     def lut(self) -> LookupTable:
-        """The lookup table of the current model (built on first use, after each retrain)."""
+        """The lookup table of the current model (built on first use, after each retrain).
+
+        A model that sees the frame's light has none (:meth:`table_at` gives a light's).
+        """
+        if self.pipeline.light_feature:
+            raise ColourGymError(self._no_table())
         if self._lut is None:
             self._lut = LookupTable.from_estimator(
                 self._estimator, self.names, cells=self.lut_cells, samples=self.model.X,
@@ -184,6 +207,8 @@ class ColourNamer:
     @property
     def coarse_lut(self) -> LookupTable:
         """A 64-cell table of the current model, for finding regions (fast to rebuild)."""
+        if self.pipeline.light_feature:
+            raise ColourGymError(self._no_table())
         if self._coarse is None:
             self._coarse = LookupTable.from_estimator(self._estimator, self.names, cells=64)
         return self._coarse
@@ -194,6 +219,33 @@ class ColourNamer:
             "learner": m.learner, "params": dict(m.params), "vocabulary": m.vocabulary.name,
             "features": dict(m.features), "samples": len(m), "answers": int(m.real.sum()),
         }  # fmt: skip
+
+    def table_at(self, light, cells: int | None = None) -> LookupTable:
+        """The table of a model that sees the frame's light, under ``light``; else :attr:`lut`.
+
+        ``light`` is the frame's estimate (:meth:`light`). The table is filled as frames
+        ask (:class:`~colourgym.deploy.FilledTable`): the first lookup of a colour under a
+        light asks the model, at the cell's centre; later ones, and those of the next frame
+        under the same light, read the table. ``cells``: :attr:`lut_cells` by default; 64
+        is what :meth:`find_regions` finds regions with.
+        """
+        cells = self.lut_cells if cells is None else cells
+        if not self.pipeline.light_feature:
+            return self.lut if cells == self.lut_cells else self.coarse_lut
+        colour = self.pipeline.light_colour(light)[0]
+        key = tuple(float(v) for v in colour)
+        tables = self._at_light.pop(key, None) or {}
+        self._at_light[key] = tables  # the latest light last
+        while len(self._at_light) > self.LIGHT_TABLES:
+            self._at_light.pop(next(iter(self._at_light)))
+        if cells not in tables:
+
+            def proba(X):
+                return self._estimator_proba(np.hstack([X, np.tile(colour, (len(X), 1))]))
+
+            answer = answerer(proba, self._estimator.classes_, self.names)
+            tables[cells] = FilledTable(answer, self.names, cells)
+        return tables[cells]
 
     def _estimator_proba(self, X: np.ndarray) -> np.ndarray:
         from sklearn import config_context
@@ -210,12 +262,45 @@ class ColourNamer:
         return self.pipeline.estimate(_check_image(image))
 
     def correct(self, rgb, light=None) -> np.ndarray:
-        """Mean colours (0-255) as the model takes them: with the frame's light divided out.
+        """Mean colours (0-255) with the frame's light divided out, as the model corrects them.
 
         The identity for a model without constancy; otherwise ``light`` (from
         :meth:`light`) is needed.
         """
         return self.pipeline.correct(np.asarray(rgb, dtype=np.float64), light)
+
+    def inputs(self, rgb, light=None) -> np.ndarray:
+        """Mean colours (0-255) as the model takes them: :meth:`correct`, ``(n, 3)``.
+
+        For a model that sees the frame's light, ``(n, 6)``: the corrected colour, then the
+        light's colour (:meth:`~colourgym.learners.FeaturePipeline.light_colour`).
+        """
+        return self.pipeline.inputs(np.asarray(rgb, dtype=np.float64), light)
+
+    def _asked(self, rgb, light=None) -> np.ndarray:
+        """Colours as the model takes them, ``(n, inputs)``, from corrected colours.
+
+        For a model that sees the light, ``rgb`` holds the light's colour already (six
+        values a colour), or ``light`` (the frame's estimate) gives it.
+        """
+        X = np.asarray(rgb, dtype=np.float64)
+        width = self.pipeline.n_inputs
+        if self.pipeline.light_feature and light is not None:
+            if X.shape[-1:] != (3,):
+                raise ColourGymError(f"with a light, colours are (n, 3); got shape {X.shape}")
+            X = X.reshape(-1, 3)
+            return np.hstack([X, self.pipeline.light_colour(light, len(X))])
+        if X.ndim == 0 or X.shape[-1] != width:
+            more = (
+                ": the corrected colour's R, G, B, then the light's colour's (or give the "
+                "frame's light as light=)"
+                if self.pipeline.light_feature
+                else ""
+            )
+            raise ColourGymError(
+                f"the model takes {width} values a colour{more}; got shape {X.shape}"
+            )
+        return X.reshape(-1, width)
 
     def _frame(self, image, light) -> tuple[np.ndarray, np.ndarray | None]:
         """The frame checked, and its light (estimated unless given) where the model needs it."""
@@ -224,32 +309,34 @@ class ColourNamer:
             return image, None
         return image, self.light(image) if light is None else light
 
-    def proba(self, rgb) -> np.ndarray:
+    def proba(self, rgb, *, light=None) -> np.ndarray:
         """Probability of each vocabulary term for mean RGB values ``(n, 3)``: ``(n, terms)``.
 
-        The colours are as the model takes them (see :meth:`correct`).
+        The colours are as the model takes them (see :meth:`inputs`; for a model that sees
+        the light, ``(n, 6)``, or ``(n, 3)`` corrected colours and the frame's ``light``).
         """
-        X = np.asarray(rgb, dtype=np.float64).reshape(-1, 3)
+        X = self._asked(rgb, light)
         out = np.zeros((len(X), len(self.names)))
         out[:, self._cols] = self._estimator_proba(X)
         return out
 
-    def predict(self, rgb) -> np.ndarray:
+    def predict(self, rgb, *, light=None) -> np.ndarray:
         """Class index (into :attr:`names`) of mean RGB values ``(n, 3)``, as the model names them.
 
-        Ties go as the fitted estimator breaks them (its first class), as in the lookup table.
+        The colours as :meth:`proba` takes them. Ties go as the fitted estimator breaks them
+        (its first class), as in the lookup table.
         """
-        X = np.asarray(rgb, dtype=np.float64).reshape(-1, 3)
+        X = self._asked(rgb, light)
         return self._cols[self._estimator_proba(X).argmax(axis=1)]
 
-    def name_rgb(self, rgb) -> Naming:
-        """The name of one mean colour (0-255), as the model takes it (see :meth:`correct`)."""
-        rgb = np.asarray(rgb, dtype=np.float64).reshape(3)
-        if not np.all(np.isfinite(rgb)):
-            raise ColourGymError(f"a colour must be finite, got {rgb.tolist()}")
-        p = self._estimator_proba(rgb[None])[0]
+    def name_rgb(self, rgb, *, light=None) -> Naming:
+        """The name of one mean colour (0-255), as the model takes it (see :meth:`proba`)."""
+        x = self._asked(np.asarray(rgb, dtype=np.float64).reshape(-1), light)
+        if len(x) != 1 or not np.all(np.isfinite(x)):
+            raise ColourGymError(f"one finite colour is named at a time, got {np.ravel(rgb)}")
+        p = self._estimator_proba(x)[0]
         best = int(p.argmax())
-        return Naming(self.names[self._cols[best]], float(p[best]), rgb)
+        return Naming(self.names[self._cols[best]], float(p[best]), x[0, :3])
 
     def name(self, image, mask, *, light=None) -> Naming:
         """The name of the region ``mask`` of ``image`` (uint8 RGB), from its mean colour.
@@ -263,7 +350,7 @@ class ColourNamer:
         """
         image, light = self._frame(image, light)
         rgb = self.correct(region_mean(image, mask), light)
-        labels, conf = self.lut.lookup_values(rgb)
+        labels, conf = self.table_at(light).lookup_values(rgb)
         return Naming(self.names[int(labels)], float(conf), rgb)
 
     def label(self, image, *, light=None) -> tuple[np.ndarray, np.ndarray]:
@@ -282,7 +369,7 @@ class ColourNamer:
         image, light = self._frame(image, light)
         if light is not None:
             image = self.pipeline.correct_frame(image, light)
-        return self.lut.lookup(image)
+        return self.table_at(light).lookup(image)
 
     def find_regions(
         self, image, *, min_area: int = 30, min_confidence: float = 0.5,
@@ -300,7 +387,7 @@ class ColourNamer:
 
         raw, light = self._frame(image, light)
         image = raw if light is None else self.pipeline.correct_frame(raw, light)
-        table = self.coarse_lut
+        table = self.table_at(light, 64)
         threshold = int(np.ceil(min_confidence * 255 - 1e-9))
 
         def coded(pixels):
@@ -345,26 +432,27 @@ class ColourNamer:
         if not found:
             return []
         # Every region named at once, from its mean colour as name() names it.
-        labels, conf = self.lut.lookup_values(self.correct(np.array(means), light))
+        labels, conf = self.table_at(light).lookup_values(self.correct(np.array(means), light))
         out = [Region(mask, bbox, self.names[int(lab)], float(cf), a)
                for (mask, bbox, a), lab, cf in zip(found, labels, conf, strict=True)]  # fmt: skip
         out.sort(key=lambda r: -r.area)
         return out
 
-    def add_rgb(self, rgb, name: str) -> str:
+    def add_rgb(self, rgb, name: str, *, light=None) -> str:
         """Add a person's answer for a mean colour; returns the name as the vocabulary has it.
 
-        The colour is as the model takes it (see :meth:`correct`); :meth:`add` corrects a
+        The colour is as the model takes it (see :meth:`proba`: for a model that sees the
+        light, six values or the corrected colour and ``light``); :meth:`add` corrects a
         region's mean by its frame's light itself.
 
         Unknown names are refused (one line listing the valid ones). Call :meth:`retrain`
         to use the answers.
         """
-        rgb = np.asarray(rgb, dtype=np.float64).reshape(3)
-        if not np.all(np.isfinite(rgb)) or rgb.min() < 0 or rgb.max() > 255:
-            raise ColourGymError(f"a colour must be mean RGB within 0-255, got {rgb.tolist()}")
+        x = self._asked(np.asarray(rgb, dtype=np.float64).reshape(-1), light)
+        if len(x) != 1 or not np.all(np.isfinite(x)) or x.min() < 0 or x.max() > 255:
+            raise ColourGymError(f"a colour must be mean RGB within 0-255, got {np.ravel(rgb)}")
         term = self.model.vocabulary.normalise(str(name))
-        self.model = self.model.with_samples(rgb[None], [term])
+        self.model = self.model.with_samples(x, [term])
         return term
 
     def add(self, image, mask, name: str, *, light=None) -> str:
@@ -373,7 +461,7 @@ class ColourNamer:
         The region's mean colour is corrected as :meth:`name` corrects it.
         """
         image, light = self._frame(image, light)
-        return self.add_rgb(self.correct(region_mean(image, mask), light), name)
+        return self.add_rgb(self.correct(region_mean(image, mask), light), name, light=light)
 
     def undo(self) -> None:
         """Remove the last answer added (not yet retrained on, or retrained: retrain again)."""
@@ -391,7 +479,8 @@ class ColourNamer:
         self._cols = np.array([self.names.index(str(c)) for c in est.classes_])
         self._lut = None
         self._coarse = None
-        if tables:
+        self._at_light = {}
+        if tables and not self.pipeline.light_feature:
             _ = self.lut, self.coarse_lut
         return TrainReport(
             len(self.model), int(self.model.real.sum()), getattr(est, "k_", None),

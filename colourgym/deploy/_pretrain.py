@@ -87,7 +87,8 @@ def simulate(
     ``seed`` with the key ``(stream, cell)``. ``cameras``: a
     :class:`~colourgym.optics.CameraModel` per cell (the default camera if ``None``).
     ``pipeline``: a :class:`~colourgym.learners.FeaturePipeline` whose constancy corrects
-    each object's colour by its frame's light (``X`` is then the corrected colours).
+    each object's colour by its frame's light (``X`` is then the corrected colours, and
+    the light's colour beside each where the pipeline gives the learner the light).
     """
     from colourgym.bench._dataset import name, observe
     from colourgym.envs._objects import ObjectSource
@@ -117,7 +118,7 @@ def simulate(
         finally:
             source.close()
         said = name(seen, crowd[0], streams.oracle, people=list(crowd))
-        X.append(seen.X if not estimators else pipeline.correct(seen.X, seen.lights[estimators[0]]))
+        X.append(seen.X if not estimators else pipeline.inputs(seen.X, seen.lights[estimators[0]]))
         answers.extend(str(a) for a in said.answers)
         names.extend(str(a) for a in said.names)
         group.append(np.full(len(seen.X), len(groups)))
@@ -319,7 +320,9 @@ def pretrain(
         The feature pipeline (:class:`~colourgym.learners.FeaturePipeline`, by name:
         ``"grey-world+lab"``); ``None``: the seed paper's mean sRGB. Its estimator corrects
         every sample by its frame's light, and the model file records it, so that
-        :class:`~colourgym.deploy.ColourNamer` corrects each frame the same way.
+        :class:`~colourgym.deploy.ColourNamer` corrects each frame the same way; with
+        ``+light`` (``"grey-world+lab+light"``) each sample holds its frame's light's colour
+        too, and the namer gives the learner each frame's.
 
     Returns
     -------
@@ -340,11 +343,6 @@ def pretrain(
     from colourgym.learners._pipeline import FeaturePipeline
 
     pipeline = FeaturePipeline.parse(features)
-    if pipeline.light_feature:
-        raise ColourGymError(
-            f"--features {pipeline.name}: a model file carries colours alone, not the frame's "
-            "light beside them; leave +light out (benchmark it with a suite instead)"
-        )
     if pipeline.constancy is not None:
         check_estimators((pipeline.constancy,), obs_mode)
     cells = check_cells(scenarios, regimes, day=True)

@@ -235,8 +235,12 @@ class FeaturePipeline:
 
         return make_feature(self.space)
 
-    def _spaces(self):
-        """The transformer of :meth:`inputs` into the learner's features, or ``None``."""
+    def input_transformer(self):
+        """The transformer of :meth:`inputs` into the learner's features, or ``None``.
+
+        :meth:`transformer` on the colour, and with :attr:`light_feature` a copy of it on
+        the light's colour beside it (a ``ColumnTransformer`` over the six columns).
+        """
         space = self.transformer()
         if space is None or not self.light_feature:
             return space
@@ -253,7 +257,7 @@ class FeaturePipeline:
         The pipeline's first step puts the colour (and the light's colour, with
         :attr:`light_feature`) in :attr:`space`; its input is sRGB 0-255.
         """
-        space = self._spaces()
+        space = self.input_transformer()
         if space is None:
             return learner
         from sklearn.pipeline import Pipeline
@@ -263,7 +267,7 @@ class FeaturePipeline:
     def transform(self, rgb, light=None) -> np.ndarray:
         """What the learner itself is fitted on: :meth:`inputs`, then the colour space."""
         inputs = self.inputs(rgb, light)
-        space = self._spaces()
+        space = self.input_transformer()
         return inputs if space is None else space.fit_transform(inputs)
 
     def describe(self) -> dict[str, Any]:

@@ -108,16 +108,6 @@ def test_a_model_file_from_elsewhere_with_an_unknown_pipeline_is_refused(correct
         replace(corrected_model, features={**corrected_model.features, "constancy": "magic"})
 
 
-def test_the_light_feature_is_refused_for_a_model_file_saying_where_it_runs(corrected_model):
-    from dataclasses import replace
-
-    light = {**corrected_model.features, "light_feature": True}
-    with pytest.raises(ColourGymError, match=r"does not carry.*LEARNER@\.\.\.\+light"):
-        replace(corrected_model, features=light)
-    with pytest.raises(ColourGymError, match="leave \\+light out"):
-        pretrain(["buoys"], ["noon"], n=20, people=1, features="grey-world+lab+light")
-
-
 def test_onnx_export_refuses_a_colour_space_it_cannot_build(namer, tmp_path):
     from colourgym.deploy import export_onnx
 

@@ -482,6 +482,31 @@ def test_node_names_found_regions_and_rois(ros_env, model_file, namer, scenes, t
     assert sum(dropped) >= len(burst) - named - 1  # the last ones may fall after the last line
 
 
+def test_node_names_frames_under_their_light_for_a_model_that_sees_it(ros_env, scenes, tmp_path):
+    """A ``+light`` model: each frame's light estimated, its table filled as the frame asks."""
+    from colourgym.deploy import ColourNamer, pretrain, save_model
+
+    model = pretrain(["totems"], ["noon", "sunset"], learner="knn", n=200, people=3, seed=3,
+                     features="grey-world+light", white_balance_cct=None)  # fmt: skip
+    path = save_model(model, tmp_path / "light.cgm")
+    namer = ColourNamer.load(path, lut_cells=CELLS)
+    images = np.stack([f.image for _, f in scenes[:3]])
+    np.savez(tmp_path / "frames.npz", images=images)
+    with _Node(ros_env, path, tmp_path / "light.log", "namer_light") as node:
+        step = {"op": "publish", "frames": str(tmp_path / "frames.npz"), "stamp0": 10}
+        found = _run_client(ros_env, _plan(node, image_topic="/image", steps=[step]),
+                            tmp_path)[0]["frames"]  # fmt: skip
+    assert "filled per frame's light" in node.log()
+    n_regions = 0
+    for image, got in zip(images, found, strict=True):
+        want = namer.find_regions(image)
+        assert [(r["roi"], r["name"]) for r in got["regions"]] == [
+            (list(w.bbox), w.name) for w in want
+        ]
+        n_regions += len(want)
+    assert n_regions >= 1
+
+
 def test_cli_refuses_a_bad_model_before_waiting_for_a_master(tmp_path):
     bad = tmp_path / "bad.cgm"
     bad.write_bytes(b"not a model")

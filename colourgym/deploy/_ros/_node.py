@@ -97,9 +97,10 @@ class NamerNode:
         self._stats = {"named": 0, "dropped": 0, "refused": 0, "latency": [], "since": time.time()}
 
         started = time.perf_counter()
-        _ = namer.lut  # the tables now, not on the first frame
-        if not (self.roi_topic or self.mask_topic):
-            _ = namer.coarse_lut
+        if not namer.pipeline.light_feature:  # a +light model's tables fill per light
+            _ = namer.lut  # the tables now, not on the first frame
+            if not (self.roi_topic or self.mask_topic):
+                _ = namer.coarse_lut
         tables_s = time.perf_counter() - started
         self.pub = rospy.Publisher(self.names_topic, msgs.NamedRegions, queue_size=10)
         self._subs = [
@@ -119,13 +120,17 @@ class NamerNode:
         ]
         self._timer = rospy.Timer(rospy.Duration(self.log_period), self._log_rate)
         info = namer.info()
+        tables = (
+            f"lookup tables of {namer.lut_cells} cells a channel filled per frame's light "
+            "(the model sees the light)"
+            if namer.pipeline.light_feature
+            else f"lookup table of {namer.lut_cells} cells a channel ready in {tables_s:.1f} s"
+        )
         rospy.loginfo(
-            "colourgym: loaded %s: names %s; lookup table of %d cells a channel ready in "
-            "%.1f s; %s",
+            "colourgym: loaded %s: names %s; %s; %s",
             model_path or "(a model)",
             ", ".join(namer.names),
-            namer.lut_cells,
-            tables_s,
+            tables,
             json.dumps(info, default=str, sort_keys=True),
         )
         source = (
