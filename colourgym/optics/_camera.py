@@ -51,6 +51,8 @@ HIGHLIGHT_SHARE = 0.01
 #: frame, an unbounded protection would sink the rest of it into the dark, where a camera
 #: lets the glint clip instead.
 MATRIX_MAX_CUT = 4.0
+#: The statistics of a frame that :meth:`CameraPipeline.frame_means` computes.
+_FRAME_STATISTICS = ("mean", "centre", "minkowski", "bright", "log_mean", "highlight")
 #: Standard deviation of the centre-weighted meter's Gaussian, in units of half the image
 #: height (about 60 % of the weight within the central half of the frame).
 CENTRE_SIGMA = 0.5
@@ -90,6 +92,18 @@ def top_mean(values: np.ndarray, share: float, weights: np.ndarray | None = None
     total = (taken * top).sum(axis=-1)
     out = total / np.maximum(np.reshape(n, np.shape(total)), 1e-300)
     return float(out) if np.ndim(out) == 0 else out
+
+
+def _column_means(values: np.ndarray) -> np.ndarray:
+    """``values.mean(axis=0)`` of ``(n, c)`` values, the same to the last bit, faster.
+
+    numpy sums along the outer axis of a C-ordered array row after row, one add per row for
+    ``c`` numbers (some ten times slower than a column's sum for ``c = 3``); a cumulative sum
+    down each column adds in the same order, a column at a time.
+    """
+    if not len(values):
+        return values.mean(axis=0)
+    return np.array([np.cumsum(values[:, i])[-1] for i in range(values.shape[1])]) / len(values)
 
 
 @dataclass(frozen=True)
@@ -315,7 +329,25 @@ class CameraPipeline:
         """Raw to linear sRGB through the daylight preset, as a right-hand 3x3 matrix."""
         return self.white_balance[:, None] * self.correction.T
 
-    def frame_means(self, raw: np.ndarray) -> dict[str, np.ndarray]:
+    def frame_statistics(self, indoors: bool = False) -> tuple[str, ...]:
+        """The keys of :meth:`frame_means` this camera reads for a scene (in a room: ``indoors``).
+
+        Those its exposure mode meters on, if it meters on the frame, and those its white
+        balance balances on, if it balances on the frame; none otherwise.
+        """
+        keys = []
+        if self.metered(indoors):
+            mode = self.exposure_mode_for(bool(indoors))
+            keys += {"average": ["mean"], "centre-weighted": ["centre"],
+                     "matrix": ["log_mean", "highlight"]}[mode]  # fmt: skip
+        if self.frame_white_balance:
+            keys.append({"shades-of-grey": "minkowski", "white-patch": "bright"}.get(
+                self.model.white_balance, "mean"))  # fmt: skip
+        return tuple(dict.fromkeys(keys))
+
+    def frame_means(
+        self, raw: np.ndarray, keys: tuple[str, ...] | None = None
+    ) -> dict[str, np.ndarray]:
         """The statistics a camera meters and balances on: of a raw frame ``(h, w, 3)``.
 
         ``mean`` (3), ``centre`` (the centre-weighted mean green), ``minkowski`` (3, the
@@ -323,24 +355,35 @@ class CameraPipeline:
         channel's level above which :data:`WHITE_PATCH_SHARE` of the pixels lie),
         ``log_mean`` (the geometric mean green, each pixel's at least :data:`METER_FLOOR`
         times the mean's) and ``highlight`` (the mean of :meth:`highlight` over the brightest
-        :data:`HIGHLIGHT_SHARE` of the pixels).
+        :data:`HIGHLIGHT_SHARE` of the pixels). ``keys``: only those (as
+        :meth:`frame_statistics` names them; each a pass over the frame, the Minkowski
+        mean's power the dearest), all if ``None``.
         """
+        wanted = set(_FRAME_STATISTICS if keys is None else keys)
         raw = np.asarray(raw, dtype=float)
-        h, w = raw.shape[:2]
-        y = (np.arange(h) + 0.5 - h / 2) / (h / 2)
-        x = (np.arange(w) + 0.5 - w / 2) / (h / 2)
-        cw = centre_weights(x[None, :], y[:, None])
         flat = raw.reshape(-1, 3)
-        mean = flat.mean(axis=0)
-        floor = max(float(mean[1]) * METER_FLOOR, 1e-30)
-        return {
-            "mean": mean,
-            "centre": float((cw * raw[..., 1]).sum() / cw.sum()),
-            "minkowski": (np.clip(flat, 0.0, None) ** SHADES_OF_GREY_P).mean(axis=0),
-            "bright": np.quantile(flat, 1.0 - WHITE_PATCH_SHARE, axis=0, method="inverted_cdf"),
-            "log_mean": float(np.exp(np.log(np.maximum(flat[:, 1], floor)).mean())),
-            "highlight": top_mean(self.highlight(flat), HIGHLIGHT_SHARE),
-        }
+        out = {}
+        if "mean" in wanted:
+            out["mean"] = _column_means(flat)
+        if "centre" in wanted:
+            h, w = raw.shape[:2]
+            y = (np.arange(h) + 0.5 - h / 2) / (h / 2)
+            x = (np.arange(w) + 0.5 - w / 2) / (h / 2)
+            cw = centre_weights(x[None, :], y[:, None])
+            out["centre"] = float((cw * raw[..., 1]).sum() / cw.sum())
+        if "minkowski" in wanted:
+            out["minkowski"] = (np.clip(flat, 0.0, None) ** SHADES_OF_GREY_P).mean(axis=0)
+        if "bright" in wanted:
+            out["bright"] = np.quantile(
+                flat, 1.0 - WHITE_PATCH_SHARE, axis=0, method="inverted_cdf"
+            )
+        if "log_mean" in wanted:
+            green = out["mean"][1] if "mean" in out else _column_means(flat[:, 1:2])[0]
+            floor = max(float(green) * METER_FLOOR, 1e-30)
+            out["log_mean"] = float(np.exp(np.log(np.maximum(flat[:, 1], floor)).mean()))
+        if "highlight" in wanted:
+            out["highlight"] = top_mean(self.highlight(flat), HIGHLIGHT_SHARE)
+        return {k: out[k] for k in _FRAME_STATISTICS if k in out}
 
     def frame_gains(self, means: dict) -> np.ndarray:
         """Automatic white-balance gains from :meth:`frame_means` (arrays of them work too)."""
@@ -405,7 +448,12 @@ class CameraPipeline:
 
         ``dtype`` is the codes' type: ``uint8``, or ``float`` for the same values as floats.
         """
-        index = (np.clip(linear, 0.0, 1.0) * (_LUT_SIZE - 1) + 0.5).astype(np.int32)
+        scaled = np.clip(linear, 0.0, 1.0)  # in place from here: frames are large
+        if not np.issubdtype(scaled.dtype, np.floating):
+            scaled = scaled.astype(float)
+        scaled *= _LUT_SIZE - 1
+        scaled += 0.5
+        index = scaled.astype(np.int32)
         if np.dtype(dtype) == np.uint8:
             return self._encode_lut[index]
         return self._encode_lut_float[index].astype(dtype, copy=False)
@@ -434,7 +482,8 @@ class CameraPipeline:
         ``scale`` multiplies the noise of each pixel (shape ``raw.shape[:-1]``): for a value
         that averages several pixels, one over the square root of their number.
         """
-        sigma = np.sqrt(np.maximum(raw, 0.0))
+        sigma = np.maximum(raw, 0.0)
+        np.sqrt(sigma, out=sigma)
         sigma *= self.model.shot_noise
         sigma += self.model.read_noise
         if scale is not None:
