@@ -402,6 +402,13 @@ class PyrenderRenderer:
         return prs, seg_map, light_node, glossy
 
     def _passes(self, scene: Scene):
+        """The GL passes of ``scene``: its shading, its parts' codes, normals and depth.
+
+        Returns the sun's, the sky's and the water's shading and the glossy pass's sun
+        (``None`` without one), each ``(h, w)`` as pyrender encodes it (8 bits, gamma; the
+        compositing takes them to linear at the pixels it draws: :func:`_linear`), the codes,
+        the depth, the normals and the mirror pass (:meth:`_mirror_pass`; ``None`` in a room).
+        """
         pr = self._pyrender
         cam = scene.camera
         if (cam.width, cam.height) != (self.width, self.height):
@@ -413,7 +420,7 @@ class PyrenderRenderer:
             self._open()
         prs, seg_map, light_node, glossy = self._build(scene)
         if not seg_map:  # nothing to draw: only water and sky (or the wall)
-            zeros = np.zeros((self.height, self.width))
+            zeros = np.zeros((self.height, self.width), dtype=np.uint8)
             return (zeros, zeros, zeros, None, zeros.astype(np.int64), zeros.astype(np.float32),
                     None, None)  # fmt: skip
         flags = pr.RenderFlags
@@ -433,12 +440,12 @@ class PyrenderRenderer:
         if at_sea:
             # The waterline: what lies below z = 0 is under the water's surface, which the
             # ray meets first; the pixel shows the water (the background's).
-            under = (code > 0) & (self._height_of(cam, depth) < 0.0)
-            code[under] = 0
-            depth[under] = 0.0
-        sun_shade, sky_shade = _linear(shade_img[..., 0]), _linear(shade_img[..., 1])
-        water_shade = _linear(shade_img[..., 2])
-        specular = None
+            drawn = np.flatnonzero(code)
+            under = drawn[self._height_of(cam, depth, drawn) < 0.0]
+            code.ravel()[under] = 0
+            depth.ravel()[under] = 0.0
+        sun_shade, sky_shade, water_shade = shade_img[..., 0], shade_img[..., 1], shade_img[..., 2]
+        gloss_sun = None
         if glossy and sun.irradiance > 0:
             # The sun's highlights: the same pass with glossy parts drawn glossy, minus the
             # matte pass, leaves the specular term (the light's colour, not the paint's).
@@ -446,9 +453,9 @@ class PyrenderRenderer:
                 prs.remove_node(node)
                 prs.add(self._mesh(part.shape, glossy=True), pose=pose)
             gloss_img, _ = self._renderer.render(prs, flags=flags.SHADOWS_DIRECTIONAL)
-            specular = np.clip(_linear(gloss_img[..., 0]) - sun_shade, 0.0, None)
+            gloss_sun = gloss_img[..., 0]
         normals = seg_img[..., 2:4]
-        return sun_shade, sky_shade, water_shade, specular, code, depth, normals, mirror
+        return sun_shade, sky_shade, water_shade, gloss_sun, code, depth, normals, mirror
 
     def _mirror_pass(self, scene: Scene, prs, seg_map, cam_node):
         """The parts' mirror images in the water plane: their codes, normals and depth.
@@ -476,11 +483,14 @@ class PyrenderRenderer:
         code = seg_img[..., 0].astype(np.int64) + (seg_img[..., 1].astype(np.int64) << 8)
         return code, seg_img[..., 2:4], depth.astype(np.float32)
 
-    def _height_of(self, camera: CameraPose, depth: np.ndarray) -> np.ndarray:
-        """``(h, w)`` the height z of what each pixel shows at ``depth`` along the view."""
-        rays = self._camera_rays(camera)
-        along = np.clip(rays @ self._forward(camera), 1e-6, None)
-        return camera.position[2] + rays[..., 2] * (depth / along)
+    def _height_of(self, camera: CameraPose, depth: np.ndarray, at: np.ndarray) -> np.ndarray:
+        """The height z of what pixels ``at`` (flat indices) show at ``depth`` along the view.
+
+        Only at the pixels asked for (those a part covers, a small share of most frames).
+        """
+        rays = self._camera_rays(camera).reshape(-1, 3)
+        along = self._view_terms(camera)[0].ravel()
+        return camera.position[2] + rays[at, 2] * (depth.ravel()[at] / along[at])
 
     def render(self, scene: Scene, rng: np.random.Generator | None = None) -> Frame:
         """Render ``scene``; ``rng`` (the render stream) draws sensor noise, none if ``None``."""
@@ -495,7 +505,10 @@ class PyrenderRenderer:
         indoors = scene.environment == "room"
         mode = pipe.exposure_mode_for(indoors)
         if pipe.metered(indoors) or pipe.frame_white_balance:
-            means = pipe.frame_means(self._metered(scene, raw, depth))
+            # Only what this camera reads: the statistics it does not take are whole passes
+            # over the frame.
+            metered = self._metered(scene, raw, depth)
+            means = pipe.frame_means(metered, pipe.frame_statistics(indoors))
         if pipe.metered(indoors):
             scale = float(pipe.frame_exposure(means, mode))
         else:
@@ -566,15 +579,15 @@ class PyrenderRenderer:
         return frame, np.where(drawn[..., None], linear, np.nan)
 
     def _compose(self, scene: Scene, passes, *, white: bool = False):
-        """The raw image from the shading passes (``white``: of a matte white everywhere)."""
-        sun_shade, sky_shade, water_shade, specular, code, depth, normals, mirror = passes
+        """The raw image from the shading passes (``white``: of a matte white everywhere).
+
+        The parts' light is composited at the pixels they cover only (by flat index, a small
+        share of most frames), the rest is the background's.
+        """
+        sun_pass, sky_pass, water_pass, gloss_pass, code, depth, normals, mirror = passes
         sun = next(light for light in scene.lights if light.kind == "sun")
         sky = next(light for light in scene.lights if light.kind == "sky")
         water_light = next((light for light in scene.lights if light.kind == "water"), None)
-        if water_light is not None:
-            # Each surface's view of the sky, (1 + n_z) / 2, and of the water, (1 - n_z) / 2:
-            # the two channels share their ambient half.
-            sky_shade, water_shade = sky_shade - water_shade + 0.5, water_shade - sky_shade + 0.5
         pipe = self.pipeline
         h, w = code.shape
         ones = np.ones_like(sun.spd)
@@ -599,20 +612,28 @@ class PyrenderRenderer:
             if part.emission is not None:
                 emission[c] = part.emission
         code = np.minimum(code, n_codes - 1)
+        # The pixels the parts cover (flat indices), and their codes.
+        drawn = np.flatnonzero(code)
+        at = code.ravel()[drawn]
         wet_codes = not white and scene.environment != "room"
         if white:
-            refl[1:], emission[:], specular = 1.0, 0.0, None
+            refl[1:], emission[:], gloss_pass = 1.0, 0.0, None
         elif wet_codes:
             # The wet band above the waterline: each part's code plus n_codes is its paint
             # under a film of water (:mod:`~colourgym.render._water`).
             refl = np.concatenate([refl, wet_reflectance(refl)])
             emission, gloss = np.tile(emission, (2, 1)), np.tile(gloss, 2)
             owner, is_named = np.tile(owner, 2), np.tile(is_named, 2)
-            band = wet(self._height_of(scene.camera, depth)) & (code > 0)
-            code = np.where(band, code + n_codes, code)
+            at = np.where(wet(self._height_of(scene.camera, depth, drawn)), at + n_codes, at)
+        sun_shade, sky_shade, water_shade = (_linear(p.ravel()[drawn])
+                                             for p in (sun_pass, sky_pass, water_pass))  # fmt: skip
+        if water_light is not None:
+            # Each surface's view of the sky, (1 + n_z) / 2, and of the water, (1 - n_z) / 2:
+            # the two channels share their ambient half.
+            sky_shade, water_shade = sky_shade - water_shade + 0.5, water_shade - sky_shade + 0.5
         sun_table = sun.irradiance * pipe.raw(refl, sun.spd)
         emit_table = pipe.raw(ones, emission) if emission.any() else None
-        raw = sun_shade[..., None] * sun_table[code]
+        part_raw = sun_shade[:, None] * sun_table[at]
         dome = scene.sky_dome
         domed = dome is not None and bool(dome.domed[0])
         # The parts' response to each of the dome's spectra, or to the isotropic sky: the
@@ -623,59 +644,65 @@ class PyrenderRenderer:
             # Each face lit by the part of the dome it faces: the dome's irradiance at the
             # pixel's normal (its three spectra's harmonics), unshadowed as the isotropic
             # sky was; parts only, the rest is the background's.
-            drawn = np.flatnonzero(code.ravel())
             index = normals[..., 0].ravel()[drawn].astype(np.int64) << 8
             index |= normals[..., 1].ravel()[drawn]
-            basis, at = _sh_of_codes()[index], code.ravel()[drawn]
-            # Each spectrum's irradiance times the parts' response to it (matrix-vector
-            # products: a (m, 9) @ (9, 3) product is many times slower in BLAS).
-            raw.reshape(-1, 3)[drawn] += _dome_on_faces(basis, at, dome, dome_tables)
+            part_raw += _dome_on_faces(_sh_of_codes()[index], at, dome, dome_tables)
         else:
             # The isotropic sky, (1 + n_z) / 2 (or (1 + max(n_z, 0)) / 2 without water).
             if sky_table is None:
                 sky_table = sky.irradiance * pipe.raw(refl, sky.spd)
-            raw += sky_shade[..., None] * sky_table[code]
+            part_raw += sky_shade[:, None] * sky_table[at]
         water_table = None
         if water_light is not None and water_light.irradiance > 0:
             water_table = water_light.irradiance * pipe.raw(refl, water_light.spd)
-            raw += water_shade[..., None] * water_table[code]
+            part_raw += water_shade[:, None] * water_table[at]
         if emit_table is not None:
-            raw += emit_table[code]
+            part_raw += emit_table[at]
         tables = (refl, sun_table, emit_table, water_table, owner, n_codes if wet_codes else 0,
                   dome_tables, sky_table)  # fmt: skip
-        if specular is not None:
+        if gloss_pass is not None:
+            # The sun's highlights: the glossy pass less the matte one leaves the specular
+            # term (the light's colour, not the paint's).
+            specular = np.clip(_linear(gloss_pass.ravel()[drawn]) - sun_shade, 0.0, None)
             white_sun = sun.irradiance * pipe.raw(ones, sun.spd)
-            raw += (gloss[code] * specular)[..., None] * white_sun
-        pixel_owner = owner[code]
-        masks = pixel_owner[None] == np.arange(n)[:, None, None]
-        named = masks & is_named[code][None]
+            part_raw += (gloss[at] * specular)[:, None] * white_sun
+        # The masks, set at the pixels of each object's parts (props belong to none).
+        part_owner = owner[at]
+        mine = part_owner >= 0
+        masks = np.zeros((n, h, w), dtype=bool)
+        masks.reshape(n, h * w)[part_owner[mine], drawn[mine]] = True
+        named = np.zeros((n, h, w), dtype=bool)
+        mine &= is_named[at]
+        named.reshape(n, h * w)[part_owner[mine], drawn[mine]] = True
 
         # Where no part was drawn: water and sky at sea, the wall in a room.
         rays = self._camera_rays(scene.camera)
-        forward = self._forward(scene.camera)
         empty = code == 0
         sky_raw = pipe.raw(ones, scene.sky_radiance)
         if white:
-            raw[empty] = 0.0
+            raw = np.zeros((h, w, 3))
         elif scene.environment == "room":
             wall_light = sky.irradiance * sky.spd + WALL_LAMP_SHARE * sun.irradiance * sun.spd
-            raw[empty] = pipe.raw(scene.water.reflectance, wall_light)
+            raw = np.empty((h, w, 3))
+            raw[...] = pipe.raw(scene.water.reflectance, wall_light)
         else:
             sea = _sea_light(scene, pipe)
             frame_sea, self._unmetered = sea_frame(scene.camera, rays, empty, sea)
-            np.copyto(raw, frame_sea, where=empty[..., None])
+            raw = np.ascontiguousarray(frame_sea)
             self._unmetered_scene = scene
-            if mirror is not None:
-                self._reflect(scene, raw, empty & (rays[..., 2] < 0), mirror, sea, tables)
+        raw.reshape(-1, 3)[drawn] = part_raw
         if scene.environment != "room":
-            below = empty & (rays[..., 2] < 0)
-            t = scene.camera.position[2] / np.clip(-rays[..., 2], 1e-9, None)
-            depth = np.where(below, (t * (rays @ forward)).astype(np.float32), depth)
+            along, down, water_depth = self._view_terms(scene.camera)
+            below = empty & down
+            if mirror is not None and not white:
+                self._reflect(scene, raw, below, mirror, sea, tables)
+            depth = np.where(below, water_depth, depth)
 
         if scene.fog_density > 0 and not white:
             # Fog: light from distance d is attenuated by exp(-density d) and replaced by
             # airlight, the sky's radiance scattered towards the camera.
-            distance = np.where(depth > 0, depth / np.clip(rays @ forward, 1e-6, None), np.inf)
+            along = self._view_terms(scene.camera)[0]
+            distance = np.where(depth > 0, depth / along, np.inf)
             transmission = np.exp(-scene.fog_density * distance)[..., None]
             raw = raw * transmission + (1.0 - transmission) * sky_raw
 
@@ -703,15 +730,17 @@ class PyrenderRenderer:
         # above the plane, on the near side of the mirror, and a face in the plane (a
         # part's flat bottom at the waterline) is no reflection: 5 mm keeps clear of the
         # depth's rounding.
-        image_z = self._height_of(cam, depth_m)
         n_codes = len(refl) // 2 if wet_offset else len(refl)
-        hit = (code_m > 0) & (code_m < n_codes) & (image_z < -_IN_PLANE)
-        if not hit.any() or not water.any():
+        hit = np.flatnonzero((code_m > 0) & (code_m < n_codes))
+        image_z = self._height_of(cam, depth_m, hit)
+        keep = image_z < -_IN_PLANE
+        hit, image_z = hit[keep], image_z[keep]
+        if not len(hit) or not water.any():
             return
-        rows, cols = np.nonzero(hit)
-        at = code_m[rows, cols]
+        rows, cols = np.divmod(hit, code_m.shape[1])
+        at = code_m.ravel()[hit]
         if wet_offset:  # the wet band's image, as wet as the band
-            at = np.where(wet(-image_z[rows, cols]), at + wet_offset, at)
+            at = np.where(wet(-image_z), at + wet_offset, at)
         normal = _unit_normals(normals_m[rows, cols])
         sun = next(light for light in scene.lights if light.kind == "sun")
         cos_sun = np.clip(normal @ -np.asarray(sun.direction, dtype=float), 0.0, None)
@@ -758,10 +787,30 @@ class PyrenderRenderer:
         image *= (reach[:, pair_col] < far[None, :])[..., None]
         used, first = np.unique(pair_col, return_index=True)
         total = np.add.reduceat(image, first, axis=1)
-        on = water[:, used]
-        block = raw[:, used]
-        block[on] += fresnel[:, used][on][:, None] * total[on]
-        raw[:, used] = block
+        # Onto the water pixels of those columns, each once.
+        on_row, on = np.nonzero(water[:, used])
+        on_col = used[on]
+        raw[on_row, on_col] += fresnel[on_row, on_col][:, None] * total[on_row, on]
+
+    def _view_terms(self, camera: CameraPose) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Each ray's cosine to the view axis, whether it meets the water, and the depth there.
+
+        ``(h, w)`` each: the cosine at least 1e-6 (a depth along the view over it is the
+        distance along the ray); the depth (along the view, float32, as the passes' depth)
+        of the point where the ray meets the water plane, meaningful where it does. The
+        camera's alone; cached, as its rays are.
+        """
+        key = ("view", camera.position, camera.target, camera.yfov, camera.width,
+               camera.height)  # fmt: skip
+        if key not in self._rays:
+            if len(self._rays) > 64:  # cameras that move every scene
+                self._rays.clear()
+            rays = self._camera_rays(camera)
+            cos = rays @ self._forward(camera)
+            t = camera.position[2] / np.clip(-rays[..., 2], 1e-9, None)
+            self._rays[key] = (np.clip(cos, 1e-6, None), rays[..., 2] < 0,
+                               (t * cos).astype(np.float32))  # fmt: skip
+        return self._rays[key]
 
     def _water_terms(self, camera: CameraPose) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Each ray's horizontal share, how far out it meets the water, and Fresnel's factor.
