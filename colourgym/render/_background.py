@@ -398,16 +398,18 @@ def sea_frame(camera, rays: np.ndarray, empty: np.ndarray, light: SeaLight):
     one = light.take(np.zeros(1, dtype=np.int64))
     below = rays[..., 2] < 0
     fields = _interpolated(lambda r: _sea_fields(r, one), camera, rays, empty, below, one.sun[0])
+    fields = np.ascontiguousarray(fields)  # (it is): its flat view below writes into it
     out = fields[..., :3]
     index, excess = np.zeros(0, dtype=np.int64), np.zeros((0, 3))
     if one.beam[0] > 0:
+        flat = fields.reshape(-1, fields.shape[-1])
         index = np.flatnonzero(below & (fields[..., 3] > 0))
-        rows, cols = np.unravel_index(index, below.shape)
-        level = fields[rows, cols, 3]
-        sparkle = glitter(camera, rays[rows, cols], level, fields[rows, cols, 4], one)
-        out[rows, cols] += sparkle[:, None] * one.sun[0]
-        seen = empty[rows, cols]
+        level = flat[index, 3]
+        sparkle = glitter(camera, rays.reshape(-1, 3)[index], level, flat[index, 4], one)
+        # Drawn wherever the glint is (the pattern is the scene's), added where no part is.
+        seen = empty.ravel()[index]
         index, excess = index[seen], (sparkle - level)[seen, None] * one.sun[0]
+        flat[index, :3] += sparkle[seen, None] * one.sun[0]
     disc, value = sun_disc(camera, rays, empty & ~below, one)
     out[np.unravel_index(disc, below.shape)] += value
     return out, (np.concatenate([index, disc]), np.concatenate([excess, value]))
