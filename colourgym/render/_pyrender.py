@@ -179,18 +179,47 @@ def _far_faces_renderer():
     It also reads the alpha channel back where it was asked for (``RenderFlags.RGBA``) on a
     platform without framebuffer objects (OSMesa), where pyrender reads only RGB: the
     segmentation pass keeps half of each normal there.
+
+    The frame's own passes (:meth:`PyrenderRenderer._gl_pass`) read back less than pyrender
+    does: the shading passes no depth (the frame takes the segmentation pass's), the others
+    the same depth linearised over the whole buffer at once instead of through boolean
+    indices (a few milliseconds a pass at 640x480); a pass may keep the shadow map the
+    previous one drew. Other renders (a plain pyrender pass) read back as pyrender does.
     """
+    import sys
+
     import numpy as np
     from OpenGL import GL
     from pyrender.constants import RenderFlags
     from pyrender.renderer import Renderer
 
+    def linear_depth(buf, width, height, z_near, z_far):
+        """The linear depth pyrender makes of a depth buffer: the same values, at once."""
+        depth = np.flip(np.frombuffer(buf, dtype=np.float32).reshape(height, width), axis=0)
+        far = depth == 1.0
+        depth = 2.0 * depth - 1.0
+        with np.errstate(divide="ignore"):
+            if z_far is None:
+                depth = 2 * z_near / (1.0 - depth)
+            else:
+                depth = (2.0 * z_near * z_far) / (z_far + z_near - depth * (z_far - z_near))
+        depth[far] = 0.0
+        return depth
+
     class FarFacesRenderer(Renderer):
         _rgba = False
         #: Whether the camera's pose is a mirror image (:meth:`PyrenderRenderer._mirror_pass`).
         mirrored = False
+        #: What the pass reads back: ``None`` as pyrender does, ``"colour"`` the colour
+        #: alone (its depth ``None``), ``"both"`` the colour and the depth.
+        read = None
+        #: Whether the pass keeps the shadow map the previous pass drew (the same light and
+        #: geometry).
+        keep_shadow_map = False
 
         def _shadow_mapping_pass(self, *args, **kwargs):
+            if self.keep_shadow_map:
+                return None
             GL.glFrontFace(GL.GL_CW)
             try:
                 return super()._shadow_mapping_pass(*args, **kwargs)
@@ -207,6 +236,40 @@ def _far_faces_renderer():
                 return super().render(scene, flags, seg_node_map)
             finally:
                 GL.glFrontFace(GL.GL_CCW)
+
+        def _read_main_framebuffer(self, scene, flags):
+            if self.read is None or sys.platform == "darwin" or flags & RenderFlags.DEPTH_ONLY:
+                return super()._read_main_framebuffer(scene, flags)
+            width, height = self._main_fb_dims
+            GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, self._main_fb_ms)
+            GL.glBindFramebuffer(GL.GL_DRAW_FRAMEBUFFER, self._main_fb)
+            GL.glBlitFramebuffer(0, 0, width, height, 0, 0, width, height,
+                                 GL.GL_COLOR_BUFFER_BIT, GL.GL_LINEAR)  # fmt: skip
+            depth = None
+            if self.read == "both":
+                GL.glBlitFramebuffer(0, 0, width, height, 0, 0, width, height,
+                                     GL.GL_DEPTH_BUFFER_BIT, GL.GL_NEAREST)  # fmt: skip
+            GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, self._main_fb)
+            if self.read == "both":
+                buf = GL.glReadPixels(0, 0, width, height, GL.GL_DEPTH_COMPONENT, GL.GL_FLOAT)
+                camera = scene.main_camera_node.camera
+                depth = linear_depth(buf, width, height, camera.znear, camera.zfar)
+            rgba = bool(flags & RenderFlags.RGBA)
+            form, channels = (GL.GL_RGBA, 4) if rgba else (GL.GL_RGB, 3)
+            buf = GL.glReadPixels(0, 0, width, height, form, GL.GL_UNSIGNED_BYTE)
+            colour = np.frombuffer(buf, dtype=np.uint8).reshape(height, width, channels)
+            return np.flip(colour, axis=0), depth
+
+        def read_depth_buf(self):
+            if self.read is None:
+                return super().read_depth_buf()
+            if self.read == "colour":
+                return None
+            width, height = self.viewport_width, self.viewport_height
+            GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, 0)
+            GL.glReadBuffer(GL.GL_FRONT)
+            buf = GL.glReadPixels(0, 0, width, height, GL.GL_DEPTH_COMPONENT, GL.GL_FLOAT)
+            return linear_depth(buf, width, height, self._latest_znear, self._latest_zfar)
 
         def read_color_buf(self):
             if not self._rgba:
@@ -428,11 +491,9 @@ class PyrenderRenderer:
         prs.set_pose(light_node, _light_pose(sun.direction))
         # Sky: (1 + max(n_z, 0)) / 2 of the zenith irradiance on a white surface, half from
         # straight above, half ambient: a Lambertian sky without occlusion.
-        shade_img, _ = self._renderer.render(prs, flags=flags.SHADOWS_DIRECTIONAL)
+        shade_img = self._gl_pass(prs, flags.SHADOWS_DIRECTIONAL, depth=False)
         # The parts' codes in red and green, their world normals in blue and alpha.
-        seg_img, depth = self._renderer.render(
-            prs, flags=flags.SEG | flags.RGBA, seg_node_map=seg_map
-        )
+        seg_img, depth = self._gl_pass(prs, flags.SEG | flags.RGBA, seg_map)
         code = seg_img[..., 0].astype(np.int64) + (seg_img[..., 1].astype(np.int64) << 8)
         depth = depth.astype(np.float32)
         at_sea = scene.environment != "room"
@@ -452,10 +513,25 @@ class PyrenderRenderer:
             for node, part, pose in glossy:
                 prs.remove_node(node)
                 prs.add(self._mesh(part.shape, glossy=True), pose=pose)
-            gloss_img, _ = self._renderer.render(prs, flags=flags.SHADOWS_DIRECTIONAL)
+            # The same light on the same shapes: the same shadow map as the matte pass's.
+            gloss_img = self._gl_pass(prs, flags.SHADOWS_DIRECTIONAL, depth=False, shadows=False)
             gloss_sun = gloss_img[..., 0]
         normals = seg_img[..., 2:4]
         return sun_shade, sky_shade, water_shade, gloss_sun, code, depth, normals, mirror
+
+    def _gl_pass(self, prs, flags, seg_map=None, *, depth=True, shadows=True):
+        """One of the frame's GL passes: its colour and depth, or its colour (not ``depth``).
+
+        Read back as the frame needs it (:func:`_far_faces_renderer`); without ``shadows``
+        the pass keeps the shadow map the last one drew.
+        """
+        gl = self._renderer._renderer
+        gl.read, gl.keep_shadow_map = ("both" if depth else "colour"), not shadows
+        try:
+            out = self._renderer.render(prs, flags=flags, seg_node_map=seg_map)
+        finally:
+            gl.read, gl.keep_shadow_map = None, False
+        return out if depth else out[0]
 
     def _mirror_pass(self, scene: Scene, prs, seg_map, cam_node):
         """The parts' mirror images in the water plane: their codes, normals and depth.
@@ -474,9 +550,7 @@ class PyrenderRenderer:
         prs.set_pose(cam_node, _MIRROR @ pose)
         self._renderer._renderer.mirrored = True
         try:
-            seg_img, depth = self._renderer.render(
-                prs, flags=flags.SEG | flags.RGBA, seg_node_map=seg_map
-            )
+            seg_img, depth = self._gl_pass(prs, flags.SEG | flags.RGBA, seg_map)
         finally:
             self._renderer._renderer.mirrored = False
             prs.set_pose(cam_node, pose)
