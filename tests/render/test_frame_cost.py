@@ -1,0 +1,119 @@
+"""The frame's cheaper paths give what the plain computations they replace give, to the bit."""
+
+import itertools
+
+import numpy as np
+import pytest
+
+from colourgym.optics import CameraModel
+from colourgym.optics._camera import CameraPipeline, _column_means
+from colourgym.render._geometry import scene_parts
+from colourgym.scene import make_scenario
+
+STATISTICS = ("mean", "centre", "minkowski", "bright", "log_mean", "highlight")
+
+
+@pytest.mark.parametrize("n", [1, 2, 7, 1000, 19200, 76800])
+def test_column_means_are_numpys_to_the_bit(n):
+    values = np.random.default_rng(n).random((n, 3)) * 10.0 ** np.linspace(-4, 3, n)[:, None]
+    assert np.array_equal(_column_means(values), values.mean(axis=0))
+    assert _column_means(values[:, 1:2])[0] == values.mean(axis=0)[1]
+
+
+def test_frame_means_of_some_keys_are_those_of_all():
+    pipe = CameraPipeline()
+    raw = np.random.default_rng(0).gamma(0.5, 0.3, (60, 80, 3))
+    everything = pipe.frame_means(raw)
+    assert tuple(everything) == STATISTICS
+    for k in (1, 2):
+        for keys in itertools.combinations(STATISTICS, k):
+            some = pipe.frame_means(raw, keys)
+            assert tuple(some) == keys
+            for key in keys:
+                assert np.array_equal(some[key], everything[key]), key
+
+
+@pytest.mark.parametrize(
+    ("white_balance", "exposure_mode", "indoors", "keys"),
+    [
+        ("daylight", None, False, ("log_mean", "highlight")),
+        ("daylight", None, True, ()),
+        ("scene", "fixed", False, ()),
+        ("grey-world", "average", False, ("mean",)),
+        ("shades-of-grey", "centre-weighted", False, ("centre", "minkowski")),
+        ("white-patch", "matrix", True, ("log_mean", "highlight", "bright")),
+        ("grey-world", "auto", False, ("mean",)),
+    ],
+)
+def test_frame_statistics_are_what_the_camera_reads(white_balance, exposure_mode, indoors, keys):
+    pipe = CameraPipeline(CameraModel(white_balance=white_balance, exposure_mode=exposure_mode))
+    assert pipe.frame_statistics(indoors) == keys
+    raw = np.random.default_rng(1).gamma(0.5, 0.3, (30, 40, 3))
+    means, everything = pipe.frame_means(raw, keys), pipe.frame_means(raw)
+    if pipe.metered(indoors):
+        mode = pipe.exposure_mode_for(indoors)
+        assert pipe.frame_exposure(means, mode) == pipe.frame_exposure(everything, mode)
+    if pipe.frame_white_balance:
+        assert np.array_equal(pipe.frame_gains(means), pipe.frame_gains(everything))
+
+
+def _lone_scene(regime="glare"):
+    return make_scenario("totems", regime=regime).sample(np.random.default_rng(3))
+
+
+def test_the_frames_read_back_is_pyrenders(renderer):
+    """The colour and depth the frame's passes read back are those pyrender reads."""
+    import pyrender
+
+    flags = pyrender.RenderFlags
+    scene = _lone_scene()
+    renderer.render(scene)  # the context open
+    prs, seg_map, *_ = renderer._build(scene)
+    gl = renderer._renderer
+    for pass_flags, seg in ((flags.SHADOWS_DIRECTIONAL, None), (flags.SEG | flags.RGBA, seg_map)):
+        colour, depth = gl.render(prs, flags=pass_flags, seg_node_map=seg)
+        both = renderer._gl_pass(prs, pass_flags, seg)
+        alone = renderer._gl_pass(prs, pass_flags, seg, depth=False)
+        assert np.array_equal(both[0], colour) and np.array_equal(alone, colour)
+        assert both[1].dtype == depth.dtype and np.array_equal(both[1], depth)
+        assert (depth > 0).any()
+
+
+def test_a_pass_that_keeps_the_shadow_map_shades_as_one_that_draws_it(renderer):
+    import pyrender
+
+    scene = _lone_scene()
+    renderer.render(scene)
+    prs, _, light_node, glossy = renderer._build(scene)
+    sun = next(light for light in scene.lights if light.kind == "sun")
+    from colourgym.render._pyrender import _light_pose
+
+    prs.set_pose(light_node, _light_pose(sun.direction))
+    shadows = pyrender.RenderFlags.SHADOWS_DIRECTIONAL
+    drawn = renderer._gl_pass(prs, shadows, depth=False)
+    kept = renderer._gl_pass(prs, shadows, depth=False, shadows=False)
+    assert np.array_equal(drawn, kept)
+    assert (drawn[..., 0] > 0).any()
+
+
+@pytest.mark.parametrize("regime", ["noon", "glare", "fog"])
+def test_masks_and_heights_at_the_covered_pixels_are_the_whole_frames(renderer, regime):
+    """The masks set at the parts' pixels are the codes' owners; heights as over the frame."""
+    scene = _lone_scene(regime)
+    passes = renderer._passes(scene)
+    code, depth = passes[4], passes[5]
+    _, masks, named, _ = renderer._compose(scene, passes)
+    owner = np.full(1 + max(c for c, *_ in scene_parts(scene)), -1)
+    is_named = np.zeros(len(owner), dtype=bool)
+    for c, _, _, k, name in scene_parts(scene):
+        owner[c], is_named[c] = k, name
+    expected = owner[code][None] == np.arange(len(scene.objects))[:, None, None]
+    assert masks.any() and np.array_equal(masks, expected)
+    assert np.array_equal(named, expected & is_named[code][None])
+
+    cam = scene.camera
+    rays = renderer._camera_rays(cam)
+    along = np.clip(rays @ renderer._forward(cam), 1e-6, None)
+    whole = cam.position[2] + rays[..., 2] * (depth / along)
+    drawn = np.flatnonzero(code)
+    assert np.array_equal(renderer._height_of(cam, depth, drawn), whole.ravel()[drawn])
