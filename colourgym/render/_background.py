@@ -375,7 +375,7 @@ FRAME_TOLERANCE = 2e-3
 FACET_SIZE = 0.01
 
 
-def sea_frame(camera, rays: np.ndarray, empty: np.ndarray, light: SeaLight):
+def sea_frame(camera, rays: np.ndarray, empty: np.ndarray, light: SeaLight, facets=None):
     """The background of a whole frame at sea: sky, water, glitter and the sun's disc.
 
     :func:`sea_background` as a frame's pixels see it, ``(h, w, 3)`` (meaningful where
@@ -394,6 +394,8 @@ def sea_frame(camera, rays: np.ndarray, empty: np.ndarray, light: SeaLight):
     the ``empty`` pixels, as flat pixel indices ``(k,)`` and raw signals ``(k, 3)``: what
     a camera's meter does not read (the disc saturates the sensor; the sparkle changes
     from frame to frame as the waves move, and the meter settles over many frames).
+    ``facets``: :func:`facet_counts` of the frame's rays, ``(h * w,)``, if at hand (they
+    are the camera's alone).
     """
     one = light.take(np.zeros(1, dtype=np.int64))
     below = rays[..., 2] < 0
@@ -405,7 +407,8 @@ def sea_frame(camera, rays: np.ndarray, empty: np.ndarray, light: SeaLight):
         flat = fields.reshape(-1, fields.shape[-1])
         index = np.flatnonzero(below & (fields[..., 3] > 0))
         level = flat[index, 3]
-        sparkle = glitter(camera, rays.reshape(-1, 3)[index], level, flat[index, 4], one)
+        sparkle = glitter(camera, rays.reshape(-1, 3)[index], level, flat[index, 4], one,
+                          None if facets is None else facets[index])  # fmt: skip
         # Drawn wherever the glint is (the pattern is the scene's), added where no part is.
         seen = empty.ravel()[index]
         index, excess = index[seen], (sparkle - level)[seen, None] * one.sun[0]
@@ -469,7 +472,8 @@ def _upsample(at: np.ndarray, h: int, w: int, k: int) -> np.ndarray:
     ny, nx, c = at.shape
     across = at[:, :-1, None] * (1.0 - f) + at[:, 1:, None] * f  # (ny, nx - 1, k, C)
     across = across.reshape(ny, (nx - 1) * k, c)[:, :w]
-    out = across[:-1, None] * (1.0 - f)[..., None] + across[1:, None] * f[..., None]
+    out = across[:-1, None] * (1.0 - f)[..., None]
+    out += across[1:, None] * f[..., None]  # in place: a frame of five fields
     return out.reshape((ny - 1) * k, w, c)[:h]
 
 
@@ -524,7 +528,22 @@ def glitter_seed(camera, light: SeaLight) -> int:
     return int.from_bytes(hashlib.sha256(key.tobytes()).digest()[:8], "little")
 
 
-def glitter(camera, rays: np.ndarray, level: np.ndarray, chance: np.ndarray, light: SeaLight):
+def facet_counts(camera, rays: np.ndarray) -> np.ndarray:
+    """``(M,)`` how many wave facets the footprint on the water of each of ``rays`` holds.
+
+    ``n = Omega h^2 / (cos^3(v) FACET_SIZE^2)`` (:func:`glitter`), for rays ``(M, 3)`` that
+    meet the water; meaningless for the others.
+    """
+    cv = -rays[:, 2]
+    forward = np.asarray(camera.target, dtype=float) - np.asarray(camera.position, dtype=float)
+    forward /= np.linalg.norm(forward)
+    pixel = (2.0 * math.tan(camera.yfov / 2.0) / camera.height) ** 2 * (rays @ forward) ** 3
+    with np.errstate(divide="ignore"):
+        return pixel * camera.position[2] ** 2 / cv**3 / FACET_SIZE**2
+
+
+def glitter(camera, rays: np.ndarray, level: np.ndarray, chance: np.ndarray, light: SeaLight,
+            facets: np.ndarray | None = None):  # fmt: skip
     """The glint on pixels of the water as the sparkle of discrete wave facets, ``(M,)``.
 
     ``rays`` ``(M, 3)`` meet the water; ``level`` and ``chance`` are the smooth glint
@@ -536,13 +555,10 @@ def glitter(camera, rays: np.ndarray, level: np.ndarray, chance: np.ndarray, lig
     where ``lam`` is small (few facets in a pixel, or few that can glint) and smooth where
     it is large. The draws come from :func:`glitter_seed`, one for each pixel whose ray
     meets the water where the glint is not 0, parts or not, in the frame's order: the
-    pattern is the scene's.
+    pattern is the scene's. ``facets``: :func:`facet_counts` of ``rays``, if at hand.
     """
-    cv = -rays[:, 2]
-    forward = np.asarray(camera.target, dtype=float) - np.asarray(camera.position, dtype=float)
-    forward /= np.linalg.norm(forward)
-    pixel = (2.0 * math.tan(camera.yfov / 2.0) / camera.height) ** 2 * (rays @ forward) ** 3
-    facets = pixel * camera.position[2] ** 2 / cv**3 / FACET_SIZE**2
+    if facets is None:
+        facets = facet_counts(camera, rays)
     lam = facets * chance
     rng = np.random.default_rng(glitter_seed(camera, light))
     count = rng.poisson(np.maximum(lam, 0.0))

@@ -44,7 +44,13 @@ import os
 import numpy as np
 
 from colourgym.optics._camera import CameraModel, CameraPipeline
-from colourgym.render._background import WALL_LAMP_SHARE, SeaLight, sea_frame, sky_glow
+from colourgym.render._background import (
+    WALL_LAMP_SHARE,
+    SeaLight,
+    facet_counts,
+    sea_frame,
+    sky_glow,
+)
 from colourgym.render._frame import Frame
 from colourgym.render._geometry import camera_rays, look_at, scene_parts, unit_mesh
 from colourgym.render._gl import egl_device_index, gl_open_error, select_platform
@@ -761,7 +767,8 @@ class PyrenderRenderer:
             raw[...] = pipe.raw(scene.water.reflectance, wall_light)
         else:
             sea = _sea_light(scene, pipe)
-            frame_sea, self._unmetered = sea_frame(scene.camera, rays, empty, sea)
+            frame_sea, self._unmetered = sea_frame(scene.camera, rays, empty, sea,
+                                                   self._facets(scene.camera))  # fmt: skip
             raw = np.ascontiguousarray(frame_sea)
             self._unmetered_scene = scene
         raw.reshape(-1, 3)[drawn] = part_raw
@@ -884,6 +891,14 @@ class PyrenderRenderer:
             t = camera.position[2] / np.clip(-rays[..., 2], 1e-9, None)
             self._rays[key] = (np.clip(cos, 1e-6, None), rays[..., 2] < 0,
                                (t * cos).astype(np.float32))  # fmt: skip
+        return self._rays[key]
+
+    def _facets(self, camera: CameraPose) -> np.ndarray:
+        """:func:`~colourgym.render._background.facet_counts` of every pixel, flat; cached."""
+        key = ("facets", camera.position, camera.target, camera.yfov, camera.width,
+               camera.height)  # fmt: skip
+        if key not in self._rays:
+            self._rays[key] = facet_counts(camera, self._camera_rays(camera).reshape(-1, 3))
         return self._rays[key]
 
     def _water_terms(self, camera: CameraPose) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
