@@ -40,9 +40,21 @@ from colourgym.bench._report import load_results
 CHECKPOINTS = (0, 5, 10, 20)
 
 
-def _load(folder: Path, strategy: str) -> dict:
-    rows, _ = load_results(folder)
-    runs = [r for r in runs_of(rows) if r.key["strategy"] == strategy]
+#: The pipeline that gives the pre-trained learner the frame's light as well, reported beside
+#: the plain prior where the results hold it.
+LIGHT = "prior@grey-world+lab+light"
+
+
+def _load(folders: str | Path, strategy: str) -> dict:
+    """Runs of one camera's results, from one folder or several (comma-separated).
+
+    Several folders: suites of the same seeds run with other learners (``--learners``):
+    their runs are paired with the others' by seed, as one suite's are.
+    """
+    runs = []
+    for folder in str(folders).split(","):
+        rows, _ = load_results(Path(folder))
+        runs += [r for r in runs_of(rows) if r.key["strategy"] == strategy]
     out: dict = {}
     for r in runs:
         key = (r.key["scenario"], r.key["regime"], r.key["learner"])
@@ -146,14 +158,19 @@ def compact_table(tables: dict[str, dict], budget: int = 20) -> list[str]:
 
     For each camera: the paper's k-NN and k-NN on CIELAB after ``budget`` answers; the prior
     learner (pre-trained across the day) before any answer and after ``budget``, its points
-    lost to noon (paired over seeds) and its start as a share of its ceiling.
+    lost to noon (paired over seeds) and its start as a share of its ceiling; where the
+    results hold it, the prior on the corrected colour and the light's (:data:`LIGHT`) after
+    ``budget`` answers and its points lost to noon.
     """
     cams = list(tables)
     keys = list(tables[cams[0]])
+    light = {c: any(k[2] == LIGHT for k in tables[c]) for c in cams}
     head = ["scenario", "regime"]
     for c in cams:
         head += [f"paper-knn +{budget}, {c}", f"knn@lab +{budget}", "prior +0", f"prior +{budget}",
                  "prior, to noon", "prior +0 / ceiling"]  # fmt: skip
+        if light[c]:
+            head += [f"prior+light +{budget}", "prior+light, to noon"]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for s in _order(keys, 0):
         for g in _order(keys, 1):
@@ -174,6 +191,12 @@ def compact_table(tables: dict[str, dict], budget: int = 20) -> list[str]:
                 cells += [f"{mean['paper-knn']:.3f}", f"{mean['knn@lab']:.3f}", f"{start:.3f}",
                           f"{mean['prior']:.3f}", "-" if g == "noon" else _ci(gap, "+.1f"),
                           f"{share:.2f}"]  # fmt: skip
+                if light[c]:
+                    lit, lit_noon = t[(s, g, LIGHT)], t[(s, "noon", LIGHT)]
+                    both = sorted(set(lit) & set(lit_noon))
+                    lit_gap = [100 * (_at(lit[i], budget) - _at(lit_noon[i], budget)) for i in both]
+                    lit_mean = float(np.mean([_at(r, budget) for r in lit.values()]))
+                    cells += [f"{lit_mean:.3f}", "-" if g == "noon" else _ci(lit_gap, "+.1f")]
             lines.append(f"| {s} | {g} | " + " | ".join(cells) + " |")
     return lines
 
@@ -216,8 +239,9 @@ def figure(tables: dict[str, dict], path: Path, budget: int = 20) -> None:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("fixed", type=Path, help="results of the day suite (fixed camera)")
-    ap.add_argument("metering", type=Path, nargs="?", help="results of day-metering")
+    ap.add_argument("fixed", help="results of the day suite (fixed camera); several folders "
+                    "of the same seeds comma-separated")  # fmt: skip
+    ap.add_argument("metering", nargs="?", help="results of day-metering (the same way)")
     ap.add_argument("--strategy", default="margin")
     ap.add_argument("--figure", type=Path, help="write the figure here (PNG)")
     args = ap.parse_args(argv)

@@ -1,6 +1,6 @@
 """What naming frames costs with a model that sees the frame's light (``+light``).
 
-    python benchmarks/light_deploy_rate.py [--frames 6] [--learners knn,prior] [--json]
+    python benchmarks/light_deploy_rate.py [--frames 6] [--learners knn,paper-knn] [--cells 256]
 
 On one core (OpenCV and BLAS held to one thread). For each learner, two models pre-trained
 in simulation on the same objects (totems and buoys at noon, golden hour and sunset, 2,000
@@ -34,8 +34,8 @@ def _timed(fn, *args, **kwargs):
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--frames", type=int, default=6)
-    parser.add_argument("--learners", default="knn,prior")
-    parser.add_argument("--json", action="store_true")
+    parser.add_argument("--learners", default="knn,paper-knn")
+    parser.add_argument("--cells", type=int, default=256, help="the namers' lut_cells")
     args = parser.parse_args(argv)
 
     import cv2
@@ -56,8 +56,9 @@ def main(argv=None) -> int:
             frame = renderer.render(scenario.sample(s.scene), s.render)
             big = max(frame.named_masks, key=lambda m: m.sum())
             frames.append((frame.image, big))
-    out = {"machine": platform.processor() or platform.machine(), "frames": args.frames,
-           "load_before": os.getloadavg(), "learners": {}}  # fmt: skip
+    print(json.dumps({"machine": platform.processor() or platform.machine(),
+                      "frames": args.frames, "cells": args.cells,
+                      "load_before": os.getloadavg()}), flush=True)  # fmt: skip
     with threadpool_limits(1):
         for learner in args.learners.split(","):
             namers = {}
@@ -65,7 +66,7 @@ def main(argv=None) -> int:
                 model = pretrain(["totems", "buoys"], ["noon", "golden-hour", "sunset"],
                                  learner=learner, n=2000, seed=0, features=features,
                                  white_balance_cct=None)  # fmt: skip
-                namer = ColourNamer(model)
+                namer = ColourNamer(model, lut_cells=args.cells)
                 if features == "grey-world":
                     build = _timed(lambda n: (n.lut, n.coarse_lut), namer)
                 namers[features] = namer
@@ -84,14 +85,13 @@ def main(argv=None) -> int:
                     for what, fn, fn_args in cases:
                         t = _timed(fn, *fn_args, light=light)
                         times.setdefault(f"{tag} {what}", []).append(t)
-            out["learners"][learner] = {
+            out = {learner: {
                 "plain tables built once (wall s, cpu s)": [round(v, 2) for v in build],
                 **{k: {"wall_ms": round(float(np.median([t[0] for t in v])) * 1e3, 1),
                        "cpu_ms": round(float(np.median([t[1] for t in v])) * 1e3, 1)}
                    for k, v in times.items()},
-            }  # fmt: skip
-    out["load_after"] = os.getloadavg()
-    print(json.dumps(out, indent=1) if args.json else json.dumps(out))
+            }, "load": os.getloadavg()}  # fmt: skip
+            print(json.dumps(out), flush=True)
     return 0
 
 
