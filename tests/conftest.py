@@ -2,8 +2,24 @@
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 import pytest
+
+if os.environ.get("PYTEST_XDIST_WORKER"):
+    # Each xdist worker already has a core of its own: one thread each for BLAS and OpenMP.
+    # Their spare threads spin while they wait, and with as many workers as cores (or other
+    # work on the machine) the spinning takes the cores from the tests: `-n 2` on 2 cores
+    # ran tests/learners in 95-163 s with two threads a worker, 51-68 s with one.
+    # The variables reach the libraries loaded from here on (and subprocesses); numpy's
+    # BLAS, loaded before this file, is limited through threadpoolctl.
+    for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+        os.environ.setdefault(_var, "1")
+    from threadpoolctl import threadpool_limits
+
+    threadpool_limits(int(os.environ["OPENBLAS_NUM_THREADS"]), user_api="blas")
+    threadpool_limits(int(os.environ["OMP_NUM_THREADS"]), user_api="openmp")
 
 
 @pytest.fixture(scope="session")
