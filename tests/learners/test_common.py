@@ -4,8 +4,18 @@ from sklearn.utils.estimator_checks import parametrize_with_checks
 
 from colourgym.learners import list_learners, make_learner
 
+# The checks test the estimator API, not the fit's quality at its defaults; as scikit-learn's
+# own suite does for MLPClassifier and RandomForestClassifier (`_set_checking_parameters`),
+# the two costliest learners run them with a smaller budget. That is ~3/4 of the checks'
+# time saved (MLP 105 s, RF 26 s of 165 s, -n 2 on 2 busy cores). check_classifiers_train
+# still asks both for accuracy > 0.83 on its blobs, which 100 L-BFGS iterations and five trees
+# reach; every learner is also fitted at its defaults by the tests below.
+CHECKING_PARAMS = {"mlp": {"max_iter": 100}, "rf": {"n_estimators": 5}}
 
-@parametrize_with_checks([make_learner(name) for name in list_learners()])
+
+@parametrize_with_checks(
+    [make_learner(name, **CHECKING_PARAMS.get(name, {})) for name in list_learners()]
+)
 def test_sklearn_compatible(estimator, check):
     check(estimator)
 
