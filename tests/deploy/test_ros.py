@@ -80,9 +80,9 @@ def _listening(pid: int) -> list[tuple[str, int]]:
     return out
 
 
-def _stop(proc: subprocess.Popen) -> None:
+def _stop(proc: subprocess.Popen, sig: int = signal.SIGINT) -> None:
     if proc.poll() is None:
-        proc.send_signal(signal.SIGINT)
+        proc.send_signal(sig)
         try:
             proc.wait(timeout=10)
         except subprocess.TimeoutExpired:
@@ -126,7 +126,9 @@ def ros_env(tmp_path_factory):
         env["_MASTER_PID"] = str(master.pid)
         yield env
     finally:
-        _stop(master)
+        # rosmaster ignores SIGINT (the 10 s wait, then SIGKILL, on every run); SIGTERM ends
+        # it at once. The nodes, whose shutdown is under test, still get SIGINT.
+        _stop(master, signal.SIGTERM)
         log.close()
 
 
