@@ -138,7 +138,11 @@ class LookupTable:
                 f"expected 8-bit RGB pixels, (..., 3) uint8; got {image.dtype} {image.shape}"
             )
         i = self._index(image)
+        self._fill(i)
         return self.labels.reshape(-1).take(i), self.confidence.reshape(-1).take(i)
+
+    def _fill(self, index: np.ndarray) -> None:
+        """Make sure the cells at ``index`` hold their answers (a whole table holds all)."""
 
     def lookup_values(self, rgb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Class index and confidence of float RGB values 0-255 ``(..., 3)`` (rounded)."""
@@ -240,14 +244,8 @@ class FilledTable(LookupTable):
         object.__setattr__(self, "_known", np.zeros(n, bool))
         object.__setattr__(self, "_answer", answer)
 
-    def lookup_codes(self, image: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        image = np.asarray(image)
-        if image.dtype != np.uint8 or image.ndim < 1 or image.shape[-1] != 3:
-            raise ColourGymError(
-                f"expected 8-bit RGB pixels, (..., 3) uint8; got {image.dtype} {image.shape}"
-            )
-        i = self._index(image)
-        flat = i.reshape(-1)
+    def _fill(self, index: np.ndarray) -> None:
+        flat = index.reshape(-1)
         new = np.unique(flat[~self._known.take(flat)])
         if len(new):
             bits = int(np.log2(self.cells))
@@ -258,7 +256,6 @@ class FilledTable(LookupTable):
             self.labels.reshape(-1)[new] = labels
             self.confidence.reshape(-1)[new] = np.round(conf * 255).astype(np.uint8)
             self._known[new] = True
-        return super().lookup_codes(image)
 
     def save(self, path: str | Path) -> Path:
         raise ColourGymError(

@@ -299,6 +299,18 @@ def _bbox(mask) -> list[int]:
     ]
 
 
+def _assert_found_as_namer_finds(namer, images, found) -> None:
+    """The node's regions of each frame are ``namer.find_regions``'s, boxes and names; some."""
+    n_regions = 0
+    for image, got in zip(images, found, strict=True):
+        want = namer.find_regions(image)
+        assert [(r["roi"], r["name"]) for r in got["regions"]] == [
+            (list(w.bbox), w.name) for w in want
+        ]
+        n_regions += len(want)
+    assert n_regions >= 1
+
+
 def _plan(node, **topics):
     return {"node": node.name, "names_topic": f"{node.name}/names", **topics}
 
@@ -446,14 +458,7 @@ def test_node_names_found_regions_and_rois(ros_env, model_file, namer, scenes, t
         plan = _plan(node, image_topic="/image", steps=[step])
         found = _run_client(ros_env, plan, tmp_path)[0]["frames"]
     assert f"lookup table of {CELLS} cells a channel ready in" in node.log()
-    n_regions = 0
-    for image, got in zip(images, found, strict=True):
-        want = namer.find_regions(image)
-        assert [(r["roi"], r["name"]) for r in got["regions"]] == [
-            (list(w.bbox), w.name) for w in want
-        ]
-        n_regions += len(want)
-    assert n_regions >= 1
+    _assert_found_as_namer_finds(namer, images, found)
 
     # ROIs: the latest RegionOfInterest names its box. At most 4 frames a second: frames
     # 0.3 s apart are all named, a burst mostly dropped.
@@ -499,14 +504,7 @@ def test_node_names_frames_under_their_light_for_a_model_that_sees_it(ros_env, s
         found = _run_client(ros_env, _plan(node, image_topic="/image", steps=[step]),
                             tmp_path)[0]["frames"]  # fmt: skip
     assert "filled per frame's light" in node.log()
-    n_regions = 0
-    for image, got in zip(images, found, strict=True):
-        want = namer.find_regions(image)
-        assert [(r["roi"], r["name"]) for r in got["regions"]] == [
-            (list(w.bbox), w.name) for w in want
-        ]
-        n_regions += len(want)
-    assert n_regions >= 1
+    _assert_found_as_namer_finds(namer, images, found)
 
 
 def test_cli_refuses_a_bad_model_before_waiting_for_a_master(tmp_path):
