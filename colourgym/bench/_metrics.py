@@ -363,13 +363,18 @@ class Run:
 
     def __init__(self, key: dict, rows: list[dict]) -> None:
         self.key = key
-        rows = sorted(rows, key=lambda r: _number(r["n_answers"]))
-        self.n_answers = np.array([_number(r["n_answers"]) for r in rows])
+        answers = [_number(r["n_answers"]) for r in rows]
+        # A stable sort by answer count, each row's count converted once.
+        order = sorted(range(len(rows)), key=answers.__getitem__)
+        rows = [rows[i] for i in order]
+        self.n_answers = np.array([answers[i] for i in order])
         self.curves = {m: np.array([_number(r.get(m)) for r in rows]) for m in CURVE_METRICS}
         self.values = {}
         for m in RUN_METRICS:
-            vals = [v for v in (_number(r.get(m)) for r in rows) if not math.isnan(v)]
-            self.values[m] = vals[0] if vals else float("nan")
+            # The first recorded value (they repeat on every row of the run).
+            first = next((v for v in (_number(r.get(m)) for r in rows) if not math.isnan(v)),
+                         float("nan"))  # fmt: skip
+            self.values[m] = first
 
     @property
     def budget(self) -> int:
@@ -382,15 +387,32 @@ class Run:
 
 
 def runs_of(rows: Iterable[dict]) -> list[Run]:
-    """Split a results table (one row per run x answer) into runs, in first-seen order."""
-    grouped: dict[tuple, list[dict]] = {}
+    """Split a results table (one row per run x answer) into runs, in first-seen order.
+
+    A run is the rows whose identity columns (:data:`RUN_COLUMNS`, read by :func:`_key`, so
+    ``"3"``, ``3`` and ``3.0`` are one seed) agree. The rows are grouped by their columns'
+    values as they are first, and each distinct group's identity read once: a table holds
+    many rows per run.
+    """
+    missing = object()
+    raw: dict[tuple, list[int]] = {}
+    rows = list(rows)
+    for i, r in enumerate(rows):
+        raw.setdefault(tuple(r.get(c, missing) for c in RUN_COLUMNS), []).append(i)
+    grouped: dict[tuple, list[list[int]]] = {}
     keys: dict[tuple, dict] = {}
-    for r in rows:
-        key = {c: _key(r[c]) for c in RUN_COLUMNS if c in r and _key(r[c]) is not None}
+    for values, index in raw.items():
+        key = {c: k for c, v in zip(RUN_COLUMNS, values, strict=True)
+               if v is not missing and (k := _key(v)) is not None}  # fmt: skip
         ident = tuple(sorted(key.items(), key=lambda kv: kv[0]))
         keys.setdefault(ident, key)
-        grouped.setdefault(ident, []).append(r)
-    return [Run(keys[k], rs) for k, rs in grouped.items()]
+        grouped.setdefault(ident, []).append(index)
+    runs = []
+    for ident, parts in grouped.items():
+        # Groups of one run written differently ("3" and 3) keep the table's row order.
+        index = parts[0] if len(parts) == 1 else sorted(i for part in parts for i in part)
+        runs.append(Run(keys[ident], [rows[i] for i in index]))
+    return runs
 
 
 def group_runs(runs: Iterable[Run]) -> dict[tuple, list[Run]]:

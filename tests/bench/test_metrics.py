@@ -285,3 +285,39 @@ def test_percentile_interval_with_and_without_missing_values(seed):
         # numpy's linear percentiles of the column's values, one column at a time
         tail = 100 * (1 - 0.9) / 2
         assert (lo[j], hi[j]) == tuple(np.percentile(column, [tail, 100 - tail]))
+
+
+def test_runs_are_the_rows_whose_identity_agrees_however_it_is_written():
+    """A run's rows, grouped by their identity columns as read (``"3"``, 3 and 3.0 one seed).
+
+    Against grouping each row on its own: the same runs, keys, order and curves.
+    """
+    from colourgym.bench._metrics import RUN_COLUMNS, _key, runs_of
+
+    rng = np.random.default_rng(0)
+    rows = []
+    for i in range(300):
+        seed = int(rng.integers(0, 4))
+        written = [seed, str(seed), float(seed)][int(rng.integers(0, 3))]
+        row = {"learner": ["knn", "gnb"][int(rng.integers(0, 2))], "seed": written,
+               "n_answers": int(rng.integers(1, 6)), "accuracy": float(rng.random()),
+               "ceiling": 0.9 if i % 7 == 0 else None}  # fmt: skip
+        if i % 5:
+            row["regime"] = "noon"
+        rows.append(row)
+    runs = runs_of(rows)
+    # The definition, row by row.
+    want: dict[tuple, list[dict]] = {}
+    for r in rows:
+        key = {c: _key(r[c]) for c in RUN_COLUMNS if c in r and _key(r[c]) is not None}
+        want.setdefault(tuple(sorted(key.items())), []).append(r)
+    assert [tuple(sorted(run.key.items())) for run in runs] == list(want)
+    for run, members in zip(runs, want.values(), strict=True):
+        ordered = sorted(members, key=lambda r: r["n_answers"])
+        assert run.n_answers.tolist() == [r["n_answers"] for r in ordered]
+        assert run.curves["accuracy"].tolist() == [r["accuracy"] for r in ordered]
+        ceilings = [r["ceiling"] for r in ordered if r["ceiling"] is not None]
+        if ceilings:
+            assert run.values["ceiling"] == ceilings[0]
+        else:
+            assert np.isnan(run.values["ceiling"])
