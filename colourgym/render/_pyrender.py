@@ -313,6 +313,9 @@ def _release_offscreen(offscreen) -> None:
 _MIRROR = np.diag([1.0, 1.0, -1.0, 1.0])
 #: Heights (m) within which a part's mirror image lies in the water plane itself.
 _IN_PLANE = 0.005
+#: Tables of the camera alone (rays, view terms, the water's, the smear) a renderer keeps
+#: before it starts again: more means cameras that move every scene.
+_CAMERA_TABLES = 64
 
 
 def _slope_kernel(elevation: np.ndarray, sigma: float) -> tuple[np.ndarray, np.ndarray] | None:
@@ -622,8 +625,7 @@ class PyrenderRenderer:
             return raw
         index, excess = self._unmetered
         if scene.fog_density > 0:
-            rays = self._camera_rays(scene.camera).reshape(-1, 3)[index]
-            d = depth.reshape(-1)[index] / np.clip(rays @ self._forward(scene.camera), 1e-6, None)
+            d = depth.reshape(-1)[index] / self._view_terms(scene.camera)[0].reshape(-1)[index]
             excess = excess * np.exp(-scene.fog_density * np.where(d > 0, d, np.inf))[:, None]
         out = raw.copy()
         out.reshape(-1, 3)[index] -= excess
@@ -873,6 +875,20 @@ class PyrenderRenderer:
         on_col = used[on]
         raw[on_row, on_col] += fresnel[on_row, on_col][:, None] * total[on_row, on]
 
+    def _per_camera(self, kind: str, camera: CameraPose, make, *extra):
+        """``make()`` for ``camera`` (and ``extra``), kept: what depends on the camera alone.
+
+        One cache for every such table; cleared when it holds many (cameras that move
+        every scene).
+        """
+        key = (kind, camera.position, camera.target, camera.yfov, camera.width, camera.height,
+               *extra)  # fmt: skip
+        if key not in self._rays:
+            if len(self._rays) > _CAMERA_TABLES:
+                self._rays.clear()
+            self._rays[key] = make()
+        return self._rays[key]
+
     def _view_terms(self, camera: CameraPose) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Each ray's cosine to the view axis, whether it meets the water, and the depth there.
 
@@ -881,60 +897,49 @@ class PyrenderRenderer:
         of the point where the ray meets the water plane, meaningful where it does. The
         camera's alone; cached, as its rays are.
         """
-        key = ("view", camera.position, camera.target, camera.yfov, camera.width,
-               camera.height)  # fmt: skip
-        if key not in self._rays:
-            if len(self._rays) > 64:  # cameras that move every scene
-                self._rays.clear()
+
+        def make():
             rays = self._camera_rays(camera)
             cos = rays @ self._forward(camera)
             t = camera.position[2] / np.clip(-rays[..., 2], 1e-9, None)
-            self._rays[key] = (np.clip(cos, 1e-6, None), rays[..., 2] < 0,
-                               (t * cos).astype(np.float32))  # fmt: skip
-        return self._rays[key]
+            return np.clip(cos, 1e-6, None), rays[..., 2] < 0, (t * cos).astype(np.float32)
+
+        return self._per_camera("view", camera, make)
 
     def _facets(self, camera: CameraPose) -> np.ndarray:
         """:func:`~colourgym.render._background.facet_counts` of every pixel, flat; cached."""
-        key = ("facets", camera.position, camera.target, camera.yfov, camera.width,
-               camera.height)  # fmt: skip
-        if key not in self._rays:
-            self._rays[key] = facet_counts(camera, self._camera_rays(camera).reshape(-1, 3))
-        return self._rays[key]
+        return self._per_camera(
+            "facets", camera,
+            lambda: facet_counts(camera, self._camera_rays(camera).reshape(-1, 3)),
+        )  # fmt: skip
 
     def _water_terms(self, camera: CameraPose) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Each ray's horizontal share, how far out it meets the water, and Fresnel's factor.
 
         ``inf`` and 0 for rays that never meet the water (above the horizon); cached.
         """
-        key = ("water", camera.position, camera.target, camera.yfov, camera.width,
-               camera.height)  # fmt: skip
-        if key not in self._rays:
+
+        def make():
             rays = self._camera_rays(camera)
             flat = np.hypot(rays[..., 0], rays[..., 1])
             down = rays[..., 2] < 0
             depth = -np.where(down, rays[..., 2], -1.0)
             reach = np.where(down, camera.position[2] * flat / depth, np.inf)
-            fresnel = np.where(down, fresnel_water(depth), 0.0)
-            self._rays[key] = (flat, reach, fresnel)
-        return self._rays[key]
+            return flat, reach, np.where(down, fresnel_water(depth), 0.0)
+
+        return self._per_camera("water", camera, make)
 
     def _smear_kernel(self, camera: CameraPose, sigma: float):
         """:func:`_slope_kernel` of the camera's rows (its middle column's rays), cached."""
-        key = ("smear", camera.position, camera.target, camera.yfov, camera.width,
-               camera.height, sigma)  # fmt: skip
-        if key not in self._rays:
-            if len(self._rays) > 64:  # cameras that move every scene
-                self._rays.clear()
+
+        def make():
             column = self._camera_rays(camera)[:, camera.width // 2]
-            elevation = np.arcsin(np.clip(column[:, 2], -1.0, 1.0))
-            self._rays[key] = _slope_kernel(elevation, sigma)
-        return self._rays[key]
+            return _slope_kernel(np.arcsin(np.clip(column[:, 2], -1.0, 1.0)), sigma)
+
+        return self._per_camera("smear", camera, make, sigma)
 
     def _camera_rays(self, camera: CameraPose) -> np.ndarray:
-        key = (camera.position, camera.target, camera.yfov, camera.width, camera.height)
-        if key not in self._rays:
-            self._rays[key] = camera_rays(camera)
-        return self._rays[key]
+        return self._per_camera("rays", camera, lambda: camera_rays(camera))
 
     @staticmethod
     def _forward(camera: CameraPose) -> np.ndarray:
