@@ -231,6 +231,11 @@ class ColourNamer:
         """
         cells = self.lut_cells if cells is None else cells
         if not self.pipeline.light_feature:
+            if cells not in (self.lut_cells, 64):
+                have = " and ".join(str(c) for c in sorted({self.lut_cells, 64}))
+                raise ColourGymError(
+                    f"this namer's tables have {have} cells a channel, not {cells!r}"
+                )
             return self.lut if cells == self.lut_cells else self.coarse_lut
         colour = self.pipeline.light_colour(light)[0]
         key = tuple(float(v) for v in colour)

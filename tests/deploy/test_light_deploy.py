@@ -33,15 +33,6 @@ def namer(light_file):
     return ColourNamer.load(light_file, lut_cells=256)
 
 
-@pytest.fixture(scope="module")
-def sunset_frame(renderer):
-    from colourgym.scene import make_scenario
-    from colourgym.utils import spawn_streams
-
-    s = spawn_streams(11)
-    return renderer.render(make_scenario("buoys", regime="sunset").sample(s.scene), s.render)
-
-
 def _by_model(namer, colours, light):
     """The model's own class index for corrected colours (n, 3) under a frame's light."""
     return namer.predict(np.asarray(colours, dtype=np.float64), light=light)
@@ -176,3 +167,11 @@ def test_evaluation_on_simulated_people_gives_the_model_each_frame_s_light(namer
     assert result["n"] == 60
     # the model learned sunset: far above the one-in-nine of guessing
     assert result["accuracy"] > 0.5
+
+
+def test_a_plain_model_s_tables_are_its_own_two(small_model):
+    namer = ColourNamer(small_model, lut_cells=64)
+    # the namer's own table whichever way it is asked for (here both have 64 cells)
+    assert namer.table_at(None) is namer.lut and namer.table_at(None, 64) is namer.lut
+    with pytest.raises(ColourGymError, match="tables have 64 cells a channel, not 128"):
+        namer.table_at(None, 128)

@@ -24,16 +24,6 @@ def namer(corrected_model, tmp_path_factory):
     return ColourNamer.load(path, lut_cells=64)
 
 
-@pytest.fixture(scope="module")
-def sunset_frame(renderer):
-    from colourgym.scene import make_scenario
-    from colourgym.utils import spawn_streams
-
-    s = spawn_streams(11)
-    scene = make_scenario("buoys", regime="sunset").sample(s.scene)
-    return renderer.render(scene, s.render)
-
-
 def test_the_file_records_the_pipeline_and_reads_it_back(namer, corrected_model):
     assert namer.pipeline == FeaturePipeline("grey-world", "lab")
     feats = namer.info()["features"]
