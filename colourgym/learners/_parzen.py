@@ -57,6 +57,10 @@ def parzen_log_scores(
     return out
 
 
+#: :class:`ParzenClassifier`'s kernel width, sRGB units: what ``"auto"`` is without a prior.
+PLAIN_BANDWIDTH = 10.0
+
+
 class ParzenClassifier(ParamNamesOnce, ProbaPredictMixin, ClassifierMixin, BaseEstimator):
     """Parzen-window classifier: each class scores the sum of Gaussian kernels at its samples.
 
@@ -77,11 +81,13 @@ class ParzenClassifier(ParamNamesOnce, ProbaPredictMixin, ClassifierMixin, BaseE
         Kernel centres.
     classes_ : ndarray
         Class labels.
+    bandwidth_ : float
+        The kernel standard deviation the model uses.
     """
 
     _draws_random = False  # see colourgym.learners.draws_random
 
-    def __init__(self, *, bandwidth: float = 10.0, random_state=None) -> None:
+    def __init__(self, *, bandwidth: float = PLAIN_BANDWIDTH, random_state=None) -> None:
         self.bandwidth = bandwidth
         self.random_state = random_state
 
@@ -92,6 +98,9 @@ class ParzenClassifier(ParamNamesOnce, ProbaPredictMixin, ClassifierMixin, BaseE
     def _centres(self, X, y):
         """Kernel centres, their labels and log weights (the answers, weight 1)."""
         return X, y, np.zeros(len(X))
+
+    def _fitted_bandwidth(self) -> float:
+        return float(self.bandwidth)
 
     def fit(self, X, y):
         """Store the samples as kernel centres.
@@ -111,6 +120,7 @@ class ParzenClassifier(ParamNamesOnce, ProbaPredictMixin, ClassifierMixin, BaseE
         X, y = check_fit_input(self, X, y)
         self._check_params()
         Xc, yc, lw = self._centres(X, y)
+        self.bandwidth_ = self._fitted_bandwidth()
         self.classes_, codes = np.unique(yc, return_inverse=True)
         self.X_train_, self.codes_, self.log_weights_ = Xc, codes, lw
         return self
@@ -136,7 +146,7 @@ class ParzenClassifier(ParamNamesOnce, ProbaPredictMixin, ClassifierMixin, BaseE
         X = check_predict_input(self, X)
         return parzen_log_scores(
             X, self.X_train_[first:], self.codes_[first:], self.log_weights_[first:],
-            len(self.classes_), float(self.bandwidth),
+            len(self.classes_), self.bandwidth_,
         )  # fmt: skip
 
 
@@ -182,7 +192,14 @@ class PriorParzen(ParzenClassifier):
     prior_weight
         Weight of each prior sample relative to an answer (with ``adapt_weight``, the most).
     bandwidth
-        Kernel standard deviation, in feature units.
+        Kernel standard deviation, in feature units, or ``"auto"`` (the default): the one
+        of :data:`BANDWIDTHS` (10 units and narrower) under which the prior names its own
+        samples best, each from the others (:func:`select_bandwidth`), chosen once per
+        prior, so it suits the prior's feature space and density. A prior pooled over a
+        day at sea is dense where colours are seen often and sparse where the sun is low:
+        a fixed 10 sRGB units (the default before) smoothed the low sun's few samples into
+        their neighbours'. Without
+        a prior, ``"auto"`` is :class:`ParzenClassifier`'s default, 10.
     adapt_weight
         Choose the prior's weight at each fit from the answers (leave-one-out likelihood).
     query_from
@@ -195,12 +212,15 @@ class PriorParzen(ParzenClassifier):
     ----------
     prior_weight_ : float
         The weight of each prior sample in the fitted model (``prior_weight`` or less).
+    bandwidth_ : float
+        The kernel standard deviation in use (``bandwidth``, or the one chosen for ``"auto"``).
     n_prior_ : int
         Prior samples among the kernel centres (``X_train_``), which come first.
     """
 
     def __init__(
-        self, *, prior_X=None, prior_y=None, prior_weight: float = 0.2, bandwidth: float = 10.0,
+        self, *, prior_X=None, prior_y=None, prior_weight: float = 0.2,
+        bandwidth: float | str = "auto",
         adapt_weight: bool = True, query_from: str = "answers", random_state=None,
     ) -> None:  # fmt: skip
         self.prior_X = prior_X
@@ -225,7 +245,12 @@ class PriorParzen(ParzenClassifier):
         return pX, py
 
     def _check_params(self):
-        super()._check_params()
+        if self.bandwidth != "auto" and not (
+            isinstance(self.bandwidth, (int, float, np.number))
+            and not isinstance(self.bandwidth, (bool, np.bool_))
+            and self.bandwidth > 0
+        ):
+            raise ValueError(f"bandwidth must be > 0 or 'auto', got {self.bandwidth!r}")
         if not isinstance(self.adapt_weight, (bool, np.bool_)):
             raise ValueError(f"adapt_weight must be True or False, got {self.adapt_weight!r}")
         if self.query_from not in QUERY_FROM:
@@ -243,11 +268,19 @@ class PriorParzen(ParzenClassifier):
             yc = yc.astype(str)
         weight = float(self.prior_weight)
         if self.adapt_weight:
-            weight = loo_prior_weight(pX, py, X, y, weight, float(self.bandwidth))
+            weight = loo_prior_weight(pX, py, X, y, weight, self._fitted_bandwidth())
         self.prior_weight_ = weight
         self.n_prior_ = len(pX)
         lw = np.concatenate([np.full(len(pX), np.log(weight)), np.zeros(len(X))])
         return np.vstack([pX, X]), yc, lw
+
+    def _fitted_bandwidth(self) -> float:
+        if self.bandwidth != "auto":
+            return float(self.bandwidth)
+        if self.prior_X is None:  # nothing to choose on: a plain Parzen classifier's width
+            return PLAIN_BANDWIDTH
+        pX, py = self._prior(np.shape(self.prior_X)[1])
+        return select_bandwidth(pX, py)
 
     def query_proba(self, X):
         """Posteriors for query strategies, shape ``(n_samples, n_classes)``.
@@ -294,9 +327,84 @@ class PriorParzen(ParzenClassifier):
         self.classes_, self.codes_ = np.unique(py, return_inverse=True)
         self.X_train_ = pX
         self.n_prior_ = len(pX)
+        self.bandwidth_ = self._fitted_bandwidth()
         self.prior_weight_ = float(self.prior_weight)
         self.log_weights_ = np.full(len(pX), np.log(self.prior_weight))
         return self
+
+
+#: Kernel widths :func:`select_bandwidth` tries, in feature units: :data:`PLAIN_BANDWIDTH`
+#: and half-octave steps below it, to a sixteenth of it. Never wider: the answers' kernels
+#: have its width too, and at 10 sRGB units a few answers already outvote the prior around
+#: them (wider, they outvote it far away, and a person who names as the prior does loses
+#: accuracy with their answers).
+BANDWIDTHS = PLAIN_BANDWIDTH * 2.0 ** -np.arange(4.0, -0.25, -0.5)
+#: Samples :func:`select_bandwidth` names, each from all the others: evenly spaced over the
+#: prior, so a large prior costs a bounded number of distances.
+SELECT_ROWS = 1000
+_SELECTED: dict[bytes, float] = {}
+_SELECTED_KEEP = 16
+
+
+def select_bandwidth(X, y, bandwidths=BANDWIDTHS, max_rows: int = SELECT_ROWS) -> float:
+    """The kernel width under which labelled samples best name each other, leave one out.
+
+    Each of up to ``max_rows`` samples (evenly spaced over ``X``) is named by the Parzen
+    vote of all the others; of ``bandwidths`` the widest whose share of right names is the
+    best is kept (the widest: the smoothest model that names as well, so a prior whose
+    colours lie apart keeps :data:`PLAIN_BANDWIDTH`). Leave-one-out
+    accuracy rather than likelihood: the likelihood rewards smoothing wherever labels
+    disagree (a population naming a colour two ways) and so picks widths that blur the
+    sparse regions. The choice is a function of the samples alone and is remembered for the
+    last few priors, so refits on one prior choose once.
+
+    Parameters
+    ----------
+    X, y
+        Features ``(n, d)`` and labels ``(n,)``.
+    bandwidths
+        Widths tried, in feature units.
+    max_rows
+        Most samples named.
+
+    Returns
+    -------
+    float
+        The chosen width.
+    """
+    import hashlib
+
+    X = np.ascontiguousarray(X, dtype=np.float64)
+    labels = np.asarray(y).astype(str)
+    widths = np.sort(np.asarray(bandwidths, dtype=np.float64))
+    digest = hashlib.sha256(X.tobytes())
+    digest.update(repr(X.shape).encode())
+    digest.update("\0".join(labels.tolist()).encode())
+    digest.update(widths.tobytes() + repr(int(max_rows)).encode())
+    key = digest.digest()
+    if key in _SELECTED:
+        return _SELECTED[key]
+    if len(X) < 2:
+        return float(widths[-1])
+    classes, codes = np.unique(labels, return_inverse=True)
+    onehot = np.zeros((len(X), len(classes)))
+    onehot[np.arange(len(X)), codes] = 1.0
+    rows = np.unique(np.linspace(0, len(X) - 1, min(int(max_rows), len(X))).astype(np.int64))
+    right = np.zeros(len(widths))
+    for s in range(0, len(rows), 250):
+        part = rows[s : s + 250]
+        d2 = ((X[part, None, :] - X[None]) ** 2).sum(-1)
+        d2[np.arange(len(part)), part] = np.inf  # leave each one out
+        nearest = d2.min(axis=1, keepdims=True)
+        for j, h in enumerate(widths):
+            # Relative to the nearest other sample, so far samples keep a vote.
+            votes = np.exp(-(d2 - nearest) / (2.0 * h * h)) @ onehot
+            right[j] += np.count_nonzero(votes.argmax(axis=1) == codes[part])
+    best = int(np.flatnonzero(right == right.max())[-1])
+    if len(_SELECTED) >= _SELECTED_KEEP:
+        _SELECTED.pop(next(iter(_SELECTED)))
+    _SELECTED[key] = float(widths[best])
+    return _SELECTED[key]
 
 
 #: Prior weights tried by :func:`loo_prior_weight`, as fractions of the largest.

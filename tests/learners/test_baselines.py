@@ -101,7 +101,11 @@ def test_prior_names_colours_before_any_answer_and_answers_override_it():
 
 
 def _two_colour_prior(rng, n=60):
-    """A prior of reds and greens around two centres, 0-255 sRGB."""
+    """A prior of reds and greens around two centres, 0-255 sRGB.
+
+    The tests of the prior's weight on it hold the kernel at 10 units, the width they were
+    written for (``"auto"`` takes the widest on two blobs that far apart).
+    """
     centres = np.array([[220.0, 40, 40], [40.0, 200, 60]])
     labels = rng.integers(2, size=n)
     X = centres[labels] + rng.normal(0, 12, (n, 3))
@@ -112,7 +116,9 @@ def test_adapted_prior_keeps_its_weight_for_a_person_who_names_alike():
     rng = np.random.default_rng(0)
     prior_X, prior_y = _two_colour_prior(rng)
     X, y = _two_colour_prior(rng, 12)  # names just as the prior does
-    model = PriorParzen(prior_X=prior_X, prior_y=prior_y, prior_weight=0.2).fit(X, y)
+    model = PriorParzen(prior_X=prior_X, prior_y=prior_y, bandwidth=10.0, prior_weight=0.2).fit(
+        X, y
+    )
     assert model.prior_weight_ == 0.2
 
 
@@ -123,8 +129,10 @@ def test_adapted_prior_yields_to_a_person_who_names_otherwise():
     X = np.array([[40.0, 200, 60], [20.0, 215, 70], [60.0, 185, 50], [35.0, 180, 75],
                   [220.0, 40, 40]])  # fmt: skip
     y = np.array(["brown", "brown", "brown", "brown", "red"])
-    fixed = PriorParzen(prior_X=prior_X, prior_y=prior_y, adapt_weight=False).fit(X, y)
-    adapted = PriorParzen(prior_X=prior_X, prior_y=prior_y).fit(X, y)
+    fixed = PriorParzen(prior_X=prior_X, prior_y=prior_y, bandwidth=10.0, adapt_weight=False).fit(
+        X, y
+    )
+    adapted = PriorParzen(prior_X=prior_X, prior_y=prior_y, bandwidth=10.0).fit(X, y)
     assert fixed.prior_weight_ == 0.2
     assert adapted.prior_weight_ <= 0.2 / 8
     # A green a little way from the answers: the fixed prior's 30 greens outvote them.
@@ -133,7 +141,7 @@ def test_adapted_prior_yields_to_a_person_who_names_otherwise():
     assert adapted.predict(probe)[0] == "brown"
     # Two close answers against the prior, and one for it, are not enough to reject it
     # (a likelihood-ratio test at 5 %): the prior stays whole.
-    few = PriorParzen(prior_X=prior_X, prior_y=prior_y).fit(
+    few = PriorParzen(prior_X=prior_X, prior_y=prior_y, bandwidth=10.0).fit(
         X[[0, 0, 4]] + [[0, 0, 0], [4, -4, -2], [0, 0, 0]], y[[0, 0, 4]]
     )
     assert few.prior_weight_ == 0.2
@@ -151,17 +159,21 @@ def test_two_close_answers_that_agree_do_not_send_the_prior_to_the_floor():
     X = np.array([[130.0, 120, 50], [132.0, 118, 50], [220.0, 40, 40], [40.0, 200, 60],
                   [205.0, 55, 45], [55.0, 185, 55]])  # fmt: skip
     y = np.array(["red", "red", "red", "green", "red", "green"])
-    model = PriorParzen(prior_X=prior_X, prior_y=prior_y, prior_weight=0.2).fit(X, y)
+    model = PriorParzen(prior_X=prior_X, prior_y=prior_y, bandwidth=10.0, prior_weight=0.2).fit(
+        X, y
+    )
     assert model.prior_weight_ >= 0.2 / 4
 
 
 def test_adapted_prior_needs_two_answers_to_judge():
     rng = np.random.default_rng(2)
     prior_X, prior_y = _two_colour_prior(rng)
-    one = PriorParzen(prior_X=prior_X, prior_y=prior_y).fit([[40.0, 200, 60]], ["brown"])
+    one = PriorParzen(prior_X=prior_X, prior_y=prior_y, bandwidth=10.0).fit(
+        [[40.0, 200, 60]], ["brown"]
+    )
     assert one.prior_weight_ == 0.2
     with pytest.raises(ValueError, match="adapt_weight must be True or False"):
-        PriorParzen(prior_X=prior_X, prior_y=prior_y, adapt_weight="yes").fit(
+        PriorParzen(prior_X=prior_X, prior_y=prior_y, bandwidth=10.0, adapt_weight="yes").fit(
             [[40.0, 200, 60]], ["brown"]
         )
 
@@ -172,20 +184,22 @@ def test_queries_weigh_the_answers_alone_while_names_use_the_prior_too():
     X = np.array([[40.0, 200, 60], [44.0, 196, 58], [220.0, 40, 40]])
     y = np.array(["brown", "brown", "red"])
     probe = rng.uniform(0, 255, (50, 3))
-    model = PriorParzen(prior_X=prior_X, prior_y=prior_y).fit(X, y)
-    alone = ParzenClassifier(bandwidth=model.bandwidth).fit(X, y)
+    model = PriorParzen(prior_X=prior_X, prior_y=prior_y, bandwidth=10.0).fit(X, y)
+    alone = ParzenClassifier(bandwidth=model.bandwidth_).fit(X, y)
     assert list(model.classes_) == ["brown", "green", "red"]
     expected = np.zeros((len(probe), 3))
     expected[:, [0, 2]] = alone.predict_proba(probe)  # nobody answered "green"
     np.testing.assert_allclose(model.query_proba(probe), expected, atol=1e-12)
     assert not np.allclose(model.predict_proba(probe), expected)  # the prior speaks here
-    asks_by_model = PriorParzen(prior_X=prior_X, prior_y=prior_y, query_from="model").fit(X, y)
+    asks_by_model = PriorParzen(
+        prior_X=prior_X, prior_y=prior_y, bandwidth=10.0, query_from="model"
+    ).fit(X, y)
     np.testing.assert_array_equal(asks_by_model.query_proba(probe), model.predict_proba(probe))
     # Before any answer there are only the prior's votes, whatever query_from says.
-    before = PriorParzen(prior_X=prior_X, prior_y=prior_y).fit_prior()
+    before = PriorParzen(prior_X=prior_X, prior_y=prior_y, bandwidth=10.0).fit_prior()
     np.testing.assert_array_equal(before.query_proba(probe), before.predict_proba(probe))
     with pytest.raises(ValueError, match="query_from must be one of answers, model"):
-        PriorParzen(prior_X=prior_X, prior_y=prior_y, query_from="prior").fit(X, y)
+        PriorParzen(prior_X=prior_X, prior_y=prior_y, bandwidth=10.0, query_from="prior").fit(X, y)
 
 
 def test_prior_refuses_a_mismatched_prior_and_fit_prior_without_one():
@@ -223,3 +237,55 @@ def test_svm_probabilities_follow_the_decision_values():
     p = model.predict_proba(grid)[:, 1]
     assert np.all(np.diff(p)[np.diff(d) > 0] > 0)
     np.testing.assert_array_equal(model.predict(grid), (d > 0).astype(int))
+
+
+def _stripes(rng, n, width):
+    """Reds and greens in stripes ``width`` units wide along R: a fine pattern to resolve."""
+    X = np.column_stack([rng.uniform(60, 200, n), 100 + rng.normal(0, 2, (n, 2))])
+    y = np.where((X[:, 0] // width) % 2 == 0, "red", "green")
+    return X, y
+
+
+def test_auto_bandwidth_resolves_fine_patterns_and_smooths_coarse_ones():
+    from colourgym.learners._parzen import BANDWIDTHS, select_bandwidth
+
+    rng = np.random.default_rng(0)
+    X, y = _stripes(rng, 1500, 6.0)
+    fine = select_bandwidth(X, y)
+    assert fine in BANDWIDTHS and fine <= 2.5  # a 10-unit kernel blurs 6-unit stripes away
+    X, y = _two_colour_prior(rng, 300)  # two blobs far apart: every width names them right
+    assert select_bandwidth(X, y) == BANDWIDTHS.max() == 10.0  # so the smoothest is kept
+    # A fine pattern named by a model of the chosen width beats the old fixed 10 units.
+    X, y = _stripes(rng, 1500, 6.0)
+    probe_X, probe_y = _stripes(rng, 400, 6.0)
+    auto = PriorParzen(prior_X=X, prior_y=y).fit_prior()  # the default
+    fixed = PriorParzen(prior_X=X, prior_y=y, bandwidth=10.0).fit_prior()
+    assert auto.bandwidth_ == select_bandwidth(X, y) <= 2.5 and fixed.bandwidth_ == 10.0
+    assert auto.score(probe_X, probe_y) > fixed.score(probe_X, probe_y) + 0.2
+
+
+def test_auto_bandwidth_is_the_same_model_as_its_width_given_and_is_repeatable():
+    from colourgym.learners import _parzen
+
+    rng = np.random.default_rng(1)
+    prior_X, prior_y = _stripes(rng, 800, 10.0)
+    X, y = _stripes(rng, 12, 10.0)
+    auto = PriorParzen(prior_X=prior_X, prior_y=prior_y, bandwidth="auto").fit(X, y)
+    given = PriorParzen(prior_X=prior_X, prior_y=prior_y, bandwidth=auto.bandwidth_).fit(X, y)
+    probe = _stripes(rng, 100, 10.0)[0]
+    np.testing.assert_array_equal(auto.predict_proba(probe), given.predict_proba(probe))
+    assert auto.prior_weight_ == given.prior_weight_
+    np.testing.assert_array_equal(auto.query_proba(probe), given.query_proba(probe))
+    # Chosen from the samples alone: again from scratch, and for a copy of the prior.
+    _parzen._SELECTED.clear()
+    again = PriorParzen(prior_X=prior_X.copy(), prior_y=list(prior_y), bandwidth="auto")
+    assert again.fit_prior().bandwidth_ == auto.bandwidth_
+
+
+def test_auto_bandwidth_without_a_prior_is_the_plain_one_and_other_strings_are_refused():
+    X, y = np.array([[10.0, 20, 30], [200.0, 20, 30]]), ["a", "b"]
+    assert PriorParzen().fit(X, y).bandwidth_ == ParzenClassifier().bandwidth == 10.0
+    with pytest.raises(ValueError, match=r"bandwidth must be > 0 or 'auto', got 'wide'"):
+        PriorParzen(prior_X=np.zeros((2, 3)), prior_y=["a", "b"], bandwidth="wide").fit_prior()
+    with pytest.raises(ValueError, match="bandwidth must be > 0 or 'auto', got -1"):
+        PriorParzen(prior_X=np.zeros((2, 3)), prior_y=["a", "b"], bandwidth=-1).fit_prior()
