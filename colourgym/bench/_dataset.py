@@ -165,9 +165,19 @@ def name(
     ``people[0]``, the next by ``people[1]``...) and ``person`` is ignored.
     """
     answers, names, confidence, seconds = [], [], [], []
-    for i, (scene, objects) in enumerate(observed.views):
-        who = person if people is None else people[i % len(people)]
-        lab = who.percept(scene, objects)
+    askers = [person] if people is None else list(people)
+    # Every frame's percepts at once, by who names it (the same numbers as frame by frame).
+    labs: list = [None] * len(observed.views)
+    for j, who in enumerate(askers):
+        mine = list(range(j, len(observed.views), len(askers)))
+        if hasattr(who, "percepts"):
+            for i, lab in zip(mine, who.percepts([observed.views[i] for i in mine]), strict=True):
+                labs[i] = lab
+        else:
+            for i in mine:
+                labs[i] = who.percept(*observed.views[i])
+    for i, lab in enumerate(labs):
+        who = askers[i % len(askers)]
         proba = who.name_probabilities(lab)
         said = [who.vocabulary.terms[j] for j in proba.argmax(axis=1)]  # names_of(lab)
         names.extend(said)
