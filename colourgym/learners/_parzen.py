@@ -198,8 +198,8 @@ class PriorParzen(ParzenClassifier):
         prior, so it suits the prior's feature space and density. A prior pooled over a
         day at sea is dense where colours are seen often and sparse where the sun is low:
         a fixed 10 sRGB units (the default before) smoothed the low sun's few samples into
-        their neighbours'. Without
-        a prior, ``"auto"`` is :class:`ParzenClassifier`'s default, 10.
+        their neighbours'. Without a prior, ``"auto"`` is :class:`ParzenClassifier`'s
+        default, 10.
     adapt_weight
         Choose the prior's weight at each fit from the answers (leave-one-out likelihood).
     query_from
