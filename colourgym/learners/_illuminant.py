@@ -340,10 +340,14 @@ def reproduction_error(estimate, truth) -> np.ndarray:
 
 #: The learned estimator's thumbnail: every ``THUMB_STRIDE``-th pixel of each row and column.
 THUMB_STRIDE = 8
-#: Log-chroma histogram: ``CHROMA_BINS`` bins a side over ``+-CHROMA_RANGE`` in
-#: ``log(g / r)`` and ``log(g / b)`` (FFCC's histogram, Barron and Tsai 2017).
-CHROMA_BINS = 16
-CHROMA_RANGE = 2.4
+#: Horizontal bands of the thumbnail whose mean colour and level the statistics hold: a
+#: RobotX frame is sky above, water below, the objects between, the sun's glow near the
+#: horizon.
+N_BANDS = 10
+#: A thumbnail pixel stands out of its row (an object, not the sky or the water, which
+#: change slowly along a row) where its log RGB is this far from the row's median, summed
+#: over the channels.
+FOREGROUND_STEP = 0.25
 _LUMA = np.array([0.2126, 0.7152, 0.0722])
 
 
@@ -359,26 +363,28 @@ def from_log_chroma(uv) -> np.ndarray:
     return np.stack([np.exp(-uv[..., 0]), np.ones(uv.shape[:-1]), np.exp(-uv[..., 1])], -1)
 
 
-def _chroma_histogram(uv: np.ndarray) -> np.ndarray:
-    """The square root of the histogram of ``(2, m)`` log-chroma values, summing to 1."""
-    uv = np.clip(uv, -CHROMA_RANGE, CHROMA_RANGE - 1e-9)
-    idx = ((uv + CHROMA_RANGE) * (CHROMA_BINS / (2 * CHROMA_RANGE))).astype(np.int64)
-    flat = np.bincount(idx[0] * CHROMA_BINS + idx[1], minlength=CHROMA_BINS**2)
-    return np.sqrt(flat / max(uv.shape[1], 1))
-
-
 def frame_statistics(image: np.ndarray, region: np.ndarray | None = None) -> np.ndarray:
     """What the learned estimator sees of a frame (or of a region of it), ``(d,)``.
 
-    From a thumbnail (every :data:`THUMB_STRIDE`-th pixel, unclipped and not black): the
-    log-chroma histogram of its pixels and of its edges (absolute differences to the
-    next pixel, as the grey edge uses); the log-chroma of its grey world, white patch and
-    shades of grey, and of its edges' mean and 6-norm; the 5th, 50th and 95th percentiles
-    of its pixels' log-chroma; the logarithm of its mean and 99th-percentile luminance.
-    With ``region`` the same of the region's pixels follow.
+    From a thumbnail (every :data:`THUMB_STRIDE`-th pixel; "usable": unclipped and not
+    black): the log-chroma of its usable pixels' grey world, white patch and shades of
+    grey, and of its edges' (absolute differences to the next pixel, as the grey edge
+    uses) mean and 6-norm; the 5th, 50th and 95th percentiles of its usable pixels'
+    log-chroma; the logarithm of their mean and 99th-percentile luminance
+    (:data:`N_SIMPLE` values in all). Then where in the frame the colours are: the
+    log-chroma and log luminance of the mean of each of :data:`N_BANDS` horizontal bands
+    (:func:`_band_statistics`), and of the pixels that stand out of their row, the
+    objects (:func:`_foreground_statistics`).
+
+    With ``region`` the simple statistics of the region's pixels follow (from its bounding
+    box at a step that leaves about 1,200 pixels), and where the box is: its centre's row
+    and column and its height and width, as fractions of the frame's.
     """
     image = _check_frame(image)
-    parts = [_statistics(image[::THUMB_STRIDE, ::THUMB_STRIDE])]
+    thumb = _channel_first(image[::THUMB_STRIDE, ::THUMB_STRIDE])
+    linear, ok = _decode(thumb)
+    parts = [_simple(thumb, linear, ok), _band_statistics(linear, ok),
+             _foreground_statistics(thumb, linear, ok)]  # fmt: skip
     if region is not None:
         region = _check_region(region, image.shape[:2])
         rows, cols = np.flatnonzero(region.any(axis=1)), np.flatnonzero(region.any(axis=0))
@@ -386,8 +392,27 @@ def frame_statistics(image: np.ndarray, region: np.ndarray | None = None) -> np.
             raise ColourGymError("the region selects no pixel")
         box = image[rows[0] : rows[-1] + 1, cols[0] : cols[-1] + 1]
         step = max(1, int(np.sqrt(box.shape[0] * box.shape[1] / 1200)))
-        parts.append(_statistics(box[::step, ::step]))
+        codes = _channel_first(box[::step, ::step])
+        h, w = region.shape
+        where = [(rows[0] + rows[-1] + 1) / (2 * h), (cols[0] + cols[-1] + 1) / (2 * w),
+                 (rows[-1] + 1 - rows[0]) / h, (cols[-1] + 1 - cols[0]) / w]  # fmt: skip
+        parts += [_simple(codes, *_decode(codes)), np.array(where, dtype=np.float64)]
     return np.concatenate(parts)
+
+
+#: How many of :func:`frame_statistics`' values are the simple ones (of the frame, or of a
+#: region).
+N_SIMPLE = 18
+
+
+def _channel_first(thumb: np.ndarray) -> np.ndarray:
+    # Channel-first, so that every reduction runs along contiguous memory.
+    return np.ascontiguousarray(np.moveaxis(thumb, 2, 0))
+
+
+def _decode(codes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Channel-first codes' linear values, and which pixels are usable (unclipped, not black)."""
+    return _decode_table()[codes], ((codes < CLIPPED) & (codes > 0)).all(axis=0)
 
 
 def _sixth_mean(values: np.ndarray) -> np.ndarray:
@@ -415,43 +440,121 @@ def _percentiles(values: np.ndarray, qs) -> np.ndarray:
     return np.moveaxis(out, -1, 0)
 
 
-def _statistics(thumb: np.ndarray) -> np.ndarray:
-    # Channel-first, so that every reduction runs along contiguous memory.
-    codes = np.ascontiguousarray(np.moveaxis(thumb, 2, 0))
+def _colour_and_level(rgb: np.ndarray) -> np.ndarray:
+    """``(3, k)`` channel-first means to ``(k, 3)``: their log-chroma and log luminance."""
+    rgb = np.maximum(rgb, 1e-6)
+    return np.column_stack([_log_chroma_rows(rgb).T, np.log(np.maximum(_LUMA @ rgb, 1e-6))])
+
+
+def _simple(codes: np.ndarray, linear: np.ndarray, ok: np.ndarray) -> np.ndarray:
+    """The :data:`N_SIMPLE` simple statistics of channel-first codes and their linear values."""
     table = _decode_table()
-    linear = table[codes]
-    ok = ((codes < CLIPPED) & (codes > 0)).all(axis=0)
-    pixels = table[codes[:, ok]] if ok.sum() >= 8 else linear.reshape(3, -1) + 1e-4
-    edges = np.concatenate([
-        np.abs(np.diff(linear, axis=1)).reshape(3, -1),
-        np.abs(np.diff(linear, axis=2)).reshape(3, -1),
-    ], axis=1)  # fmt: skip
-    edges = edges[:, edges.min(axis=0) > 1e-4]
-    edges = edges if edges.shape[1] >= 8 else pixels
-    summaries = _log_chroma_rows(np.stack([
-        pixels.mean(axis=1), pixels.max(axis=1), _sixth_mean(pixels),
-        edges.mean(axis=1), _sixth_mean(edges),
-    ], axis=1))  # fmt: skip
-    uv = _log_chroma_rows(pixels)
+    if ok.sum() >= 8:
+        usable = np.take(codes.reshape(3, -1), np.flatnonzero(ok), axis=1)
+    else:
+        usable, table = codes.reshape(3, -1), table + 1e-4
+    # The pixels' norms from their codes' histograms: 256 values a channel, not thousands.
+    hist = np.stack([np.bincount(c, minlength=256) for c in usable]).astype(np.float64)
+    n = usable.shape[1]
+    sq = table * table
+    plain = np.stack([hist @ table / n, table[[int(np.flatnonzero(h)[-1]) for h in hist]],
+                      (hist @ (sq * sq * sq) / n) ** (1 / 6)], axis=1)  # fmt: skip
+    pixels = table[usable]
+    summaries = _log_chroma_rows(np.concatenate([plain, _edge_norms(linear, pixels)], axis=1))
+    log = _log_table(table is not _decode_table())[usable]
+    uv = np.stack([log[1] - log[0], log[1] - log[2]])
     luma = _LUMA @ pixels
     spread = _percentiles(uv, [5.0, 50.0, 95.0]).ravel()
     # With a fixed exposure the level is a cue too: the sun low in the sky is dim.
     level = np.log(np.maximum([luma.mean(), _percentiles(luma, [99.0])[0]], 1e-6))
-    return np.concatenate([
-        _chroma_histogram(uv), _chroma_histogram(_log_chroma_rows(edges)), summaries.T.ravel(),
-        spread, level,
-    ])  # fmt: skip
+    return np.concatenate([summaries.T.ravel(), spread, level])
+
+
+@lru_cache(maxsize=4)
+def _log_table(lifted: bool = False, floor: float = 1e-6) -> np.ndarray:
+    """The logarithm of each code's linear value (``lifted``: plus 1e-4), at least ``floor``."""
+    return np.log(np.maximum(_decode_table() + (1e-4 if lifted else 0.0), floor))
+
+
+def _edge_norms(linear: np.ndarray, pixels: np.ndarray) -> np.ndarray:
+    """``(3, 2)``: the mean and the 6-norm of the thumbnail's edges, in each channel.
+
+    Edges are the absolute differences to the next pixel down and to the right, where
+    every channel's is above 1e-4 (a step in one channel alone is noise or clipping); with
+    fewer than eight such edges, the ``pixels``' norms stand in for them.
+    """
+    s1, s6, n = np.zeros(3), np.zeros(3), 0
+    for axis in (1, 2):
+        edges = np.abs(np.diff(linear, axis=axis)).reshape(3, -1)
+        keep = (edges.min(axis=0) > 1e-4).astype(np.float64)
+        sq = edges * edges
+        s1, s6, n = s1 + edges @ keep, s6 + (sq * sq * sq) @ keep, n + keep.sum()
+    if n < 8:
+        return np.stack([pixels.mean(axis=1), _sixth_mean(pixels)], axis=1)
+    return np.stack([s1 / n, (s6 / n) ** (1 / 6)], axis=1)
+
+
+def _band_statistics(linear: np.ndarray, ok: np.ndarray, n_bands: int = N_BANDS) -> np.ndarray:
+    """``(3 * n_bands,)``: each horizontal band's usable mean, as log-chroma and log luminance.
+
+    ``linear`` is a channel-first ``(3, h, w)`` thumbnail's linear values, ``ok`` its usable
+    pixels. Row
+    ``i`` of ``h`` is in band ``i * n_bands // h``, top first; a band with no usable pixel
+    (or no row: a thumbnail of fewer rows than bands) takes the thumbnail's mean. The
+    log-chroma of every band first, then the levels.
+    """
+    h = linear.shape[1]
+    member = (np.arange(h) * n_bands // h)[None] == np.arange(n_bands)[:, None]
+    sums = member @ np.einsum("chw,hw->hc", linear, ok.astype(np.float64))
+    counts = member @ ok.sum(axis=1).astype(np.float64)
+    whole = sums.sum(axis=0) / max(counts.sum(), 1.0)
+    means = np.where(counts[:, None] > 0, sums / np.maximum(counts, 1.0)[:, None], whole)
+    out = _colour_and_level(means.T)
+    return np.concatenate([out[:, :2].ravel(), out[:, 2]])
+
+
+def _foreground_statistics(codes: np.ndarray, linear: np.ndarray, ok: np.ndarray) -> np.ndarray:
+    """``(12,)``: the colour of the thumbnail's pixels that stand out of their row.
+
+    A usable pixel stands out where its log RGB is :data:`FOREGROUND_STEP` or more from its
+    row's median (summed over the channels): the objects, lit by the sun and the sky
+    together as the water and the sky are not. Their share of the thumbnail; the
+    log-chroma and log luminance of their mean, of the mean of their brightest quarter
+    (faces to the sun) and of their darkest quarter (faces from it); the median of their
+    log-chroma. With fewer than three such pixels, of every usable pixel.
+    """
+    log = _log_table(floor=1e-4)[codes]
+    # The median of a row's logarithms is the logarithm of its codes' median (the table
+    # rises with the code), and a partial sort of bytes is the cheaper.
+    w = codes.shape[2]
+    middle = sorted({(w - 1) // 2, w // 2})
+    centre = _log_table(floor=1e-4)[np.partition(codes, middle, axis=2)[..., middle]].mean(axis=2)
+    step = np.abs(log - centre[..., None]).sum(axis=0)
+    fg = (step > FOREGROUND_STEP) & ok
+    share = fg.mean()
+    if fg.sum() < 3:
+        fg = ok if ok.sum() >= 3 else np.ones_like(ok)
+    px = np.take(linear.reshape(3, -1), np.flatnonzero(fg), axis=1)
+    luma = _LUMA @ px
+    n = px.shape[1]
+    k = max(1, n // 4)
+    order = np.argpartition(luma, [k - 1, n - k]) if n > 1 else np.zeros(1, np.int64)
+    means = np.stack([px.mean(axis=1), px[:, order[n - k :]].mean(axis=1),
+                      px[:, order[:k]].mean(axis=1)], axis=1)  # fmt: skip
+    median = _percentiles(_log_chroma_rows(px), [50.0])[0]
+    return np.concatenate([[share], _colour_and_level(means).ravel(), median])
 
 
 class LearnedIlluminant(BaseEstimator):
     """The light's colour regressed from frame statistics, fitted on frames of known light.
 
-    The statistics are :func:`frame_statistics` (log-chroma histograms of the thumbnail's
-    pixels and edges, FFCC's representation, with the log-chroma of simple estimates, as
-    Cheng et al. 2015 regress from); the regression is kernel ridge with an RBF kernel on
-    the standardised statistics, to the light's log-chroma. Fitted on simulated frames, whose
-    light the simulator knows, it learns what the scenes it will see look like under each
-    light: the sky and the water's colour, the objects' shading.
+    The statistics are :func:`frame_statistics`: the log-chroma of simple estimates (as
+    Cheng et al. 2015 regress from) and of the pixels' spread, the level, and where the
+    colours are in the frame (horizontal bands, the pixels that stand out of their row);
+    the regression is kernel ridge with an RBF kernel on the standardised statistics, to
+    the light's log-chroma. Fitted on simulated frames, whose light the simulator knows, it
+    learns what the scenes it will see look like under each light: the sky and the water's
+    colour from the zenith to the horizon, the objects' sunlit and shaded faces.
 
     Parameters
     ----------

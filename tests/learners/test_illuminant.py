@@ -182,3 +182,83 @@ def test_the_statistics_percentiles_are_numpys(n):
         _percentiles(values, [5.0, 50.0, 95.0]), np.percentile(values, [5.0, 50.0, 95.0], axis=1)
     )
     np.testing.assert_allclose(_percentiles(values[0], [99.0]), np.percentile(values[0], [99.0]))
+
+
+def _two_halves(top, bottom, size=(48, 81)):
+    """A frame of one linear colour above the middle row and another below."""
+    h, w = size
+    linear = np.empty((h, w, 3))
+    linear[: h // 2], linear[h // 2 :] = top, bottom
+    return _encode(linear)
+
+
+def test_the_band_statistics_see_the_sky_above_and_the_water_below():
+    from colourgym.learners._illuminant import (
+        N_BANDS,
+        N_SIMPLE,
+        _decode_table,
+        frame_statistics,
+        log_chroma,
+    )
+
+    top, bottom = np.array([0.20, 0.30, 0.50]), np.array([0.30, 0.25, 0.10])
+    frame = _two_halves(top, bottom, size=(80 * 8, 81))  # a thumbnail of 80 rows, 8 a band
+    stats = frame_statistics(frame)
+    bands = stats[N_SIMPLE : N_SIMPLE + 3 * N_BANDS]
+    chroma, level = bands[: 2 * N_BANDS].reshape(N_BANDS, 2), bands[2 * N_BANDS :]
+    # What the 8-bit codes decode to: the colours as the frame holds them.
+    held = _decode_table()[frame[[0, -1], 0]]
+    np.testing.assert_allclose(chroma[: N_BANDS // 2], np.tile(log_chroma(held[0]), (5, 1)))
+    np.testing.assert_allclose(chroma[N_BANDS // 2 :], np.tile(log_chroma(held[1]), (5, 1)))
+    luma = held @ [0.2126, 0.7152, 0.0722]
+    np.testing.assert_allclose(level, np.repeat(np.log(luma), N_BANDS // 2))
+    # Turned upside down, the bands turn too (and a blue sky is not a red one).
+    flipped = frame_statistics(frame[::-1])[N_SIMPLE : N_SIMPLE + 2 * N_BANDS].reshape(-1, 2)
+    np.testing.assert_allclose(flipped, chroma[::-1])
+    assert chroma[0, 1] < 0 < chroma[-1, 1]
+
+
+def test_the_foreground_is_what_stands_out_of_its_row():
+    from colourgym.learners._illuminant import N_BANDS, N_SIMPLE, frame_statistics, log_chroma
+
+    sky, paint = np.array([0.20, 0.30, 0.50]), np.array([0.60, 0.12, 0.08])
+    linear = np.empty((64 * 8, 81, 3))
+    linear[:] = sky
+    linear[200:328, 16:48] = paint  # a red object: 16 by 4 thumbnail pixels of 64 by 11
+    frame = _encode(linear)
+    fg = frame_statistics(frame)[N_SIMPLE + 3 * N_BANDS :]
+    assert fg.shape == (12,)
+    assert fg[0] == pytest.approx(16 * 4 / (64 * 11))
+    from colourgym.learners._illuminant import _decode_table
+
+    held = _decode_table()[frame[200, 16]]
+    # Mean, brightest and darkest quarter, median: all the object's colour, not the sky's.
+    for at in (1, 4, 7):
+        np.testing.assert_allclose(fg[at : at + 2], log_chroma(held), atol=1e-9)
+    np.testing.assert_allclose(fg[10:], log_chroma(held), atol=1e-9)
+    # A frame of sky alone has no foreground: its statistics are of every pixel.
+    plain = frame_statistics(_encode(np.broadcast_to(sky, linear.shape).copy()))
+    assert plain[N_SIMPLE + 3 * N_BANDS] == 0.0
+
+
+def test_the_statistics_do_not_care_which_side_the_sun_is_on():
+    from colourgym.learners import frame_statistics
+
+    rng = np.random.default_rng(6)
+    # 81 columns: the thumbnail of the mirrored frame takes the mirrored pixels.
+    frame = _mondrian(rng, [1.4, 1.0, 0.6], size=96)[:, :81]
+    frame = np.ascontiguousarray(frame)
+    a, b = frame_statistics(frame), frame_statistics(frame[:, ::-1])
+    np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-12)
+    np.testing.assert_array_equal(a, frame_statistics(frame.copy()))  # deterministic
+
+
+def test_a_regions_statistics_say_where_it_is():
+    from colourgym.learners import frame_statistics
+
+    frame = _mondrian(np.random.default_rng(7), [1.0, 1.0, 1.0], size=96)
+    region = np.zeros((96, 96), bool)
+    region[24:48, 60:96] = True
+    whole, with_region = frame_statistics(frame), frame_statistics(frame, region)
+    np.testing.assert_array_equal(with_region[: len(whole)], whole)
+    np.testing.assert_allclose(with_region[-4:], [36 / 96, 78 / 96, 24 / 96, 36 / 96])
