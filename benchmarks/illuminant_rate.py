@@ -1,10 +1,10 @@
 """How fast each illuminant estimator runs on a 640x480 frame, on one core.
 
-    python benchmarks/illuminant_rate.py [--repeats 10] [--train-rows 1620] [--json]
+    python benchmarks/illuminant_rate.py [--repeats 10] [--train-rows 3960] [--json]
 
 Frames of the buoys scenario at sunset are rendered at 640x480. The learned estimator is
 fitted on ``--train-rows`` rows of frame statistics (the illuminant report's training set
-holds 1,620 frames at its defaults; a kernel ridge's time to predict depends on how many
+holds 3,960 frames at its defaults; a kernel ridge's time to predict depends on how many
 rows it holds, not on their values, so the rows are the rendered frames' statistics with
 noise). Then, taking turns in each of ``--repeats`` rounds so every case meets the same
 moments of load: the named baseline, one ``cv2.cvtColor`` (RGB to HSV) of the frame; each
@@ -26,7 +26,7 @@ from _timing import case_figures, timed
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=10)
-    parser.add_argument("--train-rows", type=int, default=1620)
+    parser.add_argument("--train-rows", type=int, default=3960)
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args(argv)
 

@@ -197,7 +197,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     lights.add_argument("--train", type=_bounded(10_000),
                         help="frames per scenario and regime fitting the learned estimator "
-                        "(default 30)")  # fmt: skip
+                        "(default 90; twice as many at golden hour and sunset)")  # fmt: skip
     lights.add_argument("--test", type=_bounded(10_000),
                         help="held-out frames per scenario and regime (default 12)")  # fmt: skip
     lights.add_argument("--scenarios", type=_names, help="default: totems,buoys,dock,deliver")

@@ -37,9 +37,11 @@ REGION_GROW = 1.0
 #: Regimes where the light varies most from scene to scene (the sun near the horizon, its
 #: colour changing fast with its height), and how many times ``n_train`` frames they get.
 VARIED_REGIMES = ("golden-hour", "sunset")
-VARIED_FACTOR = 3
-#: Frames per scenario and regime: fitting the learned estimator, and held out.
-N_TRAIN, N_TEST = 30, 12
+VARIED_FACTOR = 2
+#: Frames per scenario and regime: fitting the learned estimator, and held out. (The
+#: estimator's time per frame grows little with its training frames: 3,960 at these
+#: defaults.)
+N_TRAIN, N_TEST = 90, 12
 #: Objects with fewer visible pixels are left out of the per-object figures.
 MIN_OBJECT_PIXELS = 30
 
