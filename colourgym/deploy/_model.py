@@ -346,6 +346,27 @@ def _npy(array: np.ndarray) -> bytes:
     return buf.getvalue()
 
 
+#: The ``prior`` learner's kernel width in files that do not name one: they were written
+#: when it was fixed at 10 sRGB units, before it was chosen on the prior by default.
+OLD_PRIOR_BANDWIDTH = 10.0
+
+
+def _saved_params(model: ColourModel) -> dict:
+    """The learner's parameters as the header records them: a prior's width always named."""
+    params = dict(model.params)
+    if model.learner == "prior":
+        params.setdefault("bandwidth", "auto")
+    return params
+
+
+def _read_params(learner: Mapping[str, Any]) -> dict:
+    """The learner's parameters of a header; a prior's width as it was when unnamed."""
+    params = dict(learner.get("params", {}))
+    if learner.get("name") == "prior":
+        params.setdefault("bandwidth", OLD_PRIOR_BANDWIDTH)
+    return params
+
+
 def save_model(model: ColourModel, path: str | Path, *, estimator=None) -> Path:
     """Write ``model`` to ``path`` (a model file; see the module's description).
 
@@ -380,7 +401,7 @@ def save_model(model: ColourModel, path: str | Path, *, estimator=None) -> Path:
         "format_version": FORMAT_VERSION,
         "vocabulary": {"name": voc.name, "terms": list(voc.terms), "aliases": dict(voc.aliases)},
         "features": dict(model.features),
-        "learner": {"name": model.learner, "params": dict(model.params), "seed": int(model.seed)},
+        "learner": {"name": model.learner, "params": _saved_params(model), "seed": int(model.seed)},
         "samples": {"n": len(model), "real": int(model.real.sum())},
         "groups": [dict(g) for g in model.groups],
         "provenance": dict(model.provenance),
@@ -596,7 +617,7 @@ def _load(path: Path, verify: bool) -> tuple[ColourModel, dict[str, Any]]:
             )  # fmt: skip
         )
         model = ColourModel(
-            learner=learner["name"], params=learner.get("params", {}), vocabulary=vocabulary,
+            learner=learner["name"], params=_read_params(learner), vocabulary=vocabulary,
             X=arrays["X"], y=arrays["y"], real=arrays["real"], group=arrays["group"],
             groups=tuple(header["groups"]), seed=int(learner.get("seed", 0)),
             features=header["features"], provenance=header["provenance"],

@@ -199,3 +199,32 @@ def test_options_refused_at_fit_fail_before_any_scene():
         pretrain(["totems"], n=10, learner="knn", learner_options={"n_neighbors": 0})
     with pytest.raises(ColourGymError, match="do not pass prior_X"):
         pretrain(["totems"], n=10, learner="prior", learner_options={"prior_X": 1})
+
+
+def test_a_prior_file_names_its_width_and_one_that_does_not_is_of_the_fixed_width(tmp_path):
+    """Files name the prior's kernel width; one without it was written when it was 10."""
+    import dataclasses
+    import hashlib
+
+    from colourgym.deploy import pretrain
+    from colourgym.deploy._model import pack
+
+    model = pretrain(["totems"], ["noon", "sunset"], learner="prior", n=300, people=5, seed=1)
+    p = save_model(model, tmp_path / "new.cgm")
+    with zipfile.ZipFile(p) as z:
+        assert json.loads(z.read("model.json"))["learner"]["params"] == {"bandwidth": "auto"}
+    assert load_model(p).estimator().bandwidth_ == model.estimator().bandwidth_
+    # A file of the fixed width, as written before the width was named: no bandwidth.
+    fixed = dataclasses.replace(model, params={"bandwidth": 10.0})
+    assert fixed.estimator().bandwidth_ == 10.0 != model.estimator().bandwidth_
+    old = save_model(fixed, tmp_path / "old.cgm")
+    with zipfile.ZipFile(old) as z:
+        parts = {n: z.read(n) for n in z.namelist()}
+    header = json.loads(parts["model.json"])
+    header["learner"]["params"] = {}
+    parts["model.json"] = json.dumps(header).encode()
+    parts["header.sha256"] = hashlib.sha256(parts["model.json"]).hexdigest().encode()
+    old.write_bytes(pack(parts))
+    loaded = load_model(old)  # refitted at 10 units, so its probe agrees
+    assert loaded.params == {"bandwidth": 10.0}
+    assert loaded.estimator().bandwidth_ == 10.0
