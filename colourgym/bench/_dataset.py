@@ -169,13 +169,7 @@ def name(
     # Every frame's percepts at once, by who names it (the same numbers as frame by frame).
     labs: list = [None] * len(observed.views)
     for j, who in enumerate(askers):
-        mine = list(range(j, len(observed.views), len(askers)))
-        if hasattr(who, "percepts"):
-            for i, lab in zip(mine, who.percepts([observed.views[i] for i in mine]), strict=True):
-                labs[i] = lab
-        else:
-            for i in mine:
-                labs[i] = who.percept(*observed.views[i])
+        labs[j :: len(askers)] = who.percepts(observed.views[j :: len(askers)])
     for i, lab in enumerate(labs):
         who = askers[i % len(askers)]
         proba = who.name_probabilities(lab)

@@ -448,11 +448,12 @@ def _colour_and_level(rgb: np.ndarray) -> np.ndarray:
 
 def _simple(codes: np.ndarray, linear: np.ndarray, ok: np.ndarray) -> np.ndarray:
     """The :data:`N_SIMPLE` simple statistics of channel-first codes and their linear values."""
-    table = _decode_table()
-    if ok.sum() >= 8:
-        usable = np.take(codes.reshape(3, -1), np.flatnonzero(ok), axis=1)
+    lifted = bool(ok.sum() < 8)  # too few usable pixels: every pixel, lifted off zero
+    table = _decode_table() + 1e-4 if lifted else _decode_table()
+    if lifted:
+        usable = codes.reshape(3, -1)
     else:
-        usable, table = codes.reshape(3, -1), table + 1e-4
+        usable = np.take(codes.reshape(3, -1), np.flatnonzero(ok), axis=1)
     # The pixels' norms from their codes' histograms: 256 values a channel, not thousands.
     hist = np.stack([np.bincount(c, minlength=256) for c in usable]).astype(np.float64)
     n = usable.shape[1]
@@ -461,7 +462,7 @@ def _simple(codes: np.ndarray, linear: np.ndarray, ok: np.ndarray) -> np.ndarray
                       (hist @ (sq * sq * sq) / n) ** (1 / 6)], axis=1)  # fmt: skip
     pixels = table[usable]
     summaries = _log_chroma_rows(np.concatenate([plain, _edge_norms(linear, pixels)], axis=1))
-    log = _log_table(table is not _decode_table())[usable]
+    log = _log_table(lifted)[usable]
     uv = np.stack([log[1] - log[0], log[1] - log[2]])
     luma = _LUMA @ pixels
     spread = _percentiles(uv, [5.0, 50.0, 95.0]).ravel()
@@ -498,10 +499,9 @@ def _band_statistics(linear: np.ndarray, ok: np.ndarray, n_bands: int = N_BANDS)
     """``(3 * n_bands,)``: each horizontal band's usable mean, as log-chroma and log luminance.
 
     ``linear`` is a channel-first ``(3, h, w)`` thumbnail's linear values, ``ok`` its usable
-    pixels. Row
-    ``i`` of ``h`` is in band ``i * n_bands // h``, top first; a band with no usable pixel
-    (or no row: a thumbnail of fewer rows than bands) takes the thumbnail's mean. The
-    log-chroma of every band first, then the levels.
+    pixels. Row ``i`` of ``h`` is in band ``i * n_bands // h``, top first; a band with no
+    usable pixel (or no row: a thumbnail of fewer rows than bands) takes the thumbnail's
+    mean. The log-chroma of every band first, then the levels.
     """
     h = linear.shape[1]
     member = (np.arange(h) * n_bands // h)[None] == np.arange(n_bands)[:, None]
@@ -523,12 +523,13 @@ def _foreground_statistics(codes: np.ndarray, linear: np.ndarray, ok: np.ndarray
     (faces to the sun) and of their darkest quarter (faces from it); the median of their
     log-chroma. With fewer than three such pixels, of every usable pixel.
     """
-    log = _log_table(floor=1e-4)[codes]
+    logs = _log_table(floor=1e-4)
+    log = logs[codes]
     # The median of a row's logarithms is the logarithm of its codes' median (the table
     # rises with the code), and a partial sort of bytes is the cheaper.
     w = codes.shape[2]
     middle = sorted({(w - 1) // 2, w // 2})
-    centre = _log_table(floor=1e-4)[np.partition(codes, middle, axis=2)[..., middle]].mean(axis=2)
+    centre = logs[np.partition(codes, middle, axis=2)[..., middle]].mean(axis=2)
     step = np.abs(log - centre[..., None]).sum(axis=0)
     fg = (step > FOREGROUND_STEP) & ok
     share = fg.mean()

@@ -119,8 +119,8 @@ class ParzenClassifier(ParamNamesOnce, ProbaPredictMixin, ClassifierMixin, BaseE
         """
         X, y = check_fit_input(self, X, y)
         self._check_params()
-        Xc, yc, lw = self._centres(X, y)
         self.bandwidth_ = self._fitted_bandwidth()
+        Xc, yc, lw = self._centres(X, y)
         self.classes_, codes = np.unique(yc, return_inverse=True)
         self.X_train_, self.codes_, self.log_weights_ = Xc, codes, lw
         return self
@@ -268,7 +268,7 @@ class PriorParzen(ParzenClassifier):
             yc = yc.astype(str)
         weight = float(self.prior_weight)
         if self.adapt_weight:
-            weight = loo_prior_weight(pX, py, X, y, weight, self._fitted_bandwidth())
+            weight = loo_prior_weight(pX, py, X, y, weight, self.bandwidth_)
         self.prior_weight_ = weight
         self.n_prior_ = len(pX)
         lw = np.concatenate([np.full(len(pX), np.log(weight)), np.zeros(len(X))])
