@@ -18,9 +18,11 @@ from colourgym.learners._illuminant import (
     ESTIMATORS,
     GEHLER_SHI,
     LearnedIlluminant,
+    arrays_digest,
     estimate_light,
     estimate_regions,
     frame_statistics,
+    learned_digest,
     recovery_error,
     region_around,
     reproduction_error,
@@ -192,12 +194,17 @@ def fit_learned(train: list[dict[str, Any]]) -> tuple[LearnedIlluminant, Learned
 def illuminant_report(
     *, n_train: int = N_TRAIN, n_test: int = N_TEST, scenarios=ILLUMINANT_SCENARIOS,
     regimes=ILLUMINANT_REGIMES, width: int = 640, height: int = 480, on_stage=None,
+    save_estimator=None,
 ) -> dict[str, Any]:  # fmt: skip
     """Every estimator's errors by scenario and regime on held-out frames, and its time.
 
     ``n_train`` frames per scenario and regime (:data:`VARIED_FACTOR` times as many in
     :data:`VARIED_REGIMES`; seeds from :data:`TRAIN_SEED_BASE`) fit the learned estimator;
-    ``n_test`` others (seeds from 0) score every estimator.
+    ``n_test`` others (seeds from 0) score every estimator. ``save_estimator``: a path to
+    write the fitted estimator of frames' lights to (:meth:`LearnedIlluminant.save`; at the
+    defaults it is the one colourgym ships, :func:`~colourgym.learners.learned_illuminant`).
+    The report's ``estimator`` says which it was: the SHA-256 of its arrays, and whether
+    that is the shipped one's.
     """
     from colourgym.render import PyrenderRenderer
 
@@ -219,6 +226,9 @@ def illuminant_report(
                     on_stage(f"{scenario} {regime}")
     render_s = time.perf_counter() - start
     frame_model, object_model = fit_learned(train)
+    if save_estimator is not None:
+        frame_model.save(save_estimator)
+    digest = arrays_digest(frame_model.to_arrays())
     cells = {}
     for (scenario, regime), data in test.items():
         cells[f"{scenario}/{regime}"] = score_estimators(data, frame_model, object_model)
@@ -240,6 +250,7 @@ def illuminant_report(
             "varied_regimes": list(VARIED_REGIMES),
             "varied_factor": VARIED_FACTOR,
         },  # fmt: skip
+        "estimator": {"sha256": digest, "shipped": digest == learned_digest()},
         "cells": cells,
         "ms_per_frame": ms,
         "gehler_shi": GEHLER_SHI,
@@ -318,4 +329,10 @@ def format_illuminant_report(report: dict[str, Any]) -> str:
         f"{_SHORT[k]} = {k} e(n={o}, p={p}, sigma={s:g})"
         for k, (o, p, s) in par["estimators"].items()
     ) + "; learned = LearnedIlluminant (kernel ridge on frame statistics).")  # fmt: skip
+    est = report.get("estimator")
+    if est is not None:
+        which = ("the one colourgym ships (the 'learned' feature pipelines')" if est["shipped"]
+                 else "not the one colourgym ships")  # fmt: skip
+        lines.append(f"The learned estimator of frames fitted here: SHA-256 {est['sha256'][:16]}, "
+                     f"{which}.")  # fmt: skip
     return "\n".join(lines)

@@ -5,7 +5,9 @@ A model file holds no code and no pickled object. It is a ZIP archive of
 - ``model.json``: the header (format and version, vocabulary, the feature pipeline the samples
   were taken with, the learner and its parameters, provenance, and the SHA-256 of each array);
 - ``header.sha256``: the SHA-256 of ``model.json``'s bytes;
-- ``.npy`` arrays, read with ``allow_pickle=False`` and checked for dtype, shape and range:
+- ``.npy`` arrays, read with ``allow_pickle=False`` and checked for dtype, shape and range
+  (and, for a pipeline that estimates the light by the learned estimator, that estimator's
+  arrays, ``illuminant_*.npy``, so the file names colours on the boat as it did here):
   ``X`` (mean sRGB 0-255 of each sample's pixels, ``(n, 3)`` float64, as the feature
   pipeline corrects them; ``(n, 6)`` with the light's colour beside each where the pipeline
   gives the learner the frame's light), ``y`` (class index
@@ -60,6 +62,18 @@ ARRAYS = {
     "probe": ("int16", 1),
 }
 MEMBERS = frozenset({HEADER, HEADER_HASH, *(f"{k}.npy" for k in ARRAYS)})
+#: Arrays of a model whose pipeline estimates the light by the learned estimator: the
+#: estimator itself (:meth:`~colourgym.learners.LearnedIlluminant.to_arrays`), all or none.
+ILLUMINANT_PREFIX = "illuminant_"
+ILLUMINANT_ARRAYS = {
+    "illuminant_mean": ("float64", 1),
+    "illuminant_scale": ("float64", 1),
+    "illuminant_offset": ("float64", 1),
+    "illuminant_X_fit": ("float64", 2),
+    "illuminant_dual_coef": ("float64", 2),
+    "illuminant_params": ("float64", 1),
+}
+ILLUMINANT_MEMBERS = frozenset(f"{k}.npy" for k in ILLUMINANT_ARRAYS)
 #: Most samples a file may hold, and the largest member (bytes), so a hostile file cannot
 #: ask for unbounded memory.
 MAX_SAMPLES = 2_000_000
@@ -151,11 +165,13 @@ class ColourModel:
     seed: int = 0
     features: Mapping[str, Any] = field(default_factory=lambda: dict(DEFAULT_FEATURES))
     provenance: Mapping[str, Any] = field(default_factory=dict)
+    illuminant: Mapping[str, np.ndarray] | None = None
 
     def __post_init__(self) -> None:
         from colourgym.learners._registry import LEARNERS
 
         LEARNERS.check_name(self.learner)
+        self._set_pipeline()
         bad = {k: v for k, v in dict(self.params).items() if not _json_scalar(v)}
         if bad or not all(isinstance(k, str) for k in self.params):
             raise ColourGymError(
@@ -294,6 +310,36 @@ class ColourModel:
         # The space is stateless (fitted above); the learner behind it takes its values.
         return Pipeline([(self.pipeline.space, space), ("learner", model)])
 
+    def _set_pipeline(self) -> None:
+        """The pipeline of ``features``, with the learned estimator of ``illuminant``."""
+        from colourgym.learners._illuminant import LEARNED, LearnedIlluminant, arrays_digest
+        from colourgym.learners._pipeline import FeaturePipeline
+
+        pipeline = FeaturePipeline.of_features(self.features)
+        arrays = None if self.illuminant is None else dict(self.illuminant)
+        if pipeline.constancy != LEARNED:
+            if arrays is not None:
+                raise ColourGymError(
+                    f"an illuminant estimator's arrays go with the {LEARNED!r} constancy; the "
+                    f"model's pipeline is {pipeline.name!r}"
+                )
+        else:
+            if arrays is None:  # the one colourgym ships
+                arrays = pipeline.learned.to_arrays()
+            arrays = {k.removeprefix(ILLUMINANT_PREFIX): v for k, v in arrays.items()}
+            est = LearnedIlluminant.from_arrays(arrays, where="the model's illuminant estimator")
+            said = dict(self.features).get("estimator", {})
+            digest = arrays_digest(est.to_arrays())
+            if isinstance(said, Mapping) and said.get("sha256") not in (None, digest):
+                raise ColourGymError(
+                    "the model's features name a learned estimator (SHA-256 "
+                    f"{str(said.get('sha256'))[:16]}) other than the one it holds ({digest[:16]})"
+                )
+            pipeline = replace(pipeline, illuminant=est)
+            held = {ILLUMINANT_PREFIX + k: v for k, v in est.to_arrays().items()}
+            object.__setattr__(self, "illuminant", held)
+        object.__setattr__(self, "_pipeline", pipeline)
+
     @property
     def pipeline(self):
         """The :class:`~colourgym.learners.FeaturePipeline` its ``features`` record.
@@ -301,11 +347,10 @@ class ColourModel:
         The samples ``X`` are the colours as the pipeline corrects them (sRGB 0-255), with
         the light's colour beside each where the pipeline gives the learner the light
         (:meth:`~colourgym.learners.FeaturePipeline.inputs`); the estimator puts them in
-        its colour space itself.
+        its colour space itself. With the learned constancy, its estimator is the one the
+        model holds (:attr:`illuminant`).
         """
-        from colourgym.learners._pipeline import FeaturePipeline
-
-        return FeaturePipeline.of_features(self.features)
+        return self._pipeline
 
     def probe(self, estimator=None) -> np.ndarray:
         """The fitted model's class index at each input of :func:`probe_inputs`."""
@@ -394,7 +439,11 @@ def save_model(model: ColourModel, path: str | Path, *, estimator=None) -> Path:
         "X": model.X, "y": model.y, "real": model.real, "group": model.group,
         "probe": model.probe(estimator),
     }  # fmt: skip
-    blobs = {f"{k}.npy": _npy(v.astype(ARRAYS[k][0])) for k, v in arrays.items()}
+    specs = dict(ARRAYS)
+    if model.illuminant is not None:
+        arrays.update(model.illuminant)
+        specs.update(ILLUMINANT_ARRAYS)
+    blobs = {f"{k}.npy": _npy(v.astype(specs[k][0])) for k, v in arrays.items()}
     voc = model.vocabulary
     header = {
         "format": FORMAT,
@@ -408,7 +457,7 @@ def save_model(model: ColourModel, path: str | Path, *, estimator=None) -> Path:
         "arrays": {
             k: {
                 "shape": list(arrays[k].shape),
-                "dtype": ARRAYS[k][0],
+                "dtype": specs[k][0],
                 "sha256": hashlib.sha256(blobs[f"{k}.npy"]).hexdigest(),
             }
             for k in arrays
@@ -499,14 +548,17 @@ def _read(path: Path, *, arrays: bool = True):
             if z.comment != tail or hashlib.sha256(body).hexdigest().encode() != tail:
                 raise _refuse(path, "is damaged, truncated or was edited: its checksum does "
                               "not match its contents")  # fmt: skip
-            extra = names - MEMBERS
+            extra = names - MEMBERS - ILLUMINANT_MEMBERS
             if extra:
                 raise _refuse(
                     path, f"holds members a colourgym model never has: {', '.join(sorted(extra))}"
                 )
             missing = MEMBERS - names
+            if names & ILLUMINANT_MEMBERS:
+                missing |= ILLUMINANT_MEMBERS - names
             if missing:
                 raise _refuse(path, f"is incomplete: no {', '.join(sorted(missing))}")
+            keys = [*ARRAYS, *(ILLUMINANT_ARRAYS if names & ILLUMINANT_MEMBERS else ())]
             big = [n for n, i in infos.items() if i.file_size > MAX_MEMBER_BYTES]
             if big:
                 raise _refuse(
@@ -519,7 +571,7 @@ def _read(path: Path, *, arrays: bool = True):
             if hashlib.sha256(head).hexdigest() != want:
                 raise _refuse(path, f"is damaged or was edited: {HEADER} fails its checksum")
             header = _check_header(path, head)
-            blobs = {k: z.read(f"{k}.npy") for k in ARRAYS} if arrays else {}
+            blobs = {k: z.read(f"{k}.npy") for k in keys} if arrays else {}
     except (zipfile.BadZipFile, zlib.error, struct.error, NotImplementedError, RuntimeError) as exc:
         raise _refuse(path, f"is damaged or truncated ({exc})") from None
     except (OSError, EOFError, ValueError, KeyError) as exc:
@@ -528,14 +580,16 @@ def _read(path: Path, *, arrays: bool = True):
         raise _refuse(path, f"is damaged or truncated ({exc})") from None
     out = {}
     for key, blob in blobs.items():
-        meta = header["arrays"][key]
+        meta = header["arrays"].get(key)
+        if not isinstance(meta, dict) or not isinstance(meta.get("shape"), list):
+            raise _refuse(path, f"has a header without the shape of array {key!r}")
         if hashlib.sha256(blob).hexdigest() != meta.get("sha256"):
             raise _refuse(path, f"is damaged or was edited: {key}.npy fails its checksum")
         try:
             arr = np.lib.format.read_array(io.BytesIO(blob), allow_pickle=False)
         except ValueError as exc:
             raise _refuse(path, f"holds an array colourgym does not write ({key}: {exc})") from None
-        dtype, ndim = ARRAYS[key]
+        dtype, ndim = {**ARRAYS, **ILLUMINANT_ARRAYS}[key]
         if arr.dtype != np.dtype(dtype) or arr.ndim != ndim or list(arr.shape) != meta["shape"]:
             raise _refuse(
                 path, f"array {key} is {arr.dtype} {arr.shape}; expected {dtype} with "
@@ -621,6 +675,7 @@ def _load(path: Path, verify: bool) -> tuple[ColourModel, dict[str, Any]]:
             X=arrays["X"], y=arrays["y"], real=arrays["real"], group=arrays["group"],
             groups=tuple(header["groups"]), seed=int(learner.get("seed", 0)),
             features=header["features"], provenance=header["provenance"],
+            illuminant={k: v for k, v in arrays.items() if k in ILLUMINANT_ARRAYS} or None,
         )  # fmt: skip
     except ColourGymError as exc:
         raise _refuse(path, f"holds an invalid model: {exc}") from None

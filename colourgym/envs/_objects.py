@@ -8,7 +8,7 @@ from typing import Literal
 import numpy as np
 
 from colourgym.learners._features import mean_rgb
-from colourgym.learners._illuminant import ESTIMATORS, estimate_light
+from colourgym.learners._illuminant import CONSTANCY, estimate_light
 from colourgym.learners._pipeline import ANALYTIC_ESTIMATORS
 from colourgym.optics._camera import CameraModel
 from colourgym.render._frame import Frame
@@ -63,9 +63,9 @@ def check_estimators(estimators, mode: str) -> tuple[str, ...]:
         estimators = (estimators,)
     estimators = tuple(dict.fromkeys(estimators))
     for m in estimators:
-        if m not in ESTIMATORS:
+        if m not in CONSTANCY:
             raise ColourGymError(
-                f"unknown illuminant estimator {m!r}; valid: {', '.join(ESTIMATORS)}"
+                f"unknown illuminant estimator {m!r}; valid: {', '.join(CONSTANCY)}"
             )
         if mode == "features" and m not in ANALYTIC_ESTIMATORS:
             raise ColourGymError(

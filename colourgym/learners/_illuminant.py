@@ -25,6 +25,7 @@ Finlayson and Zakizadeh (2014), "Reproduction angular error", BMVC.
 
 from __future__ import annotations
 
+import io
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -69,6 +70,11 @@ ESTIMATORS: dict[str, Framework] = {
     "grey-edge-2": Framework(2, 6.0, 1.0),
 }
 
+#: The learned estimator's name (:func:`learned_illuminant`), beside the classical ones.
+LEARNED = "learned"
+#: Every estimator of a frame's light by name: the classical ones, then the learned one.
+CONSTANCY = (*ESTIMATORS, LEARNED)
+
 #: Published mean and median recovery errors (degrees) of the same methods on the
 #: Gehler-Shi set of 568 images (reprocessed linear images; as compiled by Cheng et al.,
 #: CVPR 2015), for tables to print beside the simulator's.
@@ -111,9 +117,14 @@ def linear_frame(image: np.ndarray) -> np.ndarray:
 def _check_method(method: str) -> Framework:
     if isinstance(method, Framework):
         return method
+    if method == LEARNED:
+        raise ColourGymError(
+            f"the {LEARNED} estimator is of a frame's light (estimate_light), not of regions'; "
+            f"for regions use one of {', '.join(ESTIMATORS)}"
+        )
     if method not in ESTIMATORS:
         raise ColourGymError(
-            f"unknown illuminant estimator {method!r}; valid: {', '.join(ESTIMATORS)}"
+            f"unknown illuminant estimator {method!r}; valid: {', '.join(CONSTANCY)}"
         )
     return ESTIMATORS[method]
 
@@ -257,10 +268,13 @@ def estimate_light(
     image
         The camera's 8-bit sRGB frame, ``(height, width, 3)`` uint8.
     method
-        A name in :data:`ESTIMATORS`, or a :class:`Framework`.
+        A name in :data:`CONSTANCY` (a classical estimator of :data:`ESTIMATORS`, or
+        :data:`LEARNED`, the estimator shipped with colourgym: :func:`learned_illuminant`),
+        or a :class:`Framework`.
     region
         ``(height, width)`` bool: estimate from these pixels only (the derivatives are
-        still taken on the whole frame). ``None``: the whole frame.
+        still taken on the whole frame). ``None``: the whole frame. Not with the learned
+        estimator, which is of frames.
 
     Raises
     ------
@@ -268,6 +282,13 @@ def estimate_light(
         For an unknown method, a frame of the wrong shape or type, or a region that leaves
         no usable pixel.
     """
+    if isinstance(method, str) and method == LEARNED:
+        if region is not None:
+            raise ColourGymError(
+                f"the {LEARNED} estimator is of a frame's light, not of a region's; use a "
+                f"classical one for regions: {', '.join(ESTIMATORS)}"
+            )
+        return learned_illuminant().predict([image])[0]
     return estimate_regions(image, [region], method)[0]
 
 
@@ -338,8 +359,19 @@ def reproduction_error(estimate, truth) -> np.ndarray:
     return _angle(ratio, np.ones_like(ratio))
 
 
-#: The learned estimator's thumbnail: every ``THUMB_STRIDE``-th pixel of each row and column.
-THUMB_STRIDE = 8
+#: The learned estimator's thumbnail: about this many columns, every
+#: :func:`thumb_stride`-th pixel of each row and column (every 8th of a 640x480 frame), so
+#: that its statistics mean the same at every frame size. (With every 8th pixel whatever
+#: the size, the estimator fitted on 640x480 frames was 2.7 degrees off at 160x120, median
+#: reproduction error over 80 held-out frames, against 0.8 with the thumbnail of 80 columns.)
+THUMB_WIDTH = 80
+
+
+def thumb_stride(width: int) -> int:
+    """The step between the thumbnail's pixels of a frame ``width`` pixels wide (at least 1)."""
+    return max(1, round(width / THUMB_WIDTH))
+
+
 #: Horizontal bands of the thumbnail whose mean colour and level the statistics hold: a
 #: RobotX frame is sky above, water below, the objects between, the sun's glow near the
 #: horizon.
@@ -366,7 +398,7 @@ def from_log_chroma(uv) -> np.ndarray:
 def frame_statistics(image: np.ndarray, region: np.ndarray | None = None) -> np.ndarray:
     """What the learned estimator sees of a frame (or of a region of it), ``(d,)``.
 
-    From a thumbnail (every :data:`THUMB_STRIDE`-th pixel; "usable": unclipped and not
+    From a thumbnail (every :func:`thumb_stride`-th pixel; "usable": unclipped and not
     black): the log-chroma of its usable pixels' grey world, white patch and shades of
     grey, and of its edges' (absolute differences to the next pixel, as the grey edge
     uses) mean and 6-norm; the 5th, 50th and 95th percentiles of its usable pixels'
@@ -381,7 +413,8 @@ def frame_statistics(image: np.ndarray, region: np.ndarray | None = None) -> np.
     and column and its height and width, as fractions of the frame's.
     """
     image = _check_frame(image)
-    thumb = _channel_first(image[::THUMB_STRIDE, ::THUMB_STRIDE])
+    stride = thumb_stride(image.shape[1])
+    thumb = _channel_first(image[::stride, ::stride])
     linear, ok = _decode(thumb)
     parts = [_simple(thumb, linear, ok), _band_statistics(linear, ok),
              _foreground_statistics(thumb, linear, ok)]  # fmt: skip
@@ -638,3 +671,137 @@ class LearnedIlluminant(BaseEstimator):
     def predict(self, images, regions=None) -> np.ndarray:
         """The light of each frame (or each object's region), green = 1, ``(n, 3)``."""
         return self.predict_statistics(self._statistics(images, regions))
+
+    #: The arrays :meth:`to_arrays` gives: name, dtype and number of dimensions.
+    ARRAYS = {
+        "mean": ("float64", 1),
+        "scale": ("float64", 1),
+        "offset": ("float64", 1),
+        "X_fit": ("float64", 2),
+        "dual_coef": ("float64", 2),
+        "params": ("float64", 1),
+    }
+
+    def to_arrays(self) -> dict[str, np.ndarray]:
+        """The fitted estimator as plain arrays (:data:`ARRAYS`), for a file that holds no code.
+
+        ``params`` is ``[alpha, gamma, regions]`` (the kernel's width as fitted, regions as 0
+        or 1). :meth:`from_arrays` reads them back.
+        """
+        check_is_fitted(self)
+        return {
+            "mean": self.mean_, "scale": self.scale_, "offset": self.offset_,
+            "X_fit": np.asarray(self.model_.X_fit_, dtype=np.float64),
+            "dual_coef": np.asarray(self.model_.dual_coef_, dtype=np.float64),
+            "params": np.array([self.alpha, self.model_.gamma, float(self.regions)]),
+        }  # fmt: skip
+
+    @classmethod
+    def from_arrays(cls, arrays, where: str = "the learned estimator's arrays"):
+        """The estimator :meth:`to_arrays` gave, its arrays checked (``where`` names them)."""
+        from sklearn.kernel_ridge import KernelRidge
+
+        missing = sorted(set(cls.ARRAYS) - set(arrays))
+        if missing:
+            raise ColourGymError(f"{where} lack {', '.join(missing)}")
+        got = {}
+        for name, (dtype, ndim) in cls.ARRAYS.items():
+            a = np.asarray(arrays[name])
+            if a.dtype != np.dtype(dtype) or a.ndim != ndim or not np.all(np.isfinite(a)):
+                raise ColourGymError(
+                    f"{where}: {name!r} must be finite {dtype} of {ndim} dimension(s), got "
+                    f"{a.dtype} of shape {a.shape}"
+                )
+            got[name] = a
+        n, d = got["X_fit"].shape
+        params = got["params"] if got["params"].shape == (3,) else np.full(3, np.nan)
+        alpha, gamma, regions = (float(v) for v in params)
+        if (
+            any(got[k].shape != (d,) for k in ("mean", "scale")) or got["offset"].shape != (2,)
+            or got["dual_coef"].shape != (n, 2) or n < 2 or not alpha > 0 or not gamma > 0
+            or regions not in (0.0, 1.0) or np.any(got["scale"] <= 0)
+        ):  # fmt: skip
+            raise ColourGymError(
+                f"{where} do not fit together: {n} training rows of {d} statistics, "
+                f"dual_coef {got['dual_coef'].shape}, mean {got['mean'].shape}, scale "
+                f"{got['scale'].shape}, offset {got['offset'].shape}, params {got['params']!r}"
+            )
+        expected = N_STATISTICS + (N_SIMPLE + 4 if regions else 0)
+        if d != expected:
+            raise ColourGymError(
+                f"{where} are of {d} statistics; this colourgym's frame_statistics gives {expected}"
+            )
+        est = cls(regions=bool(regions), alpha=alpha, gamma=gamma)
+        est.mean_, est.scale_, est.offset_ = got["mean"], got["scale"], got["offset"]
+        est.model_ = KernelRidge(alpha=alpha, kernel="rbf", gamma=gamma)
+        est.model_.X_fit_, est.model_.dual_coef_ = got["X_fit"], got["dual_coef"]
+        est.fit_norms_ = (got["X_fit"] ** 2).sum(axis=1)
+        est.n_statistics_ = d
+        return est
+
+    def save(self, path) -> None:
+        """Write :meth:`to_arrays` to an ``.npz`` file of arrays alone (:func:`load_learned`)."""
+        from pathlib import Path
+
+        from colourgym.utils._files import write_atomic
+
+        buf = io.BytesIO()
+        np.savez_compressed(buf, **self.to_arrays())
+        write_atomic(Path(path), buf.getvalue())
+
+
+#: Statistics of a whole frame (:func:`frame_statistics` without a region).
+N_STATISTICS = N_SIMPLE + 3 * N_BANDS + 12
+
+
+def load_learned(path) -> LearnedIlluminant:
+    """A learned estimator from the ``.npz`` :meth:`LearnedIlluminant.save` wrote.
+
+    Read with ``allow_pickle=False``: the file holds arrays only, and one that holds
+    anything else, or arrays that do not fit together, is refused with one line.
+    """
+    import zipfile
+
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            arrays = {k: z[k] for k in z.files}
+    except FileNotFoundError:
+        raise ColourGymError(f"no learned estimator at {path}") from None
+    except (ValueError, OSError, zipfile.BadZipFile, EOFError) as exc:
+        raise ColourGymError(f"{path} is not a learned estimator's .npz file ({exc})") from None
+    return LearnedIlluminant.from_arrays(arrays, where=str(path))
+
+
+#: The estimator colourgym ships (:func:`learned_illuminant`), beside this module.
+LEARNED_FILE = "data/learned-illuminant.npz"
+
+
+@lru_cache(maxsize=1)
+def learned_illuminant() -> LearnedIlluminant:
+    """The learned estimator of a frame's light that colourgym ships (:data:`LEARNED`).
+
+    Fitted by ``colourgym illuminant-report --save-estimator`` (its defaults: 640x480 frames
+    of totems, buoys, the dock and the delivery platform in each daylight regime, through the
+    default camera, seeds from ``TRAIN_SEED_BASE``, disjoint from the report's held-out ones)
+    and stored as plain arrays; its errors are the report's ``learned`` rows.
+    """
+    from importlib.resources import files
+
+    return load_learned(files("colourgym.learners").joinpath(LEARNED_FILE))
+
+
+def learned_digest() -> str:
+    """The SHA-256 of the shipped estimator's arrays, in :data:`LearnedIlluminant.ARRAYS` order."""
+    return arrays_digest(learned_illuminant().to_arrays())
+
+
+def arrays_digest(arrays) -> str:
+    """SHA-256 over a learned estimator's arrays (names, dtypes, shapes and bytes)."""
+    import hashlib
+
+    h = hashlib.sha256()
+    for name in LearnedIlluminant.ARRAYS:
+        a = np.ascontiguousarray(arrays[name])
+        h.update(f"{name}:{a.dtype.str}:{a.shape}:".encode())
+        h.update(a.tobytes())
+    return h.hexdigest()

@@ -5,6 +5,9 @@ A pipeline is named ``"<constancy>+<space>"`` (either part alone is fine), and
 paper's mean sRGB as the camera encodes it; ``"grey-world+lab"`` divides the frame's light,
 estimated by grey world, out of each object's mean colour (von Kries on the camera's linear
 channels) and gives the learner CIELAB; ``"shades-of-grey"`` is the corrected sRGB;
+``"learned+lab"`` estimates the light by colourgym's learned estimator
+(:func:`~colourgym.learners.learned_illuminant`, fitted on simulated frames of known light),
+which needs the frame's pixels as every estimator but grey world does;
 ``"grey-world+lab+light"`` is the CIELAB of the corrected colour beside the CIELAB of the
 light's own colour (:meth:`FeaturePipeline.light_colour`: a white under the light, its
 brightest channel full), so a learner can learn what the correction leaves (a person's
@@ -24,12 +27,12 @@ whatever its space.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
-from colourgym.learners._illuminant import ESTIMATORS
+from colourgym.learners._illuminant import CONSTANCY, LEARNED, LearnedIlluminant
 from colourgym.utils._errors import ColourGymError, require
 
 #: Colour spaces a pipeline may give its learner (registered feature transforms that take
@@ -79,25 +82,38 @@ class FeaturePipeline:
     ----------
     constancy
         ``None`` (the camera's colours as they are), or a name in
-        :data:`~colourgym.learners.ESTIMATORS`: the estimator of the frame's light divided
-        out of each object's colour.
+        :data:`~colourgym.learners.CONSTANCY`: the estimator of the frame's light divided
+        out of each object's colour, a classical one
+        (:data:`~colourgym.learners.ESTIMATORS`) or ``"learned"``
+        (:class:`~colourgym.learners.LearnedIlluminant`, regressed from the frame's
+        statistics), which needs the frame's pixels.
     space
         One of :data:`SPACES`.
     light_feature
         Whether the learner also sees the estimated light: its colour
         (:meth:`light_colour`) in the same space, after the object's. Needs a
         :attr:`constancy`, the estimator that gives it.
+    illuminant
+        With the ``"learned"`` constancy, the fitted estimator; ``None`` for the one
+        colourgym ships (:func:`~colourgym.learners.learned_illuminant`). A model file
+        holds its own (:class:`~colourgym.deploy.ColourModel`).
     """
 
     constancy: str | None = None
     space: str = "rgb"
     light_feature: bool = False
+    illuminant: LearnedIlluminant | None = field(default=None, compare=False, repr=False)
 
     def __post_init__(self) -> None:
-        if self.constancy is not None and self.constancy not in ESTIMATORS:
+        if self.constancy is not None and self.constancy not in CONSTANCY:
             raise ColourGymError(
                 f"unknown illuminant estimator {self.constancy!r} in a feature pipeline; "
-                f"valid: {', '.join(ESTIMATORS)}"
+                f"valid: {', '.join(CONSTANCY)}"
+            )
+        if self.illuminant is not None and self.constancy != LEARNED:
+            raise ColourGymError(
+                f"a fitted illuminant estimator goes with the {LEARNED!r} constancy, not "
+                f"{self.constancy!r}"
             )
         if self.space not in SPACES:
             raise ColourGymError(
@@ -107,7 +123,7 @@ class FeaturePipeline:
         if self.light_feature and self.constancy is None:
             raise ColourGymError(
                 "the light feature is the frame's estimated light: name its estimator too, "
-                f"as in 'grey-world+lab+light' (estimators: {', '.join(ESTIMATORS)})"
+                f"as in 'grey-world+lab+light' (estimators: {', '.join(CONSTANCY)})"
             )
 
     @classmethod
@@ -124,15 +140,15 @@ class FeaturePipeline:
             raise ColourGymError(f"a feature pipeline is a name such as 'grey-world+lab', got "
                                  f"{text!r}")  # fmt: skip
         parts = [p.strip() for p in text.split("+")]
-        constancy = [p for p in parts if p in ESTIMATORS]
+        constancy = [p for p in parts if p in CONSTANCY]
         space = [p for p in parts if p in SPACES]
         light = [p for p in parts if p == LIGHT]
-        unknown = [p for p in parts if p not in ESTIMATORS and p not in SPACES and p != LIGHT]
+        unknown = [p for p in parts if p not in CONSTANCY and p not in SPACES and p != LIGHT]
         if unknown or len(constancy) > 1 or len(space) > 1 or len(light) > 1 or not parts:
             raise ColourGymError(
                 f"feature pipeline {text!r}: write ESTIMATOR+SPACE (either alone), then "
                 f"+{LIGHT} for the estimate itself as a feature; the estimator one of "
-                f"{', '.join(ESTIMATORS)}, the space one of {', '.join(SPACES)}"
+                f"{', '.join(CONSTANCY)}, the space one of {', '.join(SPACES)}"
             )
         return cls(constancy[0] if constancy else None, space[0] if space else "rgb",
                    bool(light))  # fmt: skip
@@ -219,12 +235,25 @@ class FeaturePipeline:
         table = self.channel_table(light)
         return cv2.LUT(np.ascontiguousarray(image), table[:, None, :])
 
+    @property
+    def learned(self) -> LearnedIlluminant | None:
+        """The fitted estimator of the ``"learned"`` constancy (:attr:`illuminant`), or ``None``."""
+        if self.constancy != LEARNED:
+            return None
+        if self.illuminant is not None:
+            return self.illuminant
+        from colourgym.learners._illuminant import learned_illuminant
+
+        return learned_illuminant()
+
     def estimate(self, image: np.ndarray) -> np.ndarray | None:
         """The frame's light by :attr:`constancy`, ``(3,)`` green = 1; ``None`` without one."""
         if self.constancy is None:
             return None
         from colourgym.learners._illuminant import estimate_light
 
+        if self.constancy == LEARNED:
+            return self.learned.predict([image])[0]
         return estimate_light(image, self.constancy)
 
     def transformer(self):
@@ -270,6 +299,12 @@ class FeaturePipeline:
         space = self.input_transformer()
         return inputs if space is None else space.fit_transform(inputs)
 
+    @property
+    def _by(self) -> str:
+        if self.constancy == LEARNED:
+            return "the learned estimator (kernel ridge on the frame's statistics)"
+        return str(self.constancy)
+
     def describe(self) -> dict[str, Any]:
         """The fields a model file records, beside its camera; ``input`` where corrected."""
         out: dict[str, Any] = {"constancy": self.constancy, "space": self.space,
@@ -277,8 +312,18 @@ class FeaturePipeline:
         if self.constancy is not None:
             out["input"] = (
                 "mean of the object's pixels, 8-bit sRGB (0-255), R, G, B, with the frame's "
-                f"light estimated by {self.constancy} divided out (von Kries, linear RGB)"
+                f"light estimated by {self._by} divided out (von Kries, linear RGB)"
             )
+        if self.constancy == LEARNED:
+            from colourgym.learners._illuminant import arrays_digest
+
+            est = self.learned
+            out["estimator"] = {
+                "kind": "kernel ridge on frame statistics (LearnedIlluminant)",
+                "frames": int(est.model_.X_fit_.shape[0]),
+                "statistics": int(est.n_statistics_),
+                "sha256": arrays_digest(est.to_arrays()),
+            }
         if self.light_feature:
             out["light_feature"] = True
             out["input"] += (

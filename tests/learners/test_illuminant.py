@@ -222,13 +222,13 @@ def test_the_foreground_is_what_stands_out_of_its_row():
     from colourgym.learners._illuminant import N_BANDS, N_SIMPLE, frame_statistics, log_chroma
 
     sky, paint = np.array([0.20, 0.30, 0.50]), np.array([0.60, 0.12, 0.08])
-    linear = np.empty((64 * 8, 81, 3))
+    linear = np.empty((64 * 8, 81 * 8, 3))  # 648 pixels wide: a thumbnail of every 8th
     linear[:] = sky
-    linear[200:328, 16:48] = paint  # a red object: 16 by 4 thumbnail pixels of 64 by 11
+    linear[200:328, 16:48] = paint  # a red object: 16 by 4 thumbnail pixels of 64 by 81
     frame = _encode(linear)
     fg = frame_statistics(frame)[N_SIMPLE + 3 * N_BANDS :]
     assert fg.shape == (12,)
-    assert fg[0] == pytest.approx(16 * 4 / (64 * 11))
+    assert fg[0] == pytest.approx(16 * 4 / (64 * 81))
     from colourgym.learners._illuminant import _decode_table
 
     held = _decode_table()[frame[200, 16]]
@@ -262,3 +262,79 @@ def test_a_regions_statistics_say_where_it_is():
     whole, with_region = frame_statistics(frame), frame_statistics(frame, region)
     np.testing.assert_array_equal(with_region[: len(whole)], whole)
     np.testing.assert_allclose(with_region[-4:], [36 / 96, 78 / 96, 24 / 96, 36 / 96])
+
+
+def test_the_thumbnail_is_of_the_same_share_of_the_frame_at_every_size():
+    from colourgym.learners._illuminant import THUMB_WIDTH, frame_statistics, thumb_stride
+
+    assert [thumb_stride(w) for w in (40, 160, 320, 640, 1280)] == [1, 2, 4, 8, 16]
+    assert thumb_stride(THUMB_WIDTH) == 1
+    rng = np.random.default_rng(3)
+    frame = _mondrian(rng, [1.3, 1.0, 0.7], size=160)[:120]
+    # The same frame at twice the size (each pixel 2 x 2): its thumbnail takes the same pixels.
+    big = np.repeat(np.repeat(frame, 2, axis=0), 2, axis=1)
+    np.testing.assert_array_equal(frame_statistics(big), frame_statistics(frame))
+
+
+def test_a_learned_estimator_as_arrays_is_the_same_estimator(tmp_path):
+    from colourgym.learners import LearnedIlluminant, load_learned
+
+    rng = np.random.default_rng(2)
+    frames = [_mondrian(rng, light) for light in rng.uniform(0.5, 1.5, (12, 3))]
+    lights = np.array([[1.0, 1.0, 1.0]] * 12) * rng.uniform(0.5, 1.5, (12, 3))
+    est = LearnedIlluminant().fit(frames, lights)
+    est.save(tmp_path / "e.npz")
+    back = load_learned(tmp_path / "e.npz")
+    probe = [_mondrian(rng, [1.2, 1.0, 0.8]) for _ in range(3)]
+    np.testing.assert_array_equal(back.predict(probe), est.predict(probe))
+    with np.load(tmp_path / "e.npz", allow_pickle=False) as z:
+        assert sorted(z.files) == sorted(LearnedIlluminant.ARRAYS)
+
+
+def test_a_learned_estimator_file_of_anything_else_is_refused(tmp_path):
+    import pickle
+
+    from colourgym.learners import learned_illuminant, load_learned
+
+    p = tmp_path / "bad.npz"
+    p.write_bytes(pickle.dumps({"mean": 1}))
+    with pytest.raises(ColourGymError, match="is not a learned estimator's .npz file"):
+        load_learned(p)
+    with pytest.raises(ColourGymError, match="no learned estimator at"):
+        load_learned(tmp_path / "missing.npz")
+    arrays = learned_illuminant().to_arrays()
+    np.savez(p, **{**arrays, "X_fit": arrays["X_fit"][:, :-1]})
+    with pytest.raises(ColourGymError, match="do not fit together"):
+        load_learned(p)
+    np.savez(p, **{k: v for k, v in arrays.items() if k != "offset"})
+    with pytest.raises(ColourGymError, match="lack offset"):
+        load_learned(p)
+    np.savez(p, **{**arrays, "params": np.array([1e-2, -1.0, 0.0])})
+    with pytest.raises(ColourGymError, match="do not fit together"):
+        load_learned(p)
+
+
+def test_the_shipped_estimator_finds_the_light_of_frames_it_never_saw(renderer):
+    """On held-out frames (seeds below its training seeds) at 160x120, beside grey world."""
+    from colourgym.learners import estimate_light, learned_illuminant, reproduction_error
+    from colourgym.scene import make_scenario
+    from colourgym.utils import spawn_streams
+
+    est = learned_illuminant()
+    for regime in ("noon", "sunset"):
+        learned, grey = [], []
+        for scenario in ("totems", "buoys"):
+            sc = make_scenario(scenario, regime=regime)
+            for seed in range(4):
+                s = spawn_streams(seed)
+                frame, light = renderer.render_with_light(sc.sample(s.scene), s.render)
+                drawn = np.isfinite(light[..., 0])
+                truth = light[drawn].mean(axis=0)
+                learned.append(reproduction_error(est.predict([frame.image])[0], truth))
+                grey.append(reproduction_error(estimate_light(frame.image), truth))
+                assert np.array_equal(estimate_light(frame.image, "learned"),
+                                      est.predict([frame.image])[0])  # fmt: skip
+        assert np.median(learned) < 3.0, (regime, learned)
+        assert np.median(learned) < np.median(grey), (regime, learned, grey)
+    with pytest.raises(ColourGymError, match="of a frame's light, not of a region's"):
+        estimate_light(frame.image, "learned", region=drawn)
