@@ -191,13 +191,27 @@ def _far_faces_renderer():
     the same depth linearised over the whole buffer at once instead of through boolean
     indices (a few milliseconds a pass at 640x480); a pass may keep the shadow map the
     previous one drew. Other renders (a plain pyrender pass) read back as pyrender does.
+
+    The frame's passes (and the shadow map they draw) are also drawn lean
+    (``_lean_draws``): what pyrender sets again before each primitive (the camera, every
+    light's uniforms, the shadow map's texture, the GL state), the same for every part, is
+    set once a pass, and each uniform's location asked of GL once. At 160x120 that was
+    about a third of the passes' time; the pixels, codes and depths are the same.
     """
+    import ctypes
     import sys
 
     import numpy as np
     from OpenGL import GL
-    from pyrender.constants import RenderFlags
+    from pyrender.constants import GLTF, ProgramFlags, RenderFlags
+    from pyrender.light import DirectionalLight, PointLight, SpotLight
     from pyrender.renderer import Renderer
+    from pyrender.shader_program import ShaderProgram
+
+    #: Flags under which a pass of the frame's is drawn as pyrender draws it, not lean.
+    not_lean = (RenderFlags.DEPTH_ONLY | RenderFlags.FLAT | RenderFlags.VERTEX_NORMALS
+                | RenderFlags.FACE_NORMALS | RenderFlags.ALL_WIREFRAME
+                | RenderFlags.FLIP_WIREFRAME | RenderFlags.SKIP_CULL_FACES)  # fmt: skip
 
     def linear_depth(buf, width, height, z_near, z_far):
         """The linear depth pyrender makes of a depth buffer: the same values, at once."""
@@ -212,6 +226,17 @@ def _far_faces_renderer():
         depth[far] = 0.0
         return depth
 
+    def plain(primitive) -> bool:
+        """Whether a lean pass (``FarFacesRenderer._lean_draws``) may draw a primitive.
+
+        An opaque, one-sided, filled mesh of triangles without textures (every part's): the
+        GL state pyrender sets before each draw is then the same for all of them.
+        """
+        material = primitive.material
+        return (primitive.mode != GLTF.POINTS and not material.tex_flags
+                and material.alphaMode != "BLEND" and not material.doubleSided
+                and not material.wireframe)  # fmt: skip
+
     class FarFacesRenderer(Renderer):
         _rgba = False
         #: Whether the camera's pose is a mirror image (:meth:`PyrenderRenderer._mirror_pass`).
@@ -223,12 +248,16 @@ def _far_faces_renderer():
         #: geometry).
         keep_shadow_map = False
 
-        def _shadow_mapping_pass(self, *args, **kwargs):
+        def _shadow_mapping_pass(self, scene, light_node, flags):
             if self.keep_shadow_map:
                 return None
             GL.glFrontFace(GL.GL_CW)
             try:
-                return super()._shadow_mapping_pass(*args, **kwargs)
+                if not self._lean(scene, flags):
+                    return super()._shadow_mapping_pass(scene, light_node, flags)
+                self._configure_shadow_mapping_viewport(light_node.light, flags)
+                self._lean_draws(scene, flags, None, depth_only=True, light_node=light_node)
+                return None
             finally:
                 GL.glFrontFace(GL.GL_CCW)
 
@@ -242,6 +271,190 @@ def _far_faces_renderer():
                 return super().render(scene, flags, seg_node_map)
             finally:
                 GL.glFrontFace(GL.GL_CCW)
+
+        def _uniform(self, program, name, value):
+            """``program.set_uniform(name, value)`` with the uniform's location kept.
+
+            pyrender asks GL for the location at every call (a Python round trip through
+            PyOpenGL each); the values go to GL through the same calls and conversions.
+            """
+            locations = self.__dict__.setdefault("_locations", {})
+            loc = locations.get((program, name))
+            if loc is None:
+                loc = locations[program, name] = GL.glGetUniformLocation(program._program_id, name)
+            if loc == -1:  # pyrender skips a name its shader lacks, as any value it cannot set
+                return
+            if isinstance(value, np.ndarray):
+                if value.ndim == 1:
+                    if np.issubdtype(value.dtype, np.unsignedinteger):
+                        form, value = "u", value.astype(np.uint32)
+                    elif np.issubdtype(value.dtype, np.integer):
+                        form, value = "i", value.astype(np.int32)
+                    else:
+                        form, value = "f", value.astype(np.float32)
+                    ShaderProgram._FUNC_MAP[(value.shape[0], form)](loc, 1, value)
+                else:
+                    ShaderProgram._FUNC_MAP[value.shape](loc, 1, GL.GL_TRUE, value)
+            elif isinstance(value, float):
+                GL.glUniform1f(loc, value)
+            elif isinstance(value, int):
+                GL.glUniform1i(loc, value)
+
+        def _lean(self, scene, flags) -> bool:
+            """Whether a pass of the frame's may be drawn by :meth:`_lean_draws`."""
+            if self.read is None or flags & not_lean:
+                return False
+            if not all(plain(p) for node in scene.mesh_nodes for p in node.mesh.primitives):
+                return False
+            if any(node.mesh.is_transparent for node in scene.mesh_nodes):
+                return False
+            if flags & RenderFlags.SEG:
+                return True
+            n_lights = self._compute_max_n_lights(flags)
+            kinds = (scene.directional_light_nodes, scene.spot_light_nodes,
+                     scene.point_light_nodes)  # fmt: skip
+            return all(len(k) <= m for k, m in zip(kinds, n_lights, strict=True))
+
+        def _lean_draws(self, scene, flags, seg_node_map, *, depth_only=False, light_node=None):
+            """Draw the scene's meshes as pyrender's pass does, its per-draw work done once.
+
+            The same programs, uniforms, GL state, textures and draws in the same order as
+            pyrender's forward pass (or, ``depth_only``, its shadow pass from ``light_node``):
+            only what pyrender sets again before every primitive, to the same values (the
+            camera, the lights, the shadow map in texture unit 0, the state of an opaque
+            one-sided mesh: :func:`plain`), is set once per pass, and the uniforms'
+            locations are kept. Each pixel and depth comes out the same.
+            """
+            seg = bool(flags & RenderFlags.SEG)
+            if depth_only:
+                V, P = self._get_light_cam_matrices(scene, light_node, flags)
+                program_flags = ProgramFlags.NONE
+            else:
+                V, P = self._get_camera_matrices(scene)
+                program_flags = ProgramFlags.USE_MATERIAL
+            cam_pos = scene.get_pose(scene.main_camera_node)[:3, 3]
+            GL.glEnable(GL.GL_CULL_FACE)
+            GL.glEnable(GL.GL_BLEND)
+            GL.glCullFace(GL.GL_BACK)
+            GL.glBlendFunc(GL.GL_ONE, GL.GL_ZERO)
+            GL.glPolygonMode(GL.GL_FRONT_AND_BACK, GL.GL_FILL)
+            GL.glDisable(GL.GL_PROGRAM_POINT_SIZE)
+            uniform = self._uniform
+            program, ready, programs = None, set(), {}
+            for node in self._sorted_mesh_nodes(scene):
+                mesh = node.mesh
+                if not mesh.is_visible:
+                    continue
+                if seg:
+                    if node not in seg_node_map:
+                        continue
+                    color = seg_node_map[node]
+                    if not isinstance(color, (list, tuple, np.ndarray)):
+                        color = np.repeat(color, 3)
+                    else:
+                        color = np.asanyarray(color)
+                    color = color / 255.0
+                pose = scene.get_pose(node)
+                for primitive in mesh.primitives:
+                    key = (primitive.buf_flags, type(primitive.material))
+                    if key not in programs:
+                        programs[key] = self._get_primitive_program(primitive, flags, program_flags)
+                    if programs[key] is not program:
+                        program = programs[key]
+                        program._bind()
+                    if program not in ready:
+                        ready.add(program)
+                        uniform(program, "V", V)
+                        uniform(program, "P", P)
+                        uniform(program, "cam_pos", cam_pos)
+                        if not (seg or depth_only):
+                            self._lean_lighting(scene, program, flags)
+                    if seg:
+                        uniform(program, "color", color)
+                    uniform(program, "M", pose)
+                    primitive._bind()
+                    if not (seg or depth_only):
+                        material = primitive.material
+                        uniform(program, "material.emissive_factor", material.emissiveFactor)
+                        uniform(program, "material.base_color_factor", material.baseColorFactor)
+                        uniform(program, "material.metallic_factor", material.metallicFactor)
+                        uniform(program, "material.roughness_factor", material.roughnessFactor)
+                    n_instances = 1 if primitive.poses is None else len(primitive.poses)
+                    if primitive.indices is not None:
+                        GL.glDrawElementsInstanced(
+                            primitive.mode, primitive.indices.size, GL.GL_UNSIGNED_INT,
+                            ctypes.c_void_p(0), n_instances,
+                        )  # fmt: skip
+                    else:
+                        GL.glDrawArraysInstanced(
+                            primitive.mode, 0, len(primitive.positions), n_instances
+                        )
+                    primitive._unbind()
+            if program is not None:
+                program._unbind()
+            GL.glFlush()
+
+        def _lean_lighting(self, scene, program, flags):
+            """The lights' uniforms as pyrender's ``_bind_lighting`` sets them, once a pass."""
+            uniform = self._uniform
+            uniform(program, "ambient_light", scene.ambient_light)
+            uniform(program, "n_directional_lights", len(scene.directional_light_nodes))
+            uniform(program, "n_spot_lights", len(scene.spot_light_nodes))
+            uniform(program, "n_point_lights", len(scene.point_light_nodes))
+            counts = {PointLight: 0, SpotLight: 0, DirectionalLight: 0}
+            for n in scene.light_nodes:
+                light = n.light
+                pose = scene.get_pose(n)
+                kind = next(k for k in counts if isinstance(light, k))
+                if kind is PointLight:
+                    b = f"point_lights[{counts[kind]}]."
+                    shadow = bool(flags & RenderFlags.SHADOWS_POINT)
+                    uniform(program, b + "position", pose[:3, 3])
+                elif kind is SpotLight:
+                    b = f"spot_lights[{counts[kind]}]."
+                    shadow = bool(flags & RenderFlags.SHADOWS_SPOT)
+                    las = 1.0 / max(0.001, np.cos(light.innerConeAngle)
+                                    - np.cos(light.outerConeAngle))  # fmt: skip
+                    lao = -np.cos(light.outerConeAngle) * las
+                    uniform(program, b + "direction", -pose[:3, 2])
+                    uniform(program, b + "position", pose[:3, 3])
+                    uniform(program, b + "light_angle_scale", las)
+                    uniform(program, b + "light_angle_offset", lao)
+                else:
+                    b = f"directional_lights[{counts[kind]}]."
+                    shadow = bool(flags & RenderFlags.SHADOWS_DIRECTIONAL)
+                    uniform(program, b + "direction", -pose[:3, 2])
+                counts[kind] += 1
+                uniform(program, b + "color", light.color)
+                uniform(program, b + "intensity", light.intensity)
+                if shadow:
+                    if kind is PointLight:
+                        raise NotImplementedError("Point light shadows not implemented")
+                    # Texture unit 0, as pyrender's allocation starts again at every draw.
+                    GL.glActiveTexture(GL.GL_TEXTURE0)
+                    light.shadow_texture._bind()
+                    uniform(program, b + "shadow_map", 0)
+                    V, P = self._get_light_cam_matrices(scene, n, flags)
+                    uniform(program, b + "light_matrix", P.dot(V))
+
+        def _forward_pass(self, scene, flags, seg_node_map=None):
+            if not self._lean(scene, flags):
+                return super()._forward_pass(scene, flags, seg_node_map)
+            self._configure_forward_pass_viewport(flags)
+            if flags & RenderFlags.SEG:
+                GL.glClearColor(0.0, 0.0, 0.0, 1.0)
+                seg_node_map = {} if seg_node_map is None else seg_node_map
+            else:
+                GL.glClearColor(*scene.bg_color)
+            GL.glClear(GL.GL_COLOR_BUFFER_BIT | GL.GL_DEPTH_BUFFER_BIT)
+            if flags & RenderFlags.SEG:
+                GL.glDisable(GL.GL_MULTISAMPLE)
+            else:
+                GL.glEnable(GL.GL_MULTISAMPLE)
+            self._lean_draws(scene, flags, seg_node_map)
+            if flags & RenderFlags.OFFSCREEN:
+                return self._read_main_framebuffer(scene, flags)
+            return None
 
         def _read_main_framebuffer(self, scene, flags):
             if self.read is None or sys.platform == "darwin" or flags & RenderFlags.DEPTH_ONLY:
