@@ -15,6 +15,7 @@ from colourgym.scene._spectral import (
     daylight_spd,
     observer_cmfs,
 )
+from colourgym.utils._channels import by_channel
 from colourgym.utils._errors import ColourGymError, require
 
 _LUT_SIZE = 65536
@@ -421,7 +422,7 @@ class CameraPipeline:
     def to_linear_srgb(self, raw: np.ndarray, gains: np.ndarray | None = None) -> np.ndarray:
         """White balance (the preset's, or ``gains``) and colour-correct, unclipped."""
         g = self.white_balance if gains is None else gains
-        return (np.asarray(raw) * g) @ self.correction.T
+        return by_channel(raw, g) @ self.correction.T
 
     def to_srgb(self, raw: np.ndarray, gains: np.ndarray | None = None) -> np.ndarray:
         """The full pipeline: white balance, correction, clipping, sRGB encoding, in [0, 1]."""

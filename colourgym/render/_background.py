@@ -57,6 +57,7 @@ from colourgym.scene._atmosphere import fresnel_water
 from colourgym.scene._lighting import CIRCUMSOLAR_SCALE_DEG, _water_body
 from colourgym.scene._skydome import SkyDomes
 from colourgym.scene._spectral import WAVELENGTHS
+from colourgym.utils._channels import by_channel
 
 #: Share of the lamp's irradiance that a room's wall receives (its diffuse light is all).
 WALL_LAMP_SHARE = 0.3
@@ -216,7 +217,7 @@ def sky_dome(rays: np.ndarray, light: SeaLight) -> np.ndarray:
 def sky_glow(rays: np.ndarray, light: SeaLight) -> np.ndarray:
     """The sky's raw signal along ``rays`` (``(A, M, 3)``, pointing away from the camera)."""
     level = _glow_level(rays, light)
-    return sky_dome(rays, light) + level[..., None] * light.sun[:, None, :]
+    return sky_dome(rays, light) + by_channel(level[..., None], light.sun[:, None, :])
 
 
 def sea_background(rays: np.ndarray, light: SeaLight, glint: bool = True) -> np.ndarray:
@@ -237,10 +238,10 @@ def sea_background(rays: np.ndarray, light: SeaLight, glint: bool = True) -> np.
     sun_part = fresnel * level
     if glint and (light.beam > 0).any():
         sun_part += _glint(rays, below, cos_view, light)
-    out = sun_part[..., None] * light.sun[:, None, :]
-    out += fresnel[..., None] * sky_dome(mirror, light)
+    out = by_channel(sun_part[..., None], light.sun[:, None, :])
+    out += by_channel(fresnel[..., None], sky_dome(mirror, light))
     if below.any():
-        out += below[..., None] * light.diffuse[:, None, :]
+        out += by_channel(below[..., None], light.diffuse[:, None, :])
     if light.indoors.any():
         out = np.where(light.indoors[:, None, None], light.wall[:, None, :], out)
     return out
@@ -411,8 +412,8 @@ def sea_frame(camera, rays: np.ndarray, empty: np.ndarray, light: SeaLight, face
                           None if facets is None else facets[index])  # fmt: skip
         # Drawn wherever the glint is (the pattern is the scene's), added where no part is.
         seen = empty.ravel()[index]
-        index, excess = index[seen], (sparkle - level)[seen, None] * one.sun[0]
-        flat[index, :3] += sparkle[seen, None] * one.sun[0]
+        index, excess = index[seen], by_channel((sparkle - level)[seen, None], one.sun[0])
+        flat[index, :3] += by_channel(sparkle[seen, None], one.sun[0])
     disc, value = sun_disc(camera, rays, empty & ~below, one)
     out[np.unravel_index(disc, below.shape)] += value
     return out, (np.concatenate([index, disc]), np.concatenate([excess, value]))
@@ -470,7 +471,11 @@ def _upsample(at: np.ndarray, h: int, w: int, k: int) -> np.ndarray:
     """Bilinear from nodes every ``k`` pixels (``(ny, nx, C)``) to pixels."""
     f = (np.arange(k) / k)[:, None]
     ny, nx, c = at.shape
-    across = at[:, :-1, None] * (1.0 - f) + at[:, 1:, None] * f  # (ny, nx - 1, k, C)
+    # (ny, nx - 1, k, C), an offset at a time: over the fields, broadcast along them, numpy
+    # would take five numbers a loop.
+    across = np.empty((ny, nx - 1, k, c))
+    for j in range(k):
+        across[:, :, j] = at[:, :-1] * (1.0 - f[j, 0]) + at[:, 1:] * f[j, 0]
     across = across.reshape(ny, (nx - 1) * k, c)[:, :w]
     out = across[:-1, None] * (1.0 - f)[..., None]
     out += across[1:, None] * f[..., None]  # in place: a frame of five fields

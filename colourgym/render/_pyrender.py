@@ -58,6 +58,7 @@ from colourgym.render._water import wet, wet_reflectance
 from colourgym.scene._atmosphere import fresnel_water
 from colourgym.scene._scene import CameraPose, Scene
 from colourgym.scene._skydome import sh_basis
+from colourgym.utils._channels import by_channel
 from colourgym.utils._errors import ColourGymError, require
 
 # pyrender outputs pow(radiance, 1/2.2) of a Lambertian white with albedo 0.96 / pi; lights
@@ -564,7 +565,7 @@ def _dome_on_faces(basis: np.ndarray, at: np.ndarray, dome, tables) -> np.ndarra
     Each spectrum's irradiance at the normal times the part's (code ``at``) response to it,
     summed (matrix-vector products: a (m, 9) @ (9, 3) product is many times slower in BLAS).
     """
-    return sum((basis @ sh)[:, None] * table[at]
+    return sum(by_channel((basis @ sh)[:, None], table[at])
                for sh, table in zip(dome.sh[0], tables, strict=True))  # fmt: skip
 
 
@@ -928,7 +929,7 @@ class PyrenderRenderer:
             sky_shade, water_shade = sky_shade - water_shade + 0.5, water_shade - sky_shade + 0.5
         sun_table = sun.irradiance * pipe.raw(refl, sun.spd)
         emit_table = pipe.raw(ones, emission) if emission.any() else None
-        part_raw = sun_shade[:, None] * sun_table[at]
+        part_raw = by_channel(sun_shade[:, None], sun_table[at])
         dome = scene.sky_dome
         domed = dome is not None and bool(dome.domed[0])
         # The parts' response to each of the dome's spectra, or to the isotropic sky: the
@@ -946,11 +947,11 @@ class PyrenderRenderer:
             # The isotropic sky, (1 + n_z) / 2 (or (1 + max(n_z, 0)) / 2 without water).
             if sky_table is None:
                 sky_table = sky.irradiance * pipe.raw(refl, sky.spd)
-            part_raw += sky_shade[:, None] * sky_table[at]
+            part_raw += by_channel(sky_shade[:, None], sky_table[at])
         water_table = None
         if water_light is not None and water_light.irradiance > 0:
             water_table = water_light.irradiance * pipe.raw(refl, water_light.spd)
-            part_raw += water_shade[:, None] * water_table[at]
+            part_raw += by_channel(water_shade[:, None], water_table[at])
         if emit_table is not None:
             part_raw += emit_table[at]
         tables = (refl, sun_table, emit_table, water_table, owner, n_codes if wet_codes else 0,
@@ -960,7 +961,7 @@ class PyrenderRenderer:
             # term (the light's colour, not the paint's).
             specular = np.clip(_linear(gloss_pass.ravel()[drawn]) - sun_shade, 0.0, None)
             white_sun = sun.irradiance * pipe.raw(ones, sun.spd)
-            part_raw += (gloss[at] * specular)[:, None] * white_sun
+            part_raw += by_channel((gloss[at] * specular)[:, None], white_sun)
         # The masks, set at the pixels of each object's parts (props belong to none).
         part_owner = owner[at]
         mine = part_owner >= 0
@@ -1000,7 +1001,7 @@ class PyrenderRenderer:
             along = self._view_terms(scene.camera)[0]
             distance = np.where(depth > 0, depth / along, np.inf)
             transmission = np.exp(-scene.fog_density * distance)[..., None]
-            raw = raw * transmission + (1.0 - transmission) * sky_raw
+            raw = by_channel(raw, transmission) + by_channel(1.0 - transmission, sky_raw)
 
         return raw, masks, named, depth
 
@@ -1040,14 +1041,14 @@ class PyrenderRenderer:
         normal = _unit_normals(normals_m[rows, cols])
         sun = next(light for light in scene.lights if light.kind == "sun")
         cos_sun = np.clip(normal @ -np.asarray(sun.direction, dtype=float), 0.0, None)
-        part = cos_sun[:, None] * sun_table[at]
+        part = by_channel(cos_sun[:, None], sun_table[at])
         if dome_tables is not None:
             part += _dome_on_faces(sh_basis(normal), at, scene.sky_dome, dome_tables)
         else:
             up = normal[:, 2] if water_table is not None else np.clip(normal[:, 2], 0.0, None)
-            part += (0.5 + 0.5 * up)[:, None] * sky_table[at]
+            part += by_channel((0.5 + 0.5 * up)[:, None], sky_table[at])
         if water_table is not None:
-            part += (0.5 - 0.5 * normal[:, 2])[:, None] * water_table[at]
+            part += by_channel((0.5 - 0.5 * normal[:, 2])[:, None], water_table[at])
         if emit_table is not None:
             part += emit_table[at]
         rays = self._camera_rays(cam)
@@ -1086,7 +1087,7 @@ class PyrenderRenderer:
         # Onto the water pixels of those columns, each once.
         on_row, on = np.nonzero(water[:, used])
         on_col = used[on]
-        raw[on_row, on_col] += fresnel[on_row, on_col][:, None] * total[on_row, on]
+        raw[on_row, on_col] += by_channel(fresnel[on_row, on_col][:, None], total[on_row, on])
 
     def _per_camera(self, kind: str, camera: CameraPose, make, *extra):
         """``make()`` for ``camera`` (and ``extra``), kept: what depends on the camera alone.
