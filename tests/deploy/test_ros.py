@@ -507,6 +507,28 @@ def test_node_names_frames_under_their_light_for_a_model_that_sees_it(ros_env, s
     _assert_found_as_namer_finds(namer, images, found)
 
 
+@pytest.mark.slow
+def test_node_corrects_frames_by_the_learned_estimator_a_model_holds(ros_env, scenes, tmp_path):
+    """A ``learned+lab`` model: the node estimates each frame's light by the file's estimator."""
+    from colourgym.deploy import ColourNamer, pretrain, save_model
+
+    model = pretrain(["totems"], ["noon", "sunset"], learner="knn", n=120, people=3, seed=3,
+                     features="learned+lab", white_balance_cct=None, obs_mode="image")  # fmt: skip
+    path = save_model(model, tmp_path / "learned.cgm")
+    namer = ColourNamer.load(path, lut_cells=CELLS)
+    images = np.stack([f.image for _, f in scenes[:3]])
+    np.savez(tmp_path / "frames.npz", images=images)
+    with _Node(ros_env, path, tmp_path / "learned.log", "namer_learned") as node:
+        step = {"op": "publish", "frames": str(tmp_path / "frames.npz"), "stamp0": 10}
+        found = _run_client(ros_env, _plan(node, image_topic="/image", steps=[step]),
+                            tmp_path)[0]["frames"]  # fmt: skip
+    _assert_found_as_namer_finds(namer, images, found)
+    # The namer's regions are those of the frames corrected by the estimator's light.
+    light = namer.light(images[0])
+    assert not np.allclose(light, namer.pipeline.estimate(images[1]))
+    assert np.array_equal(light, model.pipeline.learned.predict([images[0]])[0])
+
+
 def test_cli_refuses_a_bad_model_before_waiting_for_a_master(tmp_path):
     bad = tmp_path / "bad.cgm"
     bad.write_bytes(b"not a model")
