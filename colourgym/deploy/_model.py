@@ -714,13 +714,22 @@ def describe_model(path: str | Path) -> dict[str, Any]:
         {**g, "n": int(np.sum(model.group == i))} for i, g in enumerate(model.groups)
     ]
     header.pop("arrays", None)
+    if model.learner == "prior" and model.params.get("bandwidth", "auto") == "auto":
+        # The width is chosen on the prior when the model is fitted: say which it is.
+        fitted = model.estimator()
+        fitted = fitted[-1] if hasattr(fitted, "steps") else fitted
+        header["learner"]["chosen"] = {"bandwidth": float(fitted.bandwidth_)}
     return header
 
 
 def format_model_info(info: Mapping[str, Any], path: str | Path) -> str:
     """:func:`describe_model` as text."""
     voc, lrn, prov = info["vocabulary"], info["learner"], info["provenance"]
-    params = ", ".join(f"{k}={v!r}" for k, v in lrn["params"].items()) or "defaults"
+    chosen = lrn.get("chosen", {})
+    params = ", ".join(
+        f"{k}={v!r}" + (f" ({chosen[k]:g} chosen)" if k in chosen else "")
+        for k, v in lrn["params"].items()
+    ) or "defaults"  # fmt: skip
     lines = [
         f"{path}: colourgym model, format {info['format_version']}",
         f"learner      {lrn['name']} ({params}; seed {lrn['seed']})",

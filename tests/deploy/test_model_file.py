@@ -214,6 +214,12 @@ def test_a_prior_file_names_its_width_and_one_that_does_not_is_of_the_fixed_widt
     with zipfile.ZipFile(p) as z:
         assert json.loads(z.read("model.json"))["learner"]["params"] == {"bandwidth": "auto"}
     assert load_model(p).estimator().bandwidth_ == model.estimator().bandwidth_
+    # `model info` says which width "auto" chose.
+    from colourgym.deploy._model import format_model_info
+
+    info, width = describe_model(p), model.estimator().bandwidth_
+    assert info["learner"]["chosen"] == {"bandwidth": width}
+    assert f"bandwidth='auto' ({width:g} chosen)" in format_model_info(info, p)
     # A file of the fixed width, as written before the width was named: no bandwidth.
     fixed = dataclasses.replace(model, params={"bandwidth": 10.0})
     assert fixed.estimator().bandwidth_ == 10.0 != model.estimator().bandwidth_
