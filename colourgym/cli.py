@@ -206,9 +206,10 @@ def build_parser() -> argparse.ArgumentParser:
     lights.add_argument("--height", type=_bounded(MAX_PIXELS), default=480, help="pixels")
     lights.add_argument("--json", action="store_true", help="print the report as JSON")
     lights.add_argument("--out", type=Path, help="also write illuminant-report.json and .txt here")
-    lights.add_argument("--save-estimator", type=Path, metavar="PATH",
-                        help="write the fitted learned estimator (an .npz of arrays) here; at the "
-                        "defaults it is the one colourgym ships")  # fmt: skip
+    lights.add_argument("--save-estimators", type=Path, metavar="DIR",
+                        help="write the fitted learned estimators (of frames, and of the patch "
+                        "sampler's thumbnails; .npz files of arrays) into this folder; at the "
+                        "defaults they are the ones colourgym ships")  # fmt: skip
 
     replicate = sub.add_parser("replicate", help="reproduce a paper's protocol in simulation")
     replicate.add_argument("paper", help="which paper: 'paper' (the seed paper's KNN protocol)")
@@ -616,16 +617,14 @@ def _illuminant_report(args) -> int:
             )
     if args.out is not None:
         check_out(args.out)
-    if args.save_estimator is not None and not args.save_estimator.parent.is_dir():
-        raise ColourGymError(
-            f"--save-estimator {args.save_estimator}: no folder {args.save_estimator.parent}"
-        )
+    if args.save_estimators is not None and not args.save_estimators.is_dir():
+        raise ColourGymError(f"--save-estimators {args.save_estimators}: no such folder")
     with Progress(len(scenarios) * len(regimes), "illuminant report", "cell") as bar:
         report = illuminant_report(
             n_train=args.train or N_TRAIN, n_test=args.test or N_TEST, scenarios=scenarios,
             regimes=regimes,
             width=args.width, height=args.height, on_stage=lambda cell: bar.update(1, cell),
-            save_estimator=args.save_estimator,
+            save_estimators=args.save_estimators,
         )  # fmt: skip
     text = format_illuminant_report(report)
     print(json.dumps(report, indent=2) if args.json else text)

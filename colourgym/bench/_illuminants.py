@@ -17,6 +17,7 @@ import numpy as np
 from colourgym.learners._illuminant import (
     ESTIMATORS,
     GEHLER_SHI,
+    LEARNED_FILES,
     LearnedIlluminant,
     arrays_digest,
     estimate_light,
@@ -50,7 +51,7 @@ MIN_OBJECT_PIXELS = 30
 
 def lit_frames(
     scenario: str, regime: str, seeds, *, width: int = 640, height: int = 480, renderer=None,
-    classical: bool = True, keep_images: int = 0,
+    classical: bool = True, keep_images: int = 0, sampler=None,
 ) -> dict[str, Any]:  # fmt: skip
     """What the estimators make of frames of ``scenario`` under ``regime``, one per seed.
 
@@ -60,7 +61,9 @@ def lit_frames(
     ``object_statistics`` (m, d') the same of each object with at least
     :data:`MIN_OBJECT_PIXELS` visible pixels, in its region; with ``classical``,
     ``estimates`` and ``object_estimates``, each method's estimates; ``images``, the first
-    ``keep_images`` frames. Lights are in the frame's linear RGB, green = 1.
+    ``keep_images`` frames; with ``sampler`` (a ``PatchSampler(thumbnails=True)`` of the
+    renderer's camera), ``sampler_statistics`` (n, d): the frame statistics of the thumbnail
+    it draws of each frame's scene. Lights are in the frame's linear RGB, green = 1.
     """
     from colourgym.render import PyrenderRenderer
     from colourgym.scene import make_scenario
@@ -72,19 +75,26 @@ def lit_frames(
         renderer = PyrenderRenderer(width, height)
     out: dict[str, Any] = {k: [] for k in (
         "truth", "statistics", "object_truth", "object_statistics", "images",
+        "sampler_statistics",
     )}  # fmt: skip
     est = {m: [] for m in ESTIMATORS} if classical else {}
     obj_est = {m: [] for m in ESTIMATORS} if classical else {}
     try:
         for seed in seeds:
             streams = spawn_streams(int(seed))
-            frame, light = renderer.render_with_light(sc.sample(streams.scene), streams.render)
+            scene = sc.sample(streams.scene)
+            frame, light = renderer.render_with_light(scene, streams.render)
             drawn = np.isfinite(light[..., 0])
             if not drawn.any():
                 continue
             image = frame.image
             out["truth"].append(_green1(light[drawn].mean(axis=0)))
             out["statistics"].append(frame_statistics(image))
+            if sampler is not None:
+                from colourgym.scene._batch import SceneBatch
+
+                thumb = sampler.observe_batch(SceneBatch.from_scenes([scene]))[0].thumbnail
+                out["sampler_statistics"].append(frame_statistics(thumb))
             if len(out["images"]) < keep_images:
                 out["images"].append(image)
             masks = [m for m in frame.masks if m.sum() >= MIN_OBJECT_PIXELS]
@@ -178,8 +188,12 @@ def time_estimators(images, frame_model, repeats: int = 3) -> dict[str, float]:
     return out
 
 
-def fit_learned(train: list[dict[str, Any]]) -> tuple[LearnedIlluminant, LearnedIlluminant]:
-    """The learned estimators of frames' and of objects' lights, fitted on :func:`lit_frames`."""
+def fit_learned(train: list[dict[str, Any]]):
+    """The learned estimators fitted on :func:`lit_frames`: frames', objects' and sampler's.
+
+    Of frames' lights, of objects' lights, and of frames' lights from the patch sampler's
+    thumbnails of the same scenes (``None`` without them).
+    """
 
     def stack(key):
         return np.vstack([d[key] for d in train if len(d[key])])
@@ -188,50 +202,69 @@ def fit_learned(train: list[dict[str, Any]]) -> tuple[LearnedIlluminant, Learned
     object_model = LearnedIlluminant(regions=True).fit_statistics(
         stack("object_statistics"), stack("object_truth")
     )
-    return frame_model, object_model
+    sampler_model = None
+    if all(len(d["sampler_statistics"]) == len(d["truth"]) for d in train):
+        sampler_model = LearnedIlluminant().fit_statistics(
+            stack("sampler_statistics"), stack("truth")
+        )
+    return frame_model, object_model, sampler_model
 
 
 def illuminant_report(
     *, n_train: int = N_TRAIN, n_test: int = N_TEST, scenarios=ILLUMINANT_SCENARIOS,
     regimes=ILLUMINANT_REGIMES, width: int = 640, height: int = 480, on_stage=None,
-    save_estimator=None,
+    save_estimators=None,
 ) -> dict[str, Any]:  # fmt: skip
     """Every estimator's errors by scenario and regime on held-out frames, and its time.
 
     ``n_train`` frames per scenario and regime (:data:`VARIED_FACTOR` times as many in
     :data:`VARIED_REGIMES`; seeds from :data:`TRAIN_SEED_BASE`) fit the learned estimator;
-    ``n_test`` others (seeds from 0) score every estimator. ``save_estimator``: a path to
-    write the fitted estimator of frames' lights to (:meth:`LearnedIlluminant.save`; at the
-    defaults it is the one colourgym ships, :func:`~colourgym.learners.learned_illuminant`).
-    The report's ``estimator`` says which it was: the SHA-256 of its arrays, and whether
-    that is the shipped one's.
+    ``n_test`` others (seeds from 0) score every estimator. The learned estimator of the
+    patch sampler's thumbnails (features mode) is fitted on the thumbnails of the same
+    training scenes, against the same rendered frames' lights, and scored on the held-out
+    scenes' thumbnails. ``save_estimators``: a folder to write both fitted estimators of
+    frames' lights to (:meth:`LearnedIlluminant.save`, named as colourgym ships them; at
+    the defaults they are the ones it ships, :func:`~colourgym.learners.learned_illuminant`).
+    The report's ``estimators`` say which they were: the SHA-256 of their arrays, and
+    whether that is the shipped one's.
     """
-    from colourgym.render import PyrenderRenderer
+    from colourgym.render import PatchSampler, PyrenderRenderer
 
     start = time.perf_counter()
     cpu = time.process_time()
     train, test = [], {}
     with PyrenderRenderer(width, height) as renderer:
+        sampler = PatchSampler(renderer.pipeline.model, thumbnails=True)
         for scenario in scenarios:
             for regime in regimes:
                 n = n_train * (VARIED_FACTOR if regime in VARIED_REGIMES else 1)
                 seeds = range(TRAIN_SEED_BASE, TRAIN_SEED_BASE + n)
                 train.append(lit_frames(scenario, regime, seeds, width=width, height=height,
-                                        renderer=renderer, classical=False))  # fmt: skip
+                                        renderer=renderer, classical=False,
+                                        sampler=sampler))  # fmt: skip
                 test[scenario, regime] = lit_frames(
                     scenario, regime, range(n_test), width=width, height=height,
-                    renderer=renderer, keep_images=2,
+                    renderer=renderer, keep_images=2, sampler=sampler,
                 )  # fmt: skip
                 if on_stage is not None:
                     on_stage(f"{scenario} {regime}")
     render_s = time.perf_counter() - start
-    frame_model, object_model = fit_learned(train)
-    if save_estimator is not None:
-        frame_model.save(save_estimator)
-    digest = arrays_digest(frame_model.to_arrays())
+    frame_model, object_model, sampler_model = fit_learned(train)
+    fitted = {"frames": frame_model, "sampler": sampler_model}
+    if save_estimators is not None:
+        from pathlib import Path
+
+        for of, model in fitted.items():
+            model.save(Path(save_estimators) / Path(LEARNED_FILES[of]).name)
+    digests = {of: arrays_digest(m.to_arrays()) for of, m in fitted.items()}
     cells = {}
     for (scenario, regime), data in test.items():
         cells[f"{scenario}/{regime}"] = score_estimators(data, frame_model, object_model)
+        thumbs = data["sampler_statistics"]
+        cells[f"{scenario}/{regime}"]["learned"]["sampler"] = _errors(
+            sampler_model.predict_statistics(thumbs) if len(thumbs) else np.zeros((0, 3)),
+            data["truth"],
+        )
     some = [im for d in test.values() for im in d["images"]][:: max(1, len(test) // 4)]
     ms = time_estimators(some, frame_model)
     return {
@@ -250,7 +283,9 @@ def illuminant_report(
             "varied_regimes": list(VARIED_REGIMES),
             "varied_factor": VARIED_FACTOR,
         },  # fmt: skip
-        "estimator": {"sha256": digest, "shipped": digest == learned_digest()},
+        "estimators": {
+            of: {"sha256": d, "shipped": d == learned_digest(of)} for of, d in digests.items()
+        },
         "cells": cells,
         "ms_per_frame": ms,
         "gehler_shi": GEHLER_SHI,
@@ -302,6 +337,16 @@ def format_illuminant_report(report: dict[str, Any]) -> str:
                 row += f"{rep:>7.2f} ({rec:>4.1f})"
             lines.append(row)
         lines.append("")
+    if all("sampler" in c["learned"] for c in report["cells"].values()):
+        lines.append(
+            "Of the frame's light, learned, from the patch sampler's thumbnail of the "
+            "same scene (features mode; median reproduction, recovery in brackets):"
+        )
+        for regime in par["regimes"]:
+            rep = pooled_median(report, regime, "learned", "sampler", "reproduction")
+            rec = pooled_median(report, regime, "learned", "sampler", "recovery")
+            lines.append(f"{regime:<12}{rep:>7.2f} ({rec:>4.1f})")
+        lines.append("")
     lines.append("Of the frame's light, by scenario (median reproduction error):")
     head = f"{'scenario':<9}{'regime':<12}" + "".join(f"{_SHORT[n]:>8}" for n in names)
     lines += [head, "-" * len(head)]
@@ -329,10 +374,10 @@ def format_illuminant_report(report: dict[str, Any]) -> str:
         f"{_SHORT[k]} = {k} e(n={o}, p={p}, sigma={s:g})"
         for k, (o, p, s) in par["estimators"].items()
     ) + "; learned = LearnedIlluminant (kernel ridge on frame statistics).")  # fmt: skip
-    est = report.get("estimator")
-    if est is not None:
+    for of, est in report.get("estimators", {}).items():
         which = ("the one colourgym ships (the 'learned' feature pipelines')" if est["shipped"]
                  else "not the one colourgym ships")  # fmt: skip
-        lines.append(f"The learned estimator of frames fitted here: SHA-256 {est['sha256'][:16]}, "
-                     f"{which}.")  # fmt: skip
+        what = {"frames": "frames", "sampler": "the patch sampler's thumbnails"}.get(of, of)
+        lines.append(f"The learned estimator of {what} fitted here: SHA-256 "
+                     f"{est['sha256'][:16]}, {which}.")  # fmt: skip
     return "\n".join(lines)

@@ -8,8 +8,8 @@ from typing import Literal
 import numpy as np
 
 from colourgym.learners._features import mean_rgb
-from colourgym.learners._illuminant import CONSTANCY, estimate_light
-from colourgym.learners._pipeline import ANALYTIC_ESTIMATORS
+from colourgym.learners._illuminant import CONSTANCY, LEARNED, estimate_light
+from colourgym.learners._pipeline import SAMPLER_ESTIMATORS
 from colourgym.optics._camera import CameraModel
 from colourgym.render._frame import Frame
 from colourgym.render._patch import PatchSampler
@@ -67,10 +67,10 @@ def check_estimators(estimators, mode: str) -> tuple[str, ...]:
             raise ColourGymError(
                 f"unknown illuminant estimator {m!r}; valid: {', '.join(CONSTANCY)}"
             )
-        if mode == "features" and m not in ANALYTIC_ESTIMATORS:
+        if mode == "features" and m not in SAMPLER_ESTIMATORS:
             raise ColourGymError(
                 f"illuminant estimator {m!r} needs the frame's pixels, and features mode draws "
-                f"no frame: use {' or '.join(ANALYTIC_ESTIMATORS)}, or obs_mode 'image'"
+                f"no frame: use {' or '.join(SAMPLER_ESTIMATORS)}, or obs_mode 'image'"
             )
     return estimators
 
@@ -135,7 +135,8 @@ class ObjectSource:
     estimators
         Illuminant estimators (:data:`~colourgym.learners.ESTIMATORS`) whose estimate of
         each frame's light every view carries (:attr:`SceneView.lights`). In ``features``
-        mode only grey world, from the frame's mean the patch sampler computes.
+        mode grey world, from the frame's mean the patch sampler computes, and the learned
+        estimator, of the thumbnail it draws (``learned_illuminant("sampler")``).
     """
 
     def __init__(
@@ -158,7 +159,8 @@ class ObjectSource:
         self.estimators = check_estimators(estimators, mode)
         self._renderer: PyrenderRenderer | None = None
         self._sampler = (
-            PatchSampler(camera, frame_levels=bool(self.estimators)) if mode == "features"
+            PatchSampler(camera, frame_levels=bool(self.estimators),
+                         thumbnails=LEARNED in self.estimators) if mode == "features"
             else None
         )  # fmt: skip
         self.frames = 0
@@ -193,11 +195,20 @@ class ObjectSource:
         self.frames += n
         if self._sampler is not None:
             out = []
-            for i, obs in enumerate(self._sampler.observe_batch(batch, render)):
+            observed = self._sampler.observe_batch(batch, render)
+            learned = None
+            if LEARNED in self.estimators:
+                # The learned estimator of the sampler's thumbnails, all the batch's at once.
+                from colourgym.learners._illuminant import frame_statistics, learned_illuminant
+
+                stats = np.array([frame_statistics(obs.thumbnail) for obs in observed])
+                learned = learned_illuminant("sampler").predict_statistics(stats)
+            for i, obs in enumerate(observed):
                 visible = np.flatnonzero(obs.visible & (obs.pixels >= self.min_pixels))
                 lights = {}
                 if obs.levels is not None:
-                    lights = {m: _green_one(obs.levels[_LEVELS[m]]) for m in self.estimators}
+                    lights = {m: learned[i] if m == LEARNED else _green_one(obs.levels[_LEVELS[m]])
+                              for m in self.estimators}  # fmt: skip
                 out.append(SceneView(batch, i, visible, obs.mean[visible], None, lights))
             return out
         out = []

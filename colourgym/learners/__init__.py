@@ -39,6 +39,7 @@ from colourgym.learners._knn import KNNClassifier, PaperKNN, select_k
 from colourgym.learners._parzen import ParzenClassifier, PriorParzen, parzen_log_scores, xkcd_prior
 from colourgym.learners._pipeline import (
     ANALYTIC_ESTIMATORS,
+    SAMPLER_ESTIMATORS,
     SPACES,
     FeaturePipeline,
     split_pipeline,
@@ -72,6 +73,7 @@ from colourgym.learners._spheres import ClassSpheres
 
 __all__ = [
     "ANALYTIC_ESTIMATORS",
+    "SAMPLER_ESTIMATORS",
     "SPACES",
     "FeaturePipeline",
     "split_pipeline",

@@ -772,27 +772,39 @@ def load_learned(path) -> LearnedIlluminant:
     return LearnedIlluminant.from_arrays(arrays, where=str(path))
 
 
-#: The estimator colourgym ships (:func:`learned_illuminant`), beside this module.
-LEARNED_FILE = "data/learned-illuminant.npz"
+#: The estimators colourgym ships (:func:`learned_illuminant`), beside this module: of the
+#: frames the camera takes, and of the thumbnails the patch sampler draws of the same scenes
+#: (features mode, where no frame is rendered).
+LEARNED_FILES = {
+    "frames": "data/learned-illuminant.npz",
+    "sampler": "data/learned-illuminant-sampler.npz",
+}
 
 
-@lru_cache(maxsize=1)
-def learned_illuminant() -> LearnedIlluminant:
-    """The learned estimator of a frame's light that colourgym ships (:data:`LEARNED`).
+@lru_cache(maxsize=2)
+def learned_illuminant(of: str = "frames") -> LearnedIlluminant:
+    """A learned estimator of a frame's light that colourgym ships (:data:`LEARNED`).
 
-    Fitted by ``colourgym illuminant-report --save-estimator`` (its defaults: 640x480 frames
-    of totems, buoys, the dock and the delivery platform in each daylight regime, through the
-    default camera, seeds from ``TRAIN_SEED_BASE``, disjoint from the report's held-out ones)
-    and stored as plain arrays; its errors are the report's ``learned`` rows.
+    ``of="frames"``: of a frame's statistics (:func:`frame_statistics`), what image mode,
+    ``ColourNamer``, the lookup-table path and the ROS node use. ``of="sampler"``: of the
+    statistics of the thumbnail the patch sampler draws of a scene (``PatchSampler(
+    thumbnails=True)``), what features mode uses; fitted against the same rendered frames'
+    true light, so both estimate the same light. Both are fitted by ``colourgym
+    illuminant-report --save-estimators DIR`` (its defaults: 640x480 frames of totems, buoys,
+    the dock and the delivery platform in each daylight regime, through the default camera,
+    seeds from ``TRAIN_SEED_BASE``, disjoint from the report's held-out ones) and stored as
+    plain arrays; their errors are the report's ``learned`` rows.
     """
     from importlib.resources import files
 
-    return load_learned(files("colourgym.learners").joinpath(LEARNED_FILE))
+    if of not in LEARNED_FILES:
+        raise ColourGymError(f"learned estimators are of {' or '.join(LEARNED_FILES)}, not {of!r}")
+    return load_learned(files("colourgym.learners").joinpath(LEARNED_FILES[of]))
 
 
-def learned_digest() -> str:
-    """The SHA-256 of the shipped estimator's arrays, in :data:`LearnedIlluminant.ARRAYS` order."""
-    return arrays_digest(learned_illuminant().to_arrays())
+def learned_digest(of: str = "frames") -> str:
+    """The SHA-256 of a shipped estimator's arrays, in :data:`LearnedIlluminant.ARRAYS` order."""
+    return arrays_digest(learned_illuminant(of).to_arrays())
 
 
 def arrays_digest(arrays) -> str:

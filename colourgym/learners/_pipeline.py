@@ -48,6 +48,11 @@ ADAPTATION = "von-kries"
 #: value from the sampler's levels was 2-12 degrees from the image's (median by scenario,
 #: measured before the sky dome).
 ANALYTIC_ESTIMATORS = ("grey-world",)
+#: Estimators features mode gives: grey world, and the learned estimator of the thumbnail
+#: the patch sampler draws of the scene (``learned_illuminant("sampler")``, fitted on the
+#: thumbnails of the rendered training frames' scenes against those frames' light, so it
+#: estimates the light the frame estimator does).
+SAMPLER_ESTIMATORS = (*ANALYTIC_ESTIMATORS, LEARNED)
 
 
 def _encode(linear: np.ndarray) -> np.ndarray:

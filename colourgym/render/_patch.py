@@ -23,6 +23,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from functools import cached_property, lru_cache
+from typing import NamedTuple
 
 import numpy as np
 
@@ -113,13 +114,14 @@ class PatchSampler:
 
     def __init__(
         self, camera: CameraModel = CameraModel(), n_points: int = 32, *,
-        frame_levels: bool = False,
+        frame_levels: bool = False, thumbnails: bool = False,
     ) -> None:  # fmt: skip
         if not (8 <= n_points <= 100_000):
             raise ColourGymError(f"n_points must be within 8-100000, got {n_points}")
         self.pipeline = CameraPipeline(camera)
         self.n_points = int(n_points)
         self.frame_levels = bool(frame_levels)
+        self.thumbnails = bool(thumbnails)
 
     def observe(self, scene: Scene, rng: np.random.Generator | None = None) -> PatchObservation:
         """Colour statistics of each object; ``rng`` adds the sensor noise per point."""
@@ -186,7 +188,7 @@ class PatchSampler:
         modes = pipe.exposure_mode_for(batch.indoors)
         metered = np.isin(modes, METERED_MODES)
         from_frame = (metered.any() or pipe.frame_white_balance or means_only
-                      or self.frame_levels)  # fmt: skip
+                      or self.frame_levels or self.thumbnails)  # fmt: skip
         if from_frame and not ((batch.water_irradiance > 0) | batch.indoors).all():
             raise ColourGymError(
                 "the patch sampler models the frame of scenes on the water or in a room only; "
@@ -230,9 +232,11 @@ class PatchSampler:
             raw0 = weights @ basis
             if len(emitters):
                 raw0[emitters] += trans[emitters][..., None] * emitted
+            points: list = [] if self.thumbnails and not means_only else None
             means = frame_statistics(
-                batch, pipe, [(shaded, raw0, scene_of, g)], self.n_points, everything=means_only
-            )
+                batch, pipe, [(shaded, raw0, scene_of, g)], self.n_points, everything=means_only,
+                points=points,
+            )  # fmt: skip
             if means_only:
                 return means
             for mode in dict.fromkeys(modes[metered].tolist()):
@@ -270,6 +274,9 @@ class PatchSampler:
         if self.frame_levels:
             for s, obs in enumerate(out):
                 obs.levels = _linear_levels(means, to_linear[s], s)
+        if self.thumbnails:
+            for obs, thumb in zip(out, _thumbnails(batch, pipe, points[0], to_linear), strict=True):
+                obs.thumbnail = thumb
         return out
 
 
@@ -494,8 +501,98 @@ def _fogged(value, rays, fog, height, sky_raw):
     return value * t + (1.0 - t) * sky_raw[:, None, :]
 
 
+class _FramePoints(NamedTuple):
+    """The visible points of a chunk's frames: scene, place in the image, depth, pixels, signal."""
+
+    scene: np.ndarray
+    x: np.ndarray
+    y: np.ndarray
+    depth: np.ndarray
+    pixels: np.ndarray
+    raw: np.ndarray
+
+
+#: A point of the sampler covers the thumbnail's pixels within this many times the radius of
+#: the disc of its pixels: points placed area-uniformly leave a third of a surface's
+#: pixels outside every disc of their own area, and the nearest one in depth wins.
+THUMB_COVER = 1.5
+
+
+@lru_cache(maxsize=32)
+def _thumbnail_rays(row: tuple[float, ...]) -> np.ndarray:
+    """The rays of a camera's thumbnail pixels (every ``thumb_stride``-th), ``(th, tw, 3)``."""
+    from colourgym.learners._illuminant import thumb_stride
+    from colourgym.scene._scene import CameraPose
+
+    pose = CameraPose(row[0:3], row[3:6], row[6], int(row[7]), int(row[8]))
+    step = thumb_stride(pose.width)
+    return np.ascontiguousarray(camera_rays(pose)[::step, ::step])
+
+
+def _thumbnails(batch: SceneBatch, pipe: CameraPipeline, points: _FramePoints,
+                to_linear: np.ndarray) -> list[np.ndarray]:  # fmt: skip
+    """Each scene's thumbnail as the frame would show it, 8-bit sRGB, without sensor noise.
+
+    The pixels the learned illuminant estimator looks at (every ``thumb_stride``-th of the
+    frame, :func:`~colourgym.learners.frame_statistics`): the background along each one's
+    ray (sky, glow, water, glint and fog, as :func:`frame_statistics` has it), and over it
+    the points of the parts, each covering the thumbnail pixels within :data:`THUMB_COVER`
+    times its pixels' disc, the nearest in depth in front. Through each scene's exposure,
+    white balance and colour correction (``to_linear``), encoded as the camera encodes.
+    What the frame statistics leave out (cast shadows, reflections, highlights) the
+    thumbnail leaves out too.
+    """
+    from colourgym.learners._illuminant import thumb_stride
+
+    light = SeaLight.of_batch(batch, pipe.response)
+    out = []
+    for s in range(len(batch)):
+        row = tuple(float(v) for v in batch.camera[s])
+        rays = _thumbnail_rays(row)
+        th, tw = rays.shape[:2]
+        step = thumb_stride(int(row[7]))
+        h, w = int(row[8]), int(row[7])
+        flat_rays = rays.reshape(1, -1, 3)
+        raw = _fogged(sea_background(flat_rays, light.take(np.array([s]))), flat_rays,
+                      batch.fog_density[s : s + 1], batch.camera[s : s + 1, 2],
+                      light.sky[s : s + 1])[0]  # fmt: skip
+        a, b = np.searchsorted(points.scene, [s, s + 1])
+        if b > a:
+            col = points.x[a:b] * (h / 2) + w / 2 - 0.5
+            line = h / 2 - points.y[a:b] * (h / 2) - 0.5
+            reach = THUMB_COVER * np.sqrt(np.maximum(points.pixels[a:b], 0.0) / np.pi)
+            cells, owners = [], []
+            span = np.ceil(reach / step).astype(np.int64)
+            for k in np.unique(span).tolist():
+                sel = np.flatnonzero(span == k)
+                ci, ri = np.round(col[sel] / step).astype(np.int64), np.round(line[sel] / step)
+                ri = ri.astype(np.int64)
+                for di in range(-k, k + 1):
+                    for dj in range(-k, k + 1):
+                        ti, tj = ri + di, ci + dj
+                        ok = ((ti >= 0) & (ti < th) & (tj >= 0) & (tj < tw)
+                              & ((ti * step - line[sel]) ** 2 + (tj * step - col[sel]) ** 2
+                                 <= reach[sel] ** 2))  # fmt: skip
+                        cells.append(ti[ok] * tw + tj[ok])
+                        owners.append(sel[ok])
+            cell, owner = np.concatenate(cells), np.concatenate(owners)
+            if len(cell):
+                # The nearest point over each covered pixel.
+                order = np.lexsort((points.depth[a:b][owner], cell))
+                first = np.unique(cell[order], return_index=True)[1]
+                raw[cell[order][first]] = points.raw[a:b][owner[order][first]]
+        linear = raw @ to_linear[s]
+        out.append(pipe.encode8(linear).reshape(th, tw, 3))
+    return out
+
+
 def frame_statistics(
-    batch: SceneBatch, pipe: CameraPipeline, named: list, n_points: int, everything: bool = True
+    batch: SceneBatch,
+    pipe: CameraPipeline,
+    named: list,
+    n_points: int,
+    everything: bool = True,
+    points: list | None = None,
 ) -> dict[str, np.ndarray]:
     """Each scene's :meth:`CameraPipeline.frame_means`, computed without an image.
 
@@ -519,7 +616,8 @@ def frame_statistics(
     unless a scene is metered by the matrix meter. In a room (the webcam's) the
     background is the wall, lit by the room's light and a share of the lamp's, as the
     renderer draws it; the rest of the frame after the parts is the wall's, and sky, water
-    and glint are 0.
+    and glint are 0. With ``points`` (a list), the visible points it counted are appended
+    to it, as :class:`_FramePoints` (what :func:`_thumbnails` draws).
     """
     sens = pipe.response
     p = SHADES_OF_GREY_P
@@ -575,11 +673,18 @@ def frame_statistics(
         keep = np.flatnonzero(~hidden)
         order = keep[np.argsort(ps[keep], kind="stable")]
         point_up, point_glint = np.concatenate(point_up), np.concatenate(point_glint)
+        if points is not None:
+            points.append(_FramePoints(
+                ps[order], np.concatenate(point_x)[order], np.concatenate(point_y)[order],
+                np.concatenate(point_depth)[order], pp[order], pr[order],
+            ))  # fmt: skip
         ps, pp, pc, pr, pb = ps[order], pp[order], pc[order], pr[order], pb[order]
     else:
         ps, pp, pc = np.zeros(0, dtype=np.int64), np.zeros(0), np.zeros(0)
         pr = pb = np.zeros((0, 3))
         order = np.zeros(0, dtype=np.int64)
+        if points is not None:
+            points.append(_FramePoints(ps, pp, pp, pp, pp, pr))
 
     def per_scene(values):
         return np.stack([np.bincount(ps, values[:, c], minlength=n_scenes) for c in range(3)], 1)
@@ -900,15 +1005,20 @@ class PatchObservation:
     levels
         With ``PatchSampler(frame_levels=True)``: the whole frame's ``mean`` level in the
         camera's linear sRGB, ``(3,)``; otherwise ``None``.
+    thumbnail
+        With ``PatchSampler(thumbnails=True)``: the pixels of the frame the learned
+        illuminant estimator looks at, ``(th, tw, 3)`` uint8 (:func:`_thumbnails`);
+        otherwise ``None``.
     """
 
-    __slots__ = ("mean", "visible", "pixels", "levels", "_points", "_span")
+    __slots__ = ("mean", "visible", "pixels", "levels", "thumbnail", "_points", "_span")
 
     def __init__(self, mean, visible, pixels, points: _Points, span: slice) -> None:
         self.mean = mean
         self.visible = visible
         self.pixels = pixels
         self.levels: dict[str, np.ndarray] | None = None
+        self.thumbnail: np.ndarray | None = None
         self._points = points
         self._span = span
 

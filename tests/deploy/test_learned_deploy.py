@@ -123,11 +123,51 @@ def test_a_grey_world_model_holds_no_estimator(tmp_path):
         replace(model, illuminant=arrays)
 
 
-def test_features_mode_refuses_the_learned_estimator_in_one_line():
+def test_features_mode_estimates_the_light_from_the_sampler_s_thumbnail(renderer):
+    """The patch sampler's learned light (of the thumbnail it draws) against the frame's truth.
+
+    Fitted on the thumbnails of the rendered training frames' scenes against those frames'
+    light, it finds the light as the frame estimator does: far nearer than grey world from
+    noon to sunset, on scenes it never saw (seeds below the training seeds).
+    """
+    from colourgym.envs._objects import ObjectSource
+    from colourgym.learners import reproduction_error
+    from colourgym.scene import make_scenario
+    from colourgym.utils import spawn_streams
+
+    for regime in ("noon", "golden-hour", "sunset"):
+        learned, grey = [], []
+        for name in ("buoys", "totems"):
+            source = ObjectSource(make_scenario(name, regime=regime), "features",
+                                  estimators=("learned", "grey-world"))  # fmt: skip
+            views = source.views(spawn_streams(5), 6)
+            again = source.views(spawn_streams(5), 6)
+            for view, same in zip(views, again, strict=True):
+                np.testing.assert_array_equal(view.lights["learned"], same.lights["learned"])
+                _, light = renderer.render_with_light(view.scene, spawn_streams(0).render)
+                truth = light[np.isfinite(light[..., 0])].mean(axis=0)
+                learned.append(reproduction_error(view.lights["learned"], truth))
+                grey.append(reproduction_error(view.lights["grey-world"], truth))
+        assert np.median(learned) < 3.0, (regime, learned)
+        assert np.median(learned) < np.median(grey) / 3, (regime, learned, grey)
+
+
+def test_a_model_pretrained_in_features_mode_holds_the_frame_estimator(tmp_path):
+    """Pre-trained on the sampler's light, the file carries the estimator of frames to the boat."""
+    model = pretrain(["buoys"], ["noon", "sunset"], learner="knn", n=80, people=3, seed=2,
+                     features="learned+lab", white_balance_cct=None)  # fmt: skip
+    loaded = load_model(save_model(model, tmp_path / "f.cgm"))
+    shipped = learned_illuminant().to_arrays()
+    for k, v in loaded.pipeline.learned.to_arrays().items():
+        np.testing.assert_array_equal(v, shipped[k])
+    assert loaded.features["observed_with"] != "pyrender images"
+
+
+def test_an_estimator_features_mode_cannot_give_is_refused_in_one_line():
     from colourgym.envs._objects import ObjectSource
     from colourgym.scene import make_scenario
 
-    with pytest.raises(ColourGymError, match="'learned' needs the frame's pixels"):
-        ObjectSource(make_scenario("buoys"), "features", estimators=("learned",))
-    with pytest.raises(ColourGymError, match="'learned' needs the frame's pixels"):
-        pretrain(["buoys"], ["noon"], n=10, features="learned+lab")
+    with pytest.raises(ColourGymError, match="use grey-world or learned, or obs_mode 'image'"):
+        ObjectSource(make_scenario("buoys"), "features", estimators=("shades-of-grey",))
+    with pytest.raises(ColourGymError, match="use grey-world or learned"):
+        pretrain(["buoys"], ["noon"], n=10, features="grey-edge+lab")
