@@ -34,6 +34,7 @@ from sklearn.base import BaseEstimator
 from sklearn.utils.validation import check_is_fitted
 
 from colourgym.utils._errors import ColourGymError, require
+from colourgym.utils._thumbnail import thumb_stride
 
 
 @dataclass(frozen=True)
@@ -357,19 +358,6 @@ def reproduction_error(estimate, truth) -> np.ndarray:
     """
     ratio = np.asarray(truth, dtype=np.float64) / np.asarray(estimate, dtype=np.float64)
     return _angle(ratio, np.ones_like(ratio))
-
-
-#: The learned estimator's thumbnail: about this many columns, every
-#: :func:`thumb_stride`-th pixel of each row and column (every 8th of a 640x480 frame), so
-#: that its statistics mean the same at every frame size. (With every 8th pixel whatever
-#: the size, the estimator fitted on 640x480 frames was 2.7 degrees off at 160x120, median
-#: reproduction error over 80 held-out frames, against 0.8 with the thumbnail of 80 columns.)
-THUMB_WIDTH = 80
-
-
-def thumb_stride(width: int) -> int:
-    """The step between the thumbnail's pixels of a frame ``width`` pixels wide (at least 1)."""
-    return max(1, round(width / THUMB_WIDTH))
 
 
 #: Horizontal bands of the thumbnail whose mean colour and level the statistics hold: a

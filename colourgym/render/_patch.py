@@ -45,6 +45,7 @@ from colourgym.scene._batch import PART_SHAPES, SceneBatch
 from colourgym.scene._scene import Scene
 from colourgym.scene._skydome import sh_basis
 from colourgym.utils._errors import ColourGymError
+from colourgym.utils._thumbnail import thumb_stride
 
 #: Scenes per vectorised chunk of :meth:`PatchSampler.observe_many`.
 _CHUNK = 128
@@ -521,7 +522,6 @@ THUMB_COVER = 1.5
 @lru_cache(maxsize=32)
 def _thumbnail_rays(row: tuple[float, ...]) -> np.ndarray:
     """The rays of a camera's thumbnail pixels (every ``thumb_stride``-th), ``(th, tw, 3)``."""
-    from colourgym.learners._illuminant import thumb_stride
     from colourgym.scene._scene import CameraPose
 
     pose = CameraPose(row[0:3], row[3:6], row[6], int(row[7]), int(row[8]))
@@ -542,8 +542,6 @@ def _thumbnails(batch: SceneBatch, pipe: CameraPipeline, points: _FramePoints,
     What the frame statistics leave out (cast shadows, reflections, highlights) the
     thumbnail leaves out too.
     """
-    from colourgym.learners._illuminant import thumb_stride
-
     light = SeaLight.of_batch(batch, pipe.response)
     out = []
     for s in range(len(batch)):
@@ -558,8 +556,10 @@ def _thumbnails(batch: SceneBatch, pipe: CameraPipeline, points: _FramePoints,
                       light.sky[s : s + 1])[0]  # fmt: skip
         a, b = np.searchsorted(points.scene, [s, s + 1])
         if b > a:
-            col = points.x[a:b] * (h / 2) + w / 2 - 0.5
-            line = h / 2 - points.y[a:b] * (h / 2) - 0.5
+            # The points' places (half-heights from the centre, the camera's local axes)
+            # as pixel rows and columns: x grows to the left, y downwards.
+            col = w / 2 - points.x[a:b] * (h / 2) - 0.5
+            line = h / 2 + points.y[a:b] * (h / 2) - 0.5
             reach = THUMB_COVER * np.sqrt(np.maximum(points.pixels[a:b], 0.0) / np.pi)
             cells, owners = [], []
             span = np.ceil(reach / step).astype(np.int64)

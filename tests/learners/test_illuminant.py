@@ -265,7 +265,8 @@ def test_a_regions_statistics_say_where_it_is():
 
 
 def test_the_thumbnail_is_of_the_same_share_of_the_frame_at_every_size():
-    from colourgym.learners._illuminant import THUMB_WIDTH, frame_statistics, thumb_stride
+    from colourgym.learners import frame_statistics
+    from colourgym.utils._thumbnail import THUMB_WIDTH, thumb_stride
 
     assert [thumb_stride(w) for w in (40, 160, 320, 640, 1280)] == [1, 2, 4, 8, 16]
     assert thumb_stride(THUMB_WIDTH) == 1

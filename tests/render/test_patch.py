@@ -198,3 +198,48 @@ def test_each_scene_may_draw_its_noise_from_its_own_generator(sampler, totems):
     assert not np.array_equal(np.nan_to_num(shared[1].mean), np.nan_to_num(together[1].mean))
     with pytest.raises(ColourGymError, match="one noise generator per scene: 4 scenes, 3"):
         sampler.observe_batch(batch, [np.random.default_rng(0)] * 3)
+
+
+@pytest.mark.parametrize("exposure_mode", [None, "auto"])
+def test_thumbnails_change_no_observation(exposure_mode):
+    """Drawing the thumbnail (the frame's statistics with it) leaves every object's colour."""
+    from colourgym.scene._batch import SceneBatch
+    from colourgym.utils import spawn_streams
+
+    camera = CameraModel(exposure_mode=exposure_mode)
+    sc = make_scenario("buoys", regime="sunset")
+    batch = SceneBatch.from_scenes([sc.sample(spawn_streams(s).scene) for s in range(4)])
+    plain = PatchSampler(camera).observe_batch(batch, np.random.default_rng(1))
+    drawn = PatchSampler(camera, thumbnails=True).observe_batch(batch, np.random.default_rng(1))
+    for a, b in zip(plain, drawn, strict=True):
+        np.testing.assert_array_equal(a.mean, b.mean)
+        assert a.thumbnail is None and b.thumbnail.dtype == np.uint8
+
+
+def test_the_thumbnail_shows_the_frame_s_sky_water_and_objects(renderer):
+    """The sampler's thumbnail against the rendered frame's own pixels at the same places.
+
+    Through this module's camera (the incident meter), the renderer's.
+    """
+    from colourgym.scene._batch import SceneBatch
+    from colourgym.utils import spawn_streams
+    from colourgym.utils._thumbnail import thumb_stride
+
+    sc = make_scenario("totems", regime="noon")
+    scenes = [sc.sample(spawn_streams(s).scene) for s in range(4)]
+    thumbs = PatchSampler(INCIDENT, thumbnails=True).observe_batch(SceneBatch.from_scenes(scenes))
+    for scene, obs in zip(scenes, thumbs, strict=True):
+        frame = renderer.render(scene, spawn_streams(0).render)
+        step = thumb_stride(frame.image.shape[1])
+        seen = frame.image[::step, ::step]
+        assert obs.thumbnail.shape == seen.shape
+        # The named parts cover about the same thumbnail pixels in both.
+        named = frame.named_masks.any(axis=0)[::step, ::step]
+        diff = np.abs(obs.thumbnail.astype(int) - seen.astype(int)).sum(axis=2)
+        # Sky and water (no part there) within a few codes a channel, as the frame's sensor
+        # noise and glitter allow (the thumbnail has neither).
+        assert np.median(diff[~named]) < 24, np.median(diff[~named])
+        # Over the parts, many thumbnail pixels show the part's colour (the points' discs
+        # leave some of the background, and take no cast shadow): at least 0.47 of them in
+        # these scenes, 0.14 where the points were drawn mirrored.
+        assert np.mean(diff[named] < 40) > 0.35, np.mean(diff[named] < 40)

@@ -1,0 +1,15 @@
+"""The thumbnail of a frame the learned illuminant estimator looks at."""
+
+from __future__ import annotations
+
+#: The learned estimator's thumbnail: about this many columns, every
+#: :func:`thumb_stride`-th pixel of each row and column (every 8th of a 640x480 frame), so
+#: that its statistics mean the same at every frame size. (With every 8th pixel whatever
+#: the size, the estimator fitted on 640x480 frames was 2.7 degrees off at 160x120, median
+#: reproduction error over 80 held-out frames, against 0.8 with the thumbnail of 80 columns.)
+THUMB_WIDTH = 80
+
+
+def thumb_stride(width: int) -> int:
+    """The step between the thumbnail's pixels of a frame ``width`` pixels wide (at least 1)."""
+    return max(1, round(width / THUMB_WIDTH))
