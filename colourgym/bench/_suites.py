@@ -589,6 +589,8 @@ def _replace(suite: Suite, overrides: dict, where: str = "") -> Suite:
                            ("learner_options", "learners")):  # fmt: skip
         if options not in overrides and isinstance(merged.get(options), dict):
             keep = set(_names(merged[names], names))
+            if names == "learners":  # a learner's options apply to it on every pipeline
+                keep |= {entry.partition("@")[0] for entry in keep}
             merged[options] = {k: v for k, v in merged[options].items() if k in keep}
     return _build(merged, where)
 

@@ -39,3 +39,15 @@ def test_pipelines_that_need_a_frame_are_refused_in_features_mode():
         _suite(learners=("knn@grey-world+xyz",))
     with pytest.raises(ColourGymError, match="unknown learner"):
         _suite(learners=("knm@lab",))
+
+
+def test_a_learner_keeps_its_options_on_every_pipeline_when_learners_are_overridden():
+    """`--learners knn@lab` on the day suite runs k-NN with the suite's K, not the default."""
+    from colourgym.bench._suites import make_suite
+
+    day = make_suite("day")
+    assert day.learner_params("knn@lab") == {"n_neighbors": 5}
+    picked = make_suite("day", learners=("knn@learned+lab", "prior"))
+    assert picked.learner_params("knn@learned+lab") == {"n_neighbors": 5}
+    # Options of a learner the suite no longer runs are left out, as before.
+    assert "knn" not in make_suite("day", learners=("prior",)).learner_options
