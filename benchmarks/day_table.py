@@ -14,7 +14,10 @@ then
    difference over seeds (seed ``i`` of a regime paired with seed ``i`` at noon: the same
    pre-training draw and answer order, other scenes), and the answers each pipeline needs to
    reach 95 % of its own ceiling (median over seeds; ">20" where half never do);
-3. the pre-trained pipelines' accuracy before any answer as a share of their ceiling.
+3. the pre-trained pipelines' accuracy before any answer as a share of their ceiling;
+
+and, where the fixed camera's results hold them, the prior on the light the learned estimator
+finds (:data:`LEARNED`, :func:`learned_table`).
 
 The figure: accuracy after 20 answers against the regime, one panel per scenario and camera.
 """
@@ -114,6 +117,9 @@ def gap_table(tables: dict[str, dict], budget: int = 20) -> list[str]:
                 gaps, reach = [], []
                 for cam in cams:
                     t = tables[cam]
+                    if (s, g, learner) not in t:  # a pipeline this camera's suite does not run
+                        gaps.append("-"), reach.append("-")
+                        continue
                     here, noon = t[(s, g, learner)], t[(s, "noon", learner)]
                     seeds = sorted(set(here) & set(noon))
                     d = [100 * (_at(here[i], budget) - _at(noon[i], budget)) for i in seeds]
@@ -146,6 +152,9 @@ def pretrained_table(tables: dict[str, dict]) -> list[str]:
             cells = []
             for cam in cams:
                 for p in pre:
+                    if (s, g, p) not in tables[cam]:
+                        cells.append("-")
+                        continue
                     runs = tables[cam][(s, g, p)].values()
                     cells.append(_ci([r.values["accuracy_before"] / r.values["ceiling"]
                                       for r in runs], ".2f"))  # fmt: skip
@@ -201,6 +210,41 @@ def compact_table(tables: dict[str, dict], budget: int = 20) -> list[str]:
     return lines
 
 
+#: The pre-trained learner on the light the learned estimator finds, reported in a table of
+#: its own where the results hold it.
+LEARNED = ("prior@learned+lab", "prior@learned+lab+light")
+
+
+def learned_table(table: dict, budget: int = 20) -> list[str]:
+    """The pre-trained learner on the learned light: before any answer, after ``budget``,
+    its points lost to noon and its start as a share of its ceiling, beside the plain prior's
+    points lost.
+    """
+    keys = list(table)
+    head = ["scenario", "regime", "prior to noon"]
+    for learner in LEARNED:
+        head += [f"{learner} +0", f"+{budget}", "to noon", "+0 / ceiling"]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for s in _order(keys, 0):
+        for g in _order(keys, 1):
+            cells = []
+            for learner in ("prior", *LEARNED):
+                runs, noon = table[(s, g, learner)], table[(s, "noon", learner)]
+                seeds = sorted(set(runs) & set(noon))
+                gap = [100 * (_at(runs[i], budget) - _at(noon[i], budget)) for i in seeds]
+                gap_cell = "-" if g == "noon" else _ci(gap, "+.1f")
+                if learner == "prior":
+                    cells.append(gap_cell)
+                    continue
+                vals = list(runs.values())
+                start = [r.values["accuracy_before"] for r in vals]
+                share = [r.values["accuracy_before"] / r.values["ceiling"] for r in vals]
+                cells += [f"{np.mean(start):.3f}", f"{np.mean([_at(r, budget) for r in vals]):.3f}",
+                          gap_cell, f"{np.mean(share):.2f}"]  # fmt: skip
+            lines.append(f"| {s} | {g} | " + " | ".join(cells) + " |")
+    return lines
+
+
 def figure(tables: dict[str, dict], path: Path, budget: int = 20) -> None:
     import matplotlib
 
@@ -217,6 +261,8 @@ def figure(tables: dict[str, dict], path: Path, budget: int = 20) -> None:
         for j, s in enumerate(scenarios):
             ax = axes[i, j]
             for learner in learners:
+                if (s, regimes[0], learner) not in tables[cam]:
+                    continue
                 means, los, his = [], [], []
                 for g in regimes:
                     vals = [_at(r, budget) for r in tables[cam][(s, g, learner)].values()]
@@ -249,6 +295,10 @@ def main(argv=None) -> int:
     if args.metering is not None:
         tables["metering"] = _load(args.metering, args.strategy)
     print("\n".join(compact_table(tables)), end="\n\n")
+    fixed = tables["fixed 5500 K"]
+    if all(any(k[2] == learner for k in fixed) for learner in LEARNED):
+        print("The pre-trained learner on the learned light, fixed 5500 K camera:", end="\n\n")
+        print("\n".join(learned_table(fixed)), end="\n\n")
     for cam, t in tables.items():
         print("\n".join(accuracy_table(t, cam)), end="\n\n")
     print("\n".join(gap_table(tables)), end="\n\n")
