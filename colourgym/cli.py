@@ -375,6 +375,7 @@ def _run_bench(args) -> int:
     from colourgym.bench import format_table, manifest, run_suite, summarise, write_results
     from colourgym.bench._execute import check_backend, resolve_workers
     from colourgym.bench._metrics import PAIR_COLUMNS as PAIR_FIELDS
+    from colourgym.bench._metrics import RunTable
     from colourgym.bench._pooled import format_pooled, pooled_summary, write_pooled
     from colourgym.bench._suites import load_suite, make_suite, replace_fields
 
@@ -463,6 +464,7 @@ def _run_bench(args) -> int:
         finally:
             for bar in bars:
                 bar.close()
+        rows = RunTable(rows)  # split into runs once for the summaries and figures
         summary = summarise(rows, suite)
         pooled = pooled_summary(rows, suite.checkpoints)
         extra = {"execution": execution, **({"resumed_runs": resumed} if resumed else {})}

@@ -386,14 +386,34 @@ class Run:
         return step_values(self.n_answers, self.curves[metric], grid)
 
 
+class RunTable(list):
+    """A results table (a list of rows) split into runs once, however often it is asked.
+
+    The bench's outputs (the summary, the pooled summary, their curves and figures) each
+    read the table's runs; given a ``RunTable``, :func:`runs_of` splits it on its first call
+    and hands the same runs to the others. Its rows must not change after that.
+    """
+
+    _runs: list[Run] | None = None
+
+
 def runs_of(rows: Iterable[dict]) -> list[Run]:
     """Split a results table (one row per run x answer) into runs, in first-seen order.
 
     A run is the rows whose identity columns (:data:`RUN_COLUMNS`, read by :func:`_key`, so
     ``"3"``, ``3`` and ``3.0`` are one seed) agree. The rows are grouped by their columns'
     values as they are first, and each distinct group's identity read once: a table holds
-    many rows per run.
+    many rows per run. A :class:`RunTable` is split once; each call gets a new list of its
+    runs (the same :class:`Run` objects, read by the callers, not changed).
     """
+    if isinstance(rows, RunTable):
+        if rows._runs is None:
+            rows._runs = _split_runs(rows)
+        return list(rows._runs)
+    return _split_runs(rows)
+
+
+def _split_runs(rows: Iterable[dict]) -> list[Run]:
     missing = object()
     raw: dict[tuple, list[int]] = {}
     rows = list(rows)

@@ -125,8 +125,12 @@ def _class_counts(y_test: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _scores(model, dataset: Dataset, classes: tuple[np.ndarray, np.ndarray] | None = None):
+    return _scores_of(model.predict(dataset.X_test), dataset, classes)
+
+
+def _scores_of(pred, dataset: Dataset, classes: tuple[np.ndarray, np.ndarray] | None = None):
+    """Accuracy, accuracy against the person's answers and balanced accuracy of ``pred``."""
     y_test = dataset.y_test
-    pred = model.predict(dataset.X_test)
     correct = pred == y_test
     # each class's recall: its objects named right over its objects, as a boolean mean is
     # (an exact count over an exact count)
@@ -165,16 +169,19 @@ def _learner(learner_name: str, seed: int, params: dict | None):
 
 
 class SharedFits:
-    """The fits of one learner on one dataset, and their scores, by the answers fitted on.
+    """The fits of one learner on one set of objects, and their predictions, by the answers.
 
     The runs of a learner on one person's answers (one per strategy) start from the same
     streams, so they often ask the same first questions (the first pick is the same random
     one for every strategy; where every candidate ties, margin sampling picks at random as
     random sampling does); some ask the same questions throughout. Their fits on the same
     answers are the same: every learner's fit depends on its parameters (its
-    ``random_state`` is the run's seed's) and on the answers alone. Runs given one
-    :class:`SharedFits` fit and score such answers once. A key is the pool's answered mask
-    and the answers, in pool order: what the fit sees.
+    ``random_state`` is the run's seed's) and on the answers alone. So are the runs on
+    another person's answers over the same objects where the two people have answered
+    alike so far (random sampling asks both the same questions). Runs given one
+    :class:`SharedFits` fit such answers and predict the held-out objects once; each run
+    scores the predictions against its own person's names. A key is the pool's answered
+    mask and the answers, in pool order: what the fit sees.
     """
 
     def __init__(self) -> None:
@@ -186,12 +193,12 @@ class SharedFits:
         return labelled.tobytes(), tuple(y[labelled].tolist())
 
     def get(self, key: tuple):
-        """``(model, scores)`` fitted on the answers of ``key``, or ``None``."""
+        """``(model, predictions)`` fitted on the answers of ``key``, or ``None``."""
         return self._fits.get(key)
 
-    def put(self, key: tuple, model, scores: tuple) -> None:
-        """Keep ``model``, fitted on the answers of ``key``, and its scores."""
-        self._fits[key] = (model, scores)
+    def put(self, key: tuple, model, predictions: np.ndarray) -> None:
+        """Keep ``model``, fitted on the answers of ``key``, and its held-out predictions."""
+        self._fits[key] = (model, predictions)
 
     def __len__(self) -> int:
         return len(self._fits)
@@ -227,7 +234,8 @@ def run_curve(
         The learner's hyperparameters.
     shared
         Fits on the same answers made by other runs of this learner (same parameters and
-        seed) on this dataset, taken rather than refitted; this run's are added.
+        seed) on these objects (the same ``X_pool`` and ``X_test``, whoever answered),
+        taken rather than refitted; this run's are added.
 
     Returns
     -------
@@ -259,8 +267,8 @@ def run_curve(
         pool.add(idx, y[idx])
         key = SharedFits.key(pool.labelled_, y) if shared is not None else None
         done = shared.get(key) if shared is not None else None
-        if done is not None:  # another run fitted and scored these answers
-            model, scores = done
+        if done is not None:  # another run fitted these answers and predicted
+            model, pred = done
             if isinstance(pool, RefitPool) and not semi_supervised:  # the pool's own fit
                 pool.adopt(model)
         else:
@@ -271,10 +279,10 @@ def run_curve(
             else:
                 lab = pool.labelled_
                 model = clone(learner).fit(X[lab], y[lab].astype(str))
-            scores = _scores(model, dataset, classes)
+            pred = model.predict(dataset.X_test)
             if shared is not None:
-                shared.put(key, model, scores)
-        acc, acc_answers, bal = scores
+                shared.put(key, model, pred)
+        acc, acc_answers, bal = _scores_of(pred, dataset, classes)
         curve.append(Step(n, acc, acc_answers, bal, len(said), elapsed, int(idx)))
     return curve
 
@@ -418,6 +426,9 @@ def _run_unit(suite: Suite, unit: Unit) -> list[dict]:
         if test_source is not None:
             test_source.close()
     rows = []
+    # Each learner's fits, with the features they were fitted on and scored on: the oracles'
+    # datasets share their objects' features (a feature pipeline's are its own).
+    fits: dict[str, tuple[np.ndarray, np.ndarray, SharedFits]] = {}
     for oracle in suite.oracles:
         dataset = data[oracle]
         agreement = float(np.mean(dataset.answers_pool == dataset.names_pool))
@@ -432,7 +443,10 @@ def _run_unit(suite: Suite, unit: Unit) -> list[dict]:
                 seen = dataclasses.replace(dataset, X_pool=X_pool, X_test=X_test)
             top = ceiling(seen, base, unit.seed, params)
             before = accuracy_before(seen, base, unit.seed, params)
-            shared = SharedFits()
+            kept = fits.get(learner)
+            if kept is None or kept[0] is not seen.X_pool or kept[1] is not seen.X_test:
+                kept = fits[learner] = (seen.X_pool, seen.X_test, SharedFits())
+            shared = kept[2]
             for strategy in suite.strategies:
                 curve = run_curve(
                     seen, base, strategy, unit.seed, suite.budget, params=params, shared=shared
