@@ -59,7 +59,11 @@ def test_the_pooled_median_is_the_median_of_every_frame(report):
     )
     text = format_illuminant_report(report)
     assert "Gehler-Shi" in text and "learned" in text
-    assert text.count("\nnoon ") == 2 and text.count("\nsunset ") == 2  # frames, objects
+    # frames, objects, and the learned estimator of the sampler's thumbnails
+    assert text.count("\nnoon ") == 3 and text.count("\nsunset ") == 3
+    sampler = report["cells"]["buoys/noon"]["learned"]["sampler"]["reproduction"]
+    assert sampler["n"] == report["cells"]["buoys/noon"]["learned"]["frame"]["reproduction"]["n"]
+    assert set(report["estimators"]) == {"frames", "sampler"}
     # and a row per scenario and regime, its learned column the cell's own median
     row = next(line for line in text.splitlines() if line.startswith("buoys    noon"))
     learned = report["cells"]["buoys/noon"]["learned"]["frame"]["reproduction"]["median"]
