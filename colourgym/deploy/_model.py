@@ -46,6 +46,7 @@ import numpy as np
 
 from colourgym.names._vocabulary import Vocabulary, make_vocabulary
 from colourgym.utils._errors import ColourGymError
+from colourgym.utils._thumbnail import LEARNED_ARRAYS
 
 #: What the header's ``format`` field says.
 FORMAT = "colourgym-model"
@@ -65,14 +66,7 @@ MEMBERS = frozenset({HEADER, HEADER_HASH, *(f"{k}.npy" for k in ARRAYS)})
 #: Arrays of a model whose pipeline estimates the light by the learned estimator: the
 #: estimator itself (:meth:`~colourgym.learners.LearnedIlluminant.to_arrays`), all or none.
 ILLUMINANT_PREFIX = "illuminant_"
-ILLUMINANT_ARRAYS = {
-    "illuminant_mean": ("float64", 1),
-    "illuminant_scale": ("float64", 1),
-    "illuminant_offset": ("float64", 1),
-    "illuminant_X_fit": ("float64", 2),
-    "illuminant_dual_coef": ("float64", 2),
-    "illuminant_params": ("float64", 1),
-}
+ILLUMINANT_ARRAYS = {ILLUMINANT_PREFIX + k: v for k, v in LEARNED_ARRAYS.items()}
 ILLUMINANT_MEMBERS = frozenset(f"{k}.npy" for k in ILLUMINANT_ARRAYS)
 #: Most samples a file may hold, and the largest member (bytes), so a hostile file cannot
 #: ask for unbounded memory.

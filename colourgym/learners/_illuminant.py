@@ -34,7 +34,7 @@ from sklearn.base import BaseEstimator
 from sklearn.utils.validation import check_is_fitted
 
 from colourgym.utils._errors import ColourGymError, require
-from colourgym.utils._thumbnail import thumb_stride
+from colourgym.utils._thumbnail import LEARNED_ARRAYS, thumb_stride
 
 
 @dataclass(frozen=True)
@@ -661,14 +661,7 @@ class LearnedIlluminant(BaseEstimator):
         return self.predict_statistics(self._statistics(images, regions))
 
     #: The arrays :meth:`to_arrays` gives: name, dtype and number of dimensions.
-    ARRAYS = {
-        "mean": ("float64", 1),
-        "scale": ("float64", 1),
-        "offset": ("float64", 1),
-        "X_fit": ("float64", 2),
-        "dual_coef": ("float64", 2),
-        "params": ("float64", 1),
-    }
+    ARRAYS = LEARNED_ARRAYS
 
     def to_arrays(self) -> dict[str, np.ndarray]:
         """The fitted estimator as plain arrays (:data:`ARRAYS`), for a file that holds no code.

@@ -1,4 +1,8 @@
-"""The thumbnail of a frame the learned illuminant estimator looks at."""
+"""The learned illuminant estimator's thumbnail of a frame, and the arrays that hold it.
+
+Below render and learners (the patch sampler draws the thumbnail, the estimator reads it;
+a model file holds the estimator's arrays), and light to import.
+"""
 
 from __future__ import annotations
 
@@ -13,3 +17,15 @@ THUMB_WIDTH = 80
 def thumb_stride(width: int) -> int:
     """The step between the thumbnail's pixels of a frame ``width`` pixels wide (at least 1)."""
     return max(1, round(width / THUMB_WIDTH))
+
+
+#: A fitted learned estimator as arrays (``LearnedIlluminant.to_arrays``): name, dtype and
+#: number of dimensions.
+LEARNED_ARRAYS = {
+    "mean": ("float64", 1),
+    "scale": ("float64", 1),
+    "offset": ("float64", 1),
+    "X_fit": ("float64", 2),
+    "dual_coef": ("float64", 2),
+    "params": ("float64", 1),
+}
