@@ -503,7 +503,11 @@ def _fogged(value, rays, fog, height, sky_raw):
 
 
 class _FramePoints(NamedTuple):
-    """The visible points of a chunk's frames: scene, place in the image, depth, pixels, signal."""
+    """The visible points of a chunk's frames, and the chunk's light.
+
+    Each point's scene, place in the image, depth, pixels and signal; the light is the one
+    the background along the thumbnail's rays is of (computed once, by frame_statistics).
+    """
 
     scene: np.ndarray
     x: np.ndarray
@@ -511,6 +515,7 @@ class _FramePoints(NamedTuple):
     depth: np.ndarray
     pixels: np.ndarray
     raw: np.ndarray
+    light: SeaLight
 
 
 #: A point of the sampler covers the thumbnail's pixels within this many times the radius of
@@ -542,7 +547,7 @@ def _thumbnails(batch: SceneBatch, pipe: CameraPipeline, points: _FramePoints,
     What the frame statistics leave out (cast shadows, reflections, highlights) the
     thumbnail leaves out too.
     """
-    light = SeaLight.of_batch(batch, pipe.response)
+    light = points.light
     out = []
     for s in range(len(batch)):
         row = tuple(float(v) for v in batch.camera[s])
@@ -676,7 +681,7 @@ def frame_statistics(
         if points is not None:
             points.append(_FramePoints(
                 ps[order], np.concatenate(point_x)[order], np.concatenate(point_y)[order],
-                np.concatenate(point_depth)[order], pp[order], pr[order],
+                np.concatenate(point_depth)[order], pp[order], pr[order], light,
             ))  # fmt: skip
         ps, pp, pc, pr, pb = ps[order], pp[order], pc[order], pr[order], pb[order]
     else:
@@ -684,7 +689,7 @@ def frame_statistics(
         pr = pb = np.zeros((0, 3))
         order = np.zeros(0, dtype=np.int64)
         if points is not None:
-            points.append(_FramePoints(ps, pp, pp, pp, pp, pr))
+            points.append(_FramePoints(ps, pp, pp, pp, pp, pr, light))
 
     def per_scene(values):
         return np.stack([np.bincount(ps, values[:, c], minlength=n_scenes) for c in range(3)], 1)
