@@ -120,13 +120,15 @@ def test_oracle_options_reach_the_oracle():
         gym.make(POOL, oracle_options={"no_such_option": 1})
 
 
-def test_maskable_ppo_learns_on_the_pool_for_a_few_steps():
+def test_maskable_ppo_learns_on_the_pool_for_a_few_steps(tmp_path):
     from sb3_contrib import MaskablePPO
     from sb3_contrib.common.maskable.utils import get_action_masks
     from stable_baselines3.common.env_util import make_vec_env
+    from stable_baselines3.common.logger import configure
 
     vec = make_vec_env(POOL, n_envs=1, seed=0, env_kwargs=dict(question_budget=6, **SMALL))
     model = MaskablePPO("MultiInputPolicy", vec, n_steps=16, batch_size=8, n_epochs=1, seed=0)
+    model.set_logger(configure(str(tmp_path), []))  # not a folder of its own under /tmp
     model.learn(total_timesteps=32)
     obs = vec.reset()
     picked = set()
