@@ -141,17 +141,21 @@ def cie_coefficients(sky_type: int) -> np.ndarray:
     return np.array([a, b, c, d, e, 1.0 - c * math.exp(d * math.pi / 2.0)])
 
 
-def relative_radiance(cos_theta, gamma, coeffs) -> np.ndarray:
+def relative_radiance(cos_theta, gamma, coeffs, *, cos_gamma=None) -> np.ndarray:
     """``(1 + a exp(b / cos theta)) (f0 + c exp(d gamma) + e cos^2 gamma)``.
 
     ``coeffs`` ``(..., 6)`` are ``a, b, c, d, e, f0`` (Perez: ``f0 = 1``; CIE:
     ``1 - c exp(d pi / 2)``), broadcast against ``cos_theta`` and ``gamma`` (radians) on
     their leading axes. At the horizon ``exp(b / cos theta)`` is taken as its limit, 0
-    (every model's ``b`` is negative).
+    (every model's ``b`` is negative). ``cos_gamma``: ``cos(gamma)``, if at hand (and
+    ``cos_theta`` clipped to ``[1e-4, 1]`` already): what the three distributions of one
+    dome share.
     """
     a, b, c, d, e, f0 = (coeffs[..., i] for i in range(6))
-    ct = np.clip(cos_theta, 1e-4, 1.0)
-    cg = np.cos(gamma)
+    if cos_gamma is None:
+        ct, cg = np.clip(cos_theta, 1e-4, 1.0), np.cos(gamma)
+    else:
+        ct, cg = cos_theta, cos_gamma
     return (1.0 + a * np.exp(b / ct)) * (f0 + c * np.exp(d * gamma) + e * cg * cg)
 
 
@@ -279,16 +283,17 @@ class SkyDomes:
 
         Directions below the horizon get the horizon's weights.
         """
-        cos_theta = directions[..., 2]
+        cos_theta = np.clip(directions[..., 2], 1e-4, 1.0)
         cos_gamma = np.einsum("smi,si->sm", directions, self.towards_sun)
         gamma = np.arccos(np.clip(cos_gamma, -1.0, 1.0))
+        cos_gamma = np.cos(gamma)  # as relative_radiance takes it, once for the three
         sun_theta = np.arccos(np.clip(self.towards_sun[:, 2], -1.0, 1.0))
         values = []
         for k in range(3):
             c = self.coeffs[:, k][:, None, :]
             at_zenith = relative_radiance(np.ones(len(self)), sun_theta, self.coeffs[:, k])
-            values.append(self.zenith[:, k, None] * relative_radiance(cos_theta, gamma, c)
-                          / at_zenith[:, None])  # fmt: skip
+            radiance = relative_radiance(cos_theta, gamma, c, cos_gamma=cos_gamma)
+            values.append(self.zenith[:, k, None] * radiance / at_zenith[:, None])
         lum, x, y = values
         m1, m2 = daylight_m1_m2(x, y)
         _, basis_lum = daylight_basis()
