@@ -9,6 +9,7 @@ import numpy as np
 
 from colourgym.envs._objects import ObjectSource
 from colourgym.oracle._person import SimulatedPerson
+from colourgym.utils._errors import ColourGymError
 from colourgym.utils._seeding import SeedStreams, spawn_streams
 
 
@@ -40,6 +41,10 @@ class Dataset:
     lights_pool, lights_test
         The light of each object's frame, ``(n, 3)`` green = 1, by each illuminant estimator
         the source was asked for (:attr:`colourgym.envs.SceneView.lights`).
+    sun_pool, sun_test
+        The sun's position in each object's frame, ``(n, 2)``: elevation and azimuth from
+        the camera's heading, degrees (:meth:`~colourgym.scene.Scene.sun_position`; NaN in
+        a room).
     """
 
     X_pool: np.ndarray
@@ -54,6 +59,8 @@ class Dataset:
     conditions_pool: tuple[dict, ...] | None = None
     lights_pool: dict | None = None
     lights_test: dict | None = None
+    sun_pool: np.ndarray | None = None
+    sun_test: np.ndarray | None = None
 
     def features(self, pipeline) -> tuple[np.ndarray, np.ndarray]:
         """``X_pool`` and ``X_test`` as a feature pipeline gives them to its learner.
@@ -64,14 +71,17 @@ class Dataset:
         if pipeline.plain:
             return self.X_pool, self.X_test
         out = []
-        for X, lights in ((self.X_pool, self.lights_pool), (self.X_test, self.lights_test)):
+        for X, lights, sun in ((self.X_pool, self.lights_pool, self.sun_pool),
+                               (self.X_test, self.lights_test, self.sun_test)):  # fmt: skip
             light = None
             if pipeline.constancy is not None:
                 if not lights or pipeline.constancy not in lights:
                     raise ValueError(f"the objects were observed without {pipeline.constancy}'s "
                                      "estimate of their frames' light")  # fmt: skip
                 light = lights[pipeline.constancy]
-            out.append(np.ascontiguousarray(pipeline.transform(X, light), dtype=np.float64))
+            if pipeline.sun_feature:
+                sun = check_sun_known(sun)
+            out.append(np.ascontiguousarray(pipeline.transform(X, light, sun), dtype=np.float64))
         return out[0], out[1]
 
     def conditions_of(self, index: int) -> dict | None:
@@ -79,6 +89,20 @@ class Dataset:
         if self.conditions_pool is None or not 0 <= index < len(self.conditions_pool):
             return None
         return self.conditions_pool[index]
+
+
+def check_sun_known(sun) -> np.ndarray:
+    """Objects' sun positions for a ``+sun`` pipeline: an error if unknown (a room's objects)."""
+    if sun is None or np.isnan(sun).any():
+        raise ColourGymError("a +sun feature pipeline needs the sun's position, and these "
+                             "objects were seen without one (in a room)")  # fmt: skip
+    return sun
+
+
+def sun_of(scene) -> tuple[float, float]:
+    """:meth:`~colourgym.scene.Scene.sun_position`, NaN for a scene without a sun."""
+    position = scene.sun_position()
+    return (np.nan, np.nan) if position is None else position
 
 
 @dataclass(frozen=True, eq=False)
@@ -106,6 +130,12 @@ class Observed:
     n: int
     frames: int
     lights: dict | None = None
+
+    @property
+    def sun(self) -> np.ndarray:
+        """Each of the first ``n`` objects' frame's sun position, ``(n, 2)`` (:func:`sun_of`)."""
+        out = [sun_of(scene) for scene, objects in self.views for _ in objects]
+        return np.array(out[: self.n], dtype=np.float64).reshape(-1, 2)
 
     @property
     def conditions(self) -> tuple[dict, ...]:
@@ -226,7 +256,7 @@ def _dataset(pool, test, person, rng, timing) -> Dataset:
     t = name(test, person, rng)
     return Dataset(
         pool.X, p.answers, test.X, t.names, pool.frames + test.frames, p.names, p.confidence,
-        t.answers, p.seconds, pool.conditions, pool.lights, test.lights,
+        t.answers, p.seconds, pool.conditions, pool.lights, test.lights, pool.sun, test.sun,
     )  # fmt: skip
 
 

@@ -17,13 +17,13 @@ from typing import NamedTuple
 import numpy as np
 from sklearn.base import clone
 
-from colourgym.bench._dataset import Dataset, make_datasets, name, observe
+from colourgym.bench._dataset import Dataset, check_sun_known, make_datasets, name, observe
 from colourgym.bench._suites import Cell, Suite
 from colourgym.envs._objects import ObjectSource
 from colourgym.learners._base import validated_input
 from colourgym.learners._incremental import RefitPool, pool_posteriors
 from colourgym.learners._pipeline import FeaturePipeline, split_pipeline
-from colourgym.learners._registry import make_learner
+from colourgym.learners._registry import PRIOR_LEARNERS, make_learner
 from colourgym.oracle._registry import make_oracle
 from colourgym.scene._scenarios import make_scenario
 from colourgym.strategies._strategies import make_strategy, teacher_order
@@ -301,9 +301,10 @@ def accuracy_before(
 ) -> float | None:
     """Held-out accuracy before any answer; ``None`` for a learner that starts from nothing.
 
-    Of the learners, ``prior`` alone is pre-trained: before any answer it names by its prior.
+    Of the learners, ``prior`` and ``prior-knn`` are pre-trained: before any answer they name
+    by their prior.
     """
-    if learner_name != "prior":
+    if learner_name not in PRIOR_LEARNERS:
         return None
     model = _learner(learner_name, seed, params).fit_prior()
     return _scores(model, dataset)[0]
@@ -379,7 +380,9 @@ def prior_features(seen: list, pipeline: FeaturePipeline | None = None) -> np.nd
     """The prior pool's features as ``pipeline`` gives them (mean sRGB by default)."""
     pipeline = pipeline or FeaturePipeline()
     return np.vstack([
-        pipeline.transform(part.X, (part.lights or {}).get(pipeline.constancy)) for part in seen
+        pipeline.transform(part.X, (part.lights or {}).get(pipeline.constancy),
+                           check_sun_known(part.sun) if pipeline.sun_feature else None)
+        for part in seen
     ])  # fmt: skip
 
 
@@ -418,7 +421,7 @@ def _run_unit(suite: Suite, unit: Unit) -> list[dict]:
             source, people, unit.seed, n_pool=suite.n_pool, n_test=suite.n_test,
             test_source=test_source,
         )  # fmt: skip
-        uses_prior = [e for e in suite.learners if split_pipeline(e)[0] == "prior"]
+        uses_prior = [e for e in suite.learners if split_pipeline(e)[0] in PRIOR_LEARNERS]
         pool = prior_pool(suite, unit, source) if uses_prior else None
         priors = {e: (prior_features(pool[0], split_pipeline(e)[1]), pool[1]) for e in uses_prior}
     finally:
@@ -435,7 +438,7 @@ def _run_unit(suite: Suite, unit: Unit) -> list[dict]:
         for learner in suite.learners:
             base, pipeline = split_pipeline(learner)
             params = suite.learner_params(learner)
-            if base == "prior":
+            if base in PRIOR_LEARNERS:
                 params.update(prior_X=priors[learner][0], prior_y=priors[learner][1])
             seen = dataset
             if not pipeline.plain:

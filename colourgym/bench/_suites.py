@@ -19,7 +19,7 @@ from typing import Any, NamedTuple
 
 from colourgym.envs._objects import check_estimators
 from colourgym.learners._pipeline import split_pipeline
-from colourgym.learners._registry import LEARNERS, make_learner
+from colourgym.learners._registry import LEARNERS, PRIOR_LEARNERS, make_learner
 from colourgym.oracle._registry import ORACLES
 from colourgym.scene._scenarios import SCENARIOS, make_scenario
 from colourgym.strategies._strategies import STRATEGIES, list_strategies
@@ -167,7 +167,7 @@ def learner_check(name: str, options: dict) -> None:
     import numpy as np
 
     X, y = np.array(_CHECK_X, dtype=float), np.array(_CHECK_Y)
-    extra = {"prior_X": X, "prior_y": y} if name == "prior" else {}
+    extra = {"prior_X": X, "prior_y": y} if name in PRIOR_LEARNERS else {}
     learner = make_learner(name, **options, **extra)
     if not options:
         return  # the defaults are known to fit
@@ -351,8 +351,8 @@ class Suite:
                     f"learner_options.{name}.random_state: each run seeds its learner from "
                     "its own seed; remove it"
                 )
-            if name == "prior" and {"prior_X", "prior_y"} & set(options):
-                raise ColourGymError("the prior learner's data come from [suite.prior]")
+            if name in PRIOR_LEARNERS and {"prior_X", "prior_y"} & set(options):
+                raise ColourGymError(f"the {name} learner's data come from [suite.prior]")
             learner_check(name, options)
         pool_strategies = list_strategies("pool")
         for name in self.strategies:
@@ -362,10 +362,11 @@ class Suite:
                     f"strategy {name!r} decides whether to ask about a stream; a suite picks "
                     f"from a pool: use one of {', '.join(pool_strategies)}"
                 )
-        if "prior" in self.base_learners and self.prior is None:
+        pre_trained = [n for n in self.base_learners if n in PRIOR_LEARNERS]
+        if pre_trained and self.prior is None:
             raise ColourGymError(
-                "learner 'prior' needs simulated pre-training data: give the suite a prior "
-                "([suite.prior] in a suite file: oracle, options, n_pool, people)"
+                f"learner {pre_trained[0]!r} needs simulated pre-training data: give the suite "
+                "a prior ([suite.prior] in a suite file: oracle, options, n_pool, people)"
             )
         if self.obs_mode not in ("image", "features"):
             raise ColourGymError(f"unknown obs_mode {self.obs_mode!r}; valid: image, features")
@@ -620,6 +621,8 @@ for _name, _doc in {
     "day": "Every daylight regime on totems, buoys and the dock: pipelines from scratch and "
     "pre-trained across the day, through the fixed 5500 K camera.",
     "day-metering": "The day suite through a camera that meters and white-balances on its frame.",
+    "day-sun": "The day suite's scenes and regimes, pre-trained k-NN with the sun's position "
+    "as a feature (lab+sun) against the day suite's best on 3,600 pre-training objects.",
 }.items():
     SUITES.add(_name, (lambda n=_name: _builtin(n)), doc=_doc)
 

@@ -35,14 +35,16 @@ from colourgym.learners._incremental import (
     RefitPool,
     pool_posteriors,
 )
-from colourgym.learners._knn import KNNClassifier, PaperKNN, select_k
+from colourgym.learners._knn import KNNClassifier, PaperKNN, PriorKNN, select_k
 from colourgym.learners._parzen import ParzenClassifier, PriorParzen, parzen_log_scores, xkcd_prior
 from colourgym.learners._pipeline import (
     ANALYTIC_ESTIMATORS,
     SAMPLER_ESTIMATORS,
     SPACES,
+    SUN_UNITS_DEG,
     FeaturePipeline,
     split_pipeline,
+    sun_columns,
 )
 from colourgym.learners._pixels import (
     CONSTANCY_METHODS,
@@ -75,8 +77,10 @@ __all__ = [
     "ANALYTIC_ESTIMATORS",
     "SAMPLER_ESTIMATORS",
     "SPACES",
+    "SUN_UNITS_DEG",
     "FeaturePipeline",
     "split_pipeline",
+    "sun_columns",
     "CONSTANCY",
     "ESTIMATORS",
     "GEHLER_SHI",
@@ -124,6 +128,7 @@ __all__ = [
     "PaperKNN",
     "ParzenClassifier",
     "PoolPosteriors",
+    "PriorKNN",
     "PriorParzen",
     "RBFSVMClassifier",
     "RandomForestLearner",

@@ -285,10 +285,10 @@ def pool_posteriors(learner, X_pool) -> PoolPosteriors:
     Returns
     -------
     PoolPosteriors
-        :class:`IncrementalKNN` for a uniform :class:`KNNClassifier`,
+        :class:`IncrementalKNN` for a uniform :class:`KNNClassifier` (without a prior),
         :class:`IncrementalParzen` for a :class:`ParzenClassifier`, else :class:`RefitPool`.
     """
-    if isinstance(learner, KNNClassifier) and learner.weights == "uniform":
+    if type(learner) is KNNClassifier and learner.weights == "uniform":
         return IncrementalKNN(learner, X_pool)
     if type(learner) is ParzenClassifier:
         return IncrementalParzen(learner, X_pool)

@@ -207,3 +207,79 @@ class KNNClassifier(WrappedClassifier):
 
     def _build(self, X, y):
         return KNeighborsClassifier(n_neighbors=min(self.n_neighbors, len(X)), weights=self.weights)
+
+
+class PriorKNN(KNNClassifier):
+    """k-NN over a prior made in simulation and the answers together: pre-trained k-NN.
+
+    What ``colourgym pretrain --learner knn`` puts in a model file, and the boat tops up
+    with a person's answers (:meth:`~colourgym.deploy.ColourModel.with_samples`): the
+    simulated samples and the answers are one set of neighbours, each a vote. A suite gives
+    it its prior pool (``[suite.prior]``) as it gives the ``prior`` learner; before any
+    answer it names by the prior alone (:meth:`fit_prior`).
+
+    On a prior pooled over a day at sea, K-NN takes each colour's neighbours from however
+    many samples lie near it, so it follows the sparse low sun as closely as the dense
+    noon; with the sun's position as a feature (``+sun``) the neighbours come from suns like
+    this frame's. The ``prior`` learner (:class:`~colourgym.learners.PriorParzen`) weighs
+    its kernels by one width for the whole prior.
+
+    Parameters
+    ----------
+    prior_X
+        Prior features, ``(n_prior, n_features)``, or ``None`` for none (plain k-NN).
+    prior_y
+        Prior labels, ``(n_prior,)``.
+    n_neighbors
+        K (15: a day's pre-training of a few thousand objects; BENCHMARKS.md).
+    weights
+        ``"uniform"`` or ``"distance"``.
+    random_state
+        Accepted so that every learner takes one; the fit draws nothing.
+    """
+
+    def __init__(
+        self, *, prior_X=None, prior_y=None, n_neighbors: int = 15, weights: str = "uniform",
+        random_state=None,
+    ) -> None:  # fmt: skip
+        self.prior_X = prior_X
+        self.prior_y = prior_y
+        super().__init__(n_neighbors=n_neighbors, weights=weights, random_state=random_state)
+
+    def _prior(self, n_features: int) -> tuple[np.ndarray, np.ndarray]:
+        from sklearn.utils.validation import check_array
+
+        from colourgym.utils._errors import ColourGymError
+
+        pX = check_array(self.prior_X)
+        py = np.asarray(self.prior_y)
+        if py.shape != (len(pX),):
+            raise ColourGymError(f"prior_y must hold one label per prior sample ({len(pX)}), "
+                                 f"got shape {py.shape}")  # fmt: skip
+        if pX.shape[1] != n_features:
+            raise ColourGymError(f"the prior has {pX.shape[1]} features, the answers "
+                                 f"{n_features}")  # fmt: skip
+        return pX, py
+
+    def fit(self, X, y):
+        """Fit on the prior and the answers ``X``, ``y`` together.
+
+        Returns
+        -------
+        self
+            The fitted learner.
+        """
+        if self.prior_X is None:
+            return super().fit(X, y)
+        X, y = check_fit_input(self, X, y)
+        pX, py = self._prior(X.shape[1])
+        return super().fit(np.vstack([pX, X]), np.concatenate([py.astype(str), y.astype(str)]))
+
+    def fit_prior(self):
+        """Fit on the prior alone: the model before any answer."""
+        from colourgym.utils._errors import ColourGymError
+
+        if self.prior_X is None:
+            raise ColourGymError("this learner has no prior; pass prior_X and prior_y")
+        pX, py = self._prior(np.shape(self.prior_X)[1])
+        return super().fit(pX, py.astype(str))

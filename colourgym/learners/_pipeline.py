@@ -12,7 +12,13 @@ which needs the frame's pixels as every estimator but grey world does;
 light's own colour (:meth:`FeaturePipeline.light_colour`: a white under the light, its
 brightest channel full), so a learner can learn what the correction leaves (a person's
 names drift with the light, and an estimate is off in its own way at sunset) in the units
-of the colours themselves.
+of the colours themselves. ``+sun`` gives it the sun's position as well
+(:meth:`~colourgym.scene.Scene.sun_position`: its elevation, and its azimuth from the
+camera's heading, which a boat knows from its clock, GPS and compass): ``"lab+sun"`` is the
+CIELAB of the camera's colour beside the sun's position, in units of :data:`SUN_UNITS_DEG`
+(:func:`sun_columns`), so a k-NN pre-trained over the day takes its neighbours from frames
+lit as this one is (a low sun behind the camera or ahead of it), whose colours mean what
+this frame's do.
 
 The correction acts on an object's mean colour (0-255 sRGB), as the learners see it:
 decoded to linear RGB, divided channel by channel by the light (green = 1, so a white
@@ -40,6 +46,13 @@ from colourgym.utils._errors import ColourGymError, require
 SPACES = ("rgb", "rg", "hsv", "lab", "cam16-ucs")
 #: The part of a pipeline's name that gives the learner the estimated light as well.
 LIGHT = "light"
+#: The part of a pipeline's name that gives the learner the sun's position as well.
+SUN = "sun"
+#: Degrees of the sun's elevation, and of its azimuth (on a circle of radius 180 / (pi *
+#: 15)), that count as one unit beside the colour's (:func:`sun_columns`): k-NN over a day's
+#: pre-training on CIELAB with these took its neighbours from suns within a few degrees of
+#: height, the colours staying what decides (BENCHMARKS.md, "The sun's position").
+SUN_UNITS_DEG = (2.0, 15.0)
 #: How the estimated light is divided out.
 ADAPTATION = "von-kries"
 #: Estimators the patch sampler can give without drawing the frame (features mode): grey
@@ -63,6 +76,37 @@ def _encode(linear: np.ndarray) -> np.ndarray:
 def _decode(rgb: np.ndarray) -> np.ndarray:
     colour = require("colour", "colour-science")
     return colour.cctf_decoding(np.clip(rgb / 255.0, 0.0, 1.0), function="sRGB")
+
+
+def check_sun(sun, n: int | None = None) -> np.ndarray:
+    """Sun positions as ``(n, 2)`` float64: elevation and azimuth from the heading, degrees."""
+    sun = np.asarray(sun, dtype=np.float64)
+    if sun.ndim == 1:
+        sun = sun[None]
+    if sun.ndim != 2 or sun.shape[1] != 2:
+        raise ColourGymError(
+            "the sun's position is its elevation and its azimuth from the camera's heading, "
+            f"two numbers in degrees; got shape {sun.shape}"
+        )
+    if not np.all(np.isfinite(sun)) or np.any(np.abs(sun[:, 0]) > 90.0):
+        raise ColourGymError("the sun's elevation must be finite, within -90 to 90 degrees, "
+                             "and its azimuth finite")  # fmt: skip
+    if n is not None and len(sun) not in (1, n):
+        raise ColourGymError(f"{len(sun)} sun positions for {n} colours; give one, or one each")
+    return sun
+
+
+def sun_columns(sun) -> np.ndarray:
+    """The learner's columns of sun positions ``(n, 2)``: ``(n, 3)``, in :data:`SUN_UNITS_DEG`.
+
+    The elevation over its unit, and the azimuth as a point on a circle whose arc is one
+    unit per azimuth unit (so 0 and 360 degrees are one place).
+    """
+    sun = np.asarray(sun, dtype=np.float64).reshape(-1, 2)
+    el_unit, az_unit = SUN_UNITS_DEG
+    radius = 180.0 / (np.pi * az_unit)
+    az = np.radians(sun[:, 1])
+    return np.stack([sun[:, 0] / el_unit, radius * np.cos(az), radius * np.sin(az)], axis=1)
 
 
 def check_light(light, n: int | None = None) -> np.ndarray:
@@ -108,6 +152,7 @@ class FeaturePipeline:
     space: str = "rgb"
     light_feature: bool = False
     illuminant: LearnedIlluminant | None = field(default=None, compare=False, repr=False)
+    sun_feature: bool = False
 
     def __post_init__(self) -> None:
         if self.constancy is not None and self.constancy not in CONSTANCY:
@@ -148,33 +193,40 @@ class FeaturePipeline:
         constancy = [p for p in parts if p in CONSTANCY]
         space = [p for p in parts if p in SPACES]
         light = [p for p in parts if p == LIGHT]
-        unknown = [p for p in parts if p not in CONSTANCY and p not in SPACES and p != LIGHT]
-        if unknown or len(constancy) > 1 or len(space) > 1 or len(light) > 1 or not parts:
+        sun = [p for p in parts if p == SUN]
+        unknown = [p for p in parts
+                   if p not in CONSTANCY and p not in SPACES and p not in (LIGHT, SUN)]  # fmt: skip
+        if (unknown or len(constancy) > 1 or len(space) > 1 or len(light) > 1 or len(sun) > 1
+                or not parts):  # fmt: skip
             raise ColourGymError(
                 f"feature pipeline {text!r}: write ESTIMATOR+SPACE (either alone), then "
-                f"+{LIGHT} for the estimate itself as a feature; the estimator one of "
-                f"{', '.join(CONSTANCY)}, the space one of {', '.join(SPACES)}"
+                f"+{LIGHT} for the estimate itself as a feature and +{SUN} for the sun's "
+                f"position; the estimator one of {', '.join(CONSTANCY)}, the space one of "
+                f"{', '.join(SPACES)}"
             )
         return cls(constancy[0] if constancy else None, space[0] if space else "rgb",
-                   bool(light))  # fmt: skip
+                   bool(light), sun_feature=bool(sun))  # fmt: skip
 
     @property
     def name(self) -> str:
         """The name :meth:`parse` reads back: ``"rgb"``, ``"grey-world+lab"``..."""
         if self.constancy is None:
-            return self.space
-        name = self.constancy if self.space == "rgb" else f"{self.constancy}+{self.space}"
-        return f"{name}+{LIGHT}" if self.light_feature else name
+            name = self.space
+        else:
+            name = self.constancy if self.space == "rgb" else f"{self.constancy}+{self.space}"
+        if self.light_feature:
+            name = f"{name}+{LIGHT}"
+        return f"{name}+{SUN}" if self.sun_feature else name
 
     @property
     def n_inputs(self) -> int:
-        """Columns the model's estimator takes: the colour's three, and the light's three."""
-        return 6 if self.light_feature else 3
+        """Columns the model's estimator takes: the colour's 3, the light's 3, the sun's 2."""
+        return 3 + 3 * self.light_feature + 2 * self.sun_feature
 
     @property
     def plain(self) -> bool:
         """Whether the learner sees the camera's mean sRGB as it is (the seed paper's)."""
-        return self.constancy is None and self.space == "rgb"
+        return self.constancy is None and self.space == "rgb" and not self.sun_feature
 
     def correct(self, rgb, light=None) -> np.ndarray:
         """Mean colours ``(n, 3)`` (0-255 sRGB) with the light divided out, 0-255.
@@ -206,16 +258,26 @@ class FeaturePipeline:
             light = np.repeat(light, n, axis=0)
         return _encode(light / light.max(axis=1, keepdims=True))
 
-    def inputs(self, rgb, light=None) -> np.ndarray:
+    def inputs(self, rgb, light=None, sun=None) -> np.ndarray:
         """What the model's estimator takes: :meth:`correct`, and the light's colour beside it.
 
         ``(n, 3)``, or ``(n, 6)`` with :attr:`light_feature` (the corrected colour, then
-        :meth:`light_colour`), all 0-255 sRGB.
+        :meth:`light_colour`), all 0-255 sRGB; with :attr:`sun_feature` two columns more,
+        ``sun`` (:func:`check_sun`: one position, or one per colour), degrees.
         """
         corrected = self.correct(rgb, light).reshape(-1, 3)
-        if not self.light_feature:
-            return corrected
-        return np.hstack([corrected, self.light_colour(light, len(corrected))])
+        out = [corrected]
+        if self.light_feature:
+            out.append(self.light_colour(light, len(corrected)))
+        if self.sun_feature:
+            if sun is None:
+                raise ColourGymError(
+                    f"the feature pipeline {self.name!r} sees the sun's position: give its "
+                    "elevation and its azimuth from the camera's heading, degrees"
+                )
+            sun = check_sun(sun, len(corrected))
+            out.append(np.broadcast_to(sun, (len(corrected), 2)))
+        return out[0] if len(out) == 1 else np.hstack(out)
 
     def channel_table(self, light) -> np.ndarray:
         """Each 8-bit code's corrected code, per channel: ``(256, 3)`` uint8.
@@ -273,17 +335,24 @@ class FeaturePipeline:
         """The transformer of :meth:`inputs` into the learner's features, or ``None``.
 
         :meth:`transformer` on the colour, and with :attr:`light_feature` a copy of it on
-        the light's colour beside it (a ``ColumnTransformer`` over the six columns).
+        the light's colour beside it (a ``ColumnTransformer`` over the six columns); with
+        :attr:`sun_feature` :func:`sun_columns` on the last two.
         """
         space = self.transformer()
-        if space is None or not self.light_feature:
+        if not self.light_feature and not self.sun_feature:
             return space
         from sklearn.base import clone
         from sklearn.compose import ColumnTransformer
+        from sklearn.preprocessing import FunctionTransformer
 
-        return ColumnTransformer(
-            [("colour", space, [0, 1, 2]), (LIGHT, clone(space), [3, 4, 5])]
-        )  # fmt: skip
+        parts = [("colour", space if space is not None else "passthrough", [0, 1, 2])]
+        if self.light_feature:
+            parts.append((LIGHT, clone(space) if space is not None else "passthrough",
+                          [3, 4, 5]))  # fmt: skip
+        if self.sun_feature:
+            at = self.n_inputs - 2
+            parts.append((SUN, FunctionTransformer(sun_columns), [at, at + 1]))
+        return ColumnTransformer(parts)
 
     def estimator(self, learner):
         """``learner`` behind the colour space: a ``Pipeline`` taking :meth:`inputs`, or itself.
@@ -298,9 +367,9 @@ class FeaturePipeline:
 
         return Pipeline([(self.space, space), ("learner", learner)])
 
-    def transform(self, rgb, light=None) -> np.ndarray:
+    def transform(self, rgb, light=None, sun=None) -> np.ndarray:
         """What the learner itself is fitted on: :meth:`inputs`, then the colour space."""
-        inputs = self.inputs(rgb, light)
+        inputs = self.inputs(rgb, light, sun)
         space = self.input_transformer()
         return inputs if space is None else space.fit_transform(inputs)
 
@@ -329,6 +398,8 @@ class FeaturePipeline:
                 "statistics": int(est.n_statistics_),
                 "sha256": arrays_digest(est.to_arrays()),
             }
+        if self.sun_feature:
+            out["sun_feature"] = True
         if self.light_feature:
             out["light_feature"] = True
             out["input"] += (
@@ -347,9 +418,12 @@ class FeaturePipeline:
                 f"the model's features adapt by {adaptation!r}; this version knows {ADAPTATION!r}"
             )
         light = features.get("light_feature", False)
-        if not isinstance(light, bool):
-            raise ColourGymError(f"the model's light_feature must be true or false, got {light!r}")
-        return cls(features.get("constancy"), features.get("space", "rgb"), light)
+        sun = features.get("sun_feature", False)
+        for what, value in (("light_feature", light), ("sun_feature", sun)):
+            if not isinstance(value, bool):
+                raise ColourGymError(f"the model's {what} must be true or false, got {value!r}")
+        return cls(features.get("constancy"), features.get("space", "rgb"), light,
+                   sun_feature=sun)  # fmt: skip
 
 
 def split_pipeline(name: str) -> tuple[str, FeaturePipeline]:

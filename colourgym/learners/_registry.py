@@ -15,7 +15,7 @@ from colourgym.learners._baselines import (
     RBFSVMClassifier,
 )
 from colourgym.learners._gaussian import RegularisedQDA
-from colourgym.learners._knn import KNNClassifier, PaperKNN
+from colourgym.learners._knn import KNNClassifier, PaperKNN, PriorKNN
 from colourgym.learners._parzen import ParzenClassifier, PriorParzen
 from colourgym.learners._semi import LabelSpreadingClassifier
 from colourgym.learners._spheres import ClassSpheres
@@ -35,6 +35,10 @@ LEARNERS.add("mlp", MLPLearner)
 LEARNERS.add("parzen", ParzenClassifier)
 LEARNERS.add("label-spreading", LabelSpreadingClassifier)
 LEARNERS.add("prior", PriorParzen)
+LEARNERS.add("prior-knn", PriorKNN)
+
+#: Learners pre-trained on a prior pool (``prior_X``, ``prior_y``; a suite's ``[suite.prior]``).
+PRIOR_LEARNERS = ("prior", "prior-knn")
 
 
 def make_learner(name: str, **params: Any) -> BaseEstimator:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Literal
 
@@ -220,6 +221,31 @@ class Scene:
     circumsolar: float = 0.0
     wave_slope_variance: float = 0.0286
     sky_dome: SkyDomes | None = field(default=None, repr=False)
+
+    def sun_position(self) -> tuple[float, float] | None:
+        """The sun's elevation and its azimuth from the camera's heading, degrees; ``None`` indoors.
+
+        What a boat knows without its camera: the sun's position from its clock and GPS (a
+        solar position algorithm), its heading from its compass. The azimuth is measured
+        counter-clockwise (to the camera's left) from the direction the camera looks, in
+        ``(-180, 180]``: 0 with the sun ahead (objects backlit), 180 with it behind the
+        camera (lit from the front).
+        """
+        if self.environment == "room":
+            return None
+        sun = next((light for light in self.lights if light.kind == "sun"), None)
+        if sun is None:
+            return None
+        towards = -np.asarray(sun.direction, dtype=float)
+        towards = towards / np.linalg.norm(towards)
+        elevation = math.degrees(math.asin(float(np.clip(towards[2], -1.0, 1.0))))
+        forward = np.asarray(self.camera.target, dtype=float) - np.asarray(
+            self.camera.position, dtype=float
+        )
+        heading = math.atan2(float(forward[1]), float(forward[0]))
+        azimuth = math.degrees(math.atan2(float(towards[1]), float(towards[0])) - heading)
+        azimuth = (azimuth + 180.0) % 360.0 - 180.0
+        return elevation, (180.0 if azimuth == -180.0 else azimuth)
 
     def illuminant(self) -> np.ndarray:
         """Total spectral irradiance on a horizontal surface in full light, shape ``(81,)``.

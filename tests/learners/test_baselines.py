@@ -46,8 +46,8 @@ def test_two_well_separated_answers_are_told_apart(name):
     model = make_learner(name).fit(X, ["red", "blue"])
     if name == "label-spreading":
         pytest.skip("needs the pool to spread over; tested below")
-    if name == "knn":
-        pytest.skip("with K = 3 both answers vote everywhere: a tie, by design")
+    if name in ("knn", "prior-knn"):
+        pytest.skip("with K = 3 (15) both answers vote everywhere: a tie, by design")
     assert list(model.predict(X + 1.0)) == ["red", "blue"]
 
 

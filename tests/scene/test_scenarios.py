@@ -207,3 +207,24 @@ def test_session_lamp_draws_a_lamp_and_its_place():
     assert session_lamp(np.random.default_rng(0)) == drawn[0]
     with pytest.raises(ColourGymError, match="valid lamps"):
         session_lamp(np.random.default_rng(0), ("candle",))
+
+
+def test_the_sun_position_is_the_scene_sun_from_the_camera_heading():
+    import math
+
+    from colourgym.scene import make_scenario
+
+    for regime in ("noon", "sunset", "glare"):
+        sc = make_scenario("buoys", regime=regime)
+        rng = np.random.default_rng(4)
+        for _ in range(5):
+            scene = sc.sample(rng)
+            elevation, azimuth = scene.sun_position()
+            assert elevation == pytest.approx(scene.conditions["sun_elevation_deg"], abs=1e-9)
+            assert -180.0 < azimuth <= 180.0
+            # the camera looks along +y: the azimuth is the scene's from +x less 90 degrees
+            expect = (scene.conditions["sun_azimuth_deg"] - 90.0 + 180.0) % 360.0 - 180.0
+            assert math.isclose(azimuth, expect, abs_tol=1e-9) or abs(abs(azimuth) - 180) < 1e-9
+            if regime == "glare":  # the sun behind the camera, within 50 degrees
+                assert abs(azimuth) >= 130.0 - 1e-9
+    assert make_scenario("webcam").sample(np.random.default_rng(0)).sun_position() is None

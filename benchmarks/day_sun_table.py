@@ -1,0 +1,97 @@
+"""The README's table and figure of the day-sun suite: pre-trained k-NN that knows the sun.
+
+    colourgym bench --suite day-sun --workers 2 --out results-day-sun
+    python benchmarks/day_sun_table.py results-day-sun [--figure docs/day-sun.png]
+
+From the suite's ``curves.csv``, for one strategy (default margin), by scenario and regime and
+for each pipeline: its accuracy before any answer and after 20, the points it loses to noon
+after 20 (paired by seed: the same pre-training draw and answer order, other scenes; 95 %
+bootstrap interval) and its start as a share of its ceiling; then the targets of the day
+(sunset within 5 points of noon, golden hour, overcast and haze within 3, after 20 answers;
+the start at least 90 % of the ceiling in every daylight regime), pipeline by pipeline.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import numpy as np
+from day_table import _at, _ci, _load, _order, figure
+
+#: The regimes the targets name, and the points each may lose to noon after 20 answers.
+TARGETS = {"sunset": 5.0, "golden-hour": 3.0, "overcast": 3.0, "haze": 3.0}
+#: The share of its ceiling a pre-trained pipeline starts at, at least, in every regime.
+START = 0.9
+
+
+def _gaps(table: dict, s: str, g: str, learner: str, budget: int) -> list[float]:
+    runs, noon = table[(s, g, learner)], table[(s, "noon", learner)]
+    seeds = sorted(set(runs) & set(noon))
+    return [100 * (_at(runs[i], budget) - _at(noon[i], budget)) for i in seeds]
+
+
+def sun_table(table: dict, budget: int = 20) -> list[str]:
+    """Each pipeline's start, accuracy after ``budget``, points lost to noon, start / ceiling."""
+    keys = list(table)
+    learners = _order(keys, 2)
+    head = ["scenario", "regime"]
+    for learner in learners:
+        head += [f"{learner} +0", f"+{budget}", "to noon", "+0 / ceiling"]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for s in _order(keys, 0):
+        for g in _order(keys, 1):
+            cells = []
+            for learner in learners:
+                vals = list(table[(s, g, learner)].values())
+                start = [r.values["accuracy_before"] for r in vals]
+                share = [r.values["accuracy_before"] / r.values["ceiling"] for r in vals]
+                gap = "-" if g == "noon" else _ci(_gaps(table, s, g, learner, budget), "+.1f")
+                cells += [f"{np.mean(start):.3f}", f"{np.mean([_at(r, budget) for r in vals]):.3f}",
+                          gap, f"{np.mean(share):.2f}"]  # fmt: skip
+            lines.append(f"| {s} | {g} | " + " | ".join(cells) + " |")
+    return lines
+
+
+def targets(table: dict, budget: int = 20) -> list[str]:
+    """The day's targets, pipeline by pipeline: each regime's mean loss to noon, met or not."""
+    keys = list(table)
+    scenarios, regimes = _order(keys, 0), _order(keys, 1)
+    lines = []
+    for learner in _order(keys, 2):
+        missed, worst = [], 1.0
+        for s in scenarios:
+            for g, bound in TARGETS.items():
+                if g in regimes:
+                    gap = float(np.mean(_gaps(table, s, g, learner, budget)))
+                    if gap < -bound:
+                        missed.append(f"{s} {g} {gap:+.1f} (within {bound:g})")
+            for g in regimes:
+                vals = table[(s, g, learner)].values()
+                share = np.mean([r.values["accuracy_before"] / r.values["ceiling"] for r in vals])
+                worst = min(worst, float(share))
+        met = "every loss target met" if not missed else "missed: " + "; ".join(missed)
+        verdict = "met" if worst >= START else "missed"
+        start = f"start at least {worst:.2f} of the ceiling ({verdict})"
+        lines.append(f"- {learner}: {met}; {start}")
+    return lines
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("results", help="results of the day-sun suite (several folders of the "
+                    "same seeds comma-separated)")  # fmt: skip
+    ap.add_argument("--strategy", default="margin")
+    ap.add_argument("--figure", type=Path, help="write the figure here (PNG)")
+    args = ap.parse_args(argv)
+    table = _load(args.results, args.strategy)
+    print("\n".join(sun_table(table)), end="\n\n")
+    print("\n".join(targets(table)))
+    if args.figure is not None:
+        figure({"fixed 5500 K": table}, args.figure)
+        print(f"\nwrote {args.figure}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
