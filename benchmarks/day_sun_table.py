@@ -88,7 +88,7 @@ def main(argv=None) -> int:
     print("\n".join(sun_table(table)), end="\n\n")
     print("\n".join(targets(table)))
     if args.figure is not None:
-        figure({"fixed 5500 K": table}, args.figure)
+        figure({"fixed 5500 K": table}, args.figure, ylim=(0.8, 1.0))  # where they differ
         print(f"\nwrote {args.figure}")
     return 0
 

@@ -245,7 +245,7 @@ def learned_table(table: dict, budget: int = 20) -> list[str]:
     return lines
 
 
-def figure(tables: dict[str, dict], path: Path, budget: int = 20) -> None:
+def figure(tables: dict[str, dict], path: Path, budget: int = 20, ylim=(0, 1)) -> None:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -273,7 +273,7 @@ def figure(tables: dict[str, dict], path: Path, budget: int = 20) -> None:
                 ax.fill_between(x, los, his, color=line.get_color(), alpha=0.12)
             ax.set_title(f"{s}, {cam}", fontsize=9)
             ax.set_xticks(x, regimes, rotation=60, fontsize=7)
-            ax.set_ylim(0, 1)
+            ax.set_ylim(*ylim)
             ax.grid(alpha=0.3)
             if j == 0:
                 ax.set_ylabel(f"accuracy after {budget} answers")
