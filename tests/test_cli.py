@@ -14,7 +14,7 @@ SMALL = ["--seeds", "1", "--budget", "6", "--learners", "spheres", "--strategies
     [
         (
             ["bench", "--suite", "nope"],
-            "unknown suite 'nope'; valid suites: day, day-metering, persona-shift, quick, shift, "
+            "unknown suite 'nope'; valid suites: day, day-metering, day-sun, persona-shift, quick, shift, "
             "shift-awb, standard",
         ),
         (["bench", "--learners", "knn-x"], "unknown learner 'knn-x'"),

@@ -339,8 +339,8 @@ class FeaturePipeline:
         :attr:`sun_feature` :func:`sun_columns` on the last two.
         """
         space = self.transformer()
-        if not self.light_feature and not self.sun_feature:
-            return space
+        if not self.sun_feature and (space is None or not self.light_feature):
+            return space  # sRGB and its light are the learner's inputs as they are
         from sklearn.base import clone
         from sklearn.compose import ColumnTransformer
         from sklearn.preprocessing import FunctionTransformer
