@@ -17,7 +17,7 @@ import argparse
 from pathlib import Path
 
 import numpy as np
-from day_table import _at, _ci, _load, _order, figure
+from day_table import _load, _order, figure, noon_gaps, pretrained_cells, pretrained_head
 
 #: The regimes the targets name, and the points each may lose to noon after 20 answers.
 TARGETS = {"sunset": 5.0, "golden-hour": 3.0, "overcast": 3.0, "haze": 3.0}
@@ -25,30 +25,16 @@ TARGETS = {"sunset": 5.0, "golden-hour": 3.0, "overcast": 3.0, "haze": 3.0}
 START = 0.9
 
 
-def _gaps(table: dict, s: str, g: str, learner: str, budget: int) -> list[float]:
-    runs, noon = table[(s, g, learner)], table[(s, "noon", learner)]
-    seeds = sorted(set(runs) & set(noon))
-    return [100 * (_at(runs[i], budget) - _at(noon[i], budget)) for i in seeds]
-
-
 def sun_table(table: dict, budget: int = 20) -> list[str]:
     """Each pipeline's start, accuracy after ``budget``, points lost to noon, start / ceiling."""
     keys = list(table)
     learners = _order(keys, 2)
-    head = ["scenario", "regime"]
-    for learner in learners:
-        head += [f"{learner} +0", f"+{budget}", "to noon", "+0 / ceiling"]
-    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    lines = pretrained_head(learners, budget)
     for s in _order(keys, 0):
         for g in _order(keys, 1):
-            cells = []
-            for learner in learners:
-                vals = list(table[(s, g, learner)].values())
-                start = [r.values["accuracy_before"] for r in vals]
-                share = [r.values["accuracy_before"] / r.values["ceiling"] for r in vals]
-                gap = "-" if g == "noon" else _ci(_gaps(table, s, g, learner, budget), "+.1f")
-                cells += [f"{np.mean(start):.3f}", f"{np.mean([_at(r, budget) for r in vals]):.3f}",
-                          gap, f"{np.mean(share):.2f}"]  # fmt: skip
+            cells = [
+                c for learner in learners for c in pretrained_cells(table, s, g, learner, budget)
+            ]
             lines.append(f"| {s} | {g} | " + " | ".join(cells) + " |")
     return lines
 
@@ -63,7 +49,7 @@ def targets(table: dict, budget: int = 20) -> list[str]:
         for s in scenarios:
             for g, bound in TARGETS.items():
                 if g in regimes:
-                    gap = float(np.mean(_gaps(table, s, g, learner, budget)))
+                    gap = float(np.mean(noon_gaps(table, s, g, learner, budget)))
                     if gap < -bound:
                         missed.append(f"{s} {g} {gap:+.1f} (within {bound:g})")
             for g in regimes:

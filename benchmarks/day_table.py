@@ -215,32 +215,44 @@ def compact_table(tables: dict[str, dict], budget: int = 20) -> list[str]:
 LEARNED = ("prior@learned+lab", "prior@learned+lab+light")
 
 
+def noon_gaps(table: dict, s: str, g: str, learner: str, budget: int = 20) -> list[float]:
+    """Points ``learner`` loses to noon after ``budget`` answers in ``(s, g)``, seed by seed."""
+    runs, noon = table[(s, g, learner)], table[(s, "noon", learner)]
+    seeds = sorted(set(runs) & set(noon))
+    return [100 * (_at(runs[i], budget) - _at(noon[i], budget)) for i in seeds]
+
+
+def pretrained_cells(table: dict, s: str, g: str, learner: str, budget: int = 20) -> list[str]:
+    """A pre-trained pipeline's cells: before any answer, after ``budget``, to noon, share."""
+    vals = list(table[(s, g, learner)].values())
+    start = [r.values["accuracy_before"] for r in vals]
+    share = [r.values["accuracy_before"] / r.values["ceiling"] for r in vals]
+    gap = "-" if g == "noon" else _ci(noon_gaps(table, s, g, learner, budget), "+.1f")
+    return [f"{np.mean(start):.3f}", f"{np.mean([_at(r, budget) for r in vals]):.3f}", gap,
+            f"{np.mean(share):.2f}"]  # fmt: skip
+
+
+def pretrained_head(learners, budget: int = 20, first=("scenario", "regime")) -> list[str]:
+    """The header of :func:`pretrained_cells` for each of ``learners``, after ``first``."""
+    head = list(first)
+    for learner in learners:
+        head += [f"{learner} +0", f"+{budget}", "to noon", "+0 / ceiling"]
+    return ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+
+
 def learned_table(table: dict, budget: int = 20) -> list[str]:
     """The pre-trained learner on the learned light: before any answer, after ``budget``,
     its points lost to noon and its start as a share of its ceiling, beside the plain prior's
     points lost.
     """
     keys = list(table)
-    head = ["scenario", "regime", "prior to noon"]
-    for learner in LEARNED:
-        head += [f"{learner} +0", f"+{budget}", "to noon", "+0 / ceiling"]
-    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    lines = pretrained_head(LEARNED, budget, ("scenario", "regime", "prior to noon"))
     for s in _order(keys, 0):
         for g in _order(keys, 1):
-            cells = []
-            for learner in ("prior", *LEARNED):
-                runs, noon = table[(s, g, learner)], table[(s, "noon", learner)]
-                seeds = sorted(set(runs) & set(noon))
-                gap = [100 * (_at(runs[i], budget) - _at(noon[i], budget)) for i in seeds]
-                gap_cell = "-" if g == "noon" else _ci(gap, "+.1f")
-                if learner == "prior":
-                    cells.append(gap_cell)
-                    continue
-                vals = list(runs.values())
-                start = [r.values["accuracy_before"] for r in vals]
-                share = [r.values["accuracy_before"] / r.values["ceiling"] for r in vals]
-                cells += [f"{np.mean(start):.3f}", f"{np.mean([_at(r, budget) for r in vals]):.3f}",
-                          gap_cell, f"{np.mean(share):.2f}"]  # fmt: skip
+            gap = "-" if g == "noon" else _ci(noon_gaps(table, s, g, "prior", budget), "+.1f")
+            cells = [gap]
+            for learner in LEARNED:
+                cells += pretrained_cells(table, s, g, learner, budget)
             lines.append(f"| {s} | {g} | " + " | ".join(cells) + " |")
     return lines
 
