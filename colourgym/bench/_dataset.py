@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Mapping
 from dataclasses import dataclass
 
@@ -131,7 +132,7 @@ class Observed:
     frames: int
     lights: dict | None = None
 
-    @property
+    @functools.cached_property
     def sun(self) -> np.ndarray:
         """Each of the first ``n`` objects' frame's sun position, ``(n, 2)`` (:func:`sun_of`)."""
         out = [sun_of(scene) for scene, objects in self.views for _ in objects]

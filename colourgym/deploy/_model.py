@@ -166,12 +166,7 @@ class ColourModel:
 
         LEARNERS.check_name(self.learner)
         self._set_pipeline()
-        if self.pipeline.sun_feature:
-            raise ColourGymError(
-                f"the feature pipeline {self.pipeline.name!r} sees the sun's position, which "
-                "suites give their learners; a model file, ColourNamer, the lookup table and "
-                "the ROS node do not take it yet: leave out +sun"
-            )
+        self.pipeline.check_deployable()
         bad = {k: v for k, v in dict(self.params).items() if not _json_scalar(v)}
         if bad or not all(isinstance(k, str) for k in self.params):
             raise ColourGymError(

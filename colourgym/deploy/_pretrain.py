@@ -343,12 +343,7 @@ def pretrain(
     from colourgym.learners._pipeline import FeaturePipeline
 
     pipeline = FeaturePipeline.parse(features)
-    if pipeline.sun_feature:
-        raise ColourGymError(
-            f"features {pipeline.name!r}: the sun's position is a feature of suites so far; a "
-            "model file, ColourNamer, the lookup table and the ROS node do not take it yet: "
-            "leave out +sun"
-        )
+    pipeline.check_deployable()  # before any scene is drawn
     if pipeline.constancy is not None:
         check_estimators((pipeline.constancy,), obs_mode)
     cells = check_cells(scenarios, regimes, day=True)

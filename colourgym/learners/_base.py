@@ -109,6 +109,21 @@ def check_fit_input(estimator, X, y) -> tuple[np.ndarray, np.ndarray]:
     return X, y
 
 
+def check_prior(prior_X, prior_y, n_features: int) -> tuple[np.ndarray, np.ndarray]:
+    """A pre-trained learner's prior as arrays: one label per sample, the answers' features."""
+    from sklearn.utils.validation import check_array
+
+    from colourgym.utils._errors import ColourGymError
+
+    pX = check_array(prior_X)
+    py = np.asarray(prior_y)
+    if py.shape != (len(pX),):
+        raise ColourGymError(f"prior_y has {py.shape} labels for {len(pX)} prior samples")
+    if pX.shape[1] != n_features:
+        raise ColourGymError(f"prior_X has {pX.shape[1]} features but X has {n_features}")
+    return pX, py
+
+
 def check_predict_input(estimator, X, *, reset: bool = False) -> np.ndarray:
     """``validate_data(estimator, X, reset=reset)``.
 

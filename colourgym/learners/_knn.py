@@ -14,6 +14,7 @@ from colourgym.learners._base import (
     WrappedClassifier,
     check_fit_input,
     check_predict_input,
+    check_prior,
 )
 
 
@@ -246,21 +247,6 @@ class PriorKNN(KNNClassifier):
         self.prior_y = prior_y
         super().__init__(n_neighbors=n_neighbors, weights=weights, random_state=random_state)
 
-    def _prior(self, n_features: int) -> tuple[np.ndarray, np.ndarray]:
-        from sklearn.utils.validation import check_array
-
-        from colourgym.utils._errors import ColourGymError
-
-        pX = check_array(self.prior_X)
-        py = np.asarray(self.prior_y)
-        if py.shape != (len(pX),):
-            raise ColourGymError(f"prior_y must hold one label per prior sample ({len(pX)}), "
-                                 f"got shape {py.shape}")  # fmt: skip
-        if pX.shape[1] != n_features:
-            raise ColourGymError(f"the prior has {pX.shape[1]} features, the answers "
-                                 f"{n_features}")  # fmt: skip
-        return pX, py
-
     def fit(self, X, y):
         """Fit on the prior and the answers ``X``, ``y`` together.
 
@@ -272,7 +258,7 @@ class PriorKNN(KNNClassifier):
         if self.prior_X is None:
             return super().fit(X, y)
         X, y = check_fit_input(self, X, y)
-        pX, py = self._prior(X.shape[1])
+        pX, py = check_prior(self.prior_X, self.prior_y, X.shape[1])
         return super().fit(np.vstack([pX, X]), np.concatenate([py.astype(str), y.astype(str)]))
 
     def fit_prior(self):
@@ -281,5 +267,5 @@ class PriorKNN(KNNClassifier):
 
         if self.prior_X is None:
             raise ColourGymError("this learner has no prior; pass prior_X and prior_y")
-        pX, py = self._prior(np.shape(self.prior_X)[1])
+        pX, py = check_prior(self.prior_X, self.prior_y, np.shape(self.prior_X)[1])
         return super().fit(pX, py.astype(str))

@@ -5,13 +5,14 @@ from __future__ import annotations
 import numpy as np
 from scipy.special import logsumexp
 from sklearn.base import BaseEstimator, ClassifierMixin
-from sklearn.utils.validation import check_array, check_is_fitted
+from sklearn.utils.validation import check_is_fitted
 
 from colourgym.learners._base import (
     ParamNamesOnce,
     ProbaPredictMixin,
     check_fit_input,
     check_predict_input,
+    check_prior,
     softmax,
 )
 
@@ -234,12 +235,7 @@ class PriorParzen(ParzenClassifier):
     def _prior(self, n_features):
         if self.prior_X is None:
             return None
-        pX = check_array(self.prior_X)
-        py = np.asarray(self.prior_y)
-        if len(py) != len(pX):
-            raise ValueError(f"prior_y has {len(py)} labels for {len(pX)} prior samples")
-        if pX.shape[1] != n_features:
-            raise ValueError(f"prior_X has {pX.shape[1]} features but X has {n_features}")
+        pX, py = check_prior(self.prior_X, self.prior_y, n_features)
         if not self.prior_weight > 0:
             raise ValueError(f"prior_weight must be > 0, got {self.prior_weight!r}")
         return pX, py

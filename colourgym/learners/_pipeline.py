@@ -223,6 +223,15 @@ class FeaturePipeline:
         """Columns the model's estimator takes: the colour's 3, the light's 3, the sun's 2."""
         return 3 + 3 * self.light_feature + 2 * self.sun_feature
 
+    def check_deployable(self) -> None:
+        """Refuse a pipeline the model file and the boat cannot apply yet: ``+sun``."""
+        if self.sun_feature:
+            raise ColourGymError(
+                f"the feature pipeline {self.name!r} sees the sun's position, which suites give "
+                "their learners; a model file, pretrain, ColourNamer, the lookup table and the "
+                "ROS node do not take it yet: leave out +sun"
+            )
+
     @property
     def plain(self) -> bool:
         """Whether the learner sees the camera's mean sRGB as it is (the seed paper's)."""
