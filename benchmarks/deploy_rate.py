@@ -11,7 +11,13 @@ both meet the same moments of load:
   (``ColourNamer.label``), against the named baseline, one ``cv2.cvtColor`` (RGB to HSV) of
   the same frame;
 - naming one region (``ColourNamer.name``) by a mask and by a box, against asking the
-  scikit-learn model itself about its mean (``name_rgb``).
+  scikit-learn model itself about its mean (``name_rgb``);
+- for a model that sees the sun's position (k-NN, K = 15, on CIELAB beside the sun,
+  ``lab+sun``, pre-trained on 3,600 objects of totems, buoys and the dock over the day's
+  regimes), labelling the frame and finding its regions (``find_regions``, what the ROS
+  node does without ROIs or masks) under the same sun as the frame before (its tables
+  filled) and under a new sun each frame (a boat turning: every frame fills a new table
+  where its pixels fall).
 
 Wall and CPU time of this process are both reported (best and median per round), and the
 load average. Then the time to build each table once.
@@ -68,6 +74,15 @@ def main(argv=None) -> int:
         ys, xs = np.nonzero(mask)
         box = (int(xs.min()), int(ys.min()), int(np.ptp(xs)) + 1, int(np.ptp(ys)) + 1)
         rgb = namer.name(image, mask).rgb
+        sun_model = pretrain(["totems", "buoys", "dock"], learner="knn", n=3600, seed=0,
+                             learner_options={"n_neighbors": 15}, features="lab+sun")  # fmt: skip
+        sun_namer = ColourNamer(sun_model)
+        sun = np.array(scene.sun_position())
+        turns = iter(range(10**9))
+
+        def turning():  # the sun 2 degrees further round each frame: a new table every time
+            return sun + [0.0, 2.0 * next(turns)]
+
         cases = {
             "cvtColor RGB2HSV (baseline)": (lambda: cv2.cvtColor(image, cv2.COLOR_RGB2HSV), 50),
             "label, 256-cell table": (lambda: namer.lut.lookup(image), 50),
@@ -75,6 +90,13 @@ def main(argv=None) -> int:
             "name a region (mask)": (lambda: namer.name(image, mask), 500),
             "name a region (box)": (lambda: namer.name(image, box), 500),
             "name_rgb: the model itself": (lambda: namer.name_rgb(rgb), 200),
+            "+sun: label, same sun": (lambda: sun_namer.label(image, sun=sun), 50),
+            "+sun: label, new sun": (lambda: sun_namer.label(image, sun=turning()), 2),
+            "+sun: find regions, same sun": (lambda: sun_namer.find_regions(image, sun=sun), 20),
+            "+sun: find regions, new sun": (
+                lambda: sun_namer.find_regions(image, sun=turning()),
+                5,
+            ),
         }
         runs = {k: [] for k in cases}
         for _ in range(args.repeats):

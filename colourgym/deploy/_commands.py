@@ -60,10 +60,12 @@ def add_commands(sub) -> None:
                      "camera (5500 K) everywhere")  # fmt: skip
     pre.add_argument("--learner", default="paper-knn", help="learner (default paper-knn)")
     pre.add_argument("--features", default=None,
-                     help="feature pipeline ESTIMATOR+SPACE[+light], e.g. grey-world+lab "
-                     "(default: the seed paper's mean sRGB); the model file records it and "
-                     "ColourNamer, the lookup table and the ROS node correct each frame by it; "
-                     "+light gives the learner the frame's light too")  # fmt: skip
+                     help="feature pipeline ESTIMATOR+SPACE[+light][+sun], e.g. "
+                     "grey-world+lab (default: the seed paper's mean sRGB); the model file "
+                     "records it and ColourNamer, the lookup table and the ROS node correct "
+                     "each frame by it; +light gives the learner the frame's light too, +sun "
+                     "the sun's position (lab+sun with --learner knn --learner-options "
+                     "n_neighbors=15 holds best through the day)")  # fmt: skip
     pre.add_argument("--learner-options", type=_options, default={},
                      help="hyperparameters, key=value,... (e.g. n_neighbors=5)")  # fmt: skip
     pre.add_argument("--oracle", default="population",

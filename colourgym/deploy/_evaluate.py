@@ -63,6 +63,7 @@ def evaluate(
         EVALUATE_STREAM,
         check_cells,
         check_data_pipeline,
+        check_sun_cells,
         make_crowd,
         simulate,
     )
@@ -74,6 +75,7 @@ def evaluate(
         if not isinstance(n, int) or isinstance(n, bool) or not 1 <= n <= 1_000_000:
             raise ColourGymError(f"n must be an integer within 1-1000000, got {n!r}")
         cells = check_cells(scenarios, regimes)
+        check_sun_cells(namer.pipeline, cells)
         crowd = make_crowd(oracle, oracle_options or {}, people, voc)
         sim = simulate(cells, crowd, n, seed, stream=EVALUATE_STREAM, obs_mode=obs_mode,
                        scenario_options=scenario_options, oracle=oracle,

@@ -27,6 +27,12 @@ def _sklearn_model(namer: ColourNamer):
     from colourgym.learners._base import WrappedClassifier
     from colourgym.learners._knn import PaperKNN
 
+    if namer.pipeline.sun_feature:
+        raise ColourGymError(
+            f"the model's pipeline {namer.pipeline.name!r} sees the sun's position through "
+            "sun_columns, which ONNX export does not build into the graph; name frames with "
+            "ColourNamer (sun=) or the ROS node"
+        )
     if namer.pipeline.space != "rgb":
         other = (
             "pre-train it in sRGB (--features grey-world+light) for ONNX, or name frames with "
@@ -66,11 +72,16 @@ def export_lut(namer: ColourNamer, out: str | Path, *, cells: int = 256) -> dict
             f"--cells must be one of {', '.join(map(str, LUT_SIZES))}, not {cells!r}"
         )
     _check_out(out)
-    if namer.pipeline.light_feature:
+    if namer.contextual:
+        onnx = (
+            "export --format onnx (its graph takes the light's colour beside the colour's) or "
+            if not namer.pipeline.sun_feature
+            else ""
+        )
         raise ColourGymError(
-            f"--format lut: the model's pipeline {namer.pipeline.name!r} names a colour by the "
-            "frame's light as well, so no one table holds it; export --format onnx (its graph "
-            "takes the light's colour beside the colour's) or name frames with ColourNamer"
+            f"--format lut: the model's pipeline {namer.pipeline.name!r} names a colour by "
+            f"{namer.sees} as well, so no one table holds it; {onnx}name frames with "
+            "ColourNamer or the ROS node, which fill a table for each frame as it comes"
         )
     lut = namer.lut if cells == namer.lut_cells else LookupTable.from_estimator(
         namer.estimator, namer.names, cells=cells, samples=namer.model.X,

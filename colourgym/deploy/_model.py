@@ -5,17 +5,18 @@ A model file holds no code and no pickled object. It is a ZIP archive of
 - ``model.json``: the header (format and version, vocabulary, the feature pipeline the samples
   were taken with, the learner and its parameters, provenance, and the SHA-256 of each array);
 - ``header.sha256``: the SHA-256 of ``model.json``'s bytes;
-- ``.npy`` arrays, read with ``allow_pickle=False`` and checked for dtype, shape and range
-  (and, for a pipeline that estimates the light by the learned estimator, that estimator's
-  arrays, ``illuminant_*.npy``, so the file names colours on the boat as it did here):
-  ``X`` (mean sRGB 0-255 of each sample's pixels, ``(n, 3)`` float64, as the feature
-  pipeline corrects them; ``(n, 6)`` with the light's colour beside each where the pipeline
-  gives the learner the frame's light), ``y`` (class index
-  into the vocabulary, ``(n,)`` int16), ``real`` (``True`` for answers of a real person,
-  ``(n,)`` bool), ``group`` (index into the header's ``groups``: the scenario, regime and
-  oracle each sample came from, ``(n,)`` int16) and ``probe`` (the fitted model's class index
-  at each colour of an 8 x 8 x 8 grid of the RGB cube, ``(512,)`` int16; under each of three
-  lights, ``(1536,)``, for a model that sees the light).
+- ``.npy`` arrays, read with ``allow_pickle=False`` and checked for dtype, shape and range (and, for
+  a pipeline that estimates the light by the learned estimator, that estimator's arrays,
+  ``illuminant_*.npy``, so the file names colours on the boat as it did here): ``X`` (mean sRGB
+  0-255 of each sample's pixels, ``(n, 3)`` float64, as the feature pipeline corrects them;
+  ``(n, 6)`` with the light's colour beside each where the pipeline gives the learner the frame's
+  light; two columns more, the sun's elevation and azimuth from the camera's heading in degrees,
+  where it gives the learner the sun's position), ``y`` (class index into the vocabulary, ``(n,)``
+  int16), ``real`` (``True`` for answers of a real person, ``(n,)`` bool), ``group`` (index into
+  the header's ``groups``: the scenario, regime and oracle each sample came from, ``(n,)`` int16)
+  and ``probe`` (the fitted model's class index at each colour of an 8 x 8 x 8 grid of the RGB
+  cube, ``(512,)`` int16; under each of three lights, ``(1536,)``, for a model that sees the
+  light, and under each of three suns, three times as many, for one that sees the sun).
 
 The archive's comment, its last 64 bytes, is the SHA-256 of every byte before it.
 
@@ -90,6 +91,11 @@ def probe_grid() -> np.ndarray:
     return np.stack([r.ravel(), g.ravel(), b.ravel()], axis=1)
 
 
+#: The suns a model that sees the sun's position (``+sun``) is probed under: elevation and
+#: azimuth from the camera's heading, degrees: high behind the camera, low ahead of it
+#: (objects backlit) and low behind it (lit from the front).
+PROBE_SUNS = np.array([[60.0, 180.0], [6.0, 0.0], [6.0, 180.0]])
+
 #: The lights a model that sees the frame's light (``+light``) is probed under: the colour
 #: of a white under a neutral, a warm (low sun) and a cool (blue hour) light, brightest
 #: channel full, 8-bit sRGB, as :meth:`~colourgym.learners.FeaturePipeline.light_colour`
@@ -101,12 +107,18 @@ def probe_inputs(pipeline) -> np.ndarray:
     """What a model file's ``probe`` names: :func:`probe_grid`, as the model takes it.
 
     ``(512, 3)``; for a pipeline with the light as a feature, the grid under each of
-    :data:`PROBE_LIGHTS` in turn, ``(1536, 6)``.
+    :data:`PROBE_LIGHTS` in turn, ``(1536, 6)``; with the sun's position, under each of
+    :data:`PROBE_SUNS` (after each light), two columns more.
     """
+    import itertools
+
     grid = probe_grid()
-    if not pipeline.light_feature:
-        return grid
-    return np.vstack([np.hstack([grid, np.tile(light, (len(grid), 1))]) for light in PROBE_LIGHTS])
+    lights = PROBE_LIGHTS if pipeline.light_feature else np.zeros((1, 0))
+    suns = PROBE_SUNS if pipeline.sun_feature else np.zeros((1, 0))
+    return np.vstack([
+        np.hstack([grid, np.tile(np.concatenate([light, sun]), (len(grid), 1))])
+        for light, sun in itertools.product(lights, suns)
+    ])  # fmt: skip
 
 
 def _json_scalar(value) -> bool:
@@ -128,7 +140,9 @@ class ColourModel:
     X
         Mean sRGB (0-255) of each sample, ``(n, 3)``, as the feature pipeline corrects it;
         ``(n, 6)``, the light's colour beside each, where the pipeline gives the learner the
-        frame's light (:meth:`~colourgym.learners.FeaturePipeline.inputs`).
+        frame's light, and two columns more, the sun's elevation and azimuth from the
+        camera's heading (degrees), where it gives the sun's position
+        (:meth:`~colourgym.learners.FeaturePipeline.inputs`).
     y
         Each sample's class index into ``vocabulary.terms``, ``(n,)``.
     real
@@ -166,7 +180,6 @@ class ColourModel:
 
         LEARNERS.check_name(self.learner)
         self._set_pipeline()
-        self.pipeline.check_deployable()
         bad = {k: v for k, v in dict(self.params).items() if not _json_scalar(v)}
         if bad or not all(isinstance(k, str) for k in self.params):
             raise ColourGymError(
@@ -196,10 +209,15 @@ class ColourModel:
             )
         if n == 0:
             raise ColourGymError("a model needs at least one sample")
-        if not np.all(np.isfinite(X)) or X.min() < 0 or X.max() > 255:
+        colours = X[:, : width - 2 * self.pipeline.sun_feature]
+        if not np.all(np.isfinite(colours)) or colours.min() < 0 or colours.max() > 255:
             raise ColourGymError(
                 f"sample colours must be finite values within 0-255 ({_columns(self.pipeline)})"
             )
+        if self.pipeline.sun_feature:
+            from colourgym.learners._pipeline import check_sun
+
+            check_sun(X[:, -2:])
         if y.dtype.kind not in "iu" or y.min() < 0 or y.max() >= len(self.vocabulary):
             raise ColourGymError(
                 f"labels must be class indices 0-{len(self.vocabulary) - 1} of vocabulary "
@@ -356,9 +374,11 @@ class ColourModel:
 
 def _columns(pipeline) -> str:
     """What a pipeline's sample columns are, in words."""
-    if pipeline.light_feature:
-        return "the colour's R, G, B, then the light's colour's R, G, B, 0-255"
-    return "mean R, G, B, 0-255"
+    words = ("the colour's R, G, B, then the light's colour's R, G, B, 0-255"
+             if pipeline.light_feature else "mean R, G, B, 0-255")  # fmt: skip
+    if pipeline.sun_feature:
+        words += "; then the sun's elevation and azimuth from the heading, degrees"
+    return words
 
 
 def provenance(**fields) -> dict[str, Any]:

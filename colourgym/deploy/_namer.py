@@ -133,13 +133,23 @@ class ColourNamer:
         A table exported from this model (``colourgym export --format lut``) to use
         instead of building one.
 
-    A model whose pipeline gives the learner the frame's light (``+light``) names a colour
-    by the light as well: it has no one table, and names pixels and regions by a table for
-    each frame's light, filled where the frame's pixels ask (:meth:`table_at`).
+    A model whose pipeline gives the learner the frame's light (``+light``) or the sun's
+    position (``+sun``) names a colour by them as well: it has no one table, and names
+    pixels and regions by a table for each frame's light and sun, filled where the frame's
+    pixels ask (:meth:`table_at`). Such a model's methods take the frame's ``sun``:
+    its elevation and its azimuth from the camera's heading, degrees
+    (:func:`~colourgym.deploy.camera_sun` gives it from the time, the place and the
+    heading).
     """
 
-    #: Lights whose tables a namer of a ``+light`` model keeps (the latest frames').
+    #: Lights and suns whose tables a namer of a ``+light`` or ``+sun`` model keeps (the
+    #: latest frames').
     LIGHT_TABLES = 4
+    #: The steps of elevation and azimuth (degrees) a ``+sun`` model's tables are made at:
+    #: a frame's sun is rounded to them, so that the frames of one sun share a table while
+    #: the boat holds its heading (the learner's units are 2 and 15 degrees,
+    #: :data:`~colourgym.learners.SUN_UNITS_DEG`).
+    SUN_STEP_DEG = (0.5, 2.0)
 
     def __init__(
         self, model: ColourModel, *, lut_cells: int = 256, lut: LookupTable | None = None
@@ -155,7 +165,7 @@ class ColourNamer:
         self._coarse: LookupTable | None = None
         self._cols = np.array([model.names.index(str(c)) for c in self._estimator.classes_])
         self.pipeline = model.pipeline
-        if lut is not None and self.pipeline.light_feature:
+        if lut is not None and self.contextual:
             raise ColourGymError(self._no_table())
         self._at_light: dict[tuple, dict[int, FilledTable]] = {}
 
@@ -181,21 +191,35 @@ class ColourNamer:
         """The fitted scikit-learn classifier."""
         return self._estimator
 
+    @property
+    def contextual(self) -> bool:
+        """Whether the model names a colour by the frame's light or sun as well (no one table)."""
+        return self.pipeline.light_feature or self.pipeline.sun_feature
+
+    @property
+    def sees(self) -> str:
+        """What the model names a colour by beside it, in words ("the frame's light"...)."""
+        return " and ".join(w for w, on in (("the frame's light", self.pipeline.light_feature),
+                                           ("the sun's position", self.pipeline.sun_feature))
+                            if on)  # fmt: skip
+
     def _no_table(self) -> str:
+        onnx = ", and ONNX export takes the light's colour as input" if (
+            self.pipeline.light_feature and not self.pipeline.sun_feature) else ""  # fmt: skip
         return (
-            f"the model's pipeline {self.pipeline.name!r} gives the learner the frame's light: "
-            "its name for a colour changes with the light, so it has no one lookup table; "
-            "ColourNamer names frames by a table for each frame's light (table_at), and "
-            "ONNX export takes the light's colour as input"
+            f"the model's pipeline {self.pipeline.name!r} gives the learner {self.sees}: "
+            "its name for a colour changes with them, so it has no one lookup table; "
+            f"ColourNamer names frames by a table filled for each frame (table_at){onnx}"
         )
 
     @property
     def lut(self) -> LookupTable:
         """The lookup table of the current model (built on first use, after each retrain).
 
-        A model that sees the frame's light has none (:meth:`table_at` gives a light's).
+        A model that sees the frame's light or the sun has none (:meth:`table_at` gives a
+        frame's).
         """
-        if self.pipeline.light_feature:
+        if self.contextual:
             raise ColourGymError(self._no_table())
         if self._lut is None:
             self._lut = LookupTable.from_estimator(
@@ -207,7 +231,7 @@ class ColourNamer:
     @property
     def coarse_lut(self) -> LookupTable:
         """A 64-cell table of the current model, for finding regions (fast to rebuild)."""
-        if self.pipeline.light_feature:
+        if self.contextual:
             raise ColourGymError(self._no_table())
         if self._coarse is None:
             self._coarse = LookupTable.from_estimator(self._estimator, self.names, cells=64)
@@ -220,25 +244,29 @@ class ColourNamer:
             "features": dict(m.features), "samples": len(m), "answers": int(m.real.sum()),
         }  # fmt: skip
 
-    def table_at(self, light, cells: int | None = None) -> LookupTable:
-        """The table of a model that sees the frame's light, under ``light``; else :attr:`lut`.
+    def table_at(self, light=None, cells: int | None = None, *, sun=None) -> LookupTable:
+        """The table of a model that sees the frame's light or sun, under them; else :attr:`lut`.
 
-        ``light`` is the frame's estimate (:meth:`light`). The table is filled as frames
-        ask (:class:`~colourgym.deploy.FilledTable`): the first lookup of a colour under a
-        light asks the model, at the cell's centre; later ones, and those of the next frame
-        under the same light, read the table. ``cells``: :attr:`lut_cells` by default; 64
-        is what :meth:`find_regions` finds regions with.
+        ``light`` is the frame's estimate (:meth:`light`), ``sun`` its sun's position (for a
+        ``+sun`` model, rounded to :attr:`SUN_STEP_DEG`: the table names as the model does
+        under the rounded sun). The table is filled as frames ask
+        (:class:`~colourgym.deploy.FilledTable`): the first lookup of a colour under a
+        light and sun asks the model, at the cell's centre; later ones, and those of the
+        next frame under the same light and sun, read the table. ``cells``:
+        :attr:`lut_cells` by default; 64 is what :meth:`find_regions` finds regions with.
         """
         cells = self.lut_cells if cells is None else cells
-        if not self.pipeline.light_feature:
+        if not self.contextual:
             if cells not in (self.lut_cells, 64):
                 have = " and ".join(str(c) for c in sorted({self.lut_cells, 64}))
                 raise ColourGymError(
                     f"this namer's tables have {have} cells a channel, not {cells!r}"
                 )
             return self.lut if cells == self.lut_cells else self.coarse_lut
-        colour = self.pipeline.light_colour(light)[0]
-        key = tuple(float(v) for v in colour)
+        if self.pipeline.sun_feature and sun is not None:
+            sun = self.table_sun(sun)
+        context = self._context(light, sun)[0]
+        key = tuple(float(v) for v in context)
         tables = self._at_light.pop(key, None) or {}
         self._at_light[key] = tables  # the latest light last
         while len(self._at_light) > self.LIGHT_TABLES:
@@ -246,11 +274,35 @@ class ColourNamer:
         if cells not in tables:
 
             def proba(X):
-                return self._estimator_proba(np.hstack([X, np.tile(colour, (len(X), 1))]))
+                return self._estimator_proba(np.hstack([X, np.tile(context, (len(X), 1))]))
 
             answer = answerer(proba, self._estimator.classes_, self.names)
             tables[cells] = FilledTable(answer, self.names, cells)
         return tables[cells]
+
+    def table_sun(self, sun) -> np.ndarray:
+        """The sun position ``(2,)`` a table is made at: ``sun`` to :attr:`SUN_STEP_DEG`."""
+        from colourgym.learners._pipeline import check_sun
+
+        el, az = check_sun(sun)[0]
+        el_step, az_step = self.SUN_STEP_DEG
+        az = (round(az / az_step) * az_step + 180.0) % 360.0 - 180.0
+        return np.array([round(el / el_step) * el_step, 180.0 if az == -180.0 else az])
+
+    def _context(self, light, sun, n: int = 1) -> np.ndarray:
+        """The columns after the colour's the model takes, ``(n, k)``; a clear error if missing."""
+        if self.pipeline.light_feature and light is None:
+            raise ColourGymError(
+                f"the model's pipeline {self.pipeline.name!r} sees the frame's light: give "
+                "light= (ColourNamer.light of the frame)"
+            )
+        if self.pipeline.sun_feature and sun is None:
+            raise ColourGymError(
+                f"the model's pipeline {self.pipeline.name!r} sees the sun's position: give "
+                "sun=(elevation, azimuth from the camera's heading), degrees (camera_sun "
+                "gives it from the time, the place and the heading)"
+            )
+        return self.pipeline.context(light, sun, n)
 
     def _estimator_proba(self, X: np.ndarray) -> np.ndarray:
         from sklearn import config_context
@@ -274,34 +326,40 @@ class ColourNamer:
         """
         return self.pipeline.correct(np.asarray(rgb, dtype=np.float64), light)
 
-    def inputs(self, rgb, light=None) -> np.ndarray:
+    def inputs(self, rgb, light=None, sun=None) -> np.ndarray:
         """Mean colours (0-255) as the model takes them: :meth:`correct`, ``(n, 3)``.
 
         For a model that sees the frame's light, ``(n, 6)``: the corrected colour, then the
-        light's colour (:meth:`~colourgym.learners.FeaturePipeline.light_colour`).
+        light's colour (:meth:`~colourgym.learners.FeaturePipeline.light_colour`); for one
+        that sees the sun, its elevation and azimuth (``sun``) after them.
         """
-        return self.pipeline.inputs(np.asarray(rgb, dtype=np.float64), light)
+        return self.pipeline.inputs(np.asarray(rgb, dtype=np.float64), light, sun)
 
-    def _asked(self, rgb, light=None) -> np.ndarray:
+    def _asked(self, rgb, light=None, sun=None) -> np.ndarray:
         """Colours as the model takes them, ``(n, inputs)``, from corrected colours.
 
-        For a model that sees the light, ``rgb`` holds the light's colour already (six
-        values a colour), or ``light`` (the frame's estimate) gives it.
+        For a model that sees the light or the sun, ``rgb`` holds their columns already
+        (:meth:`inputs`), or ``light`` (the frame's estimate) and ``sun`` give them.
         """
         X = np.asarray(rgb, dtype=np.float64)
         width = self.pipeline.n_inputs
-        if self.pipeline.light_feature and light is not None:
+        given = (light is not None) if self.pipeline.light_feature else (sun is not None)
+        if self.contextual and given:
             if X.shape[-1:] != (3,):
-                raise ColourGymError(f"with a light, colours are (n, 3); got shape {X.shape}")
+                raise ColourGymError(
+                    f"with {self.sees} given, colours are (n, 3); got shape {X.shape}"
+                )
             X = X.reshape(-1, 3)
-            return np.hstack([X, self.pipeline.light_colour(light, len(X))])
+            return np.hstack([X, self._context(light, sun, len(X))])
         if X.ndim == 0 or X.shape[-1] != width:
-            more = (
-                ": the corrected colour's R, G, B, then the light's colour's (or give the "
-                "frame's light as light=)"
-                if self.pipeline.light_feature
-                else ""
-            )
+            more = ""
+            if self.contextual:
+                colour = "the corrected colour" if self.pipeline.constancy else "the colour"
+                more = (f": {colour}'s R, G, B, then {self.sees} (or give "
+                        "the frame's " + " and ".join(
+                            w for w, on in (("light=", self.pipeline.light_feature),
+                                            ("sun=", self.pipeline.sun_feature)) if on)
+                        + ")")  # fmt: skip
             raise ColourGymError(
                 f"the model takes {width} values a colour{more}; got shape {X.shape}"
             )
@@ -314,36 +372,37 @@ class ColourNamer:
             return image, None
         return image, self.light(image) if light is None else light
 
-    def proba(self, rgb, *, light=None) -> np.ndarray:
+    def proba(self, rgb, *, light=None, sun=None) -> np.ndarray:
         """Probability of each vocabulary term for mean RGB values ``(n, 3)``: ``(n, terms)``.
 
         The colours are as the model takes them (see :meth:`inputs`; for a model that sees
-        the light, ``(n, 6)``, or ``(n, 3)`` corrected colours and the frame's ``light``).
+        the light, ``(n, 6)``, or ``(n, 3)`` corrected colours and the frame's ``light``; for
+        one that sees the sun, the frame's ``sun`` too, or its two columns after them).
         """
-        X = self._asked(rgb, light)
+        X = self._asked(rgb, light, sun)
         out = np.zeros((len(X), len(self.names)))
         out[:, self._cols] = self._estimator_proba(X)
         return out
 
-    def predict(self, rgb, *, light=None) -> np.ndarray:
+    def predict(self, rgb, *, light=None, sun=None) -> np.ndarray:
         """Class index (into :attr:`names`) of mean RGB values ``(n, 3)``, as the model names them.
 
         The colours as :meth:`proba` takes them. Ties go as the fitted estimator breaks them
         (its first class), as in the lookup table.
         """
-        X = self._asked(rgb, light)
+        X = self._asked(rgb, light, sun)
         return self._cols[self._estimator_proba(X).argmax(axis=1)]
 
-    def name_rgb(self, rgb, *, light=None) -> Naming:
+    def name_rgb(self, rgb, *, light=None, sun=None) -> Naming:
         """The name of one mean colour (0-255), as the model takes it (see :meth:`proba`)."""
-        x = self._asked(np.asarray(rgb, dtype=np.float64).reshape(-1), light)
+        x = self._asked(np.asarray(rgb, dtype=np.float64).reshape(-1), light, sun)
         if len(x) != 1 or not np.all(np.isfinite(x)):
             raise ColourGymError(f"one finite colour is named at a time, got {np.ravel(rgb)}")
         p = self._estimator_proba(x)[0]
         best = int(p.argmax())
         return Naming(self.names[self._cols[best]], float(p[best]), x[0, :3])
 
-    def name(self, image, mask, *, light=None) -> Naming:
+    def name(self, image, mask, *, light=None, sun=None) -> Naming:
         """The name of the region ``mask`` of ``image`` (uint8 RGB), from its mean colour.
 
         ``mask`` is a bool mask or a box ``(x, y, width, height)``. The mean colour (with
@@ -351,18 +410,20 @@ class ColourNamer:
         estimated from ``image``), rounded to 8 bits, is looked up in :attr:`lut`: the
         model's own name for that colour (see :meth:`LookupTable.from_estimator`), in
         microseconds. :meth:`name_rgb` asks the model itself about the exact mean.
-        ``Naming.rgb`` is the colour the model was asked about.
+        ``Naming.rgb`` is the colour the model was asked about. A model that sees the sun
+        takes the frame's ``sun`` (elevation, azimuth from the camera's heading, degrees).
         """
         image, light = self._frame(image, light)
         rgb = self.correct(region_mean(image, mask), light)
-        labels, conf = self.table_at(light).lookup_values(rgb)
+        labels, conf = self.table_at(light, sun=sun).lookup_values(rgb)
         return Naming(self.names[int(labels)], float(conf), rgb)
 
-    def label(self, image, *, light=None) -> tuple[np.ndarray, np.ndarray]:
+    def label(self, image, *, light=None, sun=None) -> tuple[np.ndarray, np.ndarray]:
         """Every pixel's class index (into :attr:`names`) and confidence, by the lookup table.
 
         For a model whose pipeline divides out the frame's light, every pixel is corrected
-        first (``light``, or estimated from ``image``), one table lookup per channel.
+        first (``light``, or estimated from ``image``), one table lookup per channel; a
+        model that sees the sun takes the frame's ``sun``.
 
         Returns
         -------
@@ -374,11 +435,11 @@ class ColourNamer:
         image, light = self._frame(image, light)
         if light is not None:
             image = self.pipeline.correct_frame(image, light)
-        return self.table_at(light).lookup(image)
+        return self.table_at(light, sun=sun).lookup(image)
 
     def find_regions(
         self, image, *, min_area: int = 30, min_confidence: float = 0.5,
-        max_area_fraction: float = 0.25, light=None,
+        max_area_fraction: float = 0.25, light=None, sun=None,
     ) -> list[Region]:  # fmt: skip
         """Regions of one colour: connected pixels the table gives one name with confidence.
 
@@ -386,13 +447,14 @@ class ColourNamer:
         model whose pipeline divides out the frame's light (``light``, or estimated from
         ``image`` once). Regions smaller than ``min_area`` pixels are noise; larger than
         ``max_area_fraction`` of the frame, background (sky, water). Each region is then
-        named from its mean colour as :meth:`name` names it, largest first.
+        named from its mean colour as :meth:`name` names it, largest first. A model that
+        sees the sun takes the frame's ``sun``.
         """
         import cv2
 
         raw, light = self._frame(image, light)
         image = raw if light is None else self.pipeline.correct_frame(raw, light)
-        table = self.table_at(light, 64)
+        table = self.table_at(light, 64, sun=sun)
         threshold = int(np.ceil(min_confidence * 255 - 1e-9))
 
         def coded(pixels):
@@ -437,13 +499,15 @@ class ColourNamer:
         if not found:
             return []
         # Every region named at once, from its mean colour as name() names it.
-        labels, conf = self.table_at(light).lookup_values(self.correct(np.array(means), light))
+        labels, conf = self.table_at(light, sun=sun).lookup_values(
+            self.correct(np.array(means), light)
+        )
         out = [Region(mask, bbox, self.names[int(lab)], float(cf), a)
                for (mask, bbox, a), lab, cf in zip(found, labels, conf, strict=True)]  # fmt: skip
         out.sort(key=lambda r: -r.area)
         return out
 
-    def add_rgb(self, rgb, name: str, *, light=None) -> str:
+    def add_rgb(self, rgb, name: str, *, light=None, sun=None) -> str:
         """Add a person's answer for a mean colour; returns the name as the vocabulary has it.
 
         The colour is as the model takes it (see :meth:`proba`: for a model that sees the
@@ -453,20 +517,23 @@ class ColourNamer:
         Unknown names are refused (one line listing the valid ones). Call :meth:`retrain`
         to use the answers.
         """
-        x = self._asked(np.asarray(rgb, dtype=np.float64).reshape(-1), light)
-        if len(x) != 1 or not np.all(np.isfinite(x)) or x.min() < 0 or x.max() > 255:
+        x = self._asked(np.asarray(rgb, dtype=np.float64).reshape(-1), light, sun)
+        colour = x[:, : x.shape[1] - 2 * self.pipeline.sun_feature]
+        if len(x) != 1 or not np.all(np.isfinite(x)) or colour.min() < 0 or colour.max() > 255:
             raise ColourGymError(f"a colour must be mean RGB within 0-255, got {np.ravel(rgb)}")
         term = self.model.vocabulary.normalise(str(name))
         self.model = self.model.with_samples(x, [term])
         return term
 
-    def add(self, image, mask, name: str, *, light=None) -> str:
+    def add(self, image, mask, name: str, *, light=None, sun=None) -> str:
         """Add a person's answer for the region ``mask`` of ``image`` (the paper's Add).
 
-        The region's mean colour is corrected as :meth:`name` corrects it.
+        The region's mean colour is corrected as :meth:`name` corrects it; a model that
+        sees the sun keeps the frame's ``sun`` (as given, not rounded) beside it.
         """
         image, light = self._frame(image, light)
-        return self.add_rgb(self.correct(region_mean(image, mask), light), name, light=light)
+        rgb = self.correct(region_mean(image, mask), light)
+        return self.add_rgb(rgb, name, light=light, sun=sun)
 
     def undo(self) -> None:
         """Remove the last answer added (not yet retrained on, or retrained: retrain again)."""
@@ -485,7 +552,7 @@ class ColourNamer:
         self._lut = None
         self._coarse = None
         self._at_light = {}
-        if tables and not self.pipeline.light_feature:
+        if tables and not self.contextual:
             _ = self.lut, self.coarse_lut
         return TrainReport(
             len(self.model), int(self.model.real.sum()), getattr(est, "k_", None),

@@ -90,7 +90,7 @@ def simulate(
     each object's colour by its frame's light (``X`` is then the corrected colours, and
     the light's colour beside each where the pipeline gives the learner the light).
     """
-    from colourgym.bench._dataset import name, observe
+    from colourgym.bench._dataset import check_sun_known, name, observe
     from colourgym.envs._objects import ObjectSource
     from colourgym.scene._scenarios import make_scenario
     from colourgym.utils._seeding import spawn_streams
@@ -118,7 +118,12 @@ def simulate(
         finally:
             source.close()
         said = name(seen, crowd[0], streams.oracle, people=list(crowd))
-        X.append(seen.X if not estimators else pipeline.inputs(seen.X, seen.lights[estimators[0]]))
+        if pipeline is not None and (estimators or pipeline.sun_feature):
+            light = seen.lights[estimators[0]] if estimators else None
+            sun = check_sun_known(seen.sun) if pipeline.sun_feature else None
+            X.append(pipeline.inputs(seen.X, light, sun))
+        else:
+            X.append(seen.X)
         answers.extend(str(a) for a in said.answers)
         names.extend(str(a) for a in said.names)
         group.append(np.full(len(seen.X), len(groups)))
@@ -322,7 +327,9 @@ def pretrain(
         every sample by its frame's light, and the model file records it, so that
         :class:`~colourgym.deploy.ColourNamer` corrects each frame the same way; with
         ``+light`` (``"grey-world+lab+light"``) each sample holds its frame's light's colour
-        too, and the namer gives the learner each frame's.
+        too, and the namer gives the learner each frame's; with ``+sun`` (``"lab+sun"``)
+        the sun's position in each sample's frame, and the namer takes each frame's
+        (``sun=``; the ROS node from a topic, or from its clock, position and heading).
 
     Returns
     -------
@@ -343,10 +350,10 @@ def pretrain(
     from colourgym.learners._pipeline import FeaturePipeline
 
     pipeline = FeaturePipeline.parse(features)
-    pipeline.check_deployable()  # before any scene is drawn
     if pipeline.constancy is not None:
         check_estimators((pipeline.constancy,), obs_mode)
     cells = check_cells(scenarios, regimes, day=True)
+    check_sun_cells(pipeline, cells)  # before any scene is drawn
     cameras = cell_cameras(len(cells), seed, white_balance_cct)
     voc = make_vocabulary(vocabulary)
     learner_options = dict(learner_options or {})
@@ -390,8 +397,26 @@ def pretrain(
     return model
 
 
+def check_sun_cells(pipeline, cells: Sequence[tuple[str, str]]) -> None:
+    """Refuse a ``+sun`` pipeline on a scenario without a sun (the webcam's room)."""
+    from colourgym.bench._suites import INDOOR_SCENARIOS
+
+    indoor = sorted({s for s, _ in cells if s in INDOOR_SCENARIOS})
+    if pipeline.sun_feature and indoor:
+        raise ColourGymError(
+            f"the feature pipeline {pipeline.name!r} sees the sun's position, and "
+            f"{', '.join(indoor)} is indoors, under lamps: leave it out, or leave out +sun"
+        )
+
+
 def check_data_pipeline(pipeline) -> None:
-    """Refuse samples read from files for a pipeline that corrects by the frame's light."""
+    """Refuse samples read from files for a pipeline that needs what their frames said."""
+    if pipeline.sun_feature:
+        raise ColourGymError(
+            f"the feature pipeline {pipeline.name!r} sees the sun's position, and samples "
+            "read from files are mean colours without it; add real answers with "
+            "ColourNamer.add (give it the frame's sun=), or leave out +sun"
+        )
     if pipeline.constancy is not None:
         raise ColourGymError(
             f"the feature pipeline {pipeline.name!r} divides each frame's light out, and "

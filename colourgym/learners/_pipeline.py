@@ -223,15 +223,6 @@ class FeaturePipeline:
         """Columns the model's estimator takes: the colour's 3, the light's 3, the sun's 2."""
         return 3 + 3 * self.light_feature + 2 * self.sun_feature
 
-    def check_deployable(self) -> None:
-        """Refuse a pipeline the model file and the boat cannot apply yet: ``+sun``."""
-        if self.sun_feature:
-            raise ColourGymError(
-                f"the feature pipeline {self.name!r} sees the sun's position, which suites give "
-                "their learners; a model file, pretrain, ColourNamer, the lookup table and the "
-                "ROS node do not take it yet: leave out +sun"
-            )
-
     @property
     def plain(self) -> bool:
         """Whether the learner sees the camera's mean sRGB as it is (the seed paper's)."""
@@ -268,25 +259,36 @@ class FeaturePipeline:
         return _encode(light / light.max(axis=1, keepdims=True))
 
     def inputs(self, rgb, light=None, sun=None) -> np.ndarray:
-        """What the model's estimator takes: :meth:`correct`, and the light's colour beside it.
+        """What the model's estimator takes: :meth:`correct`, and :meth:`context` beside it.
 
         ``(n, 3)``, or ``(n, 6)`` with :attr:`light_feature` (the corrected colour, then
         :meth:`light_colour`), all 0-255 sRGB; with :attr:`sun_feature` two columns more,
         ``sun`` (:func:`check_sun`: one position, or one per colour), degrees.
         """
         corrected = self.correct(rgb, light).reshape(-1, 3)
-        out = [corrected]
+        if not (self.light_feature or self.sun_feature):
+            return corrected
+        return np.hstack([corrected, self.context(light, sun, len(corrected))])
+
+    def context(self, light=None, sun=None, n: int = 1) -> np.ndarray:
+        """The columns after the colour's: the light's colour, then the sun's position.
+
+        ``(n, 0)`` for a pipeline that sees only the colour; ``(n, 3)`` with
+        :attr:`light_feature` (:meth:`light_colour` of ``light``), two more with
+        :attr:`sun_feature` (``sun``: elevation and azimuth from the camera's heading,
+        degrees, :func:`check_sun`). ``light`` and ``sun`` are one, or one per colour.
+        """
+        out = [np.zeros((n, 0))]
         if self.light_feature:
-            out.append(self.light_colour(light, len(corrected)))
+            out.append(self.light_colour(light, n))
         if self.sun_feature:
             if sun is None:
                 raise ColourGymError(
                     f"the feature pipeline {self.name!r} sees the sun's position: give its "
                     "elevation and its azimuth from the camera's heading, degrees"
                 )
-            sun = check_sun(sun, len(corrected))
-            out.append(np.broadcast_to(sun, (len(corrected), 2)))
-        return out[0] if len(out) == 1 else np.hstack(out)
+            out.append(np.broadcast_to(check_sun(sun, n), (n, 2)))
+        return np.hstack(out)
 
     def channel_table(self, light) -> np.ndarray:
         """Each 8-bit code's corrected code, per channel: ``(256, 3)`` uint8.
@@ -407,13 +409,18 @@ class FeaturePipeline:
                 "statistics": int(est.n_statistics_),
                 "sha256": arrays_digest(est.to_arrays()),
             }
-        if self.sun_feature:
-            out["sun_feature"] = True
         if self.light_feature:
             out["light_feature"] = True
             out["input"] += (
                 "; then the light's colour, R, G, B: a white under the estimated light, its "
                 "brightest channel full, 8-bit sRGB"
+            )
+        if self.sun_feature:
+            out["sun_feature"] = True
+            out["sun"] = (
+                "the last two columns: the sun's elevation and its azimuth from the camera's "
+                "heading (counter-clockwise, to the camera's left; 0 with the sun ahead), "
+                "degrees; the learner sees them as sun_columns gives them"
             )
         return out
 

@@ -89,6 +89,13 @@ def check_plain(model, path) -> None:
     frame, not the whole frame a light is estimated from.
     """
     pipeline = model.pipeline
+    if pipeline.sun_feature:
+        raise ColourGymError(
+            f"{path}: the model sees the sun's position beside each colour, and the teaching "
+            "station records the camera's colours without it; top it up on the boat "
+            "(ColourNamer.add with sun=, or the ROS node's ~add_answer), or teach a model "
+            "pre-trained without +sun"
+        )
     if pipeline.constancy is not None:
         raise ColourGymError(
             f"{path}: the model divides the frame's light ({pipeline.constancy}) out of each "

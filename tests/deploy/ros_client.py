@@ -9,7 +9,10 @@ node a process, so it runs apart from pytest. PLAN holds the topics and a list o
   ``rois`` (a list of ``[x, y, w, h]``), if given, go first on the ROI topic;
 - ``{"op": "refused", "encoding": "mono8", "stamp": 7}``: a frame the node must not name;
 - ``{"op": "add", "stamp": S, "mask": NPY | null, "roi": [x, y, w, h] | null, "name": N}``;
-- ``{"op": "train"}``.
+- ``{"op": "train"}``;
+- ``{"op": "sun", "elevation": E, "azimuth": A}`` (``colourgym_msgs/SunPosition`` on the
+  plan's ``sun_topic``) and ``{"op": "imu", "quaternion": [x, y, z, w]}`` (``sensor_msgs/Imu``
+  on its ``imu_topic``), latched.
 
 OUT gets one record per step.
 """
@@ -23,7 +26,7 @@ import time
 
 import numpy as np
 import rospy
-from sensor_msgs.msg import Image, RegionOfInterest
+from sensor_msgs.msg import Image, Imu, RegionOfInterest
 from std_srvs.srv import Trigger
 
 from colourgym.deploy._ros import load_messages
@@ -66,6 +69,10 @@ def main(plan_path: str, out_path: str) -> int:
     mask_pub = (
         rospy.Publisher(plan["mask_topic"], Image, queue_size=1) if plan.get("mask_topic") else None
     )
+    sun_pub, imu_pub = (
+        rospy.Publisher(plan[topic], kind, queue_size=1, latch=True) if plan.get(topic) else None
+        for topic, kind in (("sun_topic", msgs.SunPosition), ("imu_topic", Imu))
+    )
     rospy.wait_for_service(f"{node}/add_answer", timeout=60)
     rospy.wait_for_service(f"{node}/train", timeout=60)
     add = rospy.ServiceProxy(f"{node}/add_answer", msgs.AddAnswer)
@@ -76,6 +83,7 @@ def main(plan_path: str, out_path: str) -> int:
         or sub.get_num_connections() < 1
         or (mask_pub is not None and mask_pub.get_num_connections() < 1)
         or (roi_pub is not None and roi_pub.get_num_connections() < 1)
+        or any(p is not None and p.get_num_connections() < 1 for p in (sun_pub, imu_pub))
     ):
         time.sleep(0.05)
 
@@ -136,6 +144,18 @@ def main(plan_path: str, out_path: str) -> int:
             records.append(
                 {"op": op, "success": resp.success, "message": resp.message, "n": resp.n_added}
             )
+        elif op in ("sun", "imu"):
+            if op == "sun":
+                sun_pub.publish(msgs.SunPosition(elevation=step["elevation"],
+                                                 azimuth=step["azimuth"]))  # fmt: skip
+            else:
+                x, y, z, w = step["quaternion"]
+                msg = Imu()
+                msg.orientation.x, msg.orientation.y = x, y
+                msg.orientation.z, msg.orientation.w = z, w
+                imu_pub.publish(msg)
+            time.sleep(0.3)  # for the node to take it before the next frame
+            records.append({"op": op})
         elif op == "train":
             resp = train()
             records.append({"op": op, "success": resp.success, "message": resp.message})

@@ -299,11 +299,15 @@ def _bbox(mask) -> list[int]:
     ]
 
 
-def _assert_found_as_namer_finds(namer, images, found) -> None:
-    """The node's regions of each frame are ``namer.find_regions``'s, boxes and names; some."""
+def _assert_found_as_namer_finds(namer, images, found, suns=None) -> None:
+    """The node's regions of each frame are ``namer.find_regions``'s, boxes and names; some.
+
+    ``suns``: each frame's sun, for a model that sees it.
+    """
     n_regions = 0
-    for image, got in zip(images, found, strict=True):
-        want = namer.find_regions(image)
+    suns = [None] * len(images) if suns is None else suns
+    for image, got, sun in zip(images, found, suns, strict=True):
+        want = namer.find_regions(image, sun=sun)
         assert [(r["roi"], r["name"]) for r in got["regions"]] == [
             (list(w.bbox), w.name) for w in want
         ]
@@ -503,8 +507,66 @@ def test_node_names_frames_under_their_light_for_a_model_that_sees_it(ros_env, s
         step = {"op": "publish", "frames": str(tmp_path / "frames.npz"), "stamp0": 10}
         found = _run_client(ros_env, _plan(node, image_topic="/image", steps=[step]),
                             tmp_path)[0]["frames"]  # fmt: skip
-    assert "filled per frame's light" in node.log()
+    assert "filled per frame (the model sees the frame's light)" in node.log()
     _assert_found_as_namer_finds(namer, images, found)
+
+
+@pytest.mark.slow
+def test_node_names_frames_under_the_sun_of_its_clock_place_and_heading(
+    ros_env, renderer, tmp_path
+):
+    """A ``+sun`` model: each frame's sun from its stamp, the node's latitude, longitude and
+    heading (the solar position algorithm); without them the node says what it needs."""
+    import datetime as dt
+
+    from colourgym.deploy import ColourNamer, camera_sun, pretrain, save_model
+    from colourgym.scene import make_scenario
+
+    model = pretrain(["buoys"], ["noon", "sunset"], learner="knn", n=200, people=3, seed=3,
+                     features="lab+sun", white_balance_cct=None)  # fmt: skip
+    path = save_model(model, tmp_path / "sun.cgm")
+    namer = ColourNamer.load(path, lut_cells=CELLS)
+    rng = np.random.default_rng(5)
+    scenes = [make_scenario("buoys", regime="sunset").sample(rng) for _ in range(2)]
+    images = np.stack([renderer.render(s, rng).image for s in scenes])
+    np.savez(tmp_path / "frames.npz", images=images)
+    # 17:00 and 17:00:01 in Singapore, the camera looking west-north-west
+    stamp0 = dt.datetime(2026, 10, 15, 9, 0, tzinfo=dt.UTC).timestamp()
+    place = ("_latitude:=1.35", "_longitude:=103.68", "_heading:=280", "_camera_yaw:=5")
+    with _Node(ros_env, path, tmp_path / "sun.log", "namer_sun", *place) as node:
+        step = {"op": "publish", "frames": str(tmp_path / "frames.npz"), "stamp0": stamp0}
+        found = _run_client(ros_env, _plan(node, image_topic="/image", steps=[step]),
+                            tmp_path)[0]["frames"]  # fmt: skip
+    assert "the sun's position at 1.35 N 103.68 E" in node.log()
+    suns = [camera_sun(stamp0 + i, 1.35, 103.68, 285.0) for i in range(len(images))]
+    _assert_found_as_namer_finds(namer, images, found, suns)
+    # The sun from a topic: frames wait for it (not named), then go by the latest one.
+    # Then the heading from an IMU: a boat turned to face north (yaw 90 in ENU).
+    frames = str(tmp_path / "frames.npz")
+    wait = {"op": "publish", "frames": frames, "stamp0": 50, "timeout": 1.0}
+    for params, topic, given, sun in (
+        (("_sun_topic:=/sun",), {"sun_topic": "/sun"},
+         {"op": "sun", "elevation": 3.0, "azimuth": -20.0}, (3.0, -20.0)),
+        ((*place[:2], "_imu_topic:=/imu"), {"imu_topic": "/imu"},
+         {"op": "imu", "quaternion": [0.0, 0.0, np.sqrt(0.5), np.sqrt(0.5)]}, None),
+    ):  # fmt: skip
+        name = "namer_sun_" + ("topic" if sun else "imu")
+        with _Node(ros_env, path, tmp_path / f"{name}.log", name, *params) as node:
+            steps = [wait, given, {"op": "publish", "frames": frames, "stamp0": stamp0}]
+            plan = _plan(node, image_topic="/image", steps=steps, **topic)
+            waited, _, named = _run_client(ros_env, plan, tmp_path)
+        assert waited["frames"] == [None, None]
+        assert "not naming frames yet: no " in node.log()
+        suns = [sun or camera_sun(stamp0 + i, 1.35, 103.68, 0.0) for i in range(len(images))]
+        _assert_found_as_namer_finds(namer, images, named["frames"], suns)
+    # no sun to be had: one line saying what to give, and the node ends
+    out = subprocess.run(
+        [sys.executable, "-m", "colourgym.cli", "ros", "--model", str(path),
+         "__name:=namer_nosun", f"_lut_cells:={CELLS}"],
+        env=ros_env, capture_output=True, text=True, timeout=60,
+    )  # fmt: skip
+    assert out.returncode != 0
+    assert "_latitude:=DEG" in out.stderr and "Traceback" not in out.stderr
 
 
 @pytest.mark.slow

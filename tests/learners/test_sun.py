@@ -66,16 +66,6 @@ def test_the_sun_sits_after_the_colour_and_is_checked():
             p.inputs(X, sun=bad)
 
 
-def test_a_model_file_refuses_the_sun_for_now():
-    from colourgym.deploy import ColourModel
-    from colourgym.names import make_vocabulary
-
-    with pytest.raises(ColourGymError, match=r"leave out \+sun"):
-        ColourModel("knn", {}, make_vocabulary("paper9"), np.zeros((2, 5)), np.array([0, 1]),
-                    np.zeros(2, bool), np.zeros(2, int), ({"source": "x"},),
-                    features=FeaturePipeline.parse("lab+sun").describe())  # fmt: skip
-
-
 def _prior():
     rng = np.random.default_rng(0)
     X = rng.uniform(0, 255, (300, 3))
@@ -107,10 +97,3 @@ def test_prior_knn_is_knn_on_the_prior_and_the_answers_together():
     # the active loop refits it (the incremental k-NN would leave the prior out)
     assert isinstance(pool_posteriors(model, Q), RefitPool)
     assert make_learner("prior-knn").n_neighbors == 15
-
-
-def test_pretrain_refuses_the_sun_before_it_draws_anything():
-    from colourgym.deploy import pretrain
-
-    with pytest.raises(ColourGymError, match=r"leave out \+sun"):
-        pretrain(["buoys"], n=10, features="lab+sun")

@@ -160,8 +160,9 @@ def load_messages() -> SimpleNamespace:
     Returns
     -------
     types.SimpleNamespace
-        ``NamedRegion``, ``NamedRegions`` (messages) and ``AddAnswer``, ``AddAnswerRequest``,
-        ``AddAnswerResponse`` (the service), with the cache folder as ``root``.
+        ``NamedRegion``, ``NamedRegions``, ``SunPosition`` (messages) and ``AddAnswer``,
+        ``AddAnswerRequest``, ``AddAnswerResponse`` (the service), with the cache folder as
+        ``root``.
     """
     root = ensure_generated()
     if str(root) not in sys.path:
@@ -177,6 +178,7 @@ def load_messages() -> SimpleNamespace:
         root=root,
         NamedRegion=msg.NamedRegion,
         NamedRegions=msg.NamedRegions,
+        SunPosition=msg.SunPosition,
         AddAnswer=srv.AddAnswer,
         AddAnswerRequest=srv.AddAnswerRequest,
         AddAnswerResponse=srv.AddAnswerResponse,

@@ -23,6 +23,15 @@ Private parameters (``~name``), all optional:
     How many recent frames an answer may refer to (by stamp).
 ``save_path`` (none)
     Where to write the model file after each retrain.
+``sun_topic`` (none); ``latitude``, ``longitude``, ``heading``, ``imu_topic``, ``camera_yaw`` (0)
+    For a model that sees the sun's position (``+sun``), where it comes from: the latest
+    ``colourgym_msgs/SunPosition`` on ``sun_topic``; or the frame's stamp (UTC) at
+    ``latitude`` and ``longitude`` (degrees north and east) through the solar position
+    algorithm (:func:`~colourgym.deploy.solar_position`), with the camera's compass heading
+    (degrees clockwise from true north) fixed by ``heading`` or from the orientation of the
+    latest ``sensor_msgs/Imu`` on ``imu_topic`` (ENU, REP 103), plus ``camera_yaw`` (the
+    camera's degrees clockwise from the bow). Frames that come before the sun is known are
+    not named (and counted refused).
 ``log_period`` (10 s)
     How often the node logs its rate and latency.
 
@@ -50,6 +59,100 @@ from colourgym.utils._errors import ColourGymError
 def _param(name: str, default):
     value = rospy.get_param(f"~{name}", default)
     return type(default)(value) if default is not None and value is not None else value
+
+
+def _number(name: str) -> float | None:
+    """A private float parameter, ``None`` if unset; one line if it is not a number."""
+    value = rospy.get_param(f"~{name}", None)
+    if value is None or value == "":
+        return None
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        number = float("nan")
+    if not np.isfinite(number):
+        raise ColourGymError(f"parameter ~{name} must be a number of degrees, got {value!r}")
+    return number
+
+
+class SunSource:
+    """The sun's position for each frame of a ``+sun`` model, from a topic or the sky.
+
+    See the module's ``sun_topic`` ... ``camera_yaw`` parameters. :meth:`at` gives a
+    frame's ``(elevation, azimuth from the camera's heading)``, or ``None`` while unknown.
+    """
+
+    def __init__(self, msgs) -> None:
+        from colourgym.deploy._sun import _check_place
+
+        self.topic = _param("sun_topic", "")
+        self.imu_topic = _param("imu_topic", "")
+        self.latitude, self.longitude = _number("latitude"), _number("longitude")
+        self.heading, self.camera_yaw = _number("heading"), _number("camera_yaw") or 0.0
+        self._latest = None  # from the topic: (elevation, azimuth); from the IMU: heading
+        self._subs = []
+        if self.topic:
+            self._subs.append(rospy.Subscriber(self.topic, msgs.SunPosition, self._on_sun))
+            return
+        if self.latitude is None or self.longitude is None or (
+            self.heading is None and not self.imu_topic
+        ):  # fmt: skip
+            raise ColourGymError(
+                "the model sees the sun's position (+sun): give _sun_topic:=TOPIC "
+                "(colourgym_msgs/SunPosition), or _latitude:=DEG and _longitude:=DEG with "
+                "_heading:=DEG (the camera's compass heading) or _imu_topic:=TOPIC "
+                "(sensor_msgs/Imu), and _camera_yaw:=DEG for a camera not looking over the bow"
+            )
+        _check_place(self.latitude, self.longitude)
+        if self.imu_topic:
+            from sensor_msgs.msg import Imu
+
+            self._subs.append(rospy.Subscriber(self.imu_topic, Imu, self._on_imu, queue_size=1))
+
+    def _on_sun(self, msg) -> None:
+        self._latest = (float(msg.elevation), float(msg.azimuth))
+
+    def _on_imu(self, msg) -> None:
+        from colourgym.deploy._sun import heading_from_quaternion
+
+        o = msg.orientation
+        try:
+            self._latest = heading_from_quaternion(o.x, o.y, o.z, o.w)
+        except ColourGymError:
+            pass  # a zero quaternion: no orientation; the last one holds
+
+    @property
+    def waiting_for(self) -> str:
+        """What the next frame waits for, in words (while :meth:`at` gives ``None``)."""
+        topic = self.topic or self.imu_topic
+        return f"no {'sun position' if self.topic else 'orientation'} on " \
+               f"{rospy.resolve_name(topic)} yet"  # fmt: skip
+
+    def describe(self) -> str:
+        """Where the sun comes from, for the log."""
+        if self.topic:
+            return f"the sun's position from {rospy.resolve_name(self.topic)}"
+        heading = (f"the heading of {rospy.resolve_name(self.imu_topic)}" if self.imu_topic
+                   else f"heading {self.heading:g} deg")  # fmt: skip
+        return (f"the sun's position at {self.latitude:g} N {self.longitude:g} E from each "
+                f"frame's stamp, {heading}, camera yaw {self.camera_yaw:g} deg")  # fmt: skip
+
+    def at(self, stamp):
+        """The sun's position for a frame stamped ``stamp``, or ``None`` while unknown."""
+        from colourgym.deploy._sun import camera_sun
+
+        if self.topic:
+            return self._latest
+        heading = self._latest if self.imu_topic else self.heading
+        if heading is None:
+            return None
+        when = stamp.to_sec() if not stamp.is_zero() else rospy.get_time()
+        sun = camera_sun(when, self.latitude, self.longitude, heading + self.camera_yaw)
+        return float(sun[0]), float(sun[1])
+
+    def shutdown(self) -> None:
+        for sub in self._subs:
+            sub.unregister()
 
 
 class NamerNode:
@@ -96,8 +199,9 @@ class NamerNode:
         self._refused: set[str] = set()
         self._stats = {"named": 0, "dropped": 0, "refused": 0, "latency": [], "since": time.time()}
 
+        self.sun = SunSource(msgs) if namer.pipeline.sun_feature else None
         started = time.perf_counter()
-        if not namer.pipeline.light_feature:  # a +light model's tables fill per light
+        if not namer.contextual:  # a +light or +sun model's tables fill per light and sun
             _ = namer.lut  # the tables now, not on the first frame
             if not (self.roi_topic or self.mask_topic):
                 _ = namer.coarse_lut
@@ -121,11 +225,13 @@ class NamerNode:
         self._timer = rospy.Timer(rospy.Duration(self.log_period), self._log_rate)
         info = namer.info()
         tables = (
-            f"lookup tables of {namer.lut_cells} cells a channel filled per frame's light "
-            "(the model sees the light)"
-            if namer.pipeline.light_feature
+            f"lookup tables of {namer.lut_cells} cells a channel filled per frame "
+            f"(the model sees {namer.sees})"
+            if namer.contextual
             else f"lookup table of {namer.lut_cells} cells a channel ready in {tables_s:.1f} s"
         )
+        if self.sun is not None:
+            tables += f"; {self.sun.describe()}"
         rospy.loginfo(
             "colourgym: loaded %s: names %s; %s; %s",
             model_path or "(a model)",
@@ -177,21 +283,27 @@ class NamerNode:
         except ColourGymError as exc:
             self._refuse(f"image:{msg.encoding}", f"refusing frames on {self.image_topic}: {exc}")
             return
+        sun = None
+        if self.sun is not None:
+            sun = self.sun.at(msg.header.stamp)
+            if sun is None:
+                self._refuse("sun", f"not naming frames yet: {self.sun.waiting_for}")
+                return
         self._last_named = start
-        regions = self._name(self.namer, rgb, msg.header.stamp)
+        regions = self._name(self.namer, rgb, msg.header.stamp, sun)
         out = self.msgs.NamedRegions(header=msg.header, regions=regions)
         self.pub.publish(out)
-        self._frames.append((msg.header.stamp, rgb))
+        self._frames.append((msg.header.stamp, rgb, sun))
         self._stats["named"] += 1
         self._stats["latency"].append(time.perf_counter() - start)
 
-    def _named(self, namer, rgb, masks, labels=None) -> list:
+    def _named(self, namer, rgb, masks, labels=None, sun=None) -> list:
         """Name each mask (or box) from its mean colour, as :meth:`ColourNamer.name` does."""
         labels = [0] * len(masks) if labels is None else labels
         light = namer.light(rgb) if masks else None  # once a frame, for the model's pipeline
         out = []
         for mask, label in zip(masks, labels, strict=True):
-            naming = namer.name(rgb, mask, light=light)
+            naming = namer.name(rgb, mask, light=light, sun=sun)
             box = mask if isinstance(mask, tuple) else bbox(mask)
             out.append(self._message(box, naming.name, naming.confidence, naming.rgb, label))
         return out
@@ -212,7 +324,7 @@ class NamerNode:
             return None
         return next((labels for seen, labels in reversed(masks) if seen == stamp), masks[-1][1])
 
-    def _name(self, namer, rgb: np.ndarray, stamp) -> list:
+    def _name(self, namer, rgb: np.ndarray, stamp, sun=None) -> list:
         shape = rgb.shape[:2]
         if self.roi_topic:
             if self._roi is None:
@@ -220,7 +332,7 @@ class NamerNode:
             x, y, w, h = self._roi  # clipped to the frame
             x0, y0 = min(max(x, 0), shape[1]), min(max(y, 0), shape[0])
             w, h = min(x + w, shape[1]) - x0, min(y + h, shape[0]) - y0
-            return self._named(namer, rgb, [(x0, y0, w, h)]) if w > 0 and h > 0 else []
+            return self._named(namer, rgb, [(x0, y0, w, h)], sun=sun) if w > 0 and h > 0 else []
         if self.mask_topic:
             labels = self._mask_for(stamp)
             if labels is None:
@@ -233,11 +345,12 @@ class NamerNode:
                 )
                 return []
             values = [int(v) for v in np.unique(labels[labels > 0])]
-            return self._named(namer, rgb, [labels == v for v in values], values)
+            return self._named(namer, rgb, [labels == v for v in values], values, sun)
         light = namer.light(rgb)
         found = namer.find_regions(
-            rgb, min_area=self.min_area, min_confidence=self.min_confidence, light=light
-        )
+            rgb, min_area=self.min_area, min_confidence=self.min_confidence, light=light,
+            sun=sun,
+        )  # fmt: skip
         return [
             self._message(r.bbox, r.name, r.confidence,
                           namer.correct(region_mean(rgb, r.mask), light))
@@ -249,10 +362,10 @@ class NamerNode:
         if not self._frames:
             raise ColourGymError("no frame has been named yet; answers refer to a named frame")
         if stamp.is_zero():
-            return self._frames[-1][1]
-        for seen, rgb in reversed(self._frames):
+            return self._frames[-1][1:]
+        for seen, rgb, sun in reversed(self._frames):
             if seen == stamp:
-                return rgb
+                return rgb, sun
         raise ColourGymError(
             f"no frame with stamp {stamp.secs}.{stamp.nsecs:09d} among the last "
             f"{len(self._frames)} named; give one of theirs, or zero for the latest"
@@ -261,7 +374,7 @@ class NamerNode:
     def _on_add(self, req):
         resp = self.msgs.AddAnswerResponse
         try:
-            rgb = self._frame(req.stamp)
+            rgb, sun = self._frame(req.stamp)
             if req.mask.data:
                 labels = mask_to_labels(req.mask)
                 if labels.shape != rgb.shape[:2]:
@@ -276,7 +389,7 @@ class NamerNode:
             if not mask.any():
                 raise ColourGymError("the answer's region is empty; give a roi or a mask")
             with self._train_lock:
-                stored = self.namer.add(rgb, mask, req.name)
+                stored = self.namer.add(rgb, mask, req.name, sun=sun)
                 self._n_added += 1
             text = f"added {stored or req.name!r} for a region of {int(mask.sum())} pixels"
             rospy.loginfo("colourgym: %s (answers added: %d)", text, self._n_added)
@@ -333,6 +446,8 @@ class NamerNode:
     def shutdown(self) -> None:
         """Stop the timer, subscriptions and services."""
         self._timer.shutdown()
+        if self.sun is not None:
+            self.sun.shutdown()
         for sub in self._subs:
             sub.unregister()
         for srv in self._services:

@@ -1,0 +1,177 @@
+"""A model that sees the sun's position (``+sun``): file, namer, tables, exports, top-up."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from colourgym.deploy import ColourNamer, pretrain, save_model
+from colourgym.learners import FeaturePipeline, mean_rgb
+from colourgym.utils import ColourGymError
+
+PIPELINE = FeaturePipeline(None, "lab", sun_feature=True)
+
+
+@pytest.fixture(scope="module")
+def sun_model():
+    return pretrain(
+        ["buoys"], ["noon", "sunset"], learner="knn", n=300, people=5, seed=4,
+        features="lab+sun", white_balance_cct=None,
+    )  # fmt: skip
+
+
+@pytest.fixture(scope="module")
+def sun_file(sun_model, tmp_path_factory):
+    return save_model(sun_model, tmp_path_factory.mktemp("m") / "sun.cgm")
+
+
+@pytest.fixture(scope="module")
+def namer(sun_file):
+    return ColourNamer.load(sun_file, lut_cells=256)
+
+
+@pytest.fixture(scope="module")
+def sunset(renderer):
+    """A 160x120 frame of buoys at sunset (seed 11) and its scene's sun position."""
+    from colourgym.scene import make_scenario
+    from colourgym.utils import spawn_streams
+
+    s = spawn_streams(11)
+    scene = make_scenario("buoys", regime="sunset").sample(s.scene)
+    return renderer.render(scene, s.render), np.array(scene.sun_position())
+
+
+def test_pretraining_keeps_each_sample_s_sun_beside_its_colour(sun_model):
+    from colourgym.scene._lighting import REGIMES
+
+    X = sun_model.X
+    assert X.shape == (300, 5)
+    assert np.all((X[:, :3] >= 0) & (X[:, :3] <= 255))
+    regime = np.array([sun_model.groups[g]["regime"] for g in sun_model.group])
+    for name in ("noon", "sunset"):
+        lo, hi = REGIMES[name].elevation_deg  # what the regime draws its sun from
+        el = X[regime == name, 3]
+        assert el.min() >= lo - 0.5 and el.max() <= hi + 0.5  # refraction aside
+    assert np.all(np.abs(X[:, 4]) <= 180.0)
+    assert len(np.unique(X[:, 4])) > 5  # each scene's camera its own heading
+    assert sun_model.pipeline == PIPELINE
+
+
+def test_the_file_reads_back_the_same_model(namer, sun_model, sun_file):
+    from colourgym.deploy import read_header
+
+    header = read_header(sun_file)
+    assert header["features"]["sun_feature"] is True
+    assert "sun's elevation" in header["features"]["sun"]
+    assert header["arrays"]["X"]["shape"] == [300, 5]
+    assert header["arrays"]["probe"]["shape"] == [512 * 3]  # the grid under three suns
+    assert np.array_equal(namer.model.X, sun_model.X)
+    assert np.array_equal(namer.estimator.predict(sun_model.X),
+                          sun_model.estimator().predict(sun_model.X))  # fmt: skip
+
+
+def test_samples_without_their_sun_are_refused(sun_model):
+    with pytest.raises(ColourGymError, match=r"takes 5 columns.*sun's elevation"):
+        replace(sun_model, X=sun_model.X[:, :3])
+    high = sun_model.X.copy()
+    high[0, 3] = 120.0
+    with pytest.raises(ColourGymError, match="within -90 to 90"):
+        replace(sun_model, X=high)
+    namer = ColourNamer(sun_model)
+    with pytest.raises(ColourGymError, match=r"takes 5 values a colour.*sun="):
+        namer.name_rgb([200.0, 30.0, 20.0])
+    with pytest.raises(ColourGymError, match=r"sees the sun's position: give sun="):
+        namer.table_at()
+
+
+def test_the_sun_changes_what_the_model_says(namer):
+    """The same colours under a high sun behind the camera and a low one ahead of it."""
+    colours = np.random.default_rng(0).uniform(0, 255, (400, 3))
+    high = namer.proba(colours, sun=(60.0, 180.0))
+    low = namer.proba(colours, sun=(2.0, 10.0))
+    assert np.abs(high - low).max() > 0.3
+    assert np.any(high.argmax(axis=1) != low.argmax(axis=1))
+
+
+def test_a_region_is_named_by_the_model_under_its_frame_s_sun(namer, sunset):
+    frame, sun = sunset
+    image = frame.image
+    shown = [m for m in frame.named_masks if m.sum() >= 30]
+    assert shown
+    at = namer.table_sun(sun)  # the table's sun: to half a degree up, two around
+    assert np.all(np.abs(at - sun) <= np.array(namer.SUN_STEP_DEG) / 2 + 1e-9)
+    for mask in shown:
+        got = namer.name(image, mask, sun=sun)
+        rgb = mean_rgb(image, mask)
+        assert np.allclose(got.rgb, rgb)
+        want = namer.predict(np.clip(np.rint(rgb), 0, 255)[None], sun=at)[0]
+        assert got.name == namer.names[want]
+    with pytest.raises(ColourGymError, match="sun="):
+        namer.name(image, shown[0])
+
+
+def test_every_pixel_is_named_as_the_model_names_it(namer, sunset):
+    frame, sun = sunset
+    image = frame.image
+    labels, conf = namer.label(image, sun=sun)
+    colours, inverse = np.unique(image.reshape(-1, 3), axis=0, return_inverse=True)
+    want = namer.predict(colours.astype(np.float64), sun=namer.table_sun(sun))[inverse.ravel()]
+    assert np.array_equal(labels.ravel(), want) and conf.min() > 0
+    # a next frame under nearly the same sun reads the same, filled table
+    assert namer.table_at(sun=sun + [0.1, 0.5]) is namer.table_at(sun=sun)
+    assert namer.table_at(sun=sun + [3.0, 0.0]) is not namer.table_at(sun=sun)
+    regions = namer.find_regions(image, min_area=20, sun=sun)
+    assert regions
+    for r in regions[:5]:
+        assert namer.name(image, r.mask, sun=sun).name == r.name
+
+
+def test_an_answer_on_the_boat_keeps_its_frame_s_sun(namer, sunset):
+    frame, sun = sunset
+    mask = next(m for m in frame.named_masks if m.sum() >= 30)
+    fresh = ColourNamer(namer.model, lut_cells=64)
+    fresh.add(frame.image, mask, "red", sun=sun)
+    want = np.concatenate([mean_rgb(frame.image, mask), sun])
+    assert fresh.model.X.shape == (301, 5) and np.allclose(fresh.model.X[-1], want)
+    assert fresh.retrain().n_answers == 1
+    with pytest.raises(ColourGymError, match="sun="):
+        fresh.add(frame.image, mask, "red")
+
+
+def test_exports_are_refused_with_what_works(namer, tmp_path):
+    from colourgym.deploy import export_lut, export_onnx
+
+    with pytest.raises(ColourGymError, match=r"--format lut.*sun's position.*ROS node"):
+        export_lut(namer, tmp_path / "t.npz")
+    pytest.importorskip("skl2onnx")
+    with pytest.raises(ColourGymError, match=r"sun_columns.*ColourNamer \(sun=\)"):
+        export_onnx(namer, tmp_path / "m.onnx")
+    assert not list(tmp_path.iterdir())
+
+
+def test_evaluation_gives_the_model_each_frame_s_sun(namer):
+    from colourgym.deploy._evaluate import evaluate
+
+    result = evaluate(namer, scenarios=["buoys"], regimes=["sunset"], n=60, people=3, seed=9)
+    assert result["n"] == 60 and result["accuracy"] > 0.5
+    with pytest.raises(ColourGymError, match=r"webcam is indoors"):
+        evaluate(namer, scenarios=["webcam"], n=10)
+
+
+def test_no_sun_no_model(tmp_path):
+    """A room has no sun, a file of samples no sun positions, the teaching station neither."""
+    from colourgym.deploy import read_samples
+    from colourgym.teach._session import check_plain
+
+    with pytest.raises(ColourGymError, match=r"webcam is indoors.*leave out \+sun"):
+        pretrain(["buoys", "webcam"], n=10, features="lab+sun")
+    csv = tmp_path / "s.csv"
+    csv.write_text("r,g,b,name\n200,30,20,red\n20,200,30,green\n")
+    with pytest.raises(ColourGymError, match=r"without it.*sun="):
+        pretrain(["buoys"], n=10, features="lab+sun", data=read_samples(csv))
+    model = pretrain(["buoys"], ["noon"], learner="knn", n=12, people=2, features="lab+sun",
+                     white_balance_cct=None)  # fmt: skip
+    with pytest.raises(ColourGymError, match=r"sun's position.*without \+sun"):
+        check_plain(model, "m.cgm")
