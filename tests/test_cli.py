@@ -14,8 +14,8 @@ SMALL = ["--seeds", "1", "--budget", "6", "--learners", "spheres", "--strategies
     [
         (
             ["bench", "--suite", "nope"],
-            "unknown suite 'nope'; valid suites: day, day-metering, day-sun, persona-shift, quick, "
-            "shift, shift-awb, standard",
+            "unknown suite 'nope'; valid suites: day, day-metering, day-sun, day-sun-metering, "
+            "persona-shift, quick, shift, shift-awb, standard",
         ),
         (["bench", "--learners", "knn-x"], "unknown learner 'knn-x'"),
         (["bench", "--learners", "knn-x"], "paper-knn"),

@@ -623,6 +623,8 @@ for _name, _doc in {
     "day-metering": "The day suite through a camera that meters and white-balances on its frame.",
     "day-sun": "The day suite's scenes and regimes, pre-trained k-NN with the sun's position "
     "as a feature (lab+sun) against the day suite's best on 3,600 pre-training objects.",
+    "day-sun-metering": "The day-sun suite through a camera that meters and white-balances on "
+    "its frame.",
 }.items():
     SUITES.add(_name, (lambda n=_name: _builtin(n)), doc=_doc)
 
