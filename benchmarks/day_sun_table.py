@@ -1,14 +1,17 @@
 """The README's table and figure of the day-sun suite: pre-trained k-NN that knows the sun.
 
     colourgym bench --suite day-sun --workers 2 --out results-day-sun
-    python benchmarks/day_sun_table.py results-day-sun [--figure docs/day-sun.png]
+    colourgym bench --suite day-sun-metering --workers 2 --out results-day-sun-metering
+    python benchmarks/day_sun_table.py results-day-sun [results-day-sun-metering]
+        [--figure docs/day-sun.png]
 
 From the suite's ``curves.csv``, for one strategy (default margin), by scenario and regime and
 for each pipeline: its accuracy before any answer and after 20, the points it loses to noon
 after 20 (paired by seed: the same pre-training draw and answer order, other scenes; 95 %
 bootstrap interval) and its start as a share of its ceiling; then the targets of the day
 (sunset within 5 points of noon, golden hour, overcast and haze within 3, after 20 answers;
-the start at least 90 % of the ceiling in every daylight regime), pipeline by pipeline.
+the start at least 90 % of the ceiling in every daylight regime), pipeline by pipeline; the
+same for the metering camera's suite when given, and the figure with a row for each camera.
 """
 
 from __future__ import annotations
@@ -67,14 +70,19 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("results", help="results of the day-sun suite (several folders of the "
                     "same seeds comma-separated)")  # fmt: skip
+    ap.add_argument("metering", nargs="?", help="results of day-sun-metering (the same way)")
     ap.add_argument("--strategy", default="margin")
     ap.add_argument("--figure", type=Path, help="write the figure here (PNG)")
     args = ap.parse_args(argv)
-    table = _load(args.results, args.strategy)
-    print("\n".join(sun_table(table)), end="\n\n")
-    print("\n".join(targets(table)))
+    tables = {"fixed 5500 K": _load(args.results, args.strategy)}
+    if args.metering is not None:
+        tables["metering"] = _load(args.metering, args.strategy)
+    for camera, table in tables.items():
+        print(f"{camera}:\n")
+        print("\n".join(sun_table(table)), end="\n\n")
+        print("\n".join(targets(table)), end="\n\n")
     if args.figure is not None:
-        figure({"fixed 5500 K": table}, args.figure, ylim=(0.8, 1.0))  # where they differ
+        figure(tables, args.figure, ylim=(0.8, 1.0))  # where they differ
         print(f"\nwrote {args.figure}")
     return 0
 

@@ -265,7 +265,8 @@ def figure(tables: dict[str, dict], path: Path, budget: int = 20, ylim=(0, 1)) -
 
     cams = list(tables)
     keys = list(tables[cams[0]])
-    scenarios, regimes, learners = (_order(keys, i) for i in range(3))
+    scenarios, regimes = (_order(keys, i) for i in range(2))
+    learners = _order([k for t in tables.values() for k in t], 2)  # every camera's
     fig, axes = plt.subplots(len(cams), len(scenarios), figsize=(4.2 * len(scenarios),
                              3.2 * len(cams)), sharey=True, squeeze=False)  # fmt: skip
     x = np.arange(len(regimes))

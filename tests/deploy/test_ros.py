@@ -546,16 +546,18 @@ def test_node_names_frames_under_the_sun_of_its_clock_place_and_heading(
     wait = {"op": "publish", "frames": frames, "stamp0": 50, "timeout": 1.0}
     for params, topic, given, sun in (
         (("_sun_topic:=/sun",), {"sun_topic": "/sun"},
-         {"op": "sun", "elevation": 3.0, "azimuth": -20.0}, (3.0, -20.0)),
+         [{"op": "sun", "elevation": 3.0, "azimuth": -20.0},
+          {"op": "sun", "elevation": 120.0, "azimuth": 0.0}], (3.0, -20.0)),  # refused
         ((*place[:2], "_imu_topic:=/imu"), {"imu_topic": "/imu"},
-         {"op": "imu", "quaternion": [0.0, 0.0, np.sqrt(0.5), np.sqrt(0.5)]}, None),
+         [{"op": "imu", "quaternion": [0.0, 0.0, np.sqrt(0.5), np.sqrt(0.5)]}], None),
     ):  # fmt: skip
         name = "namer_sun_" + ("topic" if sun else "imu")
         with _Node(ros_env, path, tmp_path / f"{name}.log", name, *params) as node:
-            steps = [wait, given, {"op": "publish", "frames": frames, "stamp0": stamp0}]
+            steps = [wait, *given, {"op": "publish", "frames": frames, "stamp0": stamp0}]
             plan = _plan(node, image_topic="/image", steps=steps, **topic)
-            waited, _, named = _run_client(ros_env, plan, tmp_path)
+            waited, *_, named = _run_client(ros_env, plan, tmp_path)
         assert waited["frames"] == [None, None]
+        assert ("refusing a sun position" in node.log()) == (sun is not None)
         assert "not naming frames yet: no " in node.log()
         suns = [sun or camera_sun(stamp0 + i, 1.35, 103.68, 0.0) for i in range(len(images))]
         _assert_found_as_namer_finds(namer, images, named["frames"], suns)

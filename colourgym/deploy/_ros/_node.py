@@ -90,6 +90,7 @@ class SunSource:
         self.latitude, self.longitude = _number("latitude"), _number("longitude")
         self.heading, self.camera_yaw = _number("heading"), _number("camera_yaw") or 0.0
         self._latest = None  # from the topic: (elevation, azimuth); from the IMU: heading
+        self._warned = False
         self._subs = []
         if self.topic:
             self._subs.append(rospy.Subscriber(self.topic, msgs.SunPosition, self._on_sun))
@@ -110,7 +111,17 @@ class SunSource:
             self._subs.append(rospy.Subscriber(self.imu_topic, Imu, self._on_imu, queue_size=1))
 
     def _on_sun(self, msg) -> None:
-        self._latest = (float(msg.elevation), float(msg.azimuth))
+        from colourgym.learners._pipeline import check_sun
+
+        try:
+            el, az = check_sun([msg.elevation, msg.azimuth])[0]
+        except ColourGymError as exc:
+            if not self._warned:  # once, not once per message; the last good one holds
+                self._warned = True
+                rospy.logwarn("colourgym: refusing a sun position on %s: %s",
+                              rospy.resolve_name(self.topic), exc)  # fmt: skip
+            return
+        self._latest = (float(el), float(az))
 
     def _on_imu(self, msg) -> None:
         from colourgym.deploy._sun import heading_from_quaternion
