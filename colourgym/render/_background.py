@@ -334,6 +334,14 @@ def sun_disc(camera, rays: np.ndarray, visible: np.ndarray, light: SeaLight):
     if s[2] >= 0.0:
         return none
     t = math.tan(camera.yfov / 2.0)
+    aspect = t * w / h
+    # A disc wholly outside one of the frustum's four sides covers no pixel: off to the
+    # side, it would be bounded by a box that grows with the square of the angle (a sun
+    # 85 degrees off the axis boxed the whole frame: two seconds of samples for nothing).
+    reach = math.sin(math.radians(SUN_RADIUS_DEG)) * 1.01 + 1e-9
+    for nx, ny, nz in ((1.0, 0.0, aspect), (-1.0, 0.0, aspect), (0.0, 1.0, t), (0.0, -1.0, t)):
+        if (nx * s[0] + ny * s[1] + nz * s[2]) / math.sqrt(nx * nx + ny * ny + nz * nz) > reach:
+            return none
     pitch = 2.0 * t / h  # the image plane's units a pixel
     gx, gy = s[0] / -s[2], s[1] / -s[2]
     col = (gx / (t * w / h) + 1.0) / 2.0 * w - 0.5

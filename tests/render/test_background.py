@@ -199,6 +199,27 @@ def test_the_suns_limb_is_darker_than_its_centre_by_the_law():
     assert value[np.argmin(np.abs(angle - 0.9 * SUN_RADIUS_DEG)), 1] < 0.75 * centre
 
 
+def test_the_suns_disc_shows_while_any_of_it_is_in_the_frame():
+    """Turned past the frame's edge, the disc shows until its far limb leaves the frame."""
+    from colourgym.optics import CameraPipeline
+    from colourgym.render._background import SUN_RADIUS_DEG, sun_disc
+    from colourgym.render._geometry import camera_rays
+    from colourgym.render._pyrender import _sea_light
+
+    pipe = CameraPipeline()
+    elevation = 3.0
+    scene = _aim(_golden(), elevation, 90.0, yfov=math.radians(2.0))  # the disc 32 px wide
+    half = math.degrees(math.atan(math.tan(math.radians(1.0)) * 160 / 120))  # to the edge
+    rays = camera_rays(scene.camera)
+    for beyond in (-0.5, -0.2, 0.2, 0.9, 1.1, 2.0, 40.0, 85.0):  # in disc radii past the edge
+        turn = (half + beyond * SUN_RADIUS_DEG) / math.cos(math.radians(elevation))
+        if beyond > 10:
+            turn = beyond  # far to the side, still in front of the camera
+        moved = _sun_ahead(scene, elevation, 90.0 + turn, target=scene.camera.target)
+        index, _ = sun_disc(moved.camera, rays, rays[..., 2] >= 0, _sea_light(moved, pipe))
+        assert (len(index) > 0) == (beyond < 1.0), beyond
+
+
 def test_a_frame_without_the_sun_in_view_is_the_background_and_nothing_else():
     from colourgym.render import PyrenderRenderer
     from colourgym.render._pyrender import _sea_light
