@@ -273,7 +273,7 @@ def figure(tables: dict[str, dict], path: Path, budget: int = 20, ylim=(0, 1)) -
     for i, cam in enumerate(cams):
         for j, s in enumerate(scenarios):
             ax = axes[i, j]
-            for learner in learners:
+            for colour, learner in enumerate(learners):  # one colour a learner in every panel
                 if (s, regimes[0], learner) not in tables[cam]:
                     continue
                 means, los, his = [], [], []
@@ -282,7 +282,8 @@ def figure(tables: dict[str, dict], path: Path, budget: int = 20, ylim=(0, 1)) -
                     m, lo, hi = bootstrap_ci(vals, n_boot=1000, seed=0)
                     means.append(m), los.append(lo), his.append(hi)
                 style = "--" if learner.startswith("prior") else "-"
-                line = ax.plot(x, means, style, marker="o", ms=3, label=learner)[0]
+                line = ax.plot(x, means, style, marker="o", ms=3, label=learner,
+                               color=f"C{colour % 10}")[0]  # fmt: skip
                 ax.fill_between(x, los, his, color=line.get_color(), alpha=0.12)
             ax.set_title(f"{s}, {cam}", fontsize=9)
             ax.set_xticks(x, regimes, rotation=60, fontsize=7)
@@ -290,7 +291,8 @@ def figure(tables: dict[str, dict], path: Path, budget: int = 20, ylim=(0, 1)) -
             ax.grid(alpha=0.3)
             if j == 0:
                 ax.set_ylabel(f"accuracy after {budget} answers")
-    axes[0, -1].legend(fontsize=7, loc="lower left")
+    for row in axes:  # each camera's own learners
+        row[-1].legend(fontsize=7, loc="lower left")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
