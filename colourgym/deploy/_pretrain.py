@@ -221,6 +221,11 @@ def drawn(cells: Sequence[tuple[str, str]], white_balance_cct) -> dict[str, Any]
         if reg is not None and r not in regimes:
             regimes[r] = {
                 "sun_elevation_deg": list(reg.elevation_deg),
+                "sun_azimuth": (
+                    "behind the camera, within 50 deg"
+                    if reg.sun_behind
+                    else "all around the camera"
+                ),  # fmt: skip
                 "aerosol_optical_depth": list(reg.turbidity),
                 "precipitable_water_cm": list(reg.water),
                 "cloud_oktas": list(reg.cloud_oktas),
@@ -251,7 +256,8 @@ def describe_drawn(model: ColourModel) -> list[str]:
             extra += f", cloud {ranges['cloud_oktas'][0]:g}-{ranges['cloud_oktas'][1]:g} oktas"
         if ranges["fog_per_m"][1] > 0:
             extra += f", fog {ranges['fog_per_m'][0]:g}-{ranges['fog_per_m'][1]:g}/m"
-        lines.append(f"{r}: sun {sun[0]:g} to {sun[1]:g} deg up, aerosol optical depth "
+        around = f", {ranges['sun_azimuth']}" if "sun_azimuth" in ranges else ""
+        lines.append(f"{r}: sun {sun[0]:g} to {sun[1]:g} deg up{around}, aerosol optical depth "
                      f"{aod[0]:g}-{aod[1]:g}{extra}")  # fmt: skip
     for sc, jitter in info.get("paint_jitter", {}).items():
         lines.append(f"{sc}: paints worn by up to +-{jitter:g} per channel, scene by scene")

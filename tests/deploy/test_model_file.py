@@ -93,8 +93,9 @@ def test_by_default_pretraining_draws_over_the_whole_day_and_records_what_it_dre
     assert m.features["camera"]["white_balance_cct"] == [4500.0, 6500.0]
     assert m.provenance["drawn"]["regimes"]["sunset"]["sun_elevation_deg"] == [0.0, 5.0]
     lines = describe_drawn(m)
-    assert any(line.startswith("fog: sun 20 to 60 deg up") and "fog 0.03-0.15/m" in line
-               for line in lines)  # fmt: skip
+    assert any(line.startswith("fog: sun 20 to 60 deg up, all around the camera")
+               and "fog 0.03-0.15/m" in line for line in lines)  # fmt: skip
+    assert any(line.startswith("glare: sun 8 to 25 deg up, behind the camera") for line in lines)
     assert lines[-1].startswith("camera: fixed white balance drawn per cell from 4500-6500 K")
     # The camera's draw has a stream of its own: without it the scenes are those of before.
     fixed = pretrain(["buoys", "webcam"], n=100, people=2, seed=0, white_balance_cct=None)
