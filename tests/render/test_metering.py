@@ -118,10 +118,14 @@ def _sun_ahead(scene, seed):
 # pixels that the points resolve coarsely) and 44 % for dock (where it does not bind), so
 # the exposure, where that highlight sets it, follows it. Measured at 160x120 over seeds 0-3
 # of every daylight regime and of golden hour and sunset with the sun ahead, under the sky
-# dome: medians 2.0-2.4 %, worst 10 % (totems), 33 % (buoys at sunset, where a buoy's lit
-# top is the frame's brightest 1 %) and 8 % (dock).
-EXPOSURE_BOUNDS = {"totems": 0.15, "buoys": 0.36, "dock": 0.12}
-EXPOSURE_MEDIAN = 0.04
+# dome, through EGL and OSMesa (both llvmpipe): medians 3.6, 3.9 and 2.1 % on EGL (totems,
+# buoys, dock), 1.8, 4.2 and 2.2 % on OSMesa; worst 10, 25 and 8 % on EGL, 11, 30 and 16 %
+# on OSMesa. The image itself is not the same on both: OSMesa's rasterizer covers a few edge
+# pixels of a dock post seen edge-on in the sun that EGL leaves to the sky behind it (golden
+# hour, seed 1: 18 pixels of 0.39 against 0.05), and the image's highlight-protected exposure
+# moves by 14 % between the two.
+EXPOSURE_BOUNDS = {"totems": 0.15, "buoys": 0.36, "dock": 0.2}
+EXPOSURE_MEDIAN = 0.05
 
 
 @pytest.mark.parametrize("name", ["totems", "buoys", "dock"])
