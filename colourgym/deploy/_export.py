@@ -47,15 +47,42 @@ def _sklearn_model(namer: ColourNamer):
     est = namer.estimator
     if isinstance(est, PaperKNN):
         return est.knn_, [str(c) for c in est.knn_.classes_]
-    if isinstance(est, WrappedClassifier) and type(est)._proba is WrappedClassifier._proba:
+    own = isinstance(est, WrappedClassifier) and (
+        type(est)._proba is WrappedClassifier._proba or type(est).proba_is_estimators
+    )
+    if own:
         if est.estimator_ is None:
             raise ColourGymError("the model knows one name only; there is nothing to export")
-        return est.estimator_, [str(est.classes_[int(i)]) for i in est.estimator_.classes_]
+        inner = _plain(est.estimator_)
+        return inner, [str(est.classes_[int(i)]) for i in est.estimator_.classes_]
     raise ColourGymError(
         f"learner {namer.model.learner!r} computes its probabilities with colourgym's own "
         f"maths, which ONNX cannot express; ONNX export works for {', '.join(onnx_learners())}; "
         "--format lut works for every learner"
     )
+
+
+def _plain(est):
+    """A fitted estimator as scikit-learn's own classes, which skl2onnx knows by exact type.
+
+    colourgym's learners fit some scikit-learn estimators through subclasses that only fit
+    faster (the same fitted attributes); the copy is of the scikit-learn class they extend,
+    with those attributes. A ``Pipeline``'s steps are copied in turn.
+    """
+    from sklearn.base import BaseEstimator
+    from sklearn.pipeline import Pipeline
+
+    if isinstance(est, Pipeline):
+        return Pipeline([(name, _plain(step)) for name, step in est.steps])
+    base = next(
+        c for c in type(est).__mro__
+        if c.__module__.startswith("sklearn.") and issubclass(c, BaseEstimator)
+    )  # fmt: skip
+    if base is type(est):
+        return est
+    plain = base.__new__(base)
+    plain.__dict__.update(est.__dict__)
+    return plain
 
 
 def onnx_learners() -> list[str]:

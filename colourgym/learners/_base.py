@@ -254,6 +254,10 @@ class WrappedClassifier(ParamNamesOnce, ProbaPredictMixin, ClassifierMixin, Base
         The fitted wrapped classifier; ``None`` while only one class has been seen.
     """
 
+    #: Whether a subclass's own ``_proba`` gives the wrapped estimator's ``predict_proba``
+    #: (a faster way to the same numbers), so that converting the estimator converts it.
+    proba_is_estimators = False
+
     def _build(self, X: np.ndarray, y: np.ndarray):
         """Return the unfitted wrapped estimator for encoded labels ``y`` (``X`` for sizes)."""
         raise NotImplementedError

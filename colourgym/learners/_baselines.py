@@ -673,6 +673,9 @@ class RandomForestLearner(WrappedClassifier):
         self.max_depth = max_depth
         self.random_state = random_state
 
+    #: Its probabilities are the forest's ``predict_proba`` (what ONNX export converts).
+    proba_is_estimators = True
+
     def _build(self, X, y):
         return _Forest(
             n_estimators=self.n_estimators, max_depth=self.max_depth,

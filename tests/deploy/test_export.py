@@ -1,7 +1,14 @@
 import numpy as np
 import pytest
 
-from colourgym.deploy import ColourNamer, LookupTable, export_lut, export_onnx, pretrain
+from colourgym.deploy import (
+    ColourNamer,
+    LookupTable,
+    export_lut,
+    export_onnx,
+    onnx_learners,
+    pretrain,
+)
 from colourgym.utils import ColourGymError
 
 
@@ -21,8 +28,9 @@ def test_lut_export_reads_back_and_names_as_the_namer(namer, tmp_path):
         assert list(z["names"]) == list(namer.names)
 
 
-@pytest.mark.parametrize("learner", ["paper-knn", "knn", "logreg"])
+@pytest.mark.parametrize("learner", onnx_learners())
 def test_onnx_names_as_the_model(learner, tmp_path):
+    """Every learner the export says it converts (rf and mlp fit through subclasses)."""
     ort = pytest.importorskip("onnxruntime")
     model = pretrain(["totems"], ["noon"], learner=learner, n=150, people=3, seed=0)
     namer = ColourNamer(model)
