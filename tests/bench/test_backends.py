@@ -56,6 +56,7 @@ def test_ray_gives_the_same_table(suite, local, socket_watch):
     assert not ray.is_initialized()  # the local Ray it started is shut down
 
 
+@pytest.mark.slow
 def test_units_arrive_as_they_finish_and_each_once(suite):
     todo = units(suite, 11)
     seen = [unit for unit, _ in map_units(suite, todo, workers=2)]

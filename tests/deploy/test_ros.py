@@ -493,6 +493,7 @@ def test_node_names_found_regions_and_rois(ros_env, model_file, namer, scenes, t
     assert sum(dropped) >= len(burst) - named - 1  # the last ones may fall after the last line
 
 
+@pytest.mark.slow
 def test_node_names_frames_under_their_light_for_a_model_that_sees_it(ros_env, scenes, tmp_path):
     """A ``+light`` model: each frame's light estimated, its table filled as the frame asks."""
     from colourgym.deploy import ColourNamer, pretrain, save_model

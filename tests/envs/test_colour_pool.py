@@ -120,6 +120,7 @@ def test_oracle_options_reach_the_oracle():
         gym.make(POOL, oracle_options={"no_such_option": 1})
 
 
+@pytest.mark.slow
 def test_maskable_ppo_learns_on_the_pool_for_a_few_steps(tmp_path):
     from sb3_contrib import MaskablePPO
     from sb3_contrib.common.maskable.utils import get_action_masks

@@ -95,6 +95,7 @@ def test_info_lists_the_egl_devices_and_the_one_in_use():
         assert data["hint"] is None  # no GPU to point to
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(not ON_EGL, reason="lists EGL devices")
 def test_info_says_when_the_egl_device_id_names_no_device():
     out = _cli("info", "--require-gl", PYOPENGL_PLATFORM="egl", EGL_DEVICE_ID="99")
