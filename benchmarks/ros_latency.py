@@ -10,6 +10,9 @@ with Debian's ROS 1 visible (a venv made with ``--system-site-packages``):
     python benchmarks/ros_latency.py [--frames 200] [--size 640x480] [--model MODEL]
 
 Without ``--model`` a model is pre-trained first (totems, 2000 simulated answers, seed 0).
+For a model that sees the sun's position (``pretrain --features lab+sun``), ``--sun LAT,LON,
+HEADING`` gives the naming nodes ``_latitude``, ``_longitude`` and ``_heading``: each frame's
+sun from its stamp (the clock's time), as on a boat holding its heading.
 Everything started is stopped at the end; nothing listens beyond 127.0.0.1.
 """
 
@@ -168,6 +171,7 @@ def main() -> int:
         "--distinct", type=int, default=20, help="distinct rendered frames (default 20)"
     )
     ap.add_argument("--model", help="a model file (default: pre-train one)")
+    ap.add_argument("--sun", help="LAT,LON,HEADING for a model that sees the sun (degrees)")
     ap.add_argument("--json", help="write the figures here too")
     ap.add_argument("--echo-node", action="store_true", help=argparse.SUPPRESS)
     args, ros_args = ap.parse_known_args()
@@ -213,6 +217,10 @@ def main() -> int:
         load_messages()  # generate once, before the nodes start
         rospy.init_node("ros_latency_bench", anonymous=True, disable_signals=True)
         py = sys.executable
+        sun = []
+        if args.sun:
+            lat, lon, heading = (float(v) for v in args.sun.split(","))
+            sun = [f"_latitude:={lat}", f"_longitude:={lon}", f"_heading:={heading}"]
         runs = {
             "echo (baseline)": (
                 [py, __file__, "--echo-node", "_image_topic:=/bench/image0"],
@@ -220,12 +228,12 @@ def main() -> int:
             ),
             "colourgym ros, mask topic": (
                 [py, "-m", "colourgym.cli", "ros", "--model", model, "__name:=namer_masks",
-                 "_image_topic:=/bench/image1", "_mask_topic:=/bench/mask1"],
+                 "_image_topic:=/bench/image1", "_mask_topic:=/bench/mask1", *sun],
                 "namer_masks", {"image": "/bench/image1", "mask": "/bench/mask1"},
             ),
             "colourgym ros, found regions": (
                 [py, "-m", "colourgym.cli", "ros", "--model", model, "__name:=namer_found",
-                 "_image_topic:=/bench/image2"],
+                 "_image_topic:=/bench/image2", *sun],
                 "namer_found", {"image": "/bench/image2"},
             ),
         }  # fmt: skip
