@@ -45,9 +45,17 @@ def _seconds(when) -> np.ndarray:
     return seconds
 
 
+def _degrees(value, what: str) -> np.ndarray:
+    """``value`` as float64 degrees, or one line saying what ``what`` must be."""
+    try:
+        return np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ColourGymError(f"{what} must be a number of degrees, got {value!r}") from None
+
+
 def _check_place(latitude, longitude) -> tuple[np.ndarray, np.ndarray]:
-    lat = np.asarray(latitude, dtype=np.float64)
-    lon = np.asarray(longitude, dtype=np.float64)
+    lat = _degrees(latitude, "latitude")
+    lon = _degrees(longitude, "longitude")
     if not (np.all(np.isfinite(lat)) and np.all(np.abs(lat) <= 90.0)):
         raise ColourGymError(f"latitude must be within -90 to 90 degrees (north), got {latitude!r}")
     if not (np.all(np.isfinite(lon)) and np.all(np.abs(lon) <= 180.0)):
@@ -143,10 +151,10 @@ def relative_azimuth(azimuth, heading) -> np.ndarray:
     positive with the sun to the camera's left, 0 with it ahead, 180 behind, as
     :meth:`~colourgym.scene.Scene.sun_position` measures it.
     """
-    heading = np.asarray(heading, dtype=np.float64)
+    heading = _degrees(heading, "a heading")
     if not np.all(np.isfinite(heading)):
         raise ColourGymError(f"a heading must be finite compass degrees, got {heading!r}")
-    rel = (heading - np.asarray(azimuth, dtype=np.float64) + 180.0) % 360.0 - 180.0
+    rel = (heading - _degrees(azimuth, "the sun's azimuth") + 180.0) % 360.0 - 180.0
     return np.where(rel == -180.0, 180.0, rel)
 
 

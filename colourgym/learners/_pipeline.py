@@ -80,7 +80,13 @@ def _decode(rgb: np.ndarray) -> np.ndarray:
 
 def check_sun(sun, n: int | None = None) -> np.ndarray:
     """Sun positions as ``(n, 2)`` float64: elevation and azimuth from the heading, degrees."""
-    sun = np.asarray(sun, dtype=np.float64)
+    try:
+        sun = np.asarray(sun, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ColourGymError(
+            "the sun's position is its elevation and its azimuth from the camera's heading, "
+            f"two numbers in degrees; got {sun!r}"
+        ) from None
     if sun.ndim == 1:
         sun = sun[None]
     if sun.ndim != 2 or sun.shape[1] != 2:

@@ -83,6 +83,8 @@ def test_bad_input_is_one_clear_line():
         (lambda: solar_position(0.0, 91.0, 0), "latitude must be within -90 to 90"),
         (lambda: solar_position(0.0, 0, 200.0), "longitude must be within -180 to 180"),
         (lambda: relative_azimuth(0.0, np.inf), "heading must be finite"),
+        (lambda: relative_azimuth(0.0, "north"), "heading must be a number of degrees"),
+        (lambda: solar_position(0.0, "1.35 N", 0), "latitude must be a number of degrees"),
         (lambda: heading_from_quaternion(0, 0, 0, 0), "non-zero"),
     ]
     for call, said in cases:

@@ -60,7 +60,8 @@ def test_the_sun_sits_after_the_colour_and_is_checked():
     with pytest.raises(ColourGymError, match="sun's position"):
         p.inputs(X)
     bad_suns = [([[95.0, 0.0]], "within -90 to 90"), ([[np.nan, 0.0]], "finite"),
-                ([1.0, 2.0, 3.0], "two numbers"), ([[1.0, 2.0]] * 3, "3 sun")]  # fmt: skip
+                ([1.0, 2.0, 3.0], "two numbers"), ([[1.0, 2.0]] * 3, "3 sun"),
+                ("high", "two numbers"), ({"el": 3}, "two numbers")]  # fmt: skip
     for bad, said in bad_suns:
         with pytest.raises(ColourGymError, match=said):
             p.inputs(X, sun=bad)
