@@ -12,7 +12,8 @@ node a process, so it runs apart from pytest. PLAN holds the topics and a list o
 - ``{"op": "train"}``;
 - ``{"op": "sun", "elevation": E, "azimuth": A}`` (``colourgym_msgs/SunPosition`` on the
   plan's ``sun_topic``) and ``{"op": "imu", "quaternion": [x, y, z, w]}`` (``sensor_msgs/Imu``
-  on its ``imu_topic``), latched.
+  on its ``imu_topic``) and ``{"op": "fix", "latitude": L, "longitude": M}``
+  (``sensor_msgs/NavSatFix`` on its ``fix_topic``), latched.
 
 OUT gets one record per step.
 """
@@ -26,7 +27,7 @@ import time
 
 import numpy as np
 import rospy
-from sensor_msgs.msg import Image, Imu, RegionOfInterest
+from sensor_msgs.msg import Image, Imu, NavSatFix, RegionOfInterest
 from std_srvs.srv import Trigger
 
 from colourgym.deploy._ros import load_messages
@@ -69,10 +70,12 @@ def main(plan_path: str, out_path: str) -> int:
     mask_pub = (
         rospy.Publisher(plan["mask_topic"], Image, queue_size=1) if plan.get("mask_topic") else None
     )
-    sun_pub, imu_pub = (
+    sun_pub, imu_pub, fix_pub = (
         rospy.Publisher(plan[topic], kind, queue_size=1, latch=True) if plan.get(topic) else None
-        for topic, kind in (("sun_topic", msgs.SunPosition), ("imu_topic", Imu))
-    )
+        for topic, kind in (
+            ("sun_topic", msgs.SunPosition), ("imu_topic", Imu), ("fix_topic", NavSatFix)
+        )
+    )  # fmt: skip
     rospy.wait_for_service(f"{node}/add_answer", timeout=60)
     rospy.wait_for_service(f"{node}/train", timeout=60)
     add = rospy.ServiceProxy(f"{node}/add_answer", msgs.AddAnswer)
@@ -83,7 +86,9 @@ def main(plan_path: str, out_path: str) -> int:
         or sub.get_num_connections() < 1
         or (mask_pub is not None and mask_pub.get_num_connections() < 1)
         or (roi_pub is not None and roi_pub.get_num_connections() < 1)
-        or any(p is not None and p.get_num_connections() < 1 for p in (sun_pub, imu_pub))
+        or any(
+            p is not None and p.get_num_connections() < 1 for p in (sun_pub, imu_pub, fix_pub)
+        )  # fmt: skip
     ):
         time.sleep(0.05)
 
@@ -144,8 +149,10 @@ def main(plan_path: str, out_path: str) -> int:
             records.append(
                 {"op": op, "success": resp.success, "message": resp.message, "n": resp.n_added}
             )
-        elif op in ("sun", "imu"):
-            if op == "sun":
+        elif op in ("sun", "imu", "fix"):
+            if op == "fix":
+                fix_pub.publish(NavSatFix(latitude=step["latitude"], longitude=step["longitude"]))
+            elif op == "sun":
                 sun_pub.publish(msgs.SunPosition(elevation=step["elevation"],
                                                  azimuth=step["azimuth"]))  # fmt: skip
             else:

@@ -542,25 +542,30 @@ def test_node_names_frames_under_the_sun_of_its_clock_place_and_heading(
     suns = [camera_sun(stamp0 + i, 1.35, 103.68, 285.0) for i in range(len(images))]
     _assert_found_as_namer_finds(namer, images, found, suns)
     # The sun from a topic: frames wait for it (not named), then go by the latest one.
-    # Then the heading from an IMU: a boat turned to face north (yaw 90 in ENU).
+    # The heading from an IMU: a boat turned to face north (yaw 90 in ENU). The place from
+    # a GPS fix (in Sydney) with the heading fixed.
     frames = str(tmp_path / "frames.npz")
     wait = {"op": "publish", "frames": frames, "stamp0": 50, "timeout": 1.0}
-    for params, topic, given, sun in (
-        (("_sun_topic:=/sun",), {"sun_topic": "/sun"},
+    for name, params, topic, given, sun in (
+        ("topic", ("_sun_topic:=/sun",), {"sun_topic": "/sun"},
          [{"op": "sun", "elevation": 3.0, "azimuth": -20.0},
           {"op": "sun", "elevation": 120.0, "azimuth": 0.0}], (3.0, -20.0)),  # refused
-        ((*place[:2], "_imu_topic:=/imu"), {"imu_topic": "/imu"},
-         [{"op": "imu", "quaternion": [0.0, 0.0, np.sqrt(0.5), np.sqrt(0.5)]}], None),
+        ("imu", (*place[:2], "_imu_topic:=/imu"), {"imu_topic": "/imu"},
+         [{"op": "imu", "quaternion": [0.0, 0.0, np.sqrt(0.5), np.sqrt(0.5)]}], 0.0),
+        ("fix", ("_fix_topic:=/fix", "_heading:=200"), {"fix_topic": "/fix"},
+         [{"op": "fix", "latitude": -33.9, "longitude": 151.2}], 200.0),
     ):  # fmt: skip
-        name = "namer_sun_" + ("topic" if sun else "imu")
+        name = f"namer_sun_{name}"
         with _Node(ros_env, path, tmp_path / f"{name}.log", name, *params) as node:
             steps = [wait, *given, {"op": "publish", "frames": frames, "stamp0": stamp0}]
             plan = _plan(node, image_topic="/image", steps=steps, **topic)
             waited, *_, named = _run_client(ros_env, plan, tmp_path)
         assert waited["frames"] == [None, None]
-        assert ("refusing a sun position" in node.log()) == (sun is not None)
+        assert ("refusing a sun position" in node.log()) == isinstance(sun, tuple)
         assert "not naming frames yet: no " in node.log()
-        suns = [sun or camera_sun(stamp0 + i, 1.35, 103.68, 0.0) for i in range(len(images))]
+        at = (-33.9, 151.2) if name.endswith("fix") else (1.35, 103.68)
+        suns = [sun if isinstance(sun, tuple) else camera_sun(stamp0 + i, *at, sun)
+                for i in range(len(images))]  # fmt: skip
         _assert_found_as_namer_finds(namer, images, named["frames"], suns)
     # no sun to be had: one line saying what to give, and the node ends
     out = subprocess.run(

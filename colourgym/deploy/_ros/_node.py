@@ -23,10 +23,12 @@ Private parameters (``~name``), all optional:
     How many recent frames an answer may refer to (by stamp).
 ``save_path`` (none)
     Where to write the model file after each retrain.
-``sun_topic`` (none); ``latitude``, ``longitude``, ``heading``, ``imu_topic``, ``camera_yaw`` (0)
+``sun_topic`` (none); ``latitude``, ``longitude``, ``fix_topic``, ``heading``, ``imu_topic``,
+``camera_yaw`` (0)
     For a model that sees the sun's position (``+sun``), where it comes from: the latest
     ``colourgym_msgs/SunPosition`` on ``sun_topic``; or the frame's stamp (UTC) at
-    ``latitude`` and ``longitude`` (degrees north and east) through the solar position
+    ``latitude`` and ``longitude`` (degrees north and east), or at the latest fix of a
+    ``sensor_msgs/NavSatFix`` on ``fix_topic``, through the solar position
     algorithm (:func:`~colourgym.deploy.solar_position`), with the camera's compass heading
     (degrees clockwise from true north) fixed by ``heading`` or from the orientation of the
     latest ``sensor_msgs/Imu`` on ``imu_topic`` (ENU, REP 103), plus ``camera_yaw`` (the
@@ -87,28 +89,37 @@ class SunSource:
 
         self.topic = _param("sun_topic", "")
         self.imu_topic = _param("imu_topic", "")
+        self.fix_topic = _param("fix_topic", "")
         self.latitude, self.longitude = _number("latitude"), _number("longitude")
         self.heading, self.camera_yaw = _number("heading"), _number("camera_yaw") or 0.0
         self._latest = None  # from the topic: (elevation, azimuth); from the IMU: heading
+        self._place = None  # from the GPS: (latitude, longitude)
         self._warned = False
         self._subs = []
         if self.topic:
             self._subs.append(rospy.Subscriber(self.topic, msgs.SunPosition, self._on_sun))
             return
-        if self.latitude is None or self.longitude is None or (
-            self.heading is None and not self.imu_topic
-        ):  # fmt: skip
+        placed = self.fix_topic or (self.latitude is not None and self.longitude is not None)
+        if not placed or (self.heading is None and not self.imu_topic):
             raise ColourGymError(
                 "the model sees the sun's position (+sun): give _sun_topic:=TOPIC "
-                "(colourgym_msgs/SunPosition), or _latitude:=DEG and _longitude:=DEG with "
-                "_heading:=DEG (the camera's compass heading) or _imu_topic:=TOPIC "
-                "(sensor_msgs/Imu), and _camera_yaw:=DEG for a camera not looking over the bow"
+                "(colourgym_msgs/SunPosition), or the place (_latitude:=DEG and "
+                "_longitude:=DEG, or _fix_topic:=TOPIC, sensor_msgs/NavSatFix) with the "
+                "heading (_heading:=DEG, the camera's compass heading, or _imu_topic:=TOPIC, "
+                "sensor_msgs/Imu), and _camera_yaw:=DEG for a camera not looking over the bow"
             )
-        _check_place(self.latitude, self.longitude)
+        if not self.fix_topic:
+            _check_place(self.latitude, self.longitude)
         if self.imu_topic:
             from sensor_msgs.msg import Imu
 
             self._subs.append(rospy.Subscriber(self.imu_topic, Imu, self._on_imu, queue_size=1))
+        if self.fix_topic:
+            from sensor_msgs.msg import NavSatFix
+
+            self._subs.append(
+                rospy.Subscriber(self.fix_topic, NavSatFix, self._on_fix, queue_size=1)
+            )
 
     def _on_sun(self, msg) -> None:
         from colourgym.learners._pipeline import check_sun
@@ -123,6 +134,17 @@ class SunSource:
             return
         self._latest = (float(el), float(az))
 
+    def _on_fix(self, msg) -> None:
+        from colourgym.deploy._sun import _check_place
+
+        if msg.status.status < 0:  # NavSatStatus.STATUS_NO_FIX: the last fix holds
+            return
+        try:
+            _check_place(msg.latitude, msg.longitude)
+        except ColourGymError:
+            return  # NaN when the receiver has no fix to give
+        self._place = (float(msg.latitude), float(msg.longitude))
+
     def _on_imu(self, msg) -> None:
         from colourgym.deploy._sun import heading_from_quaternion
 
@@ -135,9 +157,13 @@ class SunSource:
     @property
     def waiting_for(self) -> str:
         """What the next frame waits for, in words (while :meth:`at` gives ``None``)."""
-        topic = self.topic or self.imu_topic
-        return f"no {'sun position' if self.topic else 'orientation'} on " \
-               f"{rospy.resolve_name(topic)} yet"  # fmt: skip
+        if self.topic:
+            what, topic = "sun position", self.topic
+        elif self.fix_topic and self._place is None:
+            what, topic = "GPS fix", self.fix_topic
+        else:
+            what, topic = "orientation", self.imu_topic
+        return f"no {what} on {rospy.resolve_name(topic)} yet"
 
     def describe(self) -> str:
         """Where the sun comes from, for the log."""
@@ -145,8 +171,10 @@ class SunSource:
             return f"the sun's position from {rospy.resolve_name(self.topic)}"
         heading = (f"the heading of {rospy.resolve_name(self.imu_topic)}" if self.imu_topic
                    else f"heading {self.heading:g} deg")  # fmt: skip
-        return (f"the sun's position at {self.latitude:g} N {self.longitude:g} E from each "
-                f"frame's stamp, {heading}, camera yaw {self.camera_yaw:g} deg")  # fmt: skip
+        place = (f"the GPS fix of {rospy.resolve_name(self.fix_topic)}" if self.fix_topic
+                 else f"{self.latitude:g} N {self.longitude:g} E")  # fmt: skip
+        return (f"the sun's position at {place} from each frame's stamp, {heading}, camera "
+                f"yaw {self.camera_yaw:g} deg")  # fmt: skip
 
     def at(self, stamp):
         """The sun's position for a frame stamped ``stamp``, or ``None`` while unknown."""
@@ -155,10 +183,11 @@ class SunSource:
         if self.topic:
             return self._latest
         heading = self._latest if self.imu_topic else self.heading
-        if heading is None:
+        place = self._place if self.fix_topic else (self.latitude, self.longitude)
+        if heading is None or place is None:
             return None
         when = stamp.to_sec() if not stamp.is_zero() else rospy.get_time()
-        sun = camera_sun(when, self.latitude, self.longitude, heading + self.camera_yaw)
+        sun = camera_sun(when, *place, heading + self.camera_yaw)
         return float(sun[0]), float(sun[1])
 
     def shutdown(self) -> None:
