@@ -74,14 +74,7 @@ class Dataset:
         out = []
         for X, lights, sun in ((self.X_pool, self.lights_pool, self.sun_pool),
                                (self.X_test, self.lights_test, self.sun_test)):  # fmt: skip
-            light = None
-            if pipeline.constancy is not None:
-                if not lights or pipeline.constancy not in lights:
-                    raise ValueError(f"the objects were observed without {pipeline.constancy}'s "
-                                     "estimate of their frames' light")  # fmt: skip
-                light = lights[pipeline.constancy]
-            if pipeline.sun_feature:
-                sun = check_sun_known(sun)
+            light, sun = frame_context(pipeline, lights, sun)
             out.append(np.ascontiguousarray(pipeline.transform(X, light, sun), dtype=np.float64))
         return out[0], out[1]
 
@@ -90,6 +83,22 @@ class Dataset:
         if self.conditions_pool is None or not 0 <= index < len(self.conditions_pool):
             return None
         return self.conditions_pool[index]
+
+
+def frame_context(pipeline, lights, sun) -> tuple:
+    """What a feature pipeline needs of objects' frames beside their colours: ``(light, sun)``.
+
+    ``lights``: the objects' light by estimator (``{name: (n, 3)}``); ``sun``: their sun
+    positions ``(n, 2)`` (NaN where unknown). The light of the pipeline's estimator (``None``
+    without constancy) and the sun positions (``None`` without ``+sun``), each checked.
+    """
+    light = None
+    if pipeline.constancy is not None:
+        if not lights or pipeline.constancy not in lights:
+            raise ValueError(f"the objects were observed without {pipeline.constancy}'s "
+                             "estimate of their frames' light")  # fmt: skip
+        light = lights[pipeline.constancy]
+    return light, (check_sun_known(sun) if pipeline.sun_feature else None)
 
 
 def check_sun_known(sun) -> np.ndarray:

@@ -99,7 +99,7 @@ def export_lut(namer: ColourNamer, out: str | Path, *, cells: int = 256) -> dict
             f"--cells must be one of {', '.join(map(str, LUT_SIZES))}, not {cells!r}"
         )
     _check_out(out)
-    if namer.contextual:
+    if namer.pipeline.contextual:
         onnx = (
             "export --format onnx (its graph takes the light's colour beside the colour's) or "
             if not namer.pipeline.sun_feature

@@ -209,7 +209,7 @@ class ColourModel:
             )
         if n == 0:
             raise ColourGymError("a model needs at least one sample")
-        colours = X[:, : width - 2 * self.pipeline.sun_feature]
+        colours = self.pipeline.colour_columns(X)
         if not np.all(np.isfinite(colours)) or colours.min() < 0 or colours.max() > 255:
             raise ColourGymError(
                 f"sample colours must be finite values within 0-255 ({_columns(self.pipeline)})"

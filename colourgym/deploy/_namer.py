@@ -165,7 +165,7 @@ class ColourNamer:
         self._coarse: LookupTable | None = None
         self._cols = np.array([model.names.index(str(c)) for c in self._estimator.classes_])
         self.pipeline = model.pipeline
-        if lut is not None and self.contextual:
+        if lut is not None and self.pipeline.contextual:
             raise ColourGymError(self._no_table())
         self._at_light: dict[tuple, dict[int, FilledTable]] = {}
 
@@ -192,11 +192,6 @@ class ColourNamer:
         return self._estimator
 
     @property
-    def contextual(self) -> bool:
-        """Whether the model names a colour by the frame's light or sun as well (no one table)."""
-        return self.pipeline.light_feature or self.pipeline.sun_feature
-
-    @property
     def sees(self) -> str:
         """What the model names a colour by beside it, in words ("the frame's light"...)."""
         return " and ".join(w for w, on in (("the frame's light", self.pipeline.light_feature),
@@ -219,7 +214,7 @@ class ColourNamer:
         A model that sees the frame's light or the sun has none (:meth:`table_at` gives a
         frame's).
         """
-        if self.contextual:
+        if self.pipeline.contextual:
             raise ColourGymError(self._no_table())
         if self._lut is None:
             self._lut = LookupTable.from_estimator(
@@ -231,7 +226,7 @@ class ColourNamer:
     @property
     def coarse_lut(self) -> LookupTable:
         """A 64-cell table of the current model, for finding regions (fast to rebuild)."""
-        if self.contextual:
+        if self.pipeline.contextual:
             raise ColourGymError(self._no_table())
         if self._coarse is None:
             self._coarse = LookupTable.from_estimator(self._estimator, self.names, cells=64)
@@ -256,7 +251,7 @@ class ColourNamer:
         :attr:`lut_cells` by default; 64 is what :meth:`find_regions` finds regions with.
         """
         cells = self.lut_cells if cells is None else cells
-        if not self.contextual:
+        if not self.pipeline.contextual:
             if cells not in (self.lut_cells, 64):
                 have = " and ".join(str(c) for c in sorted({self.lut_cells, 64}))
                 raise ColourGymError(
@@ -344,7 +339,7 @@ class ColourNamer:
         X = np.asarray(rgb, dtype=np.float64)
         width = self.pipeline.n_inputs
         given = (light is not None) if self.pipeline.light_feature else (sun is not None)
-        if self.contextual and given:
+        if self.pipeline.contextual and given:
             if X.shape[-1:] != (3,):
                 raise ColourGymError(
                     f"with {self.sees} given, colours are (n, 3); got shape {X.shape}"
@@ -353,7 +348,7 @@ class ColourNamer:
             return np.hstack([X, self._context(light, sun, len(X))])
         if X.ndim == 0 or X.shape[-1] != width:
             more = ""
-            if self.contextual:
+            if self.pipeline.contextual:
                 colour = "the corrected colour" if self.pipeline.constancy else "the colour"
                 more = (f": {colour}'s R, G, B, then {self.sees} (or give "
                         "the frame's " + " and ".join(
@@ -518,7 +513,7 @@ class ColourNamer:
         to use the answers.
         """
         x = self._asked(np.asarray(rgb, dtype=np.float64).reshape(-1), light, sun)
-        colour = x[:, : x.shape[1] - 2 * self.pipeline.sun_feature]
+        colour = self.pipeline.colour_columns(x)
         if len(x) != 1 or not np.all(np.isfinite(x)) or colour.min() < 0 or colour.max() > 255:
             raise ColourGymError(f"a colour must be mean RGB within 0-255, got {np.ravel(rgb)}")
         term = self.model.vocabulary.normalise(str(name))
@@ -552,7 +547,7 @@ class ColourNamer:
         self._lut = None
         self._coarse = None
         self._at_light = {}
-        if tables and not self.contextual:
+        if tables and not self.pipeline.contextual:
             _ = self.lut, self.coarse_lut
         return TrainReport(
             len(self.model), int(self.model.real.sum()), getattr(est, "k_", None),

@@ -90,7 +90,7 @@ def simulate(
     each object's colour by its frame's light (``X`` is then the corrected colours, and
     the light's colour beside each where the pipeline gives the learner the light).
     """
-    from colourgym.bench._dataset import check_sun_known, name, observe
+    from colourgym.bench._dataset import frame_context, name, observe
     from colourgym.envs._objects import ObjectSource
     from colourgym.scene._scenarios import make_scenario
     from colourgym.utils._seeding import spawn_streams
@@ -119,9 +119,8 @@ def simulate(
             source.close()
         said = name(seen, crowd[0], streams.oracle, people=list(crowd))
         if pipeline is not None and (estimators or pipeline.sun_feature):
-            light = seen.lights[estimators[0]] if estimators else None
-            sun = check_sun_known(seen.sun) if pipeline.sun_feature else None
-            X.append(pipeline.inputs(seen.X, light, sun))
+            sun = seen.sun if pipeline.sun_feature else None  # computed only if needed
+            X.append(pipeline.inputs(seen.X, *frame_context(pipeline, seen.lights, sun)))
         else:
             X.append(seen.X)
         answers.extend(str(a) for a in said.answers)

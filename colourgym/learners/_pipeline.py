@@ -230,6 +230,15 @@ class FeaturePipeline:
         return 3 + 3 * self.light_feature + 2 * self.sun_feature
 
     @property
+    def contextual(self) -> bool:
+        """Whether the learner sees more of the frame than the colour: its light or its sun."""
+        return self.light_feature or self.sun_feature
+
+    def colour_columns(self, X: np.ndarray) -> np.ndarray:
+        """Of :meth:`inputs` ``(n, n_inputs)``, the columns in 0-255 (all but the sun's two)."""
+        return X[:, : self.n_inputs - 2 * self.sun_feature]
+
+    @property
     def plain(self) -> bool:
         """Whether the learner sees the camera's mean sRGB as it is (the seed paper's)."""
         return self.constancy is None and self.space == "rgb" and not self.sun_feature
@@ -272,7 +281,7 @@ class FeaturePipeline:
         ``sun`` (:func:`check_sun`: one position, or one per colour), degrees.
         """
         corrected = self.correct(rgb, light).reshape(-1, 3)
-        if not (self.light_feature or self.sun_feature):
+        if not self.contextual:
             return corrected
         return np.hstack([corrected, self.context(light, sun, len(corrected))])
 

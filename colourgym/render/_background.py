@@ -344,7 +344,7 @@ def sun_disc(camera, rays: np.ndarray, visible: np.ndarray, light: SeaLight):
             return none
     pitch = 2.0 * t / h  # the image plane's units a pixel
     gx, gy = s[0] / -s[2], s[1] / -s[2]
-    col = (gx / (t * w / h) + 1.0) / 2.0 * w - 0.5
+    col = (gx / aspect + 1.0) / 2.0 * w - 0.5
     row = (1.0 - gy / t) / 2.0 * h - 0.5
     # The disc's radius in pixels, bounded above (it grows off the axis).
     radius = math.tan(math.radians(SUN_RADIUS_DEG)) * (1.0 + gx * gx + gy * gy) / pitch

@@ -33,14 +33,13 @@ def namer(sun_file):
 
 
 @pytest.fixture(scope="module")
-def sunset(renderer):
-    """A 160x120 frame of buoys at sunset (seed 11) and its scene's sun position."""
+def sunset(sunset_frame):
+    """The conftest's frame of buoys at sunset (seed 11) and its scene's sun position."""
     from colourgym.scene import make_scenario
     from colourgym.utils import spawn_streams
 
-    s = spawn_streams(11)
-    scene = make_scenario("buoys", regime="sunset").sample(s.scene)
-    return renderer.render(scene, s.render), np.array(scene.sun_position())
+    scene = make_scenario("buoys", regime="sunset").sample(spawn_streams(11).scene)
+    return sunset_frame, np.array(scene.sun_position())
 
 
 def test_pretraining_keeps_each_sample_s_sun_beside_its_colour(sun_model):

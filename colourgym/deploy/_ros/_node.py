@@ -241,7 +241,7 @@ class NamerNode:
 
         self.sun = SunSource(msgs) if namer.pipeline.sun_feature else None
         started = time.perf_counter()
-        if not namer.contextual:  # a +light or +sun model's tables fill per light and sun
+        if not namer.pipeline.contextual:  # a +light or +sun model's tables fill per light and sun
             _ = namer.lut  # the tables now, not on the first frame
             if not (self.roi_topic or self.mask_topic):
                 _ = namer.coarse_lut
@@ -267,7 +267,7 @@ class NamerNode:
         tables = (
             f"lookup tables of {namer.lut_cells} cells a channel filled per frame "
             f"(the model sees {namer.sees})"
-            if namer.contextual
+            if namer.pipeline.contextual
             else f"lookup table of {namer.lut_cells} cells a channel ready in {tables_s:.1f} s"
         )
         if self.sun is not None:
