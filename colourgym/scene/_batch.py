@@ -352,6 +352,30 @@ class FrameParts:
                           self.reflectance[a:b])  # fmt: skip
 
     @classmethod
+    def of_parts(
+        cls,
+        scene: np.ndarray,
+        owner: np.ndarray,
+        shape: np.ndarray,
+        pose: np.ndarray,
+        reflectance: np.ndarray,
+    ) -> FrameParts:
+        """Parts of many scenes, given in any order, in :meth:`of_scenes`' order.
+
+        Each scene's objects' parts first (by owner, then as given), then its props
+        (``owner`` -1, as given): what :meth:`of_scenes` gives for the scenes they make, without
+        building them.
+        """
+        scene, owner = np.asarray(scene, dtype=np.int64), np.asarray(owner, dtype=np.int64)
+        prop = owner < 0
+        order = np.lexsort((np.arange(len(scene)), np.where(prop, 0, owner), prop, scene))
+        return cls(
+            scene[order], owner[order], np.asarray(shape, dtype=np.int64)[order],
+            np.asarray(pose, dtype=float).reshape(-1, 13)[order],
+            np.asarray(reflectance, dtype=float)[order],
+        )  # fmt: skip
+
+    @classmethod
     def of_scenes(cls, scenes: Sequence[Scene]) -> FrameParts:
         """The unnamed parts and the props of ``scenes``."""
         scene, owner, shape, pose, refl = [], [], [], [], []

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from colourgym.scene._batch import PART_SHAPES, SceneBatch
+from colourgym.scene._batch import PART_SHAPES, FrameParts, SceneBatch
 from colourgym.scene._lighting import LIGHT_DRAWS, NOON_WHITE, outdoor_lights
 from colourgym.scene._outdoor import candidate_places, surface
 from colourgym.scene._paints import BUOY_PAINTS, SIGNAL_COLOURS, PaintedConfig, wear_attrs
@@ -123,8 +123,9 @@ def buoys_from_draws(u: np.ndarray, config: BuoysConfig = BuoysConfig()) -> Scen
         return objects
 
     return sea_batch(
-        light, config, layout, shape=shape, pose=pose, reflectance=refl, objects_of=objects_of
-    )
+        light, config, layout, shape=shape, pose=pose, reflectance=refl, objects_of=objects_of,
+        frame_parts=_no_parts(refl.shape[1]),  # a buoy is all named, and there are no props
+    )  # fmt: skip
 
 
 def sample_buoys(rng: np.random.Generator, config: BuoysConfig = BuoysConfig()) -> Scene:
@@ -200,6 +201,15 @@ def light_state(sequence, time_s: float) -> str:
 #: place across). The sequence and the moment are drawn even when they are chosen, so a
 #: chosen moment never moves the buoy.
 LIGHT_BUOY_DRAWS = LIGHT_DRAWS + 4
+#: The light buoy's black body under its panel: size, then offset of its centre (m).
+LIGHT_BUOY_BODY = (0.5, 0.5, 1.6, 0.0, 0.0, 0.7)
+
+
+def _no_parts(grid: int) -> FrameParts:
+    """No unnamed parts and no props: a scenario whose objects are all named."""
+    return FrameParts.of_parts(np.zeros(0), np.zeros(0), np.zeros(0), np.zeros((0, 13)),
+                               np.zeros((0, grid)))  # fmt: skip
+
 
 #: The light buoy's LED panel (named) on its body's -y side: size, offset.
 PANEL_SIZE = (0.5, 0.04, 0.5)
@@ -282,6 +292,16 @@ def light_buoy_from_draws(
     pose[:, 10:12] = xy
     black = surface("led panel", config.paint_table("black"))
     refl = np.tile(black.reflectance, (n, 1))
+    # The frame's unnamed parts: each buoy's black body under its panel.
+    body_pose = np.zeros((n, 13))
+    body_pose[:, 0:6] = LIGHT_BUOY_BODY
+    body_pose[:, 9] = yaw
+    body_pose[:, 10:12] = xy
+    body_refl = surface("light buoy black", black.srgb).reflectance
+    bodies = FrameParts.of_parts(
+        np.arange(n), np.arange(n), np.full(n, PART_SHAPES.index("box")), body_pose,
+        np.tile(body_refl, (n, 1)),
+    )  # fmt: skip
 
     def state_of(i: int) -> str:
         return "off" if state[i] < 0 else config.colours[int(state[i])]
@@ -289,9 +309,8 @@ def light_buoy_from_draws(
     def objects_of(i: int) -> list[SceneObject]:
         panel = Part("box", PANEL_SIZE, PANEL_OFFSET, black, named=True,
                      emission=emission[i] if panel_on[i] else None)  # fmt: skip
-        body = Part(
-            "box", (0.5, 0.5, 1.6), (0.0, 0.0, 0.7), surface("light buoy black", black.srgb)
-        )
+        body = Part("box", LIGHT_BUOY_BODY[:3], LIGHT_BUOY_BODY[3:],
+                    surface("light buoy black", black.srgb))  # fmt: skip
         x, y = (float(v) for v in xy[i])
         return [SceneObject(0, "light-buoy", (x, y, 0.0), float(yaw[i]), (body, panel),
                             {"state": state_of(i)})]  # fmt: skip
@@ -303,7 +322,7 @@ def light_buoy_from_draws(
     return sea_batch(
         light, config, layout, shape=np.full(n, PART_SHAPES.index("box")), pose=pose,
         reflectance=refl, objects_of=objects_of, emission=emission, emits=panel_on,
-        conditions_of=conditions_of,
+        conditions_of=conditions_of, frame_parts=bodies,
     )  # fmt: skip
 
 
@@ -371,6 +390,14 @@ class DockConfig(PaintedConfig):
 
 #: Height of a placard's centre above its anchor, metres.
 PLACARD_Z = 1.1
+#: A placard's white board: size, then offset of its centre (m).
+PLACARD_BOARD = (1.0, 0.06, 1.0, 0.0, 0.0, PLACARD_Z)
+#: Each bay's post under its placard: size, grey, how far behind the placard, height of
+#: its centre (m).
+DOCK_POST_SIZE = (0.12, 0.12, 0.8)
+DOCK_POST_GREY = (0.4, 0.4, 0.4)
+DOCK_POST_BEHIND = 0.1
+DOCK_POST_Z = 0.2
 
 #: A prism's axis turned from +z to -y (towards the camera), its +y corner turned up.
 _FACING = (math.pi / 2, 0.0, 0.0)
@@ -455,6 +482,25 @@ def dock_from_draws(u: np.ndarray, config: DockConfig = DockConfig()) -> SceneBa
     pose[:, 0:9] = geometry[row]
     pose[:, 10:12] = layout.positions[part_object]
     offsets = layout.offsets
+    # The frame's unnamed parts: each placard's white board, then the scene's posts.
+    k = len(shape)
+    board, post = np.zeros((k, 13)), np.zeros((k, 13))
+    board[:, 0:6] = PLACARD_BOARD
+    board[:, 10:12] = layout.positions
+    post[:, 0:3] = DOCK_POST_SIZE
+    post[:, 3] = layout.positions[:, 0]
+    post[:, 4] = layout.positions[:, 1] + DOCK_POST_BEHIND
+    post[:, 5] = DOCK_POST_Z
+    grid = refl.shape[1]
+    frame_parts = FrameParts.of_parts(
+        np.concatenate([layout.scene_of, layout.scene_of]),
+        np.concatenate([np.arange(k), np.full(k, -1)]),
+        np.full(2 * k, PART_SHAPES.index("box")), np.concatenate([board, post]),
+        np.concatenate([
+            np.tile(surface("placard white", config.paint_table("white")).reflectance, (k, 1)),
+            np.tile(surface("post", DOCK_POST_GREY).reflectance, (k, 1)),
+        ]).reshape(-1, grid),
+    )  # fmt: skip
 
     def objects_of(i: int) -> list[SceneObject]:
         gloss = float(light.gloss[i])
@@ -467,7 +513,7 @@ def dock_from_draws(u: np.ndarray, config: DockConfig = DockConfig()) -> SceneBa
                 Part(part, size, offset, skin, True, rotation, gloss)
                 for part, size, offset, rotation in SYMBOL_PARTS[shape_name]
             )
-            placard = Part("box", (1.0, 0.06, 1.0), (0.0, 0.0, PLACARD_Z), white)
+            placard = Part("box", PLACARD_BOARD[:3], PLACARD_BOARD[3:], white)
             x, y = (float(v) for v in layout.positions[k])
             attrs = {"paint": colour_name, "shape": shape_name, "bay": index,
                      **wear_attrs(wear, k)}  # fmt: skip
@@ -477,15 +523,18 @@ def dock_from_draws(u: np.ndarray, config: DockConfig = DockConfig()) -> SceneBa
         return objects
 
     def props_of(i: int) -> list[Part]:
-        post = surface("post", (0.4,) * 3)
+        post = surface("post", DOCK_POST_GREY)
         return [
-            Part("box", (0.12, 0.12, 0.8), (float(x), float(y) + 0.1, 0.2), post)
+            Part(
+                "box", DOCK_POST_SIZE, (float(x), float(y) + DOCK_POST_BEHIND, DOCK_POST_Z), post
+            )  # fmt: skip
             for x, y in layout.positions[int(offsets[i]) : int(offsets[i + 1])]
         ]
 
     return sea_batch(
         light, config, layout, shape=part_shape[row], pose=pose, reflectance=refl[part_object],
         objects_of=objects_of, part_object=part_object, props_of=props_of,
+        frame_parts=frame_parts,
     )  # fmt: skip
 
 
@@ -522,6 +571,9 @@ class DeliverConfig(PaintedConfig):
 #: The platform's faces: panels on the four sides of a 1.2 m tower standing on it.
 PLATFORM_FACES = 4
 FACE_SIZE = (1.1, 0.04, 1.0)
+#: The platform's grey deck and tower: size and height of the centre (m), and their grey.
+PLATFORM_PROPS = (((2.4, 2.4, 0.4), 0.1), ((1.2, 1.2, 1.2), 1.0))
+PLATFORM_GREY = (0.45, 0.45, 0.45)
 FACE_OFFSET = (0.0, 0.0, 1.05)
 #: How far each face stands from the tower's axis, metres.
 FACE_RADIUS = 0.62
@@ -584,13 +636,26 @@ def deliver_from_draws(u: np.ndarray, config: DeliverConfig = DeliverConfig()) -
         return objects
 
     def props_of(i: int) -> tuple[Part, ...]:
-        grey = surface("platform grey", (0.45, 0.45, 0.45))
+        grey = surface("platform grey", PLATFORM_GREY)
         x, y = (float(v) for v in centre[i])
         turn = (0.0, 0.0, float(yaw[i]))
-        return (
-            Part("box", (2.4, 2.4, 0.4), (x, y, 0.1), grey, rotation=turn),
-            Part("box", (1.2, 1.2, 1.2), (x, y, 1.0), grey, rotation=turn),
-        )
+        return tuple(Part("box", size, (x, y, z), grey, rotation=turn)
+                     for size, z in PLATFORM_PROPS)  # fmt: skip
+
+    # The frame's unnamed parts: the platform's deck and tower, turned with it.
+    n = len(u)
+    props = np.zeros((n, len(PLATFORM_PROPS), 13))
+    for j, (size, z) in enumerate(PLATFORM_PROPS):
+        props[:, j, 0:3] = size
+        props[:, j, 3:5] = centre
+        props[:, j, 5] = z
+        props[:, j, 8] = yaw
+    frame_parts = FrameParts.of_parts(
+        np.repeat(np.arange(n), len(PLATFORM_PROPS)), np.full(n * len(PLATFORM_PROPS), -1),
+        np.full(n * len(PLATFORM_PROPS), PART_SHAPES.index("box")), props.reshape(-1, 13),
+        np.tile(surface("platform grey", PLATFORM_GREY).reflectance,
+                (n * len(PLATFORM_PROPS), 1)),
+    )  # fmt: skip
 
     def conditions_of(i: int) -> dict:
         return {"platform_yaw_deg": math.degrees(float(yaw[i]))}
@@ -598,6 +663,7 @@ def deliver_from_draws(u: np.ndarray, config: DeliverConfig = DeliverConfig()) -
     return sea_batch(
         light, config, layout, shape=np.full(len(colour), PART_SHAPES.index("box")), pose=pose,
         reflectance=refl, objects_of=objects_of, props_of=props_of, conditions_of=conditions_of,
+        frame_parts=frame_parts,
     )  # fmt: skip
 
 
