@@ -20,7 +20,7 @@ from sklearn.base import clone
 from colourgym.bench._dataset import Dataset, check_sun_known, make_datasets, name, observe
 from colourgym.bench._suites import Cell, Suite
 from colourgym.envs._objects import ObjectSource
-from colourgym.learners._base import validated_input
+from colourgym.learners._base import input_validated, validated_input
 from colourgym.learners._incremental import RefitPool, pool_posteriors
 from colourgym.learners._pipeline import FeaturePipeline, split_pipeline
 from colourgym.learners._registry import PRIOR_LEARNERS, make_learner
@@ -151,14 +151,21 @@ def _checked_once(func):
 
     @functools.wraps(func)
     def wrapper(dataset: Dataset, *args, **kwargs):
-        from sklearn.utils.validation import check_array
-
-        check_array(dataset.X_pool, input_name="X_pool")
-        check_array(dataset.X_test, input_name="X_test")
+        if input_validated():  # a caller checked them (a unit checks its features once)
+            return func(dataset, *args, **kwargs)
+        _check_features(dataset)
         with validated_input():
             return func(dataset, *args, **kwargs)
 
     return wrapper
+
+
+def _check_features(dataset: Dataset) -> None:
+    """Check a dataset's features as scikit-learn checks a fit's; a clear error if they fail."""
+    from sklearn.utils.validation import check_array
+
+    check_array(dataset.X_pool, input_name="X_pool")
+    check_array(dataset.X_test, input_name="X_test")
 
 
 def _learner(learner_name: str, seed: int, params: dict | None):
@@ -432,6 +439,7 @@ def _run_unit(suite: Suite, unit: Unit) -> list[dict]:
     # Each learner's fits, with the features they were fitted on and scored on: the oracles'
     # datasets share their objects' features (a feature pipeline's are its own).
     fits: dict[str, tuple[np.ndarray, np.ndarray, SharedFits]] = {}
+    checked: dict[int, np.ndarray] = {}  # features checked, by id (kept, so ids stay theirs)
     for oracle in suite.oracles:
         dataset = data[oracle]
         agreement = float(np.mean(dataset.answers_pool == dataset.names_pool))
@@ -444,16 +452,23 @@ def _run_unit(suite: Suite, unit: Unit) -> list[dict]:
             if not pipeline.plain:
                 X_pool, X_test = dataset.features(pipeline)
                 seen = dataclasses.replace(dataset, X_pool=X_pool, X_test=X_test)
-            top = ceiling(seen, base, unit.seed, params)
-            before = accuracy_before(seen, base, unit.seed, params)
             kept = fits.get(learner)
             if kept is None or kept[0] is not seen.X_pool or kept[1] is not seen.X_test:
                 kept = fits[learner] = (seen.X_pool, seen.X_test, SharedFits())
             shared = kept[2]
-            for strategy in suite.strategies:
-                curve = run_curve(
-                    seen, base, strategy, unit.seed, suite.budget, params=params, shared=shared
-                )  # fmt: skip
+            curves = []
+            if not all(id(a) in checked for a in (seen.X_pool, seen.X_test)):
+                _check_features(seen)  # once for every run on these features
+                checked.update({id(a): a for a in (seen.X_pool, seen.X_test)})
+            with validated_input():
+                top = ceiling(seen, base, unit.seed, params)
+                before = accuracy_before(seen, base, unit.seed, params)
+                for strategy in suite.strategies:
+                    curves.append(run_curve(
+                        seen, base, strategy, unit.seed, suite.budget, params=params,
+                        shared=shared,
+                    ))  # fmt: skip
+            for strategy, curve in zip(suite.strategies, curves, strict=True):
                 head = {
                     "suite": suite.name, "scenario": unit.scenario, "regime": unit.regime,
                     "test_regime": unit.test_regime, "oracle": oracle, "learner": learner,

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import difflib
+import functools
 import inspect
 from collections.abc import Callable, Iterator
 from typing import Any, Generic, TypeVar
@@ -91,8 +92,17 @@ class Registry(Generic[T]):
         return factory(**kwargs)
 
 
-def _accepted_parameters(factory: Callable[..., Any]) -> set[str] | None:
+def _accepted_parameters(factory: Callable[..., Any]) -> frozenset[str] | None:
     """Keyword names ``factory`` accepts, or ``None`` when it takes ``**kwargs``."""
+    try:
+        return _parameters_of(factory)
+    except TypeError:  # an unhashable factory: read its signature each time
+        return _parameters_of.__wrapped__(factory)
+
+
+@functools.lru_cache(maxsize=256)
+def _parameters_of(factory: Callable[..., Any]) -> frozenset[str] | None:
+    # a signature read once per factory: a bench builds its learners thousands of times
     try:
         sig = inspect.signature(factory)
     except (TypeError, ValueError):  # pragma: no cover - builtins without signatures
@@ -103,4 +113,4 @@ def _accepted_parameters(factory: Callable[..., Any]) -> set[str] | None:
             return None
         if p.kind in (inspect.Parameter.POSITIONAL_OR_KEYWORD, inspect.Parameter.KEYWORD_ONLY):
             names.add(p.name)
-    return names
+    return frozenset(names)

@@ -1,5 +1,7 @@
 """Runs that share their fits on the same answers give the curves of runs that refit."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -51,3 +53,14 @@ def test_keys_tell_the_answers_and_where_they_are():
     assert key == SharedFits.key(labelled.copy(), y.copy())
     assert key != SharedFits.key(labelled, other)
     assert key != SharedFits.key(moved, moved_y)
+
+
+@pytest.mark.parametrize("where", ["X_pool", "X_test"])
+def test_a_run_refuses_features_that_are_not_finite(where):
+    # Checked once, where the run starts: the refits inside take them as checked.
+    data = _dataset(0)
+    bad = getattr(data, where).copy()
+    bad[3, 1] = np.nan
+    data = dataclasses.replace(data, **{where: bad})
+    with pytest.raises(ValueError, match=f"{where} contains NaN"):
+        run_curve(data, "knn", "random", 0, 5)
