@@ -336,6 +336,16 @@ def _number(value) -> float:
     return float(value)
 
 
+def _numbers(values: list) -> np.ndarray:
+    """:func:`_number` of each value, as a float array (numbers and ``None`` converted at once)."""
+    if set(map(type, values)) <= _PLAIN_NUMBERS:  # None is nan, as _number has it
+        return np.array(values, dtype=float)
+    return np.array([_number(v) for v in values], dtype=float)
+
+
+_PLAIN_NUMBERS = {float, int, type(None)}
+
+
 def _key(value):
     if value is None or value == "":
         return None
@@ -368,22 +378,45 @@ class Run:
         order = sorted(range(len(rows)), key=answers.__getitem__)
         rows = [rows[i] for i in order]
         self.n_answers = np.array([answers[i] for i in order])
-        self.curves = {m: np.array([_number(r.get(m)) for r in rows]) for m in CURVE_METRICS}
+        self.curves = {m: _numbers([r.get(m) for r in rows]) for m in CURVE_METRICS}
         self.values = {}
         for m in RUN_METRICS:
             # The first recorded value (they repeat on every row of the run).
-            first = next((v for v in (_number(r.get(m)) for r in rows) if not math.isnan(v)),
-                         float("nan"))  # fmt: skip
-            self.values[m] = first
+            values = _numbers([r.get(m) for r in rows])
+            seen = np.flatnonzero(~np.isnan(values))
+            self.values[m] = float(values[seen[0]]) if len(seen) else float("nan")
 
     @property
     def budget(self) -> int:
         """The run's last answer count."""
         return int(self.n_answers[-1])
 
+    @functools.cached_property
+    def _complete(self) -> bool:
+        # Recorded after every answer 1..budget: each count's value is the row at count - 1.
+        n = self.n_answers
+        return len(n) > 0 and np.array_equal(n, np.arange(1, len(n) + 1))
+
     def on_grid(self, metric: str, grid: np.ndarray) -> np.ndarray:
         """The run's ``metric`` curve at the answer counts ``grid`` (see :func:`step_values`)."""
-        return step_values(self.n_answers, self.curves[metric], grid)
+        values = self.curves[metric]
+        if self._complete and np.array_equal(grid, np.arange(1, len(values) + 1)):
+            return values.copy()  # what step_values gives for this grid
+        return step_values(self.n_answers, values, grid)
+
+    def at(self, metric: str, budget: int) -> float:
+        """:func:`accuracy_at` of the run's ``metric`` curve after ``budget`` answers."""
+        values = self.curves[metric]
+        if self._complete and 1 <= budget <= len(values):
+            return float(values[budget - 1])
+        return accuracy_at(self.n_answers, values, budget)
+
+    def auc(self, metric: str, budget: int | None = None) -> float:
+        """:func:`normalised_auc` of the run's ``metric`` curve (over ``budget`` answers)."""
+        values = self.curves[metric]
+        if self._complete and budget in (None, len(values)) and not np.isnan(values).any():
+            return float(np.mean(values))  # every count recorded: the plain mean
+        return normalised_auc(self.n_answers, values, budget)
 
 
 class RunTable(list):
@@ -569,9 +602,9 @@ def summarise(
         ):  # fmt: skip
             have = metric not in absent
             for c in cps:
-                vals = [accuracy_at(r.n_answers, r.curves[metric], c) for r in rs]
+                vals = [r.at(metric, c) for r in rs]
                 _put(rec, f"{metric}_at_{c}", bootstrap_ci(vals, **boot) if have else (None,) * 3)
-            aucs = [normalised_auc(r.n_answers, r.curves[metric]) for r in rs]
+            aucs = [r.auc(metric) for r in rs]
             _put(rec, auc_name, bootstrap_ci(aucs, **boot) if have else (None,) * 3)
         # Answers to reach targets: relative to the run's ceiling, then absolute.
         acc_ok = "accuracy" not in absent
@@ -631,8 +664,8 @@ def summarise(
             s = np.vstack([r.on_grid("accuracy", grid) for r, _ in pairs])
             q = np.vstack([t.on_grid("accuracy", grid) for _, t in pairs])
             _put(rec, "deficiency", deficiency_ci(s, q, **boot))
-            a = [normalised_auc(r.n_answers, r.curves["accuracy"], budget) for r, _ in pairs]
-            b = [normalised_auc(t.n_answers, t.curves["accuracy"], budget) for _, t in pairs]
+            a = [r.auc("accuracy", budget) for r, _ in pairs]
+            b = [t.auc("accuracy", budget) for _, t in pairs]
             _put(rec, "auc_vs_random", paired_bootstrap_ci(a, b, **boot))
         else:
             _put(rec, "deficiency", (None,) * 3)

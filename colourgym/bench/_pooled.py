@@ -22,6 +22,7 @@ import numpy as np
 
 from colourgym.bench._metrics import (
     PAIR_COLUMNS,
+    RunTable,
     _put,
     answers_to_fraction_of_ceiling,
     bootstrap_ci,
@@ -88,7 +89,8 @@ def pooled_summary(
         of runs that did), ``ceiling_fraction``, ``deficiency`` (with its interval; ``None``
         for the baseline and where it did not run).
     """
-    rows = list(rows)
+    if not isinstance(rows, RunTable):  # read once: the runs, then the curves from them
+        rows = RunTable(rows)
     runs = runs_of(rows)
     curves = pooled_curves(rows)
     info: dict[tuple, dict] = {}

@@ -321,3 +321,28 @@ def test_runs_are_the_rows_whose_identity_agrees_however_it_is_written():
             assert run.values["ceiling"] == ceilings[0]
         else:
             assert np.isnan(run.values["ceiling"])
+
+
+@pytest.mark.parametrize(
+    "n_answers, accuracy",
+    [
+        ([1, 2, 3, 4], [0.2, 0.95, 0.85, 0.97]),  # every answer recorded: read directly
+        ([4, 1, 3, 2], [0.97, 0.2, 0.85, 0.95]),  # the same, rows out of order
+        ([1, 2, 3, 4], [0.2, np.nan, 0.85, 0.97]),  # a missing value
+        ([1, 3, 4, 6], [0.2, 0.5, 0.85, 0.97]),  # counts skipped: the step curve
+        ([2, 3, 4, 5], [0.3, 0.5, 0.85, 0.97]),  # starting after the first answer
+    ],
+)
+def test_a_runs_values_are_the_metric_functions(n_answers, accuracy):
+    from colourgym.bench._metrics import runs_of, step_values
+
+    rows = [{"seed": 0, "learner": "knn", "n_answers": n, "accuracy": a}
+            for n, a in zip(n_answers, accuracy, strict=True)]  # fmt: skip
+    (run,) = runs_of(rows)
+    n, acc = run.n_answers, run.curves["accuracy"]
+    for c in range(0, 8):
+        np.testing.assert_array_equal(run.at("accuracy", c), accuracy_at(n, acc, c))
+    for budget in (None, 3, 4, 6, 7):
+        np.testing.assert_array_equal(run.auc("accuracy", budget), normalised_auc(n, acc, budget))
+    for grid in (np.arange(1, 5), np.arange(1, 8), np.array([2, 4]), np.array([4, 1, 3, 2])):
+        np.testing.assert_array_equal(run.on_grid("accuracy", grid), step_values(n, acc, grid))
