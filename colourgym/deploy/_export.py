@@ -16,6 +16,10 @@ from colourgym.utils._errors import ColourGymError, require
 EXPORT_FORMATS = ("lut", "onnx")
 #: Share of test colours on which an ONNX export must name as the model does.
 ONNX_AGREEMENT = 0.99
+#: Colour spaces an ONNX graph computes from sRGB itself (:func:`_features_graph`).
+ONNX_SPACES = ("rgb", "lab")
+#: The ONNX operator set the graphs use.
+ONNX_OPSET = 17
 
 
 def _sklearn_model(namer: ColourNamer):
@@ -24,27 +28,25 @@ def _sklearn_model(namer: ColourNamer):
     Returns ``(estimator, classes)`` with ``classes[i]`` the name of the estimator's label
     ``i``; raises for learners whose probabilities are colourgym's own maths.
     """
+    from sklearn.pipeline import Pipeline
+
     from colourgym.learners._base import WrappedClassifier
     from colourgym.learners._knn import PaperKNN
 
-    if namer.pipeline.sun_feature:
-        raise ColourGymError(
-            f"the model's pipeline {namer.pipeline.name!r} sees the sun's position through "
-            "sun_columns, which ONNX export does not build into the graph; name frames with "
-            "ColourNamer (sun=) or the ROS node"
-        )
-    if namer.pipeline.space != "rgb":
+    if namer.pipeline.space not in ONNX_SPACES:
         other = (
-            "pre-train it in sRGB (--features grey-world+light) for ONNX, or name frames with "
-            "ColourNamer"
-            if namer.pipeline.light_feature
+            "pre-train it in sRGB or CIELAB (--features grey-world+light) for ONNX, or name "
+            "frames with ColourNamer"
+            if namer.pipeline.contextual
             else "--format lut works for every pipeline"
         )
         raise ColourGymError(
             f"the model's learner sees {namer.pipeline.space}, a colour space ONNX export does "
-            f"not build into the graph; {other}"
+            f"not build into the graph (it builds {' and '.join(ONNX_SPACES)}); {other}"
         )
     est = namer.estimator
+    if isinstance(est, Pipeline):  # the colour space before it is built into the graph
+        est = est.steps[-1][1]
     if isinstance(est, PaperKNN):
         return est.knn_, [str(c) for c in est.knn_.classes_]
     own = isinstance(est, WrappedClassifier) and (
@@ -60,6 +62,118 @@ def _sklearn_model(namer: ColourNamer):
         f"maths, which ONNX cannot express; ONNX export works for {', '.join(onnx_learners())}; "
         "--format lut works for every learner"
     )
+
+
+def _features_graph(pipeline, learner_graph):
+    """An ONNX model from the pipeline's inputs (``input``) to its learner's features.
+
+    Its operator sets and IR version are those of ``learner_graph``, the graph it goes before.
+
+    What :meth:`FeaturePipeline.input_transformer` computes, in float32 operators: each
+    sRGB colour (the colour, and the light's with ``light_feature``) to CIELAB (D65) as
+    colour-science's ``XYZ_to_Lab(sRGB_to_XYZ(rgb / 255))`` does, or as it is; the sun's
+    elevation and azimuth (the last two columns, with ``sun_feature``) to
+    :func:`~colourgym.learners.sun_columns`. ``None`` where the learner takes the inputs as
+    they are.
+    """
+    if pipeline.input_transformer() is None:
+        return None
+    import colour
+    from onnx import TensorProto, helper, numpy_helper
+
+    from colourgym.learners._pipeline import SUN_UNITS_DEG
+
+    nodes, inits = [], []
+
+    def const(name, value):
+        inits.append(numpy_helper.from_array(np.asarray(value, dtype=np.float32), name))
+        return name
+
+    def node(op, inputs, name, **attrs):
+        nodes.append(helper.make_node(op, inputs, [name], **attrs))
+        return name
+
+    if pipeline.space == "lab":  # the constants of the sRGB decoding and of CIELAB
+        matrix = colour.RGB_COLOURSPACES["sRGB"].matrix_RGB_to_XYZ
+        white = colour.xy_to_XYZ(
+            colour.CCS_ILLUMINANTS["CIE 1931 2 Degree Standard Observer"]["D65"]
+        )
+        const("to_xyz", matrix.T / white)  # XYZ over the white, at once
+        const("scale", 1 / 255.0)
+        const("knee", 0.04045)
+        const("linear_slope", 1 / 12.92)
+        const("offset", 0.055)
+        const("gain", 1 / 1.055)
+        const("gamma", 2.4)
+        const("epsilon", (24 / 116) ** 3)
+        const("third", 1 / 3)
+        const("f_slope", 841 / 108)
+        const("f_offset", 16 / 116)
+        const("zero", 0.0)
+        const("to_lab", [[0, 500, 0], [116, -500, 200], [0, 0, -200]])
+        const("lab_offset", [-16, 0, 0])
+
+    def lab(cols, tag):
+        v = node("Mul", [cols, "scale"], f"{tag}_v")
+        low = node("Mul", [v, "linear_slope"], f"{tag}_low")
+        high = node("Pow", [node("Mul", [node("Add", [v, "offset"], f"{tag}_vo"), "gain"],
+                                 f"{tag}_vg"), "gamma"], f"{tag}_high")  # fmt: skip
+        lin = node("Where", [node("LessOrEqual", [v, "knee"], f"{tag}_dark"), low, high],
+                   f"{tag}_lin")  # fmt: skip
+        t = node("MatMul", [lin, "to_xyz"], f"{tag}_t")
+        # The cube root of the bright part only (Pow is nan below 0, where it is not taken).
+        root = node("Pow", [node("Max", [t, "zero"], f"{tag}_tpos"), "third"], f"{tag}_root")
+        line = node("Add", [node("Mul", [t, "f_slope"], f"{tag}_ts"), "f_offset"],
+                    f"{tag}_line")  # fmt: skip
+        f = node("Where", [node("Greater", [t, "epsilon"], f"{tag}_bright"), root, line],
+                 f"{tag}_f")  # fmt: skip
+        return node("Add", [node("MatMul", [f, "to_lab"], f"{tag}_m"), "lab_offset"],
+                    f"{tag}_lab")  # fmt: skip
+
+    def colour_part(start, tag):
+        cols = _slice(nodes, inits, "input", start, start + 3, tag)
+        return lab(cols, tag) if pipeline.space == "lab" else cols
+
+    parts = [colour_part(0, "colour")]
+    if pipeline.light_feature:
+        parts.append(colour_part(3, "light"))
+    if pipeline.sun_feature:
+        at = pipeline.n_inputs - 2
+        el_unit, az_unit = SUN_UNITS_DEG
+        const("per_el_unit", 1 / el_unit)
+        const("radians", np.pi / 180)
+        const("radius", 180.0 / (np.pi * az_unit))
+        elevation = node("Mul", [_slice(nodes, inits, "input", at, at + 1, "el"),
+                                 "per_el_unit"], "el_units")  # fmt: skip
+        azimuth = node("Mul", [_slice(nodes, inits, "input", at + 1, at + 2, "az"),
+                               "radians"], "az_rad")  # fmt: skip
+        parts += [
+            elevation,
+            node("Mul", [node("Cos", [azimuth], "az_cos"), "radius"], "az_x"),
+            node("Mul", [node("Sin", [azimuth], "az_sin"), "radius"], "az_y"),
+        ]
+    node("Concat", parts, "features", axis=1)
+    graph = helper.make_graph(
+        nodes, "colourgym_features",
+        [helper.make_tensor_value_info("input", TensorProto.FLOAT, [None, pipeline.n_inputs])],
+        [helper.make_tensor_value_info("features", TensorProto.FLOAT, [None, None])],
+        initializer=inits,
+    )  # fmt: skip
+    # The learner's graph's operator sets and IR version, so that the two merge.
+    return helper.make_model(graph, opset_imports=list(learner_graph.opset_import),
+                             ir_version=learner_graph.ir_version)  # fmt: skip
+
+
+def _slice(nodes, inits, source: str, start: int, stop: int, tag: str) -> str:
+    """Columns ``start:stop`` of ``source`` (a Slice node on axis 1)."""
+    from onnx import helper, numpy_helper
+
+    for name, value in (("start", start), ("stop", stop), ("axis", 1)):
+        inits.append(numpy_helper.from_array(np.array([value], dtype=np.int64), f"{tag}_{name}"))
+    out = f"{tag}_cols"
+    nodes.append(helper.make_node("Slice", [source, f"{tag}_start", f"{tag}_stop",
+                                            f"{tag}_axis"], [out]))  # fmt: skip
+    return out
 
 
 def _plain(est):
@@ -100,15 +214,11 @@ def export_lut(namer: ColourNamer, out: str | Path, *, cells: int = 256) -> dict
         )
     _check_out(out)
     if namer.pipeline.contextual:
-        onnx = (
-            "export --format onnx (its graph takes the light's colour beside the colour's) or "
-            if not namer.pipeline.sun_feature
-            else ""
-        )
         raise ColourGymError(
             f"--format lut: the model's pipeline {namer.pipeline.name!r} names a colour by "
-            f"{namer.sees} as well, so no one table holds it; {onnx}name frames with "
-            "ColourNamer or the ROS node, which fill a table for each frame as it comes"
+            f"{namer.sees} as well, so no one table holds it; export --format onnx (its graph "
+            f"takes {namer.sees} beside the colour) or name frames with ColourNamer or the "
+            "ROS node, which fill a table for each frame as it comes"
         )
     lut = namer.lut if cells == namer.lut_cells else LookupTable.from_estimator(
         namer.estimator, namer.names, cells=cells, samples=namer.model.X,
@@ -123,8 +233,11 @@ def export_onnx(namer: ColourNamer, out: str | Path, *, check_n: int = 20_000, s
 
     The graph takes ``input``, float32 ``(n, 3)`` mean sRGB 0-255 (with the frame's light
     divided out first for a model whose pipeline does: :meth:`ColourNamer.correct`; the
-    metadata's ``colourgym_model`` records the pipeline; ``(n, 6)`` with the light's colour
-    beside each for a model that sees the light: :meth:`ColourNamer.inputs`), and gives ``label``
+    metadata's ``colourgym_model`` records the pipeline), then the light's colour (``(n, 6)``)
+    for a model that sees the light and the sun's elevation and azimuth in degrees (two
+    columns more) for one that sees the sun: :meth:`ColourNamer.inputs`. It puts them in
+    the learner's colour space (sRGB or CIELAB) and the sun's columns itself
+    (:func:`_features_graph`), and gives ``label``
     (the name, for ``paper-knn``; for the others an int64 index into the list of names in
     the graph's metadata under ``colourgym_names``) and ``probabilities`` (float32,
     ``(n, classes)``, columns in that list's order). It is checked on
@@ -147,13 +260,22 @@ def export_onnx(namer: ColourNamer, out: str | Path, *, check_n: int = 20_000, s
     est, classes = _sklearn_model(namer)
     options = {id(est): {"zipmap": False}} if hasattr(est, "predict_proba") else None
     width = namer.pipeline.n_inputs
+    space = namer.pipeline.input_transformer()
+    features = width if space is None else space.fit_transform(namer.model.X[:1]).shape[1]
     try:
         onx = skl2onnx.convert_sklearn(
-            est, initial_types=[("input", FloatTensorType([None, width]))], options=options,
-            target_opset=17,
+            est, initial_types=[("input", FloatTensorType([None, features]))], options=options,
+            target_opset=ONNX_OPSET,
         )  # fmt: skip
     except Exception as exc:  # skl2onnx raises many kinds for unsupported models
         raise ColourGymError(f"skl2onnx cannot convert this {type(est).__name__}: {exc}") from None
+    pre = _features_graph(namer.pipeline, onx)
+    if pre is not None:  # the colour space and the sun's columns, then the learner
+        from onnx import compose
+
+        onx = compose.merge_models(
+            pre, compose.add_prefix(onx, "learner_"), io_map=[("features", "learner_input")]
+        )  # fmt: skip
     meta = onx.metadata_props.add()
     meta.key, meta.value = "colourgym_names", json.dumps(classes)
     meta = onx.metadata_props.add()
@@ -161,9 +283,9 @@ def export_onnx(namer: ColourNamer, out: str | Path, *, check_n: int = 20_000, s
     blob = onx.SerializeToString()
     rng = np.random.default_rng(seed)
     uniform = rng.uniform(0, 255, (check_n, 3))
-    if width == 6:  # random colours under the lights of the model's own samples
-        lights = namer.model.X[rng.integers(0, len(namer.model), check_n), 3:]
-        uniform = np.hstack([uniform, lights])
+    if width > 3:  # random colours under the lights and suns of the model's own samples
+        context = namer.model.X[rng.integers(0, len(namer.model), check_n), 3:]
+        uniform = np.hstack([uniform, context])
     X = np.vstack([probe_inputs(namer.pipeline), namer.model.X, uniform])[:check_n]
     X32 = X.astype(np.float32)
     session = ort.InferenceSession(blob, providers=["CPUExecutionProvider"])

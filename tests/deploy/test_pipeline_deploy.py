@@ -98,11 +98,16 @@ def test_a_model_file_from_elsewhere_with_an_unknown_pipeline_is_refused(correct
         replace(corrected_model, features={**corrected_model.features, "constancy": "magic"})
 
 
-def test_onnx_export_refuses_a_colour_space_it_cannot_build(namer, tmp_path):
+def test_onnx_export_builds_cielab_and_refuses_a_space_it_cannot(namer, tmp_path):
     from colourgym.deploy import export_onnx
 
-    with pytest.raises(ColourGymError, match="--format lut"):
-        export_onnx(namer, tmp_path / "m.onnx")
+    pytest.importorskip("skl2onnx")
+    pytest.importorskip("onnxruntime")
+    # CIELAB of the corrected colour is computed in the graph: the model's names, nearly all.
+    assert export_onnx(namer, tmp_path / "m.onnx", check_n=3000)["agreement"] >= 0.99
+    hsv = pretrain(["buoys"], ["noon"], learner="knn", n=60, people=2, seed=1, features="hsv")
+    with pytest.raises(ColourGymError, match="builds rgb and lab.*--format lut"):
+        export_onnx(ColourNamer(hsv), tmp_path / "h.onnx")
 
 
 def test_features_mode_grey_world_is_the_image_s(renderer):

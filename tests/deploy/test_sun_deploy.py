@@ -139,15 +139,60 @@ def test_an_answer_on_the_boat_keeps_its_frame_s_sun(namer, sunset):
         fresh.add(frame.image, mask, "red")
 
 
-def test_exports_are_refused_with_what_works(namer, tmp_path):
+def test_no_one_table_holds_it_but_onnx_takes_the_sun_as_inputs(namer, tmp_path):
     from colourgym.deploy import export_lut, export_onnx
 
     with pytest.raises(ColourGymError, match=r"--format lut.*sun's position.*ROS node"):
         export_lut(namer, tmp_path / "t.npz")
-    pytest.importorskip("skl2onnx")
-    with pytest.raises(ColourGymError, match=r"sun_columns.*ColourNamer \(sun=\)"):
-        export_onnx(namer, tmp_path / "m.onnx")
     assert not list(tmp_path.iterdir())
+    pytest.importorskip("skl2onnx")
+    ort = pytest.importorskip("onnxruntime")
+    r = export_onnx(namer, tmp_path / "m.onnx", check_n=3000)
+    assert r["agreement"] >= 0.99
+    # The graph takes the colour, then the sun's elevation and azimuth, and puts them in
+    # CIELAB and sun_columns itself: random colours under random suns name as the model does.
+    rng = np.random.default_rng(5)
+    colours = rng.uniform(0, 255, (2000, 3))
+    suns = np.column_stack([rng.uniform(-5, 70, 2000), rng.uniform(-180, 180, 2000)])
+    X = np.hstack([colours, suns]).astype(np.float32)
+    session = ort.InferenceSession(r["path"], providers=["CPUExecutionProvider"])
+    got = session.run(None, {"input": X})[0]
+    import json
+
+    names = json.loads(session.get_modelmeta().custom_metadata_map["colourgym_names"])
+    want = np.asarray(namer.names)[namer.predict(X.astype(np.float64))]
+    assert np.mean(np.array([names[int(i)] for i in got]) == want) >= 0.99
+
+
+@pytest.mark.parametrize("features", ["lab+sun", "grey-world+lab+light", "rgb+sun", "lab"])
+def test_the_onnx_features_are_the_pipeline_s(features):
+    """The graph's colour space and sun columns, against the pipeline's own in float64."""
+    pytest.importorskip("skl2onnx")
+    ort = pytest.importorskip("onnxruntime")
+    from onnx import helper
+
+    from colourgym.deploy._export import _features_graph
+
+    pipeline = FeaturePipeline.parse(features)
+    rng = np.random.default_rng(0)
+    n = 4000
+    # Every corner and edge of the cube, dark colours about sRGB's knee, then random ones.
+    corners = np.array(np.meshgrid(*[[0, 1, 10, 11, 128, 254, 255]] * 3)).reshape(3, -1).T
+    colours = np.vstack([corners, rng.uniform(0, 255, (n - len(corners), 3))])
+    columns = [colours]
+    if pipeline.light_feature:
+        columns.append(rng.uniform(1, 255, (n, 3)))
+    if pipeline.sun_feature:
+        columns.append(np.column_stack([rng.uniform(-90, 90, n), rng.uniform(-720, 720, n)]))
+    X = np.hstack(columns)
+    empty = helper.make_model(helper.make_graph([], "g", [], []),
+                              opset_imports=[helper.make_opsetid("", 17)])  # fmt: skip
+    graph = _features_graph(pipeline, empty)
+    session = ort.InferenceSession(graph.SerializeToString(), providers=["CPUExecutionProvider"])
+    got = session.run(None, {"input": X.astype(np.float32)})[0]
+    want = pipeline.input_transformer().fit_transform(X)
+    assert got.shape == want.shape
+    np.testing.assert_allclose(got, want, atol=2e-3, rtol=1e-4)
 
 
 def test_evaluation_gives_the_model_each_frame_s_sun(namer):
