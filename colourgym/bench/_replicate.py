@@ -13,12 +13,11 @@ the paper's people showed) and ``uniform`` (cards over the whole colour range).
 from __future__ import annotations
 
 import numpy as np
-from sklearn.utils.validation import check_random_state
 
 from colourgym.bench._dataset import collect
 from colourgym.bench._metrics import TOLERANCE, confusion_matrix, summarise
 from colourgym.envs._objects import ObjectSource
-from colourgym.learners._incremental import RefitPool
+from colourgym.learners._incremental import PaperKNNPath
 from colourgym.learners._knn import PaperKNN
 from colourgym.optics._camera import CameraModel
 from colourgym.oracle._registry import make_oracle
@@ -216,117 +215,6 @@ def replicate_paper(
         "train_class_counts": {t: int(np.sum(y_train == t)) for t in terms},
         "paper": PAPER_FIGURES,
     }
-
-
-class PaperKNNPath(RefitPool):
-    """:class:`~colourgym.learners.PaperKNN` along an active-learning run, without sklearn refits.
-
-    The same model as refitting ``PaperKNN`` on the answers after each one (the same random
-    3:1 split from its ``random_state``, the K sweep, the odd K, the Euclidean vote with ties
-    to the first class in sorted order), computed from distance matrices made once per pool:
-    a 614-answer run takes a second or two instead of half a minute.
-
-    Parameters
-    ----------
-    learner
-        A :class:`PaperKNN` (its parameters are read, it is never fitted).
-    X_pool
-        Pool features, ``(n_pool, n_features)``.
-    X_eval
-        Held-out features the run is scored on.
-    """
-
-    def __init__(self, learner: PaperKNN, X_pool, X_eval) -> None:
-        super().__init__(learner, X_pool)
-        X_eval = np.asarray(X_eval, dtype=float)
-        self._d_pool = _sq_distances(self.X, self.X)
-        self._d_eval = _sq_distances(X_eval, self.X)
-        self._k: int | None = None
-        self.k_scores_: dict[int, float] = {}
-        # Each pool and held-out sample's nearest answered samples, nearest first: enough of
-        # them for any K the sweep can pick (k_max, made odd), kept up to date per answer.
-        self._m = learner.get_params()["k_max"] + 1
-        self._near = {
-            "pool": (np.zeros((len(self.X), 0)), np.zeros((len(self.X), 0), dtype=int)),
-            "eval": (np.zeros((len(X_eval), 0)), np.zeros((len(X_eval), 0), dtype=int)),
-        }
-
-    def add(self, index, label) -> None:
-        """Record the answer ``label`` for pool sample ``index``."""
-        super().add(index, label)
-        self._k = None
-        for which, d in (("pool", self._d_pool), ("eval", self._d_eval)):
-            dist, idx = self._near[which]
-            dist = np.hstack([dist, d[:, [int(index)]]])
-            idx = np.hstack([idx, np.full((len(d), 1), int(index))])
-            order = np.argsort(dist, axis=1, kind="stable")[:, : self._m]
-            self._near[which] = (
-                np.take_along_axis(dist, order, axis=1),
-                np.take_along_axis(idx, order, axis=1),
-            )
-
-    @property
-    def k_(self) -> int:
-        """The K PaperKNN would pick on the answers so far."""
-        if self._k is None:
-            self._k = self._select_k()
-        return self._k
-
-    def _select_k(self) -> int:
-        p = self.learner.get_params()
-        lab = np.flatnonzero(self.labelled_)
-        codes = self.codes_[lab]
-        n = len(lab)
-        self.k_scores_ = {}
-        if n < max(2, p["min_samples_for_selection"]):
-            return 1
-        rng = check_random_state(p["random_state"])
-        n_val = max(1, int(round(n * p["validation_fraction"])))
-        order = rng.permutation(n)
-        val, train = order[:n_val], order[n_val:]
-        k_max = min(p["k_max"], len(train))
-        d = self._d_pool[np.ix_(lab[val], lab[train])]
-        if k_max < len(train):
-            part = np.argpartition(d, k_max - 1, axis=1)[:, :k_max]
-            near = np.take_along_axis(
-                part, np.argsort(np.take_along_axis(d, part, axis=1), axis=1), axis=1
-            )
-        else:
-            near = np.argsort(d, axis=1, kind="stable")
-        votes = codes[train][near[:, :k_max]]
-        counts = np.zeros((n_val, len(self.classes_)))
-        rows = np.arange(n_val)
-        for k in range(1, k_max + 1):
-            counts[rows, votes[:, k - 1]] += 1
-            self.k_scores_[k] = float(np.mean(counts.argmax(axis=1) == codes[val]))
-        best = max(self.k_scores_, key=lambda k: (self.k_scores_[k], -k))
-        k = best + 1 if (p["make_odd"] and best % 2 == 0) else best
-        return int(min(k, n))
-
-    def _votes(self, which: str) -> np.ndarray:
-        """Neighbour votes per class, ``(n, n_classes)``, of the pool or held-out samples."""
-        codes = self.codes_[self._near[which][1][:, : self.k_]]
-        counts = np.zeros((len(codes), len(self.classes_)))
-        rows = np.arange(len(codes))
-        for column in codes.T:
-            counts[rows, column] += 1
-        return counts
-
-    def pool_proba(self) -> np.ndarray:
-        """Posteriors of every pool sample, ``(n_pool, n_classes)``: neighbour vote shares."""
-        if not self.labelled_.any():
-            raise ColourGymError("no answers yet; pool posteriors need at least one")
-        if self._cache is None:
-            self._cache = self._votes("pool") / self.k_
-        return self._cache
-
-    def predict_eval(self) -> np.ndarray:
-        """The model's names for the held-out objects."""
-        return self.classes_[self._votes("eval").argmax(axis=1)]
-
-
-def _sq_distances(A: np.ndarray, B: np.ndarray) -> np.ndarray:
-    return ((A[:, None, :] - B[None, :, :]) ** 2).sum(axis=-1)
 
 
 def active_curve(

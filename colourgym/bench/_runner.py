@@ -21,7 +21,8 @@ from colourgym.bench._dataset import Dataset, check_sun_known, make_datasets, na
 from colourgym.bench._suites import Cell, Suite
 from colourgym.envs._objects import ObjectSource
 from colourgym.learners._base import input_validated, validated_input
-from colourgym.learners._incremental import RefitPool, pool_posteriors
+from colourgym.learners._incremental import PaperKNNPath, RefitPool, pool_posteriors
+from colourgym.learners._knn import PaperKNN
 from colourgym.learners._pipeline import FeaturePipeline, split_pipeline
 from colourgym.learners._registry import PRIOR_LEARNERS, make_learner
 from colourgym.oracle._registry import make_oracle
@@ -258,10 +259,15 @@ def run_curve(
     X = dataset.X_pool
     y = np.full(len(X), np.nan, dtype=object)
     seconds = dataset.seconds_pool
-    # Pool posteriors the strategies read: updated exactly per answer for k-NN and Parzen,
-    # refitted otherwise; answered samples are tracked by the pool's mask. A refitted pool's
-    # model is the model scored, so each answer costs one fit.
-    pool = pool_posteriors(learner, X)
+    # Pool posteriors the strategies read: updated exactly per answer for k-NN, Parzen and
+    # the paper's k-NN, refitted otherwise; answered samples are tracked by the pool's mask.
+    # A refitted pool's model is the model scored, so each answer costs one fit; the paper's
+    # k-NN's path names the held-out objects itself, as the model refitted would.
+    if type(learner) is PaperKNN:
+        pool = PaperKNNPath(learner, X, dataset.X_test)
+    else:
+        pool = pool_posteriors(learner, X)
+    own_path = isinstance(pool, PaperKNNPath)
     semi_supervised = learner_name in SEMI_SUPERVISED
     classes = _class_counts(dataset.y_test)
     curve, said, elapsed = [], set(), 0.0
@@ -276,17 +282,20 @@ def run_curve(
         done = shared.get(key) if shared is not None else None
         if done is not None:  # another run fitted these answers and predicted
             model, pred = done
-            if isinstance(pool, RefitPool) and not semi_supervised:  # the pool's own fit
-                pool.adopt(model)
+            if isinstance(pool, RefitPool) and not (semi_supervised or own_path):
+                pool.adopt(model)  # the pool's own fit
         else:
-            if semi_supervised:  # learns from the unanswered pool too (nan = unanswered)
+            if own_path:
+                model, pred = None, pool.predict_eval()
+            elif semi_supervised:  # learns from the unanswered pool too (nan = unanswered)
                 model = clone(learner).fit(X, y)
             elif isinstance(pool, RefitPool):
                 model = pool.fitted()
             else:
                 lab = pool.labelled_
                 model = clone(learner).fit(X[lab], y[lab].astype(str))
-            pred = model.predict(dataset.X_test)
+            if model is not None:
+                pred = model.predict(dataset.X_test)
             if shared is not None:
                 shared.put(key, model, pred)
         acc, acc_answers, bal = _scores_of(pred, dataset, classes)

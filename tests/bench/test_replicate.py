@@ -72,8 +72,8 @@ def pool():
 
 
 def test_paper_knn_path_is_paper_knn_refitted(pool):
-    from colourgym.bench._replicate import PaperKNNPath
     from colourgym.learners import PaperKNN
+    from colourgym.learners._incremental import PaperKNNPath
 
     (X, answers, _, _), (X_eval, _, _, _) = pool
     path = PaperKNNPath(PaperKNN(random_state=11), X, X_eval)

@@ -64,3 +64,16 @@ def test_a_run_refuses_features_that_are_not_finite(where):
     data = dataclasses.replace(data, **{where: bad})
     with pytest.raises(ValueError, match=f"{where} contains NaN"):
         run_curve(data, "knn", "random", 0, 5)
+
+
+@pytest.mark.parametrize("strategy", ["random", "margin", "entropy"])
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_the_paper_knn_s_incremental_path_gives_the_refitted_curves(strategy, seed, monkeypatch):
+    """A run of the paper's k-NN (K chosen on its 3:1 split after every answer) follows it
+    from distances made once; refitting it after every answer gives the same steps."""
+    import colourgym.bench._runner as runner
+
+    data = _dataset(seed)
+    path = run_curve(data, "paper-knn", strategy, seed, 25)
+    monkeypatch.setattr(runner, "PaperKNN", type("NotPaperKNN", (), {}))  # refit every answer
+    assert run_curve(data, "paper-knn", strategy, seed, 25) == path
