@@ -372,8 +372,6 @@ def _bench(args) -> int:
 def _run_bench(args) -> int:
     import contextlib
 
-    from threadpoolctl import threadpool_limits
-
     from colourgym.bench import format_table, manifest, run_suite, summarise, write_results
     from colourgym.bench._execute import check_backend, resolve_workers
     from colourgym.bench._metrics import PAIR_COLUMNS as PAIR_FIELDS
@@ -467,17 +465,14 @@ def _run_bench(args) -> int:
             for bar in bars:
                 bar.close()
         rows = RunTable(rows)  # split into runs once for the summaries and figures
-        # The summaries' bootstrap products are small: BLAS threads cost more than they save
-        # (a paired deficiency interval took 5-7x longer with two threads than with one).
-        with threadpool_limits(limits=1):
-            summary = summarise(rows, suite)
-            pooled = pooled_summary(rows, suite.checkpoints)
-            extra = {"execution": execution, **({"resumed_runs": resumed} if resumed else {})}
-            meta = manifest(suite, args.seed, wall, extra)
-            if args.out is not None:
-                paths = write_results(args.out, rows, suite, summary, meta)
-                paths.update(write_pooled(args.out, rows, pooled))
-                finish(args.out)
+        summary = summarise(rows, suite)
+        pooled = pooled_summary(rows, suite.checkpoints)
+        extra = {"execution": execution, **({"resumed_runs": resumed} if resumed else {})}
+        meta = manifest(suite, args.seed, wall, extra)
+        if args.out is not None:
+            paths = write_results(args.out, rows, suite, summary, meta)
+            paths.update(write_pooled(args.out, rows, pooled))
+            finish(args.out)
     if args.json:
         payload = {"suite": suite.name, "base_seed": args.seed, "wall_time_s": round(wall, 3),
                    "runs": suite.n_runs, "summary": summary, "pooled": pooled,

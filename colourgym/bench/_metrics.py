@@ -576,6 +576,15 @@ def summarise(
     absent
         Metrics the table does not have.
     """
+    from threadpoolctl import threadpool_limits
+
+    # Its bootstrap products are small: BLAS threads cost more than they save (a paired
+    # deficiency interval took 5-7x longer with two threads than with one).
+    with threadpool_limits(limits=1):
+        return _summarise(rows, checkpoints, targets, ceiling_fraction, n_boot, seed, level)
+
+
+def _summarise(rows, checkpoints, targets, ceiling_fraction, n_boot, seed, level) -> list[dict]:
     runs = runs_of(rows)
     groups = group_runs(runs)
     targets = tuple(float(t) for t in targets)

@@ -89,6 +89,13 @@ def pooled_summary(
         of runs that did), ``ceiling_fraction``, ``deficiency`` (with its interval; ``None``
         for the baseline and where it did not run).
     """
+    from threadpoolctl import threadpool_limits
+
+    with threadpool_limits(limits=1):  # small bootstrap products: one BLAS thread is faster
+        return _pooled_summary(rows, checkpoints, ceiling_fraction, n_boot, seed)
+
+
+def _pooled_summary(rows, checkpoints, ceiling_fraction, n_boot, seed) -> list[dict]:
     if not isinstance(rows, RunTable):  # read once: the runs, then the curves from them
         rows = RunTable(rows)
     runs = runs_of(rows)
