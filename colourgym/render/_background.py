@@ -47,6 +47,7 @@ times pi), before exposure and fog.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -399,29 +400,35 @@ def sea_frame(camera, rays: np.ndarray, empty: np.ndarray, light: SeaLight, face
     - the sun's disc is added where the open sky shows (:func:`sun_disc`); its reflection
       is the glint's.
 
-    Returns the frame and what the sparkle and the disc add to the smooth background on
-    the ``empty`` pixels, as flat pixel indices ``(k,)`` and raw signals ``(k, 3)``: what
-    a camera's meter does not read (the disc saturates the sensor; the sparkle changes
-    from frame to frame as the waves move, and the meter settles over many frames).
+    Returns the frame (C-contiguous) and what the sparkle and the disc add to the smooth
+    background on the ``empty`` pixels, as flat pixel indices ``(k,)`` and raw signals
+    ``(k, 3)``: what a camera's meter does not read (the disc saturates the sensor; the
+    sparkle changes from frame to frame as the waves move, and the meter settles over many
+    frames).
     ``facets``: :func:`facet_counts` of the frame's rays, ``(h * w,)``, if at hand (they
     are the camera's alone).
     """
     one = light.take(np.zeros(1, dtype=np.int64))
     below = rays[..., 2] < 0
-    fields = _interpolated(lambda r: _sea_fields(r, one), camera, rays, empty, below, one.sun[0])
-    fields = np.ascontiguousarray(fields)  # (it is): its flat view below writes into it
-    out = fields[..., :3]
+    glints = bool(one.beam[0] > 0)
+    out, fields = _interpolated(lambda r: _sea_fields(r, one), camera, rays, empty, below,
+                                one.sun[0], glint=glints)  # fmt: skip
     index, excess = np.zeros(0, dtype=np.int64), np.zeros((0, 3))
-    if one.beam[0] > 0:
-        flat = fields.reshape(-1, fields.shape[-1])
-        index = np.flatnonzero(below & (fields[..., 3] > 0))
-        level = flat[index, 3]
-        sparkle = glitter(camera, rays.reshape(-1, 3)[index], level, flat[index, 4], one,
+    if glints:
+        flat = fields.reshape(-1, 2)
+        index = np.flatnonzero(below & (fields[..., 0] > 0))
+        level = flat[index, 0]
+        # The rays only where the facets are not at hand (the renderer's are).
+        sparkle = glitter(camera, rays.reshape(-1, 3)[index] if facets is None else None,
+                          level, flat[index, 1], one,
                           None if facets is None else facets[index])  # fmt: skip
         # Drawn wherever the glint is (the pattern is the scene's), added where no part is.
         seen = empty.ravel()[index]
         index, excess = index[seen], by_channel((sparkle - level)[seen, None], one.sun[0])
-        flat[index, :3] += by_channel(sparkle[seen, None], one.sun[0])
+        # Only where a facet glints: most of the glint's pixels draw none, and adding their
+        # 0 would change nothing.
+        lit = sparkle[seen] != 0.0
+        out.reshape(-1, 3)[index[lit]] += by_channel(sparkle[seen][lit, None], one.sun[0])
     disc, value = sun_disc(camera, rays, empty & ~below, one)
     out[np.unravel_index(disc, below.shape)] += value
     return out, (np.concatenate([index, disc]), np.concatenate([excess, value]))
@@ -475,38 +482,83 @@ def _stride(camera) -> int:
     return max(1, int(FRAME_CELL_DEG / math.degrees(camera.yfov / camera.height)))
 
 
-def _upsample(at: np.ndarray, h: int, w: int, k: int) -> np.ndarray:
-    """Bilinear from nodes every ``k`` pixels (``(ny, nx, C)``) to pixels."""
-    f = (np.arange(k) / k)[:, None]
+def _upsample(at: np.ndarray, h: int, w: int, k: int, out: np.ndarray | None = None):
+    """Bilinear from nodes every ``k`` pixels (``(ny, nx, C)``) to pixels, ``(h, w, C)``.
+
+    Each pixel is ``a (1 - f) + b f`` along the rows of nodes, then along the columns, in
+    that order; written into ``out`` (``(h, w, C)``) if given, else a new C-contiguous
+    array.
+    """
+    f = np.arange(k) / k
     ny, nx, c = at.shape
-    # (ny, nx - 1, k, C), an offset at a time: over the fields, broadcast along them, numpy
-    # would take five numbers a loop.
-    across = np.empty((ny, nx - 1, k, c))
+    # Across, field by field and an offset at a time, (C, ny, k, nx - 1) (with the fields
+    # innermost numpy would take C numbers a loop), then in the frame's order, (ny, w, C).
+    planar = np.ascontiguousarray(np.moveaxis(at, -1, 0))
+    across = np.empty((c, ny, k, nx - 1))
     for j in range(k):
-        across[:, :, j] = at[:, :-1] * (1.0 - f[j, 0]) + at[:, 1:] * f[j, 0]
-    across = across.reshape(ny, (nx - 1) * k, c)[:, :w]
-    out = across[:-1, None] * (1.0 - f)[..., None]
-    out += across[1:, None] * f[..., None]  # in place: a frame of five fields
-    return out.reshape((ny - 1) * k, w, c)[:h]
+        across[:, :, j] = planar[..., :-1] * (1.0 - f[j]) + planar[..., 1:] * f[j]
+    across = np.ascontiguousarray(across.transpose(1, 3, 2, 0)).reshape(ny, -1, c)[:, :w]
+    # Then down, the frame's rows at one offset in their cells at a time, through a product
+    # of that size: a temporary the size of the frame costs more than its products.
+    out = np.empty((h, w, c)) if out is None else out
+    step = np.empty((ny - 1, w, c))
+    for i in range(min(k, h)):
+        rows = out[i::k]
+        m = len(rows)
+        np.multiply(across[:m], 1.0 - f[i], out=rows)
+        np.multiply(across[1 : m + 1], f[i], out=step[:m])
+        rows += step[:m]
+    return out
 
 
-def _interpolated(f, camera, rays, need, below, sun) -> np.ndarray:
-    """``f`` (``(M, 5)`` of rays, :func:`_sea_fields`) over a frame, ``(h, w, 5)``.
+@functools.lru_cache(maxsize=8)
+def _frame_grid(camera) -> tuple[np.ndarray, np.ndarray]:
+    """The rays of a frame's nodes and of its cells' centres (:func:`_interpolated`), flat.
+
+    The camera's alone, kept for the last few cameras (read-only): most scenarios keep one.
+    """
+    k = _stride(camera)
+    ny, nx = -(-camera.height // k) + 1, -(-camera.width // k) + 1
+    ys, xs = np.arange(ny) * k, np.arange(nx) * k
+    nodes = _node_rays(camera, ys, xs).reshape(-1, 3)
+    centres = _node_rays(camera, ys[:-1] + k // 2, xs[:-1] + k // 2).reshape(-1, 3)
+    for a in (nodes, centres):
+        a.setflags(write=False)
+    return nodes, centres
+
+
+def _interpolated(f, camera, rays, need, below, sun, glint=True):
+    """``f`` (``(M, 5)`` of rays, :func:`_sea_fields`) over a frame, as two arrays.
 
     From a grid of nodes, exact where interpolation is not (``need``: the pixels that
     matter; ``below``: those whose rays meet the water; ``sun``: the sun's raw colour).
+    Returns ``(h, w, 3)`` the background without the glint (fields 0-2, C-contiguous) and
+    ``(h, w, 2)`` the glint's fields (3-4), meaningful where ``below`` (0 in the rows above
+    the first that meets the water); ``None`` for them without ``glint``.
     """
     h, w = need.shape
     k = _stride(camera)
+
+    def split(v):
+        return np.ascontiguousarray(v[..., :3]), np.ascontiguousarray(v[..., 3:]) if glint else None
+
     if k == 1:
-        return f(rays.reshape(-1, 3)).reshape(h, w, -1)
+        return split(f(rays.reshape(-1, 3)).reshape(h, w, -1))
     ny, nx = -(-h // k) + 1, -(-w // k) + 1  # the last cells may overhang the frame
-    ys, xs = np.arange(ny) * k, np.arange(nx) * k
-    at = f(_node_rays(camera, ys, xs).reshape(-1, 3)).reshape(ny, nx, -1)
-    out = _upsample(at, h, w, k)
+    node_rays, centre_rays = _frame_grid(camera)
+    at = f(node_rays).reshape(ny, nx, -1)
+    out = _upsample(at[..., :3], h, w, k)
+    fields = None
+    if glint:
+        # Only from the first row of cells that meets the water: the glint is the water's.
+        fields = np.empty((h, w, 2))
+        water_rows = np.flatnonzero(below.any(axis=1))
+        top = water_rows[0] // k if len(water_rows) else ny - 1
+        fields[: top * k] = 0.0
+        if top * k < h:
+            _upsample(at[top:, :, 3:], h - top * k, w, k, out=fields[top * k :])
     # The cells' centres: the background with its glint, exact against interpolated.
-    my, mx = ys[:-1] + k // 2, xs[:-1] + k // 2
-    exact = f(_node_rays(camera, my, mx).reshape(-1, 3)).reshape(ny - 1, nx - 1, -1)
+    exact = f(centre_rays).reshape(ny - 1, nx - 1, -1)
     guess = (at[:-1, :-1] + at[1:, :-1] + at[:-1, 1:] + at[1:, 1:]) / 4.0  # bilinear there
 
     def total(v):
@@ -521,10 +573,14 @@ def _interpolated(f, camera, rays, need, below, sun) -> np.ndarray:
     side = np.zeros(ny - 1, dtype=bool)
     side[cell_of_row[rows_below[1]]] = True
     flag |= (cross & side)[:, None]
-    redo = _grow(flag)[cell_of_row[:, None], (np.arange(w) // k)[None, :]] & need
+    grown = _grow(flag)
+    redo = np.repeat(np.repeat(grown, k, axis=0)[:h], k, axis=1)[:, :w] & need
     if redo.any():
-        out[redo] = f(rays[redo])
-    return out
+        exact = f(rays[redo])
+        out[redo] = exact[:, :3]
+        if glint:
+            fields[redo] = exact[:, 3:]
+    return out, fields
 
 
 def glitter_seed(camera, light: SeaLight) -> int:
@@ -555,8 +611,8 @@ def facet_counts(camera, rays: np.ndarray) -> np.ndarray:
         return pixel * camera.position[2] ** 2 / cv**3 / FACET_SIZE**2
 
 
-def glitter(camera, rays: np.ndarray, level: np.ndarray, chance: np.ndarray, light: SeaLight,
-            facets: np.ndarray | None = None):  # fmt: skip
+def glitter(camera, rays: np.ndarray | None, level: np.ndarray, chance: np.ndarray,
+            light: SeaLight, facets: np.ndarray | None = None):  # fmt: skip
     """The glint on pixels of the water as the sparkle of discrete wave facets, ``(M,)``.
 
     ``rays`` ``(M, 3)`` meet the water; ``level`` and ``chance`` are the smooth glint
@@ -568,11 +624,17 @@ def glitter(camera, rays: np.ndarray, level: np.ndarray, chance: np.ndarray, lig
     where ``lam`` is small (few facets in a pixel, or few that can glint) and smooth where
     it is large. The draws come from :func:`glitter_seed`, one for each pixel whose ray
     meets the water where the glint is not 0, parts or not, in the frame's order: the
-    pattern is the scene's. ``facets``: :func:`facet_counts` of ``rays``, if at hand.
+    pattern is the scene's. ``facets``: :func:`facet_counts` of ``rays``, if at hand
+    (``rays`` may then be ``None``).
     """
     if facets is None:
         facets = facet_counts(camera, rays)
     lam = facets * chance
     rng = np.random.default_rng(glitter_seed(camera, light))
     count = rng.poisson(np.maximum(lam, 0.0))
-    return np.where(lam > 0, level * count / np.where(lam > 0, lam, 1.0), 0.0)
+    # Only the facets that glint: most pixels draw none (N = 0 is a level of 0), and a
+    # draw is 0 wherever lam is.
+    out = np.zeros(len(lam))
+    some = np.flatnonzero(count)
+    out[some] = level[some] * count[some] / lam[some]
+    return out

@@ -983,9 +983,8 @@ class PyrenderRenderer:
             raw[...] = pipe.raw(scene.water.reflectance, wall_light)
         else:
             sea = _sea_light(scene, pipe)
-            frame_sea, self._unmetered = sea_frame(scene.camera, rays, empty, sea,
-                                                   self._facets(scene.camera))  # fmt: skip
-            raw = np.ascontiguousarray(frame_sea)
+            raw, self._unmetered = sea_frame(scene.camera, rays, empty, sea,
+                                             self._facets(scene.camera))  # fmt: skip
             self._unmetered_scene = scene
         raw.reshape(-1, 3)[drawn] = part_raw
         if scene.environment != "room":

@@ -249,9 +249,9 @@ def test_the_frames_background_is_the_exact_one_within_half_a_percent(elevation,
     light = _sea_light(scene, CameraPipeline())
     rays = camera_rays(scene.camera)
     everywhere = np.ones(rays.shape[:2], dtype=bool)
-    fields = _interpolated(lambda r: _sea_fields(r, light), scene.camera, rays, everywhere,
-                           rays[..., 2] < 0, light.sun[0])  # fmt: skip
-    ours = fields[..., :3] + fields[..., 3:4] * light.sun[0]
+    smooth, glint = _interpolated(lambda r: _sea_fields(r, light), scene.camera, rays,
+                                  everywhere, rays[..., 2] < 0, light.sun[0])  # fmt: skip
+    ours = smooth + glint[..., :1] * light.sun[0]
     exact = sea_background(rays.reshape(1, -1, 3), light)[0].reshape(ours.shape)
     assert np.abs(ours / exact - 1.0).max() < 0.005
 
