@@ -50,6 +50,7 @@ from __future__ import annotations
 import functools
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -401,37 +402,92 @@ def sea_frame(camera, rays: np.ndarray, empty: np.ndarray, light: SeaLight, face
       is the glint's.
 
     Returns the frame (C-contiguous) and what the sparkle and the disc add to the smooth
-    background on the ``empty`` pixels, as flat pixel indices ``(k,)`` and raw signals
-    ``(k, 3)``: what a camera's meter does not read (the disc saturates the sensor; the
-    sparkle changes from frame to frame as the waves move, and the meter settles over many
-    frames).
-    ``facets``: :func:`facet_counts` of the frame's rays, ``(h * w,)``, if at hand (they
-    are the camera's alone).
+    background on the ``empty`` pixels (:class:`Unmetered`): what a camera's meter does
+    not read (the disc saturates the sensor; the sparkle changes from frame to frame as the
+    waves move, and the meter settles over many frames). ``facets``: :func:`facet_counts`
+    of the frame's rays, ``(h * w,)``, if at hand (they are the camera's alone).
     """
     one = light.take(np.zeros(1, dtype=np.int64))
+    h, w = empty.shape
     below = rays[..., 2] < 0
     glints = bool(one.beam[0] > 0)
     out, fields = _interpolated(lambda r: _sea_fields(r, one), camera, rays, empty, below,
                                 one.sun[0], glint=glints)  # fmt: skip
-    index, excess = np.zeros(0, dtype=np.int64), np.zeros((0, 3))
+    top, where, excess = h, np.zeros((0, w), dtype=bool), np.zeros((0, w, 3))
     if glints:
         flat = fields.reshape(-1, 2)
-        index = np.flatnonzero(below & (fields[..., 0] > 0))
+        glint = below & (fields[..., 0] > 0)
+        index = np.flatnonzero(glint)
         level = flat[index, 0]
         # The rays only where the facets are not at hand (the renderer's are).
         sparkle = glitter(camera, rays.reshape(-1, 3)[index] if facets is None else None,
                           level, flat[index, 1], one,
                           None if facets is None else facets[index])  # fmt: skip
-        # Drawn wherever the glint is (the pattern is the scene's), added where no part is.
-        seen = empty.ravel()[index]
-        index, excess = index[seen], by_channel((sparkle - level)[seen, None], one.sun[0])
-        # Only where a facet glints: most of the glint's pixels draw none, and adding their
-        # 0 would change nothing.
-        lit = sparkle[seen] != 0.0
-        out.reshape(-1, 3)[index[lit]] += by_channel(sparkle[seen][lit, None], one.sun[0])
+        lit = np.flatnonzero(sparkle)
+        # Drawn wherever the glint is (the pattern is the scene's), added where no part is,
+        # and only where a facet glints: most of the glint's pixels draw none, and adding
+        # their 0 would change nothing.
+        seen = empty.ravel()[index[lit]]
+        out.reshape(-1, 3)[index[lit[seen]]] += by_channel(sparkle[lit[seen], None], one.sun[0])
+        # What the sparkle adds, sparkle less smooth glint, over the rows from the glint's
+        # first: as a frame, which the meter's frame takes away at once (numpy's indexed
+        # arithmetic over the many pixels of the glint costs several times more).
+        top = int(index[0]) // w if len(index) else h
+        change = 0.0 - fields[top:, :, 0]
+        change.reshape(-1)[index[lit] - top * w] = sparkle[lit] - level[lit]
+        where, excess = glint[top:] & empty[top:], by_channel(change[..., None], one.sun[0])
     disc, value = sun_disc(camera, rays, empty & ~below, one)
     out[np.unravel_index(disc, below.shape)] += value
-    return out, (np.concatenate([index, disc]), np.concatenate([excess, value]))
+    return out, Unmetered(top, where, excess, disc, value)
+
+
+class Unmetered(NamedTuple):
+    """What a frame's sparkle and the sun's disc add to its smooth background (:func:`sea_frame`).
+
+    Attributes
+    ----------
+    top
+        The first row of the frame that the glint reaches (its height if none).
+    where, excess
+        ``(h - top, w)`` the pixels from row ``top`` on where the sparkle is drawn (the
+        glint's empty pixels), and ``(h - top, w, 3)`` what it adds to each (the sparkle
+        less the smooth glint; meaningful where ``where``).
+    index, value
+        The flat indices of the pixels the sun's disc covers and what it adds to each
+        (:func:`sun_disc`).
+    """
+
+    top: int
+    where: np.ndarray
+    excess: np.ndarray
+    index: np.ndarray
+    value: np.ndarray
+
+    @classmethod
+    def none(cls, w: int = 0) -> Unmetered:
+        """Nothing added."""
+        return cls(0, np.zeros((0, w), dtype=bool), np.zeros((0, w, 3)),
+                   np.zeros(0, dtype=np.int64), np.zeros((0, 3)))  # fmt: skip
+
+    def any(self) -> bool:
+        """Whether anything is added to any pixel."""
+        return bool(len(self.index)) or bool(self.where.any())
+
+    def removed_from(self, raw: np.ndarray, transmission: np.ndarray | None = None):
+        """``raw`` ``(h, w, 3)`` less what is added, a new array.
+
+        ``transmission``: ``(h, w)`` the share of each pixel's light that the fog lets
+        through, if any, which what is added goes through too.
+        """
+        excess, value = self.excess, self.value
+        if transmission is not None:
+            excess = excess * transmission[self.top :, :, None]
+            value = value * transmission.reshape(-1)[self.index][:, None]
+        out = raw.copy()
+        rows = out[self.top :]
+        np.subtract(rows, excess, out=rows, where=self.where[..., None])
+        out.reshape(-1, 3)[self.index] -= value
+        return out
 
 
 def _sea_fields(rays: np.ndarray, light: SeaLight) -> np.ndarray:

@@ -47,6 +47,7 @@ from colourgym.optics._camera import CameraModel, CameraPipeline
 from colourgym.render._background import (
     WALL_LAMP_SHARE,
     SeaLight,
+    Unmetered,
     facet_counts,
     sea_frame,
     sky_glow,
@@ -620,8 +621,7 @@ class PyrenderRenderer:
         self._stage_nodes = None
         # What the last frame at sea adds to its smooth background, which the meter does
         # not read (:meth:`_metered`), and the scene it belongs to.
-        self._unmetered: tuple[np.ndarray, np.ndarray] = (np.zeros(0, dtype=np.int64),
-                                                          np.zeros((0, 3)))  # fmt: skip
+        self._unmetered = Unmetered.none(self.width)
         self._unmetered_scene: Scene | None = None
 
     @property
@@ -835,15 +835,13 @@ class PyrenderRenderer:
         the next (capillary waves live for tenths of a second), and a camera's exposure and
         white balance settle over many frames: they see the glint's mean.
         """
-        if self._unmetered_scene is not scene or not len(self._unmetered[0]):
+        if self._unmetered_scene is not scene or not self._unmetered.any():
             return raw
-        index, excess = self._unmetered
+        transmission = None
         if scene.fog_density > 0:
-            d = depth.reshape(-1)[index] / self._view_terms(scene.camera)[0].reshape(-1)[index]
-            excess = excess * np.exp(-scene.fog_density * np.where(d > 0, d, np.inf))[:, None]
-        out = raw.copy()
-        out.reshape(-1, 3)[index] -= excess
-        return out
+            d = depth / self._view_terms(scene.camera)[0]
+            transmission = np.exp(-scene.fog_density * np.where(d > 0, d, np.inf))
+        return self._unmetered.removed_from(raw, transmission)
 
     def raw(
         self, scene: Scene, *, light: bool = False

@@ -232,7 +232,7 @@ def test_a_frame_without_the_sun_in_view_is_the_background_and_nothing_else():
         rays = r._camera_rays(scene.camera)
         empty = ~masks.any(axis=0)
         exact = sea_background(rays[empty][None], _sea_light(scene, r.pipeline))[0]
-    assert len(r._unmetered[0]) == 0
+    assert not r._unmetered.any()
     np.testing.assert_allclose(raw[empty], exact, rtol=1e-12)
 
 
