@@ -89,16 +89,37 @@ _FACES_SHADERS = {
 
 
 @functools.cache
+def _normals_of_codes() -> np.ndarray:
+    """``(65536, 3)`` the unit normal (:func:`_unit_normals`) of every 8-bit octahedral code.
+
+    Indexed by ``blue << 8 | alpha`` of the segmentation pass (:func:`_code_index`): a
+    lookup per pixel, the same numbers as the decoding.
+    """
+    codes = np.arange(65536)
+    out = _unit_normals(np.stack([codes >> 8, codes & 255], axis=1).astype(np.uint8))
+    out.setflags(write=False)
+    return out
+
+
+@functools.cache
 def _sh_of_codes() -> np.ndarray:
     """``(65536, 9)`` the harmonics (:func:`sh_basis`) of every 8-bit octahedral normal.
 
-    Indexed by ``blue << 8 | alpha`` of the segmentation pass: a lookup per pixel.
+    Indexed as :func:`_normals_of_codes`: a lookup per pixel.
     """
-    codes = np.arange(65536)
-    octahedral = np.stack([codes >> 8, codes & 255], axis=1).astype(np.uint8)
-    out = sh_basis(_unit_normals(octahedral))
+    out = sh_basis(_normals_of_codes())
     out.setflags(write=False)
     return out
+
+
+def _code_index(octahedral: np.ndarray, at: np.ndarray) -> np.ndarray:
+    """The index in :func:`_normals_of_codes` of the pixels ``at`` (flat) of a pass's codes.
+
+    ``octahedral``: ``(h, w, 2)`` the segmentation pass's blue and alpha.
+    """
+    index = octahedral[..., 0].ravel()[at].astype(np.int64) << 8
+    index |= octahedral[..., 1].ravel()[at]
+    return index
 
 
 def _unit_normals(octahedral: np.ndarray) -> np.ndarray:
@@ -938,8 +959,7 @@ class PyrenderRenderer:
             # Each face lit by the part of the dome it faces: the dome's irradiance at the
             # pixel's normal (its three spectra's harmonics), unshadowed as the isotropic
             # sky was; parts only, the rest is the background's.
-            index = normals[..., 0].ravel()[drawn].astype(np.int64) << 8
-            index |= normals[..., 1].ravel()[drawn]
+            index = _code_index(normals, drawn)
             part_raw += _dome_on_faces(_sh_of_codes()[index], at, dome, dome_tables)
         else:
             # The isotropic sky, (1 + n_z) / 2 (or (1 + max(n_z, 0)) / 2 without water).
@@ -1035,12 +1055,14 @@ class PyrenderRenderer:
         at = code_m.ravel()[hit]
         if wet_offset:  # the wet band's image, as wet as the band
             at = np.where(wet(-image_z), at + wet_offset, at)
-        normal = _unit_normals(normals_m[rows, cols])
+        # The normals and their harmonics by table, as the image's faces take them.
+        index = _code_index(normals_m, hit)
+        normal = _normals_of_codes()[index]
         sun = next(light for light in scene.lights if light.kind == "sun")
         cos_sun = np.clip(normal @ -np.asarray(sun.direction, dtype=float), 0.0, None)
         part = by_channel(cos_sun[:, None], sun_table[at])
         if dome_tables is not None:
-            part += _dome_on_faces(sh_basis(normal), at, scene.sky_dome, dome_tables)
+            part += _dome_on_faces(_sh_of_codes()[index], at, scene.sky_dome, dome_tables)
         else:
             up = normal[:, 2] if water_table is not None else np.clip(normal[:, 2], 0.0, None)
             part += by_channel((0.5 + 0.5 * up)[:, None], sky_table[at])
@@ -1048,8 +1070,8 @@ class PyrenderRenderer:
             part += by_channel((0.5 - 0.5 * normal[:, 2])[:, None], water_table[at])
         if emit_table is not None:
             part += emit_table[at]
-        rays = self._camera_rays(cam)
-        mirrored = rays[rows, cols] * (1.0, 1.0, -1.0)
+        rays = self._camera_rays(cam).reshape(-1, 3)[hit]
+        mirrored = rays * (1.0, 1.0, -1.0)
         change = part - sky_glow(mirrored[None], sea)[0]
         sigma = wave_blur(scene.wave_slope_variance)
         # How far out each water pixel's point lies, and each image point: water beyond a
@@ -1057,7 +1079,7 @@ class PyrenderRenderer:
         # waves' tilt; the smear reaches only the nearer water, each part's by its own
         # farthest point in the column.
         flat, reach, fresnel = self._water_terms(cam)
-        seen = depth_m[rows, cols] / np.clip(rays[rows, cols] @ self._forward(cam), 1e-6, None)
+        seen = depth_m[rows, cols] / np.clip(rays @ self._forward(cam), 1e-6, None)
         seen *= flat[rows, cols]
         kernel = self._smear_kernel(cam, sigma)
         # One column of the smear per part's owner and image column (owners sorted within
@@ -1081,10 +1103,16 @@ class PyrenderRenderer:
         image *= (reach[:, pair_col] < far[None, :])[..., None]
         used, first = np.unique(pair_col, return_index=True)
         total = np.add.reduceat(image, first, axis=1)
-        # Onto the water pixels of those columns, each once.
-        on_row, on = np.nonzero(water[:, used])
-        on_col = used[on]
-        raw[on_row, on_col] += by_channel(fresnel[on_row, on_col][:, None], total[on_row, on])
+        # Onto the water pixels of those columns, each once: a run of neighbouring columns
+        # at a time, as slices of the frame from its first row of water on, the rest of
+        # each slice (the parts, the sky) taking 0 (numpy's indexed arithmetic over the many
+        # water pixels below a part costs several times more).
+        top = int(np.argmax(water.any(axis=1)))
+        ends = np.flatnonzero(np.diff(used) > 1) + 1
+        for j0, j1 in zip(np.append(0, ends), np.append(ends, len(used)), strict=True):
+            c0, c1 = used[j0], used[j1 - 1] + 1
+            share = fresnel[top:, c0:c1] * water[top:, c0:c1]
+            raw[top:, c0:c1] += by_channel(share[..., None], total[top:, j0:j1])
 
     def _per_camera(self, kind: str, camera: CameraPose, make, *extra):
         """``make()`` for ``camera`` (and ``extra``), kept: what depends on the camera alone.
