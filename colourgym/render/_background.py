@@ -206,10 +206,11 @@ def sky_dome(rays: np.ndarray, light: SeaLight) -> np.ndarray:
 
     Scenes without a dome see their uniform :attr:`SeaLight.sky`.
     """
+    domed = np.flatnonzero(light.dome.domed) if light.dome is not None else []
+    if len(domed) and len(domed) == len(light.sky):  # every scene's dome: no uniform sky
+        w = light.dome.take(domed).weights(rays[domed])
+        return np.einsum("amk,akc->amc", w, light.dome_raw[domed])
     out = np.broadcast_to(light.sky[:, None, :], rays.shape).copy()
-    if light.dome is None:
-        return out
-    domed = np.flatnonzero(light.dome.domed)
     if len(domed):
         w = light.dome.take(domed).weights(rays[domed])
         out[domed] = np.einsum("amk,akc->amc", w, light.dome_raw[domed])
