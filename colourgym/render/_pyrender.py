@@ -831,14 +831,11 @@ class PyrenderRenderer:
             scale = float(pipe.frame_exposure(means, mode))
         else:
             scale = pipe.exposure_scale(sun, sky, indoors)
-        raw = raw * scale
         if pipe.frame_white_balance:
             gains = pipe.frame_gains(means)
         else:
             gains = pipe.gains(illuminant=scene.illuminant())
-        if rng is not None:
-            raw = pipe.add_noise(raw, rng)
-        image = pipe.jpeg(pipe.to_srgb8(raw, gains))
+        image = pipe.frame8(raw, scale, gains, rng)
         frame = Frame(
             image=image, masks=masks, named_masks=named, depth=depth, backend=self.backend
         )

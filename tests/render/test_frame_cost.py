@@ -117,3 +117,20 @@ def test_masks_and_heights_at_the_covered_pixels_are_the_whole_frames(renderer, 
     whole = cam.position[2] + rays[..., 2] * (depth / along)
     drawn = np.flatnonzero(code)
     assert np.array_equal(renderer._height_of(cam, depth, drawn), whole.ravel()[drawn])
+
+
+@pytest.mark.parametrize("jpeg_quality", [None, 80])
+@pytest.mark.parametrize("shape", [(480, 640), (37, 700), (5, 3)])
+def test_a_frame_developed_a_band_at_a_time_is_the_whole_frames(shape, jpeg_quality):
+    """:meth:`CameraPipeline.frame8` gives the whole frame's steps, noise and all, to the bit."""
+    pipe = CameraPipeline(CameraModel(jpeg_quality=jpeg_quality))
+    raw = np.random.default_rng(2).gamma(0.5, 0.4, (*shape, 3))
+    gains = np.array([1.7, 1.0, 1.3])
+    for rng in (None, 7):
+        noise = None if rng is None else np.random.default_rng(rng)
+        whole = raw * 0.61
+        if noise is not None:
+            whole = pipe.add_noise(whole, noise)
+        whole = pipe.jpeg(pipe.to_srgb8(whole, gains))
+        noise = None if rng is None else np.random.default_rng(rng)
+        assert np.array_equal(pipe.frame8(raw, 0.61, gains, noise), whole)
