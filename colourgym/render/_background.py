@@ -414,7 +414,7 @@ def sea_frame(camera, rays: np.ndarray, empty: np.ndarray, light: SeaLight, face
     glints = bool(one.beam[0] > 0)
     out, fields = _interpolated(lambda r: _sea_fields(r, one), camera, rays, empty, below,
                                 one.sun[0], glint=glints)  # fmt: skip
-    top, where, excess = h, np.zeros((0, w), dtype=bool), np.zeros((0, w, 3))
+    top, where, change = h, np.zeros((0, w), dtype=bool), np.zeros((0, w))
     if glints:
         flat = fields.reshape(-1, 2)
         glint = below & (fields[..., 0] > 0)
@@ -436,10 +436,10 @@ def sea_frame(camera, rays: np.ndarray, empty: np.ndarray, light: SeaLight, face
         top = int(index[0]) // w if len(index) else h
         change = 0.0 - fields[top:, :, 0]
         change.reshape(-1)[index[lit] - top * w] = sparkle[lit] - level[lit]
-        where, excess = glint[top:] & empty[top:], by_channel(change[..., None], one.sun[0])
+        where = glint[top:] & empty[top:]
     disc, value = sun_disc(camera, rays, empty & ~below, one)
     out[np.unravel_index(disc, below.shape)] += value
-    return out, Unmetered(top, where, excess, disc, value)
+    return out, Unmetered(top, where, change, one.sun[0], disc, value)
 
 
 class Unmetered(NamedTuple):
@@ -449,10 +449,11 @@ class Unmetered(NamedTuple):
     ----------
     top
         The first row of the frame that the glint reaches (its height if none).
-    where, excess
+    where, change, sun
         ``(h - top, w)`` the pixels from row ``top`` on where the sparkle is drawn (the
-        glint's empty pixels), and ``(h - top, w, 3)`` what it adds to each (the sparkle
-        less the smooth glint; meaningful where ``where``).
+        glint's empty pixels), and ``(h - top, w)`` what it adds to each (the sparkle less
+        the smooth glint; meaningful where ``where``) in the sun's raw colour ``sun``
+        ``(3,)``: the camera reads it only if it meters on the frame.
     index, value
         The flat indices of the pixels the sun's disc covers and what it adds to each
         (:func:`sun_disc`).
@@ -460,14 +461,15 @@ class Unmetered(NamedTuple):
 
     top: int
     where: np.ndarray
-    excess: np.ndarray
+    change: np.ndarray
+    sun: np.ndarray
     index: np.ndarray
     value: np.ndarray
 
     @classmethod
     def none(cls, w: int = 0) -> Unmetered:
         """Nothing added."""
-        return cls(0, np.zeros((0, w), dtype=bool), np.zeros((0, w, 3)),
+        return cls(0, np.zeros((0, w), dtype=bool), np.zeros((0, w)), np.zeros(3),
                    np.zeros(0, dtype=np.int64), np.zeros((0, 3)))  # fmt: skip
 
     def any(self) -> bool:
@@ -480,7 +482,7 @@ class Unmetered(NamedTuple):
         ``transmission``: ``(h, w)`` the share of each pixel's light that the fog lets
         through, if any, which what is added goes through too.
         """
-        excess, value = self.excess, self.value
+        excess, value = by_channel(self.change[..., None], self.sun), self.value
         if transmission is not None:
             excess = excess * transmission[self.top :, :, None]
             value = value * transmission.reshape(-1)[self.index][:, None]

@@ -134,3 +134,64 @@ def test_a_frame_developed_a_band_at_a_time_is_the_whole_frames(shape, jpeg_qual
         whole = pipe.jpeg(pipe.to_srgb8(whole, gains))
         noise = None if rng is None else np.random.default_rng(rng)
         assert np.array_equal(pipe.frame8(raw, 0.61, gains, noise), whole)
+
+
+def test_the_meters_frame_takes_away_what_each_pixel_was_given():
+    """:meth:`Unmetered.removed_from` is the pixel-by-pixel subtraction, fog and all."""
+    from colourgym.render._background import Unmetered
+    from colourgym.utils._channels import by_channel
+
+    rng = np.random.default_rng(4)
+    h, w, top = 30, 40, 12
+    raw = rng.random((h, w, 3))
+    where = rng.random((h - top, w)) < 0.6
+    change = rng.standard_normal((h - top, w))
+    sun = np.array([1.3, 1.0, 0.7])
+    index = np.array([3, 17, 45, 200])  # the disc's pixels, above the glint's rows
+    value = rng.random((4, 3))
+    unmetered = Unmetered(top, where, change, sun, index, value)
+    assert unmetered.any() and not Unmetered.none(w).any()
+    for transmission in (None, rng.random((h, w))):
+        expected = raw.copy().reshape(-1, 3)
+        pixels = np.flatnonzero(where) + top * w
+        excess = by_channel(change.reshape(-1)[pixels - top * w][:, None], sun)
+        lit = value
+        if transmission is not None:
+            excess = excess * transmission.reshape(-1)[pixels][:, None]
+            lit = value * transmission.reshape(-1)[index][:, None]
+        expected[pixels] -= excess
+        expected[index] -= lit
+        got = unmetered.removed_from(raw, transmission)
+        assert np.array_equal(got, expected.reshape(h, w, 3))
+    assert np.array_equal(raw, np.random.default_rng(4).random((h, w, 3)))  # raw untouched
+
+
+def test_the_normals_tables_are_the_decoded_normals():
+    from colourgym.render._pyrender import (
+        _code_index,
+        _normals_of_codes,
+        _sh_of_codes,
+        _unit_normals,
+    )
+    from colourgym.scene._skydome import sh_basis
+
+    codes = np.random.default_rng(5).integers(0, 256, (20, 30, 2)).astype(np.uint8)
+    at = np.array([0, 7, 123, 599])
+    index = _code_index(codes, at)
+    decoded = _unit_normals(codes.reshape(-1, 2)[at])
+    assert np.array_equal(_normals_of_codes()[index], decoded)
+    assert np.array_equal(_sh_of_codes()[index], sh_basis(decoded))
+
+
+def test_the_frames_grid_of_rays_is_kept_per_camera_and_read_only():
+    from colourgym.render._background import _frame_grid, _node_rays, _stride
+
+    camera = _lone_scene().camera
+    nodes, centres = _frame_grid(camera)
+    assert _frame_grid(camera)[0] is nodes
+    assert not nodes.flags.writeable and not centres.flags.writeable
+    k = _stride(camera)
+    ys, xs = np.arange(-(-camera.height // k) + 1) * k, np.arange(-(-camera.width // k) + 1) * k
+    assert np.array_equal(nodes, _node_rays(camera, ys, xs).reshape(-1, 3))
+    assert np.array_equal(centres, _node_rays(camera, ys[:-1] + k // 2, xs[:-1] + k // 2)
+                          .reshape(-1, 3))  # fmt: skip
