@@ -634,11 +634,12 @@ def _interpolated(f, camera, rays, need, below, sun, glint=True):
     flag |= (cross & side)[:, None]
     grown = _grow(flag)
     redo = np.repeat(np.repeat(grown, k, axis=0)[:h], k, axis=1)[:, :w] & need
-    if redo.any():
-        exact = f(rays[redo])
-        out[redo] = exact[:, :3]
+    redo = np.flatnonzero(redo)  # once, for the three arrays indexed by it
+    if len(redo):
+        exact = f(rays.reshape(-1, 3)[redo])
+        out.reshape(-1, 3)[redo] = exact[:, :3]
         if glint:
-            fields[redo] = exact[:, 3:]
+            fields.reshape(-1, 2)[redo] = exact[:, 3:]
     return out, fields
 
 

@@ -739,7 +739,7 @@ class PyrenderRenderer:
         # The parts' codes in red and green, their world normals in blue and alpha.
         seg_img, depth = self._gl_pass(prs, flags.SEG | flags.RGBA, seg_map)
         code = seg_img[..., 0].astype(np.int64) + (seg_img[..., 1].astype(np.int64) << 8)
-        depth = depth.astype(np.float32)
+        depth = depth.astype(np.float32, copy=False)  # (it is: read back as such)
         at_sea = scene.environment != "room"
         mirror = self._mirror_pass(scene, prs, seg_map, self._stage()[2]) if at_sea else None
         if at_sea:
@@ -799,7 +799,7 @@ class PyrenderRenderer:
             self._renderer._renderer.mirrored = False
             prs.set_pose(cam_node, pose)
         code = seg_img[..., 0].astype(np.int64) + (seg_img[..., 1].astype(np.int64) << 8)
-        return code, seg_img[..., 2:4], depth.astype(np.float32)
+        return code, seg_img[..., 2:4], depth.astype(np.float32, copy=False)
 
     def _height_of(self, camera: CameraPose, depth: np.ndarray, at: np.ndarray) -> np.ndarray:
         """The height z of what pixels ``at`` (flat indices) show at ``depth`` along the view.
