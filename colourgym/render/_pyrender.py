@@ -47,6 +47,7 @@ from colourgym.optics._camera import CameraModel, CameraPipeline
 from colourgym.render._background import (
     WALL_LAMP_SHARE,
     SeaLight,
+    Unmetered,
     facet_counts,
     sea_frame,
     sky_glow,
@@ -88,16 +89,37 @@ _FACES_SHADERS = {
 
 
 @functools.cache
+def _normals_of_codes() -> np.ndarray:
+    """``(65536, 3)`` the unit normal (:func:`_unit_normals`) of every 8-bit octahedral code.
+
+    Indexed by ``blue << 8 | alpha`` of the segmentation pass (:func:`_code_index`): a
+    lookup per pixel, the same numbers as the decoding.
+    """
+    codes = np.arange(65536)
+    out = _unit_normals(np.stack([codes >> 8, codes & 255], axis=1).astype(np.uint8))
+    out.setflags(write=False)
+    return out
+
+
+@functools.cache
 def _sh_of_codes() -> np.ndarray:
     """``(65536, 9)`` the harmonics (:func:`sh_basis`) of every 8-bit octahedral normal.
 
-    Indexed by ``blue << 8 | alpha`` of the segmentation pass: a lookup per pixel.
+    Indexed as :func:`_normals_of_codes`: a lookup per pixel.
     """
-    codes = np.arange(65536)
-    octahedral = np.stack([codes >> 8, codes & 255], axis=1).astype(np.uint8)
-    out = sh_basis(_unit_normals(octahedral))
+    out = sh_basis(_normals_of_codes())
     out.setflags(write=False)
     return out
+
+
+def _code_index(octahedral: np.ndarray, at: np.ndarray) -> np.ndarray:
+    """The index in :func:`_normals_of_codes` of the pixels ``at`` (flat) of a pass's codes.
+
+    ``octahedral``: ``(h, w, 2)`` the segmentation pass's blue and alpha.
+    """
+    index = octahedral[..., 0].ravel()[at].astype(np.int64) << 8
+    index |= octahedral[..., 1].ravel()[at]
+    return index
 
 
 def _unit_normals(octahedral: np.ndarray) -> np.ndarray:
@@ -620,8 +642,7 @@ class PyrenderRenderer:
         self._stage_nodes = None
         # What the last frame at sea adds to its smooth background, which the meter does
         # not read (:meth:`_metered`), and the scene it belongs to.
-        self._unmetered: tuple[np.ndarray, np.ndarray] = (np.zeros(0, dtype=np.int64),
-                                                          np.zeros((0, 3)))  # fmt: skip
+        self._unmetered = Unmetered.none(self.width)
         self._unmetered_scene: Scene | None = None
 
     @property
@@ -718,7 +739,7 @@ class PyrenderRenderer:
         # The parts' codes in red and green, their world normals in blue and alpha.
         seg_img, depth = self._gl_pass(prs, flags.SEG | flags.RGBA, seg_map)
         code = seg_img[..., 0].astype(np.int64) + (seg_img[..., 1].astype(np.int64) << 8)
-        depth = depth.astype(np.float32)
+        depth = depth.astype(np.float32, copy=False)  # (it is: read back as such)
         at_sea = scene.environment != "room"
         mirror = self._mirror_pass(scene, prs, seg_map, self._stage()[2]) if at_sea else None
         if at_sea:
@@ -778,7 +799,7 @@ class PyrenderRenderer:
             self._renderer._renderer.mirrored = False
             prs.set_pose(cam_node, pose)
         code = seg_img[..., 0].astype(np.int64) + (seg_img[..., 1].astype(np.int64) << 8)
-        return code, seg_img[..., 2:4], depth.astype(np.float32)
+        return code, seg_img[..., 2:4], depth.astype(np.float32, copy=False)
 
     def _height_of(self, camera: CameraPose, depth: np.ndarray, at: np.ndarray) -> np.ndarray:
         """The height z of what pixels ``at`` (flat indices) show at ``depth`` along the view.
@@ -810,14 +831,11 @@ class PyrenderRenderer:
             scale = float(pipe.frame_exposure(means, mode))
         else:
             scale = pipe.exposure_scale(sun, sky, indoors)
-        raw = raw * scale
         if pipe.frame_white_balance:
             gains = pipe.frame_gains(means)
         else:
             gains = pipe.gains(illuminant=scene.illuminant())
-        if rng is not None:
-            raw = pipe.add_noise(raw, rng)
-        image = pipe.jpeg(pipe.to_srgb8(raw, gains))
+        image = pipe.frame8(raw, scale, gains, rng)
         frame = Frame(
             image=image, masks=masks, named_masks=named, depth=depth, backend=self.backend
         )
@@ -835,15 +853,13 @@ class PyrenderRenderer:
         the next (capillary waves live for tenths of a second), and a camera's exposure and
         white balance settle over many frames: they see the glint's mean.
         """
-        if self._unmetered_scene is not scene or not len(self._unmetered[0]):
+        if self._unmetered_scene is not scene or not self._unmetered.any():
             return raw
-        index, excess = self._unmetered
+        transmission = None
         if scene.fog_density > 0:
-            d = depth.reshape(-1)[index] / self._view_terms(scene.camera)[0].reshape(-1)[index]
-            excess = excess * np.exp(-scene.fog_density * np.where(d > 0, d, np.inf))[:, None]
-        out = raw.copy()
-        out.reshape(-1, 3)[index] -= excess
-        return out
+            d = depth / self._view_terms(scene.camera)[0]
+            transmission = np.exp(-scene.fog_density * np.where(d > 0, d, np.inf))
+        return self._unmetered.removed_from(raw, transmission)
 
     def raw(
         self, scene: Scene, *, light: bool = False
@@ -940,8 +956,7 @@ class PyrenderRenderer:
             # Each face lit by the part of the dome it faces: the dome's irradiance at the
             # pixel's normal (its three spectra's harmonics), unshadowed as the isotropic
             # sky was; parts only, the rest is the background's.
-            index = normals[..., 0].ravel()[drawn].astype(np.int64) << 8
-            index |= normals[..., 1].ravel()[drawn]
+            index = _code_index(normals, drawn)
             part_raw += _dome_on_faces(_sh_of_codes()[index], at, dome, dome_tables)
         else:
             # The isotropic sky, (1 + n_z) / 2 (or (1 + max(n_z, 0)) / 2 without water).
@@ -983,9 +998,8 @@ class PyrenderRenderer:
             raw[...] = pipe.raw(scene.water.reflectance, wall_light)
         else:
             sea = _sea_light(scene, pipe)
-            frame_sea, self._unmetered = sea_frame(scene.camera, rays, empty, sea,
-                                                   self._facets(scene.camera))  # fmt: skip
-            raw = np.ascontiguousarray(frame_sea)
+            raw, self._unmetered = sea_frame(scene.camera, rays, empty, sea,
+                                             self._facets(scene.camera))  # fmt: skip
             self._unmetered_scene = scene
         raw.reshape(-1, 3)[drawn] = part_raw
         if scene.environment != "room":
@@ -1038,12 +1052,14 @@ class PyrenderRenderer:
         at = code_m.ravel()[hit]
         if wet_offset:  # the wet band's image, as wet as the band
             at = np.where(wet(-image_z), at + wet_offset, at)
-        normal = _unit_normals(normals_m[rows, cols])
+        # The normals and their harmonics by table, as the image's faces take them.
+        index = _code_index(normals_m, hit)
+        normal = _normals_of_codes()[index]
         sun = next(light for light in scene.lights if light.kind == "sun")
         cos_sun = np.clip(normal @ -np.asarray(sun.direction, dtype=float), 0.0, None)
         part = by_channel(cos_sun[:, None], sun_table[at])
         if dome_tables is not None:
-            part += _dome_on_faces(sh_basis(normal), at, scene.sky_dome, dome_tables)
+            part += _dome_on_faces(_sh_of_codes()[index], at, scene.sky_dome, dome_tables)
         else:
             up = normal[:, 2] if water_table is not None else np.clip(normal[:, 2], 0.0, None)
             part += by_channel((0.5 + 0.5 * up)[:, None], sky_table[at])
@@ -1051,8 +1067,8 @@ class PyrenderRenderer:
             part += by_channel((0.5 - 0.5 * normal[:, 2])[:, None], water_table[at])
         if emit_table is not None:
             part += emit_table[at]
-        rays = self._camera_rays(cam)
-        mirrored = rays[rows, cols] * (1.0, 1.0, -1.0)
+        rays = self._camera_rays(cam).reshape(-1, 3)[hit]
+        mirrored = rays * (1.0, 1.0, -1.0)
         change = part - sky_glow(mirrored[None], sea)[0]
         sigma = wave_blur(scene.wave_slope_variance)
         # How far out each water pixel's point lies, and each image point: water beyond a
@@ -1060,7 +1076,7 @@ class PyrenderRenderer:
         # waves' tilt; the smear reaches only the nearer water, each part's by its own
         # farthest point in the column.
         flat, reach, fresnel = self._water_terms(cam)
-        seen = depth_m[rows, cols] / np.clip(rays[rows, cols] @ self._forward(cam), 1e-6, None)
+        seen = depth_m[rows, cols] / np.clip(rays @ self._forward(cam), 1e-6, None)
         seen *= flat[rows, cols]
         kernel = self._smear_kernel(cam, sigma)
         # One column of the smear per part's owner and image column (owners sorted within
@@ -1084,10 +1100,16 @@ class PyrenderRenderer:
         image *= (reach[:, pair_col] < far[None, :])[..., None]
         used, first = np.unique(pair_col, return_index=True)
         total = np.add.reduceat(image, first, axis=1)
-        # Onto the water pixels of those columns, each once.
-        on_row, on = np.nonzero(water[:, used])
-        on_col = used[on]
-        raw[on_row, on_col] += by_channel(fresnel[on_row, on_col][:, None], total[on_row, on])
+        # Onto the water pixels of those columns, each once: a run of neighbouring columns
+        # at a time, as slices of the frame from its first row of water on, the rest of
+        # each slice (the parts, the sky) taking 0 (numpy's indexed arithmetic over the many
+        # water pixels below a part costs several times more).
+        top = int(np.argmax(water.any(axis=1)))
+        ends = np.flatnonzero(np.diff(used) > 1) + 1
+        for j0, j1 in zip(np.append(0, ends), np.append(ends, len(used)), strict=True):
+            c0, c1 = used[j0], used[j1 - 1] + 1
+            share = fresnel[top:, c0:c1] * water[top:, c0:c1]
+            raw[top:, c0:c1] += by_channel(share[..., None], total[top:, j0:j1])
 
     def _per_camera(self, kind: str, camera: CameraPose, make, *extra):
         """``make()`` for ``camera`` (and ``extra``), kept: what depends on the camera alone.
