@@ -22,7 +22,6 @@ from colourgym.bench._suites import Cell, Suite
 from colourgym.envs._objects import ObjectSource
 from colourgym.learners._base import input_validated, validated_input
 from colourgym.learners._incremental import PaperKNNPath, RefitPool, pool_posteriors
-from colourgym.learners._knn import PaperKNN
 from colourgym.learners._pipeline import FeaturePipeline, split_pipeline
 from colourgym.learners._registry import PRIOR_LEARNERS, make_learner
 from colourgym.oracle._registry import make_oracle
@@ -263,10 +262,7 @@ def run_curve(
     # the paper's k-NN, refitted otherwise; answered samples are tracked by the pool's mask.
     # A refitted pool's model is the model scored, so each answer costs one fit; the paper's
     # k-NN's path names the held-out objects itself, as the model refitted would.
-    if type(learner) is PaperKNN:
-        pool = PaperKNNPath(learner, X, dataset.X_test)
-    else:
-        pool = pool_posteriors(learner, X)
+    pool = pool_posteriors(learner, X, dataset.X_test)
     own_path = isinstance(pool, PaperKNNPath)
     semi_supervised = learner_name in SEMI_SUPERVISED
     classes = _class_counts(dataset.y_test)
@@ -448,7 +444,6 @@ def _run_unit(suite: Suite, unit: Unit) -> list[dict]:
     # Each learner's fits, with the features they were fitted on and scored on: the oracles'
     # datasets share their objects' features (a feature pipeline's are its own).
     fits: dict[str, tuple[np.ndarray, np.ndarray, SharedFits]] = {}
-    checked: dict[int, np.ndarray] = {}  # features checked, by id (kept, so ids stay theirs)
     for oracle in suite.oracles:
         dataset = data[oracle]
         agreement = float(np.mean(dataset.answers_pool == dataset.names_pool))
@@ -463,12 +458,10 @@ def _run_unit(suite: Suite, unit: Unit) -> list[dict]:
                 seen = dataclasses.replace(dataset, X_pool=X_pool, X_test=X_test)
             kept = fits.get(learner)
             if kept is None or kept[0] is not seen.X_pool or kept[1] is not seen.X_test:
+                _check_features(seen)  # once for the learner's runs on these features
                 kept = fits[learner] = (seen.X_pool, seen.X_test, SharedFits())
             shared = kept[2]
             curves = []
-            if not all(id(a) in checked for a in (seen.X_pool, seen.X_test)):
-                _check_features(seen)  # once for every run on these features
-                checked.update({id(a): a for a in (seen.X_pool, seen.X_test)})
             with validated_input():
                 top = ceiling(seen, base, unit.seed, params)
                 before = accuracy_before(seen, base, unit.seed, params)

@@ -93,6 +93,13 @@ def _features_graph(pipeline, learner_graph):
         nodes.append(helper.make_node(op, inputs, [name], **attrs))
         return name
 
+    def columns(start, stop, tag):  # columns start:stop of the input (a Slice on axis 1)
+        for what, value in (("start", start), ("stop", stop), ("axis", 1)):
+            inits.append(numpy_helper.from_array(np.array([value], dtype=np.int64),
+                                                 f"{tag}_{what}"))  # fmt: skip
+        return node("Slice", ["input", f"{tag}_start", f"{tag}_stop", f"{tag}_axis"],
+                    f"{tag}_cols")  # fmt: skip
+
     if pipeline.space == "lab":  # the constants of the sRGB decoding and of CIELAB
         matrix = colour.RGB_COLOURSPACES["sRGB"].matrix_RGB_to_XYZ
         white = colour.xy_to_XYZ(
@@ -131,7 +138,7 @@ def _features_graph(pipeline, learner_graph):
                     f"{tag}_lab")  # fmt: skip
 
     def colour_part(start, tag):
-        cols = _slice(nodes, inits, "input", start, start + 3, tag)
+        cols = columns(start, start + 3, tag)
         return lab(cols, tag) if pipeline.space == "lab" else cols
 
     parts = [colour_part(0, "colour")]
@@ -143,9 +150,9 @@ def _features_graph(pipeline, learner_graph):
         const("per_el_unit", 1 / el_unit)
         const("radians", np.pi / 180)
         const("radius", 180.0 / (np.pi * az_unit))
-        elevation = node("Mul", [_slice(nodes, inits, "input", at, at + 1, "el"),
+        elevation = node("Mul", [columns(at, at + 1, "el"),
                                  "per_el_unit"], "el_units")  # fmt: skip
-        azimuth = node("Mul", [_slice(nodes, inits, "input", at + 1, at + 2, "az"),
+        azimuth = node("Mul", [columns(at + 1, at + 2, "az"),
                                "radians"], "az_rad")  # fmt: skip
         parts += [
             elevation,
@@ -162,18 +169,6 @@ def _features_graph(pipeline, learner_graph):
     # The learner's graph's operator sets and IR version, so that the two merge.
     return helper.make_model(graph, opset_imports=list(learner_graph.opset_import),
                              ir_version=learner_graph.ir_version)  # fmt: skip
-
-
-def _slice(nodes, inits, source: str, start: int, stop: int, tag: str) -> str:
-    """Columns ``start:stop`` of ``source`` (a Slice node on axis 1)."""
-    from onnx import helper, numpy_helper
-
-    for name, value in (("start", start), ("stop", stop), ("axis", 1)):
-        inits.append(numpy_helper.from_array(np.array([value], dtype=np.int64), f"{tag}_{name}"))
-    out = f"{tag}_cols"
-    nodes.append(helper.make_node("Slice", [source, f"{tag}_start", f"{tag}_stop",
-                                            f"{tag}_axis"], [out]))  # fmt: skip
-    return out
 
 
 def _plain(est):

@@ -275,7 +275,7 @@ class IncrementalParzen(_PoolBase):
         return self._cache
 
 
-def pool_posteriors(learner, X_pool) -> PoolPosteriors:
+def pool_posteriors(learner, X_pool, X_eval=None) -> PoolPosteriors:
     """Pool posteriors for ``learner``: exact incremental where the maths allows, else refits.
 
     Parameters
@@ -284,13 +284,19 @@ def pool_posteriors(learner, X_pool) -> PoolPosteriors:
         A scikit-learn classifier with ``predict_proba``.
     X_pool
         Pool features, ``(n_pool, n_features)``.
+    X_eval
+        Held-out features the run is scored on, if any: the paper's k-NN's path names them
+        itself (:meth:`PaperKNNPath.predict_eval`).
 
     Returns
     -------
     PoolPosteriors
         :class:`IncrementalKNN` for a uniform :class:`KNNClassifier` (without a prior),
-        :class:`IncrementalParzen` for a :class:`ParzenClassifier`, else :class:`RefitPool`.
+        :class:`IncrementalParzen` for a :class:`ParzenClassifier`, :class:`PaperKNNPath`
+        for a :class:`PaperKNN` given ``X_eval``, else :class:`RefitPool`.
     """
+    if type(learner) is PaperKNN and X_eval is not None:
+        return PaperKNNPath(learner, X_pool, X_eval)
     if type(learner) is KNNClassifier and learner.weights == "uniform":
         return IncrementalKNN(learner, X_pool)
     if type(learner) is ParzenClassifier:

@@ -491,7 +491,6 @@ def dock_from_draws(u: np.ndarray, config: DockConfig = DockConfig()) -> SceneBa
     post[:, 3] = layout.positions[:, 0]
     post[:, 4] = layout.positions[:, 1] + DOCK_POST_BEHIND
     post[:, 5] = DOCK_POST_Z
-    grid = refl.shape[1]
     frame_parts = FrameParts.of_parts(
         np.concatenate([layout.scene_of, layout.scene_of]),
         np.concatenate([np.arange(k), np.full(k, -1)]),
@@ -499,7 +498,7 @@ def dock_from_draws(u: np.ndarray, config: DockConfig = DockConfig()) -> SceneBa
         np.concatenate([
             np.tile(surface("placard white", config.paint_table("white")).reflectance, (k, 1)),
             np.tile(surface("post", DOCK_POST_GREY).reflectance, (k, 1)),
-        ]).reshape(-1, grid),
+        ]),
     )  # fmt: skip
 
     def objects_of(i: int) -> list[SceneObject]:

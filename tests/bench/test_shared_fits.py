@@ -71,9 +71,9 @@ def test_a_run_refuses_features_that_are_not_finite(where):
 def test_the_paper_knn_s_incremental_path_gives_the_refitted_curves(strategy, seed, monkeypatch):
     """A run of the paper's k-NN (K chosen on its 3:1 split after every answer) follows it
     from distances made once; refitting it after every answer gives the same steps."""
-    import colourgym.bench._runner as runner
+    import colourgym.learners._incremental as incremental
 
     data = _dataset(seed)
     path = run_curve(data, "paper-knn", strategy, seed, 25)
-    monkeypatch.setattr(runner, "PaperKNN", type("NotPaperKNN", (), {}))  # refit every answer
+    monkeypatch.setattr(incremental, "PaperKNN", type("NotPaperKNN", (), {}))  # refit instead
     assert run_curve(data, "paper-knn", strategy, seed, 25) == path
