@@ -38,6 +38,7 @@ from colourgym.bench._metrics import (
     runs_of,
 )
 from colourgym.bench._report import load_results
+from colourgym.utils._figure import subplots
 
 #: Answer counts reported (0: before any answer, for pre-trained learners).
 CHECKPOINTS = (0, 5, 10, 20)
@@ -258,17 +259,13 @@ def learned_table(table: dict, budget: int = 20) -> list[str]:
 
 
 def figure(tables: dict[str, dict], path: Path, budget: int = 20, ylim=(0, 1)) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
 
     cams = list(tables)
     keys = list(tables[cams[0]])
     scenarios, regimes = (_order(keys, i) for i in range(2))
     learners = _order([k for t in tables.values() for k in t], 2)  # every camera's
-    fig, axes = plt.subplots(len(cams), len(scenarios), figsize=(4.2 * len(scenarios),
-                             3.2 * len(cams)), sharey=True, squeeze=False)  # fmt: skip
+    fig, axes = subplots(len(cams), len(scenarios), figsize=(4.2 * len(scenarios),
+                         3.2 * len(cams)), sharey=True, squeeze=False)  # fmt: skip
     x = np.arange(len(regimes))
     for i, cam in enumerate(cams):
         for j, s in enumerate(scenarios):
@@ -295,7 +292,6 @@ def figure(tables: dict[str, dict], path: Path, budget: int = 20, ylim=(0, 1)) -
         row[-1].legend(fontsize=7, loc="lower left")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
-    plt.close(fig)
 
 
 def main(argv=None) -> int:

@@ -20,6 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from colourgym.bench._metrics import PAIR_COLUMNS, Run, runs_of
+from colourgym.utils._figure import subplots
 
 #: Resolution of every figure, and the widest or tallest it gets, inches.
 DPI = 100
@@ -41,15 +42,6 @@ _STEPS = (1, 2, 5, 10)
 _STYLES = ("-", "--", ":", "-.", (0, (5, 1, 1, 1, 1, 1)), (0, (1, 3)), (0, (8, 2)))
 
 _PNG = {"Software": None}
-
-
-def _pyplot():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
 
 
 def learner_colours(learners: Sequence[str]) -> dict[str, str]:
@@ -241,7 +233,6 @@ def plot_faceted_curves(
     fig, drawn = faceted_curves_figure(rows, metric=metric, title=title, target=target,
                                        level=level)  # fmt: skip
     fig.savefig(path, metadata=_PNG)
-    _pyplot().close(fig)
     return drawn
 
 
@@ -257,7 +248,6 @@ def faceted_curves_figure(
     from matplotlib.lines import Line2D
     from matplotlib.ticker import MaxNLocator
 
-    plt = _pyplot()
     runs = runs_of(rows)
     facets = Facets(runs)
     colours = learner_colours(facets.learners)
@@ -283,7 +273,7 @@ def faceted_curves_figure(
         extras.append((Line2D([], [], color="0.6", lw=0.7, ls="-."), f"{100 * target:g} %"))
     handles, labels = _entries(colours, styles, extras)
     frame = _Frame(n_rows, n_cols, (3.6, 2.7), title, len(labels))
-    fig, axes = plt.subplots(
+    fig, axes = subplots(
         n_rows, n_cols, figsize=frame.size, dpi=DPI, squeeze=False, sharex=True, sharey=True
     )
     drawn: dict = {}
@@ -356,7 +346,6 @@ def plot_answers_grid(summary: list[dict], path: str | Path, *, target: float = 
     ndarray
         The medians drawn, ``(rows, columns)``, ``nan`` where no run got there.
     """
-    plt = _pyplot()
     name = f"{100 * target:g}".replace(".", "_")
     lines = _order((rec.get("learner"), rec.get("strategy")) for rec in summary)
     groups = _order(tuple(rec.get(c) for c in PAIR_COLUMNS) for rec in summary)
@@ -382,8 +371,10 @@ def plot_answers_grid(summary: list[dict], path: str | Path, *, target: float = 
     cell_w, cell_h = 0.62, 0.36
     w = min(MAX_INCHES, 2.6 + cell_w * len(groups) + 1.2)
     h = min(MAX_INCHES, 1.6 + cell_h * len(lines) + 0.4 * max(len(varying), 1))
-    fig, ax = plt.subplots(figsize=(w, h), dpi=DPI, layout="constrained")
-    cmap = plt.get_cmap("viridis_r").with_extremes(bad="0.85")
+    fig, ax = subplots(figsize=(w, h), dpi=DPI, layout="constrained")
+    import matplotlib
+
+    cmap = matplotlib.colormaps["viridis_r"].with_extremes(bad="0.85")
     im = ax.imshow(np.ma.masked_invalid(med), cmap=cmap, vmin=1, vmax=budget, aspect="auto")
     pts = 72 * min(w / max(len(groups), 1), h / max(len(lines), 1))
     size = max(4.0, min(7.5, pts / 5))
@@ -412,7 +403,6 @@ def plot_answers_grid(summary: list[dict], path: str | Path, *, target: float = 
             "grey: none within the budget")  # fmt: skip
     fig.suptitle("\n".join(_title_lines(text, w)), fontsize="medium")
     fig.savefig(path, metadata=_PNG)
-    plt.close(fig)
     return med
 
 
@@ -427,7 +417,6 @@ def plot_pooled_curves(
     """
     from matplotlib.ticker import MaxNLocator
 
-    plt = _pyplot()
     learners = _order(k[0] for k in pooled)
     strategies = _order(k[1] for k in pooled)
     colours = learner_colours(learners)
@@ -440,7 +429,7 @@ def plot_pooled_curves(
     )
     handles, labels = _entries(colours, {})
     frame = _Frame(n_rows, n_cols, (4.6, 3.6), title, len(labels))
-    fig, axes = plt.subplots(n_rows, n_cols, figsize=frame.size, dpi=DPI, squeeze=False,
+    fig, axes = subplots(n_rows, n_cols, figsize=frame.size, dpi=DPI, squeeze=False,
                              sharey=True)  # fmt: skip
     drawn = {}
     span = (1.0, 0.0)
@@ -465,5 +454,4 @@ def plot_pooled_curves(
     _xlabels(axes, {divmod(k, n_cols) for k in range(n)}, "answers from the person")
     frame.finish(fig, handles, labels, "held-out accuracy, mean over groups")
     fig.savefig(path, metadata=_PNG)
-    plt.close(fig)
     return drawn

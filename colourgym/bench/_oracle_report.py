@@ -24,6 +24,7 @@ from colourgym.oracle._registry import make_oracle
 from colourgym.scene._lighting import DAY_REGIMES
 from colourgym.scene._spectral import daylight_spd, illuminant_d65, reflectance_from_srgb
 from colourgym.utils._errors import ColourGymError, require
+from colourgym.utils._figure import subplots
 
 #: Lights the stability table compares with D65.
 REPORT_LIGHTS = ("A", "FL11", "2500K")
@@ -337,14 +338,9 @@ def plot_oracle_report(report: dict[str, Any], path) -> None:
     second row: per scenario and regime, names as at noon against names asked twice, names
     of the paint under D65, and the constancy index of sunlit and shaded neutral faces.
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     constancy = report.get("constancy") or {}
     rows = 2 if constancy else 1
-    fig, grid = plt.subplots(rows, 3, figsize=(13, 3.8 * rows), dpi=100, squeeze=False)
+    fig, grid = subplots(rows, 3, figsize=(13, 3.8 * rows), dpi=100, squeeze=False)
     axes = grid[0]
     ag, co = report["agreement"], report["consistency"]
     ax = axes[0]
@@ -378,7 +374,6 @@ def plot_oracle_report(report: dict[str, Any], path) -> None:
     )
     fig.tight_layout()
     fig.savefig(path, metadata={"Software": None})
-    plt.close(fig)
 
 
 def _plot_constancy(axes, constancy: dict[str, Any]) -> None:

@@ -43,6 +43,7 @@ from colourgym.bench._metrics import (
 )
 from colourgym.bench._pooled import pooled_markdown, pooled_summary, write_pooled
 from colourgym.utils._errors import ColourGymError
+from colourgym.utils._figure import figure, subplots
 from colourgym.utils._progress import Progress
 
 #: The seed paper's class order (its Table I).
@@ -318,15 +319,6 @@ def confusion_markdown(cm: np.ndarray, classes: Sequence[str]) -> str:
 # --- figures -----------------------------------------------------------------------------
 
 
-def _pyplot():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
-
-
 def class_colours(classes: Sequence[str]) -> dict[str, tuple]:
     """A display colour per class: the colour its name names where matplotlib knows it."""
     from matplotlib import colors
@@ -375,8 +367,7 @@ def plot_confusion(
     cm: np.ndarray, classes: Sequence[str], path: str | Path, *, title: str = ""
 ) -> None:
     """A confusion matrix as a heat map with its counts, rows actual (Table I's layout)."""
-    plt = _pyplot()
-    fig, ax = plt.subplots(figsize=(5.6, 5.0), dpi=100)
+    fig, ax = subplots(figsize=(5.6, 5.0), dpi=100)
     ax.imshow(cm, cmap="Blues")
     for i in range(len(classes)):
         for j in range(len(classes)):
@@ -390,7 +381,6 @@ def plot_confusion(
     ax.set_title(title or "Confusion matrix (Table I layout)", fontsize="medium")
     fig.tight_layout()
     fig.savefig(path, metadata=_PNG)
-    plt.close(fig)
 
 
 def plot_rgb_scatter(
@@ -402,11 +392,10 @@ def plot_rgb_scatter(
     title: str = "",
 ) -> None:
     """Training data in RGB space, one colour per name (the paper's Fig. 3)."""
-    plt = _pyplot()
     X, y = np.asarray(X, dtype=float), np.asarray(y).astype(str)
     classes = list(classes) if classes is not None else sorted(set(y))
     colours = class_colours(classes)
-    fig = plt.figure(figsize=(6.0, 5.4), dpi=100)
+    fig = figure(figsize=(6.0, 5.4), dpi=100)
     ax = fig.add_subplot(projection="3d")
     for c in classes:
         m = y == c
@@ -423,7 +412,6 @@ def plot_rgb_scatter(
     ax.set_title(title or f"{len(y)} named objects in RGB space (as Fig. 3)", fontsize="medium")
     fig.tight_layout()
     fig.savefig(path, metadata=_PNG)
-    plt.close(fig)
 
 
 #: Axes of the slices: two opponent directions, orthogonal to the grey axis and each other.
@@ -467,7 +455,6 @@ def plot_decision_regions(
     outside the RGB cube are blank. The data within 12 levels of a slice's brightness are
     drawn on it, coloured by their names.
     """
-    plt = _pyplot()
     X, y = np.asarray(X, dtype=float), np.asarray(y).astype(str)
     classes = list(classes) if classes is not None else sorted(set(y))
     colours = class_colours(classes)
@@ -480,7 +467,7 @@ def plot_decision_regions(
     a = np.linspace(-span, span, resolution)
     uu, vv = np.meshgrid(a, a)
     rgb_table = np.array([colours[c] for c in classes])
-    fig, axes = plt.subplots(
+    fig, axes = subplots(
         len(levels), len(models), figsize=(3.4 * len(models), 3.3 * len(levels)), dpi=100,
         squeeze=False,
     )  # fmt: skip
@@ -513,7 +500,6 @@ def plot_decision_regions(
     fig.supylabel("(R + G - 2B) / sqrt 6", fontsize="small")
     fig.tight_layout()
     fig.savefig(path, metadata=_PNG)
-    plt.close(fig)
 
 
 # --- the report --------------------------------------------------------------------------

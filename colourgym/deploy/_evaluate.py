@@ -10,6 +10,7 @@ import numpy as np
 
 from colourgym.deploy._namer import ColourNamer
 from colourgym.utils._errors import ColourGymError
+from colourgym.utils._figure import subplots
 
 
 def score(names: Sequence[str], truth: Sequence[str], predicted: Sequence[str]) -> dict[str, Any]:
@@ -119,15 +120,11 @@ def format_evaluation(result: Mapping[str, Any]) -> str:
 
 def plot_confusion(result: Mapping[str, Any], path: str | Path, *, title: str = "") -> Path:
     """The confusion matrix as a PNG (scikit-learn's ``ConfusionMatrixDisplay``)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
     from sklearn.metrics import ConfusionMatrixDisplay
 
     names = result["names"]
-    fig, ax = plt.subplots(figsize=(1.0 + 0.62 * len(names), 0.8 + 0.55 * len(names)),
-                           layout="constrained")  # fmt: skip
+    fig, ax = subplots(figsize=(1.0 + 0.62 * len(names), 0.8 + 0.55 * len(names)),
+                       layout="constrained")  # fmt: skip
     ConfusionMatrixDisplay(np.asarray(result["confusion"]), display_labels=names).plot(
         ax=ax, colorbar=False, cmap="Blues", xticks_rotation=45
     )
@@ -138,5 +135,4 @@ def plot_confusion(result: Mapping[str, Any], path: str | Path, *, title: str = 
         f" ({result['n']} objects)", fontsize=10,
     )  # fmt: skip
     fig.savefig(path, dpi=110)
-    plt.close(fig)
     return Path(path)

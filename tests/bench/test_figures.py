@@ -88,9 +88,6 @@ def test_faceted_curves_draw_the_t_interval_of_each_groups_runs():
     np.testing.assert_allclose(lo, data.mean(axis=0) - half)
     # Bands are not the range of the runs.
     assert not np.allclose(lo, data.min(axis=0)) and not np.allclose(hi, data.max(axis=0))
-    import matplotlib.pyplot as plt
-
-    plt.close(fig)
 
 
 def test_one_colour_per_learner_one_style_per_strategy_whole_answer_ticks():
@@ -112,9 +109,6 @@ def test_one_colour_per_learner_one_style_per_strategy_whole_answer_ticks():
     assert len(style_of) == 2 and all(len(s) == 1 for s in style_of.values())
     assert len({next(iter(s)) for s in style_of.values()}) == 2
     assert fig._suptitle is not None  # the title is the figure's, laid out inside it
-    import matplotlib.pyplot as plt
-
-    plt.close(fig)
     assert len(set(learner_colours([str(i) for i in range(21)]).values())) == 21
 
 
@@ -214,3 +208,43 @@ def test_bench_prints_and_writes_the_pooled_summary(tmp_path, capsys, monkeypatc
     assert printed == {("spheres", r["strategy"], f"{r['accuracy_at_4']:.3f}") for r in records}
     with Image.open(tmp_path / "pooled-curves.png") as img:
         assert max(img.size) <= MAX_INCHES * DPI
+
+
+def test_figures_leave_the_users_backend_and_pyplot_alone(tmp_path):
+    """Drawing every kind of figure switches no backend and leaves no pyplot figure open."""
+    import subprocess
+    import sys
+
+    script = f"""
+import matplotlib
+matplotlib.use("svg")  # a user's choice, as a notebook's inline backend would be
+import matplotlib.pyplot as plt
+import numpy as np
+from pathlib import Path
+from colourgym.bench._figures import plot_faceted_curves
+from colourgym.bench._report import (
+    decision_models, plot_confusion, plot_decision_regions, plot_rgb_scatter)
+from colourgym.deploy._evaluate import plot_confusion as plot_evaluation
+out = Path({str(tmp_path)!r})
+rows = [dict(scenario="totems", regime="noon", test_regime="noon", oracle="person",
+             learner="knn", strategy="random", seed=s, n_answers=n, accuracy=0.1 * n,
+             ceiling=0.9, person_agreement=0.95) for s in range(3) for n in range(1, 5)]
+plot_faceted_curves(rows, out / "curves.png")
+cm = np.array([[3, 1], [0, 4]])
+plot_confusion(cm, ["red", "green"], out / "cm.png")
+X = np.random.default_rng(0).uniform(0, 255, (40, 3))
+y = np.where(X[:, 0] > X[:, 1], "red", "green")
+plot_rgb_scatter(X, y, out / "rgb.png")
+plot_decision_regions(decision_models(X, y), X, y, out / "regions.png", resolution=20)
+result = dict(names=["red", "green"], confusion=cm.tolist(), accuracy=0.875,
+              balanced_accuracy=0.875, n=8)
+plot_evaluation(result, out / "eval.png")
+print(matplotlib.get_backend(), len(plt.get_fignums()))
+"""
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                          timeout=120, check=False)  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.split() == ["svg", "0"]
+    for name in ("curves", "cm", "rgb", "regions", "eval"):
+        with Image.open(tmp_path / f"{name}.png") as im:
+            assert im.format == "PNG" and min(im.size) > 100
