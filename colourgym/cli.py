@@ -10,7 +10,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from colourgym._version import __version__
-from colourgym.utils._errors import ColourGymError, MissingExtraError
+from colourgym.utils._errors import ColourGymError, ColourGymException, exit_status
 
 
 class _Parser(argparse.ArgumentParser):
@@ -820,12 +820,9 @@ def main(argv: Sequence[str] | None = None) -> int:
 
         commands.update(ORACLE_FIT)
         return commands[args.command](args)
-    except ColourGymError as exc:
+    except ColourGymException as exc:  # bad input exits 2, a state at run time 1
         print(f"colourgym: error: {exc}", file=sys.stderr)
-        return 2
-    except MissingExtraError as exc:
-        print(f"colourgym: error: {exc}", file=sys.stderr)
-        return 1
+        return exit_status(exc)
     except KeyboardInterrupt:
         hint = " (the runs that finished are kept: add --resume to continue)" if (
             argv_list[:1] == ["bench"] and "--out" in argv_list

@@ -18,7 +18,7 @@ from urllib.parse import urlsplit
 
 from colourgym.bench._runner import Unit, run_unit
 from colourgym.bench._suites import Suite
-from colourgym.utils._errors import ColourGymError, require
+from colourgym.utils._errors import ColourGymError, ColourGymRuntimeError, require
 
 #: Execution backends, by name.
 BACKENDS = ("local", "dask", "ray")
@@ -166,7 +166,7 @@ def check_reachable(address: str, default_port: int) -> None:
     try:
         socket.create_connection((host, port), timeout=CONNECT_TIMEOUT).close()
     except OSError as exc:
-        raise ColourGymError(f"cannot reach a scheduler at {address!r}: {exc}") from None
+        raise ColourGymRuntimeError(f"cannot reach a scheduler at {address!r}: {exc}") from None
 
 
 def _dask(suite, units, n, address):
@@ -187,7 +187,9 @@ def _dask(suite, units, n, address):
         try:
             client = Client(address, timeout=CONNECT_TIMEOUT)
         except OSError as exc:
-            raise ColourGymError(f"cannot reach a dask scheduler at {address!r}: {exc}") from None
+            raise ColourGymRuntimeError(
+                f"cannot reach a dask scheduler at {address!r}: {exc}"
+            ) from None
     futures = []
     try:
         pid = os.getpid() if cluster is not None else None
@@ -247,7 +249,9 @@ def _ray(suite, units, n, address):
             else:
                 ray.init(address=address, **options)
         except ConnectionError as exc:
-            raise ColourGymError(f"cannot reach a Ray cluster at {address!r}: {exc}") from None
+            raise ColourGymRuntimeError(
+                f"cannot reach a Ray cluster at {address!r}: {exc}"
+            ) from None
         started = True
     task = ray.remote(num_cpus=1)(_task)
     pending = []

@@ -37,7 +37,7 @@ from colourgym.bench._runner import (
     units,
 )
 from colourgym.bench._suites import Suite
-from colourgym.utils._errors import ColourGymError
+from colourgym.utils._errors import ColourGymError, ColourGymRuntimeError
 from colourgym.utils._files import write_atomic
 
 PARTIAL = "journal.jsonl"
@@ -204,7 +204,7 @@ def folder_lock(out: Path) -> Iterator[None]:
             fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except BlockingIOError:
             holder = os.pread(fd, 32, 0).decode("ascii", "replace").strip() or "unknown"
-            raise ColourGymError(
+            raise ColourGymRuntimeError(
                 f"{out} is in use by another colourgym process (PID {holder}); wait for it to "
                 "finish or choose another --out"
             ) from None

@@ -8,7 +8,7 @@ import numpy as np
 
 from colourgym.names._vocabulary import Vocabulary, make_vocabulary
 from colourgym.scene._scene import Scene, SceneObject
-from colourgym.utils._errors import ColourGymError
+from colourgym.utils._errors import ColourGymError, ColourGymRuntimeError
 
 
 @dataclass(frozen=True)
@@ -45,7 +45,7 @@ class Answer:
         return self.refusal == "abstained"
 
 
-class BudgetExhausted(ColourGymError):
+class BudgetExhausted(ColourGymRuntimeError):
     """The oracle's question budget is spent; no more answers are given."""
 
 

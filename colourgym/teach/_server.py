@@ -29,7 +29,7 @@ import numpy as np
 
 from colourgym.teach._session import TeachSession
 from colourgym.teach._sources import FrameGone, FrameHub
-from colourgym.utils._errors import ColourGymError, require
+from colourgym.utils._errors import ColourGymError, ColourGymException, require
 
 STATIC = Path(__file__).with_name("static")
 #: The largest upload (model file or answers archive) and the most members of an archive.
@@ -377,7 +377,7 @@ def create_app(station: "Station", *, token: str | None = None, loopback: bool =
     app = FastAPI(title="colourgym teach", docs_url=None, redoc_url=None, openapi_url=None)
     app.mount("/static", StaticFiles(directory=STATIC), name="static")
 
-    @app.exception_handler(ColourGymError)
+    @app.exception_handler(ColourGymException)
     async def on_error(request, exc):  # noqa: ANN001
         return _error(exc)
 

@@ -37,7 +37,7 @@ from typing import Any
 
 import numpy as np
 
-from colourgym.utils._errors import ColourGymError
+from colourgym.utils._errors import ColourGymError, ColourGymRuntimeError
 from colourgym.utils._files import fsync_dir, write_atomic
 
 #: Columns of ``answers/labels.csv``, in order.
@@ -142,7 +142,7 @@ class TrainResult:
         return dict(self.__dict__)
 
 
-class SessionLocked(ColourGymError):
+class SessionLocked(ColourGymRuntimeError):
     """The session folder is open in another process."""
 
 

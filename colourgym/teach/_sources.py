@@ -18,7 +18,12 @@ from typing import Any
 
 import numpy as np
 
-from colourgym.utils._errors import ColourGymError, require
+from colourgym.utils._errors import (
+    ColourGymError,
+    ColourGymException,
+    ColourGymRuntimeError,
+    require,
+)
 
 #: File endings read as videos and as images.
 VIDEO_SUFFIXES = (".mp4", ".avi", ".mkv", ".mov", ".webm", ".m4v", ".mpg", ".mpeg")
@@ -346,7 +351,7 @@ class FrameHub:
                 t0 = time.monotonic()
                 try:
                     frame = self.source.grab()
-                except ColourGymError as exc:
+                except ColourGymException as exc:
                     self.error, frame = str(exc), None
                 with self._cond:
                     if stepping:
@@ -425,5 +430,5 @@ class FrameHub:
             self.source.close()
 
 
-class FrameGone(ColourGymError):
+class FrameGone(ColourGymRuntimeError):
     """The frame an answer refers to is no longer kept."""

@@ -4,7 +4,7 @@ import pytest
 
 from colourgym.bench import make_suite, map_units, rows_to_csv, run_suite, units
 from colourgym.cli import main
-from colourgym.utils import ColourGymError
+from colourgym.utils import ColourGymError, ColourGymRuntimeError
 
 # Two seeds x two regimes: four units, each of two oracles x one learner x two strategies.
 GRID = dict(
@@ -68,7 +68,7 @@ def test_units_arrive_as_they_finish_and_each_once(suite):
 )
 def test_an_unreachable_cluster_fails_clearly(suite, backend, address):
     pytest.importorskip("distributed" if backend == "dask" else "ray")
-    with pytest.raises(ColourGymError, match="cannot reach a scheduler at"):
+    with pytest.raises(ColourGymRuntimeError, match="cannot reach a scheduler at"):
         run_suite(suite, backend=backend, address=address)
 
 
@@ -97,7 +97,7 @@ def test_dask_local_cluster_gives_the_same_table(suite, local, tmp_path, capsys,
     # The scheduler and its workers listen on loopback only.
     assert watch.seen and not watch.exposed()
     assert (tmp_path / "curves.csv").read_text() == local
-    assert main(["bench", "--backend", "dask", "--address", "tcp://127.0.0.1:1"]) == 2
+    assert main(["bench", "--backend", "dask", "--address", "tcp://127.0.0.1:1"]) == 1
     assert "cannot reach a scheduler" in capsys.readouterr().err
 
 

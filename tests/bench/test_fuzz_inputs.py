@@ -59,16 +59,10 @@ BENCH_OPTIONS = [
     ("backend-unknown", ["--backend", "spark"], "--backend"),
     ("address-local", ["--address", "tcp://127.0.0.1:8786"], "add --backend"),
     (
-        "address-dask-closed",
-        ["--backend", "dask", "--address", "tcp://127.0.0.1:1"],
-        "cannot reach",
-    ),
-    (
         "address-dask-garbage",
         ["--backend", "dask", "--address", "tcp://host:port"],
         "bad cluster address",
     ),
-    ("address-ray-closed", ["--backend", "ray", "--address", "127.0.0.1:1"], "cannot reach"),
     (
         "address-and-workers",
         ["--backend", "dask", "--address", "tcp://127.0.0.1:1", "--workers", "3"],
@@ -96,9 +90,9 @@ BENCH_OPTIONS = [
 ]
 
 
-def _one_line(capsys, code, match):
+def _one_line(capsys, code, match, status=2):
     out = capsys.readouterr()
-    assert code == 2, out
+    assert code == status, out
     lines = out.err.strip().splitlines()
     assert len(lines) == 1, out.err
     assert lines[0].startswith("colourgym: error: "), out.err
@@ -111,6 +105,14 @@ def _one_line(capsys, code, match):
 def test_bad_bench_options(argv, match, capsys):
     # The case's options win over TINY's (argparse keeps the last).
     _one_line(capsys, main(["bench", *TINY, *argv]), match)
+
+
+@pytest.mark.parametrize("argv", [["--backend", "dask", "--address", "tcp://127.0.0.1:1"],
+                                  ["--backend", "ray", "--address", "127.0.0.1:1"]],
+                         ids=["dask", "ray"])  # fmt: skip
+def test_an_unreachable_cluster_is_a_state_not_bad_input(argv, capsys):
+    """Nothing listens there now: one line, exit 1 (the same command may work later)."""
+    _one_line(capsys, main(["bench", *TINY, *argv]), "cannot reach", status=1)
 
 
 # A valid tiny suite; each case replaces or adds one field.

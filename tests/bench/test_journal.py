@@ -231,7 +231,7 @@ def test_a_second_writer_is_refused_with_the_pid_of_the_first(tmp_path, capsys):
         argv = ["bench", "--seeds", "1", "--budget", "3", "--learners", "spheres",
                 "--strategies", "random", "--obs-mode", "features", "--out", str(tmp_path),
                 "--quiet"]  # fmt: skip
-        assert main(argv) == 2
+        assert main(argv) == 1  # a state (another writer), not bad input
         err = capsys.readouterr().err
         assert err.count("\n") == 1 and f"PID {holder.pid}" in err
         assert not (tmp_path / PARTIAL).exists()  # refused before any work

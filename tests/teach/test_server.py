@@ -307,7 +307,8 @@ def test_the_command_refuses_bad_input(tmp_path, capsys):
     assert "cannot choose among" in capsys.readouterr().err
     assert main(["teach", "--session", s, "--port", "70000"]) == 2
     with TeachSession(s):
-        assert main(["teach", "--session", s, "--source", "scene:buoys", "--port", "0"]) == 2
+        # a session another process holds is a state, not bad input
+        assert main(["teach", "--session", s, "--source", "scene:buoys", "--port", "0"]) == 1
     assert "one writer" in capsys.readouterr().err
 
 
