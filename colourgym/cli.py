@@ -723,10 +723,16 @@ def _info(args) -> int:
                 f"{devices[gpus[0]]['renderer']}: set EGL_DEVICE_ID={gpus[0]} to render on it"
             )
     data["hint"] = hint
+    from colourgym.learners._fastpaths import fast_paths_status
+
+    data["fast_paths"] = fast_paths_status()
     if args.json:
         print(json.dumps(data, indent=2))
     else:
         print(f"colourgym {data['colourgym']} (Python {data['python']})")
+        fast = data["fast_paths"]
+        print(f"learners' speed paths through scikit-learn's private code: "
+              f"{'on' if fast['enabled'] else 'off'} ({fast['reason']})")  # fmt: skip
         print(f"GL backend in use: {data['gl_backend']} (PYOPENGL_PLATFORM={selected})")
         if found:
             print(f"GL renderer: {data['gl_renderer']} ({data['gl_version']})")

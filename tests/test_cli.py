@@ -48,6 +48,9 @@ def test_bench_json_and_out(tmp_path, capsys):
     manifest = json.loads((tmp_path / "r" / "manifest.json").read_text())
     assert manifest["seeds"] == [0] and "colour-science" in manifest["versions"]
     assert manifest["suite"]["learners"] == ["spheres"] and "pyarrow" in manifest["versions"]
+    from colourgym.learners._fastpaths import fast_paths_status
+
+    assert manifest["fast_paths"] == fast_paths_status()  # whether the private paths ran
 
 
 @pytest.mark.slow
@@ -71,6 +74,7 @@ def test_info_reports_a_gl_backend(capsys):
     data = json.loads(capsys.readouterr().out)
     assert data["gl_backend"] in ("EGL", "OSMesa")
     assert data["gl_renderer"]
+    assert isinstance(data["fast_paths"]["enabled"], bool) and data["fast_paths"]["reason"]
 
 
 def test_list_names_every_registry(capsys):

@@ -194,6 +194,13 @@ def versions() -> dict[str, str]:
     return out
 
 
+def _fast_paths() -> dict:
+    """The gate of the learners' private-code speed paths in this process (same results)."""
+    from colourgym.learners._fastpaths import fast_paths_status
+
+    return fast_paths_status()
+
+
 def manifest(suite: Suite, base_seed: int, wall_time: float, extra: dict | None = None) -> dict:
     """What a result file needs to be reproduced: versions, seeds, the suite definition."""
     return {
@@ -203,6 +210,7 @@ def manifest(suite: Suite, base_seed: int, wall_time: float, extra: dict | None 
         "runs": suite.n_runs,
         "columns": list(COLUMNS),
         "versions": versions(),
+        "fast_paths": _fast_paths(),
         "python": platform.python_version(),
         "machine": platform.platform(),
         "wall_time_s": round(wall_time, 3),

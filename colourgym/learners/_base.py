@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import contextlib
 import contextvars
-import functools
 from collections.abc import Iterator
 
 import numpy as np
@@ -13,6 +12,8 @@ from sklearn.base import BaseEstimator, ClassifierMixin
 from sklearn.pipeline import Pipeline
 from sklearn.utils.multiclass import check_classification_targets
 from sklearn.utils.validation import check_is_fitted, validate_data
+
+from colourgym.learners._fastpaths import ParamNamesOnce, answer_arrays_at_once
 
 _VALIDATED = contextvars.ContextVar("colourgym_validated_input", default=False)
 
@@ -26,58 +27,19 @@ def validated_input() -> Iterator[None]:
     the fits. Inside this context a learner of this package takes a C-ordered float64 ``X`` of
     two dimensions and a 1-D string ``y`` as they are, and scikit-learn runs with
     ``assume_finite`` and ``skip_parameter_validation``, its dataframe tests answering numpy
-    arrays at once (:func:`_answer_arrays_at_once`). Every other input still goes through
+    arrays at once (:func:`~colourgym.learners._fastpaths.answer_arrays_at_once`, behind the
+    gate of the private-code speed paths). Every other input still goes through
     the full checks, and the results are those of the checked path, bit for bit. Callers must
     pass only finite arrays they have checked, and hyperparameters checked by a fit outside
     the context.
     """
-    _answer_arrays_at_once()
+    answer_arrays_at_once()
     token = _VALIDATED.set(True)
     try:
         with config_context(assume_finite=True, skip_parameter_validation=True):
             yield
     finally:
         _VALIDATED.reset(token)
-
-
-def _answer_arrays_at_once() -> None:
-    """Inside :func:`validated_input`: scikit-learn's dataframe tests answer a numpy array at once.
-
-    Each of scikit-learn's input checks asks narwhals whether its input is a dataframe or a
-    series (``_nw_into_df_or_series``) and for its column names (``_get_feature_names``),
-    through about twenty static attribute lookups each time. For an object whose type is
-    exactly ``numpy.ndarray`` the answers are "no" and "none" (narwhals knows no ndarray
-    frames; checked here on one array before installing). Installed once, these two
-    functions of ``sklearn.utils.validation`` give those answers directly inside the
-    context and defer to scikit-learn's own for everything else, and everywhere outside it.
-    """
-    global _ANSWERS_INSTALLED
-    if _ANSWERS_INSTALLED:
-        return
-    _ANSWERS_INSTALLED = True
-    from sklearn.utils import validation
-
-    frame_test = getattr(validation, "_nw_into_df_or_series", None)
-    names = getattr(validation, "_get_feature_names", None)
-    sample = np.zeros((2, 2))
-    if frame_test is None or names is None or frame_test(sample) or names(sample) is not None:
-        return
-
-    def nw_into_df_or_series(x):
-        if type(x) is np.ndarray and _VALIDATED.get():
-            return False
-        return frame_test(x)
-
-    def get_feature_names(X):
-        if type(X) is np.ndarray and _VALIDATED.get():
-            return None
-        return names(X)
-
-    validation._nw_into_df_or_series = nw_into_df_or_series
-    validation._get_feature_names = get_feature_names
-
-
-_ANSWERS_INSTALLED = False
 
 
 def input_validated() -> bool:
@@ -198,24 +160,6 @@ def query_proba(model, X) -> np.ndarray:
     """
     method = getattr(model, "query_proba", None)
     return method(X) if method is not None else model.predict_proba(X)
-
-
-@functools.cache
-def _init_parameters(cls: type) -> tuple[str, ...]:
-    return tuple(BaseEstimator._get_param_names.__func__(cls))
-
-
-class ParamNamesOnce:
-    """scikit-learn's ``_get_param_names``, read from ``__init__``'s signature once per class.
-
-    ``get_params`` reads the signature each time, twice in every ``clone``; the active loop
-    clones a learner after every answer. A class's ``__init__`` does not change, so its names
-    are kept. Put this mixin before ``BaseEstimator``.
-    """
-
-    @classmethod
-    def _get_param_names(cls) -> list[str]:
-        return list(_init_parameters(cls))
 
 
 class ProbaPredictMixin:

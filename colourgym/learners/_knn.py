@@ -10,12 +10,12 @@ from sklearn.neighbors import KNeighborsClassifier
 from sklearn.utils.validation import check_is_fitted, check_random_state
 
 from colourgym.learners._base import (
-    ParamNamesOnce,
     WrappedClassifier,
     check_fit_input,
     check_predict_input,
     check_prior,
 )
+from colourgym.learners._fastpaths import ParamNamesOnce
 
 
 def select_k(

@@ -8,13 +8,13 @@ from sklearn.base import BaseEstimator, ClassifierMixin
 from sklearn.utils.validation import check_is_fitted
 
 from colourgym.learners._base import (
-    ParamNamesOnce,
     ProbaPredictMixin,
     check_fit_input,
     check_predict_input,
     check_prior,
     softmax,
 )
+from colourgym.learners._fastpaths import ParamNamesOnce
 
 
 def parzen_log_scores(

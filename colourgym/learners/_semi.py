@@ -11,7 +11,6 @@ from sklearn.utils.multiclass import check_classification_targets
 from sklearn.utils.validation import check_is_fitted, column_or_1d
 
 from colourgym.learners._base import (
-    ParamNamesOnce,
     ProbaPredictMixin,
     call_estimator,
     check_predict_input,
@@ -20,6 +19,7 @@ from colourgym.learners._base import (
     is_label_vector,
     labelled_mask,
 )
+from colourgym.learners._fastpaths import ParamNamesOnce
 
 
 class LabelSpreadingClassifier(ParamNamesOnce, ProbaPredictMixin, ClassifierMixin, BaseEstimator):

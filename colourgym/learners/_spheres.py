@@ -7,11 +7,11 @@ from sklearn.base import BaseEstimator, ClassifierMixin
 from sklearn.utils.validation import check_is_fitted
 
 from colourgym.learners._base import (
-    ParamNamesOnce,
     ProbaPredictMixin,
     check_fit_input,
     check_predict_input,
 )
+from colourgym.learners._fastpaths import ParamNamesOnce
 
 
 class ClassSpheres(ParamNamesOnce, ProbaPredictMixin, ClassifierMixin, BaseEstimator):

@@ -1,5 +1,7 @@
 """The active loop's fast path (validated_input) gives the checked path's results, bit for bit."""
 
+import os
+
 import numpy as np
 import pytest
 from sklearn.base import clone
@@ -120,7 +122,7 @@ def _scaled_data(seed):
 def test_forest_built_in_turn_equals_scikit_learn(seed):
     from sklearn.ensemble import RandomForestClassifier
 
-    from colourgym.learners._baselines import _Forest
+    from colourgym.learners._fastpaths import _Forest
 
     X, y, X_test = _scaled_data(seed)
     options = {"n_estimators": 1 + seed % 12, "random_state": seed}
@@ -159,7 +161,7 @@ def test_mlp_lbfgs_driven_directly_equals_scikit_learn(seed):
     from sklearn.exceptions import ConvergenceWarning
     from sklearn.neural_network import MLPClassifier
 
-    from colourgym.learners._baselines import _MLP
+    from colourgym.learners._fastpaths import _MLP
 
     X, y, X_test = _scaled_data(seed)
     layers = [(8,), (32,), (6, 5)][seed % 3]
@@ -198,7 +200,7 @@ def test_dataframes_keep_their_checks_inside_the_fast_path(name):
 def test_lbfgsb_loop_equals_scipy_minimize(seed):
     from scipy.optimize import minimize, rosen, rosen_der
 
-    from colourgym.learners._baselines import _lbfgsb
+    from colourgym.learners._fastpaths import _lbfgsb
 
     x0 = np.random.default_rng(seed).normal(size=2 + seed)
     maxiter = [1000, 5][seed % 2]  # converged, and stopped by the iteration limit
@@ -217,7 +219,7 @@ def test_lbfgsb_loop_equals_scipy_minimize(seed):
 def test_parameter_names_kept_per_class_equal_scikit_learns(name):
     from sklearn.base import BaseEstimator
 
-    from colourgym.learners._base import ParamNamesOnce
+    from colourgym.learners._fastpaths import ParamNamesOnce
 
     learner = make_learner(name)
     cls = type(learner)
@@ -243,3 +245,63 @@ def test_k_nn_vote_equals_scikit_learns_predict(seed):
     np.testing.assert_array_equal(_vote(model, X_test), model.predict(X_test))
     learner = make_learner("paper-knn", random_state=seed).fit(X, y)
     np.testing.assert_array_equal(learner.predict(X_test), learner.knn_.predict(X_test))
+
+
+def test_one_gate_opens_every_private_path_only_for_the_tested_releases(monkeypatch):
+    import scipy
+    import sklearn
+
+    from colourgym.learners import _fastpaths
+
+    status = _fastpaths.fast_paths_status()
+    assert set(status) == {"enabled", "reason", "tested_with", "installed"}
+    assert status["installed"] == {"scikit-learn": sklearn.__version__, "scipy": scipy.__version__}
+    tested = all(
+        ".".join(status["installed"][k].split(".")[:2]) == v
+        for k, v in _fastpaths.TESTED_WITH.items()
+    )  # fmt: skip
+    assert status["enabled"] == (tested and os.environ.get(_fastpaths.ENV_VAR) != "0")
+    try:
+        _fastpaths.fast_paths_status.cache_clear()
+        monkeypatch.setattr(sklearn, "__version__", "1.99.0")
+        off = _fastpaths.fast_paths_status()
+        assert not off["enabled"] and not _fastpaths.fast_paths()
+        assert "scikit-learn 1.99.0 is not the tested" in off["reason"]
+        _fastpaths.fast_paths_status.cache_clear()
+        monkeypatch.undo()
+        monkeypatch.setenv(_fastpaths.ENV_VAR, "0")
+        assert _fastpaths.fast_paths_status()["reason"] == f"{_fastpaths.ENV_VAR}=0"
+    finally:
+        _fastpaths.fast_paths_status.cache_clear()
+
+
+def test_a_closed_gate_keeps_every_fit_on_the_public_paths(monkeypatch):
+    """With the gate closed no private path runs, and the results are the same."""
+    import warnings
+
+    from sklearn.base import BaseEstimator
+    from sklearn.exceptions import ConvergenceWarning
+
+    from colourgym.learners import _fastpaths
+
+    X, y, X_test = _data(5, n=16)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", ConvergenceWarning)
+        with validated_input():
+            fast = {n: _outputs(clone(make_learner(n, random_state=3)).fit(X, y), X_test)
+                    for n in ("mlp", "rf", "logreg")}  # fmt: skip
+
+        def refuse(*args, **kwargs):
+            raise AssertionError("a private path ran with the gate closed")
+
+        monkeypatch.setattr(_fastpaths, "fast_paths", lambda: False)
+        monkeypatch.setattr(_fastpaths, "_lbfgsb", refuse)
+        monkeypatch.setattr(_fastpaths, "_TreeGrower", refuse)
+        monkeypatch.setattr(_fastpaths, "_init_parameters", refuse)
+        with validated_input():
+            for name, want in fast.items():
+                got = _outputs(clone(make_learner(name, random_state=3)).fit(X, y), X_test)
+                for a, b in zip(want, got, strict=True):
+                    np.testing.assert_array_equal(a, b)
+    cls = type(make_learner("mlp"))
+    assert cls._get_param_names() == BaseEstimator._get_param_names.__func__(cls)
