@@ -370,18 +370,12 @@ def _bench(args) -> int:
 
 
 def _run_bench(args) -> int:
-    import contextlib
-
-    from colourgym.bench import format_table, manifest, run_suite, summarise, write_results
-    from colourgym.bench._execute import check_backend, resolve_workers
     from colourgym.bench._metrics import PAIR_COLUMNS as PAIR_FIELDS
-    from colourgym.bench._metrics import RunTable
-    from colourgym.bench._pooled import format_pooled, pooled_summary, write_pooled
+    from colourgym.bench._pooled import format_pooled
+    from colourgym.bench._results import format_table
+    from colourgym.bench._run import check_run, run
     from colourgym.bench._suites import load_suite, make_suite, replace_fields
 
-    check_backend(args.backend, args.address)
-    if args.resume and args.out is None:
-        raise ColourGymError("--resume continues the run in --out DIR; give --out")
     overrides = {}
     for field, value in (
         ("scenarios", args.scenarios), ("regimes", args.regimes), ("oracles", args.oracles),
@@ -397,29 +391,10 @@ def _run_bench(args) -> int:
     if args.budget:
         kept = tuple(c for c in suite.checkpoints if c <= args.budget) or (args.budget,)
         suite = replace_fields(suite, budget=args.budget, checkpoints=kept)
-    if args.seed + suite.n_seeds - 1 > MAX_SEED:
-        raise ColourGymError(
-            f"--seed {args.seed} + {suite.n_seeds} seeds passes {MAX_SEED}, the largest seed; "
-            f"give --seed at most {MAX_SEED - suite.n_seeds + 1}"
-        )
-    if args.address is not None and args.workers:
-        raise ColourGymError(
-            "--workers sizes a local cluster; a cluster at --address has its own workers: "
-            "drop one of them"
-        )
-    n_units = len(suite.cells()) * suite.n_seeds
-    workers = resolve_workers(args.workers)
-    if workers > n_units:
-        if args.workers:
-            print(
-                f"colourgym: note: --workers {args.workers} capped at {n_units}, the number of "
-                "units (seeds x cells) the suite has",
-                file=sys.stderr,
-            )
-        workers = n_units
+    check_run(suite, args.seed, out=args.out, resume=args.resume, backend=args.backend,
+              workers=args.workers, address=args.address)  # fmt: skip
     if args.out is not None:
         check_out(args.out)
-    execution = {"backend": args.backend, "workers": workers, "address": args.address}
     from colourgym.utils._progress import Progress
 
     bars = []
@@ -439,40 +414,15 @@ def _run_bench(args) -> int:
     def on_note(line: str) -> None:
         print(f"colourgym: note: {line}", file=sys.stderr)
 
-    resumed = 0
-    paths = {}
-    with contextlib.ExitStack() as stack:
-        if args.out is not None:
-            from colourgym.bench._journal import finish, folder_lock, run_suite_resumable
-
-            # One writer per folder, from the journal's first line to the last output.
-            stack.enter_context(folder_lock(args.out))
-        try:
-            if args.out is not None:
-                # Each finished unit goes to disk at once, so an interrupted suite can resume.
-                rows, wall, resumed = run_suite_resumable(
-                    suite, args.seed, args.out, resume=args.resume, on_unit=on_unit,
-                    on_start=on_start, on_note=on_note, backend=args.backend, workers=workers,
-                    address=args.address,
-                )  # fmt: skip
-            else:
-                on_start(0)
-                rows, wall = run_suite(
-                    suite, args.seed, on_unit=on_unit, backend=args.backend, workers=workers,
-                    address=args.address,
-                )  # fmt: skip
-        finally:
-            for bar in bars:
-                bar.close()
-        rows = RunTable(rows)  # split into runs once for the summaries and figures
-        summary = summarise(rows, suite)
-        pooled = pooled_summary(rows, suite.checkpoints)
-        extra = {"execution": execution, **({"resumed_runs": resumed} if resumed else {})}
-        meta = manifest(suite, args.seed, wall, extra)
-        if args.out is not None:
-            paths = write_results(args.out, rows, suite, summary, meta)
-            paths.update(write_pooled(args.out, rows, pooled))
-            finish(args.out)
+    try:
+        result = run(suite, args.seed, out=args.out, resume=args.resume, backend=args.backend,
+                     workers=args.workers, address=args.address, on_start=on_start,
+                     on_unit=on_unit, on_note=on_note)  # fmt: skip
+    finally:
+        for bar in bars:
+            bar.close()
+    summary, pooled, wall, paths = result.summary, result.pooled, result.wall_time, result.files
+    workers = result.workers
     if args.json:
         payload = {"suite": suite.name, "base_seed": args.seed, "wall_time_s": round(wall, 3),
                    "runs": suite.n_runs, "summary": summary, "pooled": pooled,

@@ -42,3 +42,26 @@ def totems():
 @pytest.fixture
 def rng():
     return np.random.default_rng(12345)
+
+
+class DocsPages:
+    """The documentation site's Markdown pages, and the code blocks the tests run from them."""
+
+    root = __import__("pathlib").Path(__file__).parents[1] / "docs"
+
+    def page(self, name: str) -> str:
+        """The text of ``docs/<name>``."""
+        return (self.root / name).read_text(encoding="utf-8")
+
+    def block(self, name: str, lang: str = "python", containing: str = "") -> str:
+        """The first fenced ``lang`` block of ``docs/<name>`` that holds ``containing``."""
+        blocks = [b.split("```", 1)[0] for b in self.page(name).split(f"```{lang}\n")[1:]]
+        found = [b for b in blocks if containing in b]
+        assert found, f"no {lang} block holding {containing!r} in docs/{name}"
+        return found[0]
+
+
+@pytest.fixture(scope="session")
+def docs() -> DocsPages:
+    """The documentation pages (``docs/``), read as a user reads them."""
+    return DocsPages()

@@ -30,6 +30,7 @@ from colourgym.bench._results import (
     write_parquet,
     write_results,
 )
+from colourgym.bench._run import BenchResult, run
 from colourgym.bench._runner import (
     COLUMNS,
     LIGHT_COLUMNS,
@@ -43,9 +44,18 @@ from colourgym.bench._runner import (
     run_unit,
     units,
 )
-from colourgym.bench._suites import Cell, PriorSpec, Suite, list_suites, load_suite, make_suite
+from colourgym.bench._suites import (
+    Cell,
+    PriorSpec,
+    Suite,
+    list_suites,
+    load_suite,
+    make_suite,
+    register_suite,
+)
 
 __all__ = [
+    "BenchResult",
     "BACKENDS",
     "COLUMNS",
     "LIGHT_COLUMNS",
@@ -78,6 +88,7 @@ __all__ = [
     "make_datasets",
     "make_pool",
     "make_suite",
+    "register_suite",
     "manifest",
     "map_units",
     "normalised_auc",
@@ -88,6 +99,7 @@ __all__ = [
     "read_parquet",
     "report_data",
     "rows_to_csv",
+    "run",
     "run_curve",
     "run_keys",
     "run_suite",

@@ -70,9 +70,15 @@ def guard_worker(bench_pid: int) -> None:
     threading.Thread(target=watch, name="colourgym-watchdog", daemon=True).start()
 
 
-def _task(suite: Suite, unit: Unit, bench_pid: int | None = None) -> tuple[Unit, list[dict]]:
+def _task(
+    suite: Suite, unit: Unit, bench_pid: int | None = None, plugins: dict | None = None
+) -> tuple[Unit, list[dict]]:
     if bench_pid is not None:
         guard_worker(bench_pid)
+    if plugins:  # what the user registered in the bench's process
+        from colourgym.bench._plugins import install_plugins
+
+        install_plugins(plugins)
     return unit, run_unit(suite, unit)
 
 
@@ -127,15 +133,18 @@ def map_units(
     if not units:
         return
     n = resolve_workers(workers)
+    from colourgym.bench._plugins import user_plugins
+
+    plugins = user_plugins()  # users' registrations, for the workers
     if backend == "local":
-        yield from _local(suite, units, n)
+        yield from _local(suite, units, n, plugins)
     elif backend == "dask":
-        yield from _dask(suite, units, n, address)
+        yield from _dask(suite, units, n, address, plugins)
     else:
-        yield from _ray(suite, units, n, address)
+        yield from _ray(suite, units, n, address, plugins)
 
 
-def _local(suite, units, n):
+def _local(suite, units, n, plugins=None):
     if n == 1 or len(units) == 1:
         for unit in units:
             yield _task(suite, unit)
@@ -149,7 +158,7 @@ def _local(suite, units, n):
     with warnings.catch_warnings():
         # Stopping early (an interrupted sweep) cancels the tasks in flight, as it should.
         warnings.filterwarnings("ignore", message=".*tasks which were still being processed")
-        yield from parallel(delayed(_task)(suite, unit, pid) for unit in units)
+        yield from parallel(delayed(_task)(suite, unit, pid, plugins) for unit in units)
 
 
 def check_reachable(address: str, default_port: int) -> None:
@@ -169,7 +178,7 @@ def check_reachable(address: str, default_port: int) -> None:
         raise ColourGymRuntimeError(f"cannot reach a scheduler at {address!r}: {exc}") from None
 
 
-def _dask(suite, units, n, address):
+def _dask(suite, units, n, address, plugins=None):
     require("distributed", "colourgym[cluster]")
     from distributed import Client, LocalCluster, as_completed
 
@@ -193,7 +202,7 @@ def _dask(suite, units, n, address):
     futures = []
     try:
         pid = os.getpid() if cluster is not None else None
-        futures = [client.submit(_task, suite, unit, pid, pure=False) for unit in units]
+        futures = [client.submit(_task, suite, unit, pid, plugins, pure=False) for unit in units]
         for future in as_completed(futures):
             yield future.result()
     finally:
@@ -230,7 +239,7 @@ def _loopback_ray() -> Iterator[None]:
             setattr(constants, flag, True if old is None else old)
 
 
-def _ray(suite, units, n, address):
+def _ray(suite, units, n, address, plugins=None):
     ray = require("ray", "colourgym[cluster]")
 
     started = False
@@ -258,7 +267,7 @@ def _ray(suite, units, n, address):
     try:
         suite_ref = ray.put(suite)
         pid = os.getpid() if started and address is None else None
-        pending = [task.remote(suite_ref, unit, pid) for unit in units]
+        pending = [task.remote(suite_ref, unit, pid, plugins) for unit in units]
         while pending:
             done, pending = ray.wait(pending, num_returns=1)
             for ref in done:

@@ -27,6 +27,7 @@ from colourgym.learners._registry import PRIOR_LEARNERS, make_learner
 from colourgym.oracle._registry import make_oracle
 from colourgym.scene._scenarios import make_scenario
 from colourgym.strategies._strategies import make_strategy, teacher_order
+from colourgym.utils._errors import ColourGymError, ColourGymException
 from colourgym.utils._seeding import spawn_streams
 
 #: Learners fitted on the whole pool, answered or not.
@@ -168,11 +169,31 @@ def _check_features(dataset: Dataset) -> None:
     check_array(dataset.X_test, input_name="X_test")
 
 
-def _learner(learner_name: str, seed: int, params: dict | None):
-    learner = make_learner(learner_name, **(params or {}))
+def _learner(learner_name, seed: int, params: dict | None):
+    """The learner of a run, its ``random_state`` the run's seed's.
+
+    A registered name is built with ``params``; an estimator given itself is cloned and
+    ``params`` set on it.
+    """
+    if isinstance(learner_name, str):
+        learner = make_learner(learner_name, **(params or {}))
+    else:
+        learner = clone(learner_name)
+        if params:
+            learner.set_params(**params)
     if "random_state" in learner.get_params():
         learner.set_params(random_state=spawn_streams(seed).int_seed("learner"))
     return learner
+
+
+def _failed(learner, strategy: str, n: int, names: int, exc: Exception) -> ColourGymError:
+    """One line for a fit or query that failed inside a run (a user's learner, usually)."""
+    what = learner if isinstance(learner, str) else type(learner).__name__
+    return ColourGymError(
+        f"learner {what!r} with strategy {strategy!r} failed at answer {n} ({names} name"
+        f"{'' if names == 1 else 's'} so far): {type(exc).__name__}: {exc}; a learner must fit "
+        "from the first answer on (one sample of one class), as the loop refits after each"
+    )
 
 
 class SharedFits:
@@ -214,7 +235,7 @@ class SharedFits:
 @_checked_once
 def run_curve(
     dataset: Dataset,
-    learner_name: str,
+    learner_name,
     strategy_name: str,
     seed: int,
     budget: int,
@@ -231,8 +252,11 @@ def run_curve(
     ----------
     dataset
         The objects and one person's answers.
-    learner_name, strategy_name
-        Registered names.
+    learner_name
+        A registered learner's name, or a scikit-learn classifier (each run fits clones of
+        it; a ``random_state`` parameter gets the run's seed).
+    strategy_name
+        A registered strategy's name.
     seed
         The run's seed (its strategy and learner streams).
     budget
@@ -264,43 +288,50 @@ def run_curve(
     # k-NN's path names the held-out objects itself, as the model refitted would.
     pool = pool_posteriors(learner, X, dataset.X_test)
     own_path = isinstance(pool, PaperKNNPath)
-    semi_supervised = learner_name in SEMI_SUPERVISED
+    semi_supervised = learner_name in SEMI_SUPERVISED if isinstance(learner_name, str) else (
+        getattr(learner, "learns_from_unanswered", False)
+    )  # fmt: skip
     classes = _class_counts(dataset.y_test)
     curve, said, elapsed = [], set(), 0.0
-    for n in range(1, budget + 1):
-        (idx,) = strategy.query(X, y, pool)
-        y[idx] = dataset.answers_pool[idx]
-        said.add(y[idx])
-        if seconds is not None:
-            elapsed += float(seconds[idx])
-        pool.add(idx, y[idx])
-        key = SharedFits.key(pool.labelled_, y) if shared is not None else None
-        done = shared.get(key) if shared is not None else None
-        if done is not None:  # another run fitted these answers and predicted
-            model, pred = done
-            if isinstance(pool, RefitPool) and not (semi_supervised or own_path):
-                pool.adopt(model)  # the pool's own fit
-        else:
-            if own_path:
-                model, pred = None, pool.predict_eval()
-            elif semi_supervised:  # learns from the unanswered pool too (nan = unanswered)
-                model = clone(learner).fit(X, y)
-            elif isinstance(pool, RefitPool):
-                model = pool.fitted()
+    try:
+        for n in range(1, budget + 1):
+            (idx,) = strategy.query(X, y, pool)
+            y[idx] = dataset.answers_pool[idx]
+            said.add(y[idx])
+            if seconds is not None:
+                elapsed += float(seconds[idx])
+            pool.add(idx, y[idx])
+            key = SharedFits.key(pool.labelled_, y) if shared is not None else None
+            done = shared.get(key) if shared is not None else None
+            if done is not None:  # another run fitted these answers and predicted
+                model, pred = done
+                if isinstance(pool, RefitPool) and not (semi_supervised or own_path):
+                    pool.adopt(model)  # the pool's own fit
             else:
-                lab = pool.labelled_
-                model = clone(learner).fit(X[lab], y[lab].astype(str))
-            if model is not None:
-                pred = model.predict(dataset.X_test)
-            if shared is not None:
-                shared.put(key, model, pred)
-        acc, acc_answers, bal = _scores_of(pred, dataset, classes)
-        curve.append(Step(n, acc, acc_answers, bal, len(said), elapsed, int(idx)))
+                if own_path:
+                    model, pred = None, pool.predict_eval()
+                elif semi_supervised:  # learns from the unanswered pool too (nan = unanswered)
+                    model = clone(learner).fit(X, y)
+                elif isinstance(pool, RefitPool):
+                    model = pool.fitted()
+                else:
+                    lab = pool.labelled_
+                    model = clone(learner).fit(X[lab], y[lab].astype(str))
+                if model is not None:
+                    pred = model.predict(dataset.X_test)
+                if shared is not None:
+                    shared.put(key, model, pred)
+            acc, acc_answers, bal = _scores_of(pred, dataset, classes)
+            curve.append(Step(n, acc, acc_answers, bal, len(said), elapsed, int(idx)))
+    except (ColourGymException, MemoryError):
+        raise
+    except Exception as exc:  # a learner or strategy of a user's that cannot take these
+        raise _failed(learner_name, strategy_name, len(curve) + 1, len(said), exc) from exc
     return curve
 
 
 @_checked_once
-def ceiling(dataset: Dataset, learner_name: str, seed: int, params: dict | None = None) -> float:
+def ceiling(dataset: Dataset, learner_name, seed: int, params: dict | None = None) -> float:
     """Accuracy of the learner fitted on every pool object answered: what more answers buy."""
     learner = _learner(learner_name, seed, params)
     model = clone(learner).fit(dataset.X_pool, dataset.answers_pool.astype(str))
@@ -309,14 +340,14 @@ def ceiling(dataset: Dataset, learner_name: str, seed: int, params: dict | None 
 
 @_checked_once
 def accuracy_before(
-    dataset: Dataset, learner_name: str, seed: int, params: dict | None = None
+    dataset: Dataset, learner_name, seed: int, params: dict | None = None
 ) -> float | None:
     """Held-out accuracy before any answer; ``None`` for a learner that starts from nothing.
 
     Of the learners, ``prior`` and ``prior-knn`` are pre-trained: before any answer they name
     by their prior.
     """
-    if learner_name not in PRIOR_LEARNERS:
+    if not isinstance(learner_name, str) or learner_name not in PRIOR_LEARNERS:
         return None
     model = _learner(learner_name, seed, params).fit_prior()
     return _scores(model, dataset)[0]
@@ -539,5 +570,12 @@ def run_suite(
 
 
 def iter_suite(suite: Suite, base_seed: int = 0, **options) -> Iterator[dict]:
-    """Yield result rows of every run of ``suite`` (one row per answer), in a fixed order."""
-    yield from run_suite(suite, base_seed, **options)[0]
+    """Yield the result rows of ``suite`` (one per run and answer) as each unit finishes.
+
+    A unit's rows come together, in their fixed order; the units come in the order they
+    finish (the suite's order with one worker). ``options`` are :func:`run_suite`'s
+    (``backend``, ``workers``, ``address``); :func:`run_suite` gives every row in the suite's
+    order at the end.
+    """
+    for _unit, rows in iter_runs(suite, base_seed, **options):
+        yield from rows

@@ -14,6 +14,7 @@ lamp (incandescent), see :data:`INDOOR_LAMPS`; webcam's own regime names work to
 from __future__ import annotations
 
 import dataclasses
+import os
 from dataclasses import dataclass
 from typing import Any, NamedTuple
 
@@ -627,6 +628,68 @@ for _name, _doc in {
     "its frame.",
 }.items():
     SUITES.add(_name, (lambda n=_name: _builtin(n)), doc=_doc)
+
+
+class _Registered:
+    """A suite registered as a :class:`Suite`, a TOML file or a function; built with its name."""
+
+    def __init__(self, name: str, entry) -> None:
+        self.name, self.entry = name, entry
+        self.__doc__ = f"the suite {name!r}"
+
+    def __call__(self) -> Suite:
+        from colourgym.utils._registry import _EntryPoint
+
+        entry = self.entry
+        if isinstance(entry, _EntryPoint):
+            entry = entry.resolve(callable_only=False)
+        if isinstance(entry, Suite):
+            suite = entry
+        elif isinstance(entry, str | os.PathLike) and not (isinstance(entry, str) and ":" in entry):
+            suite = load_suite(entry)
+        else:
+            suite = entry() if callable(entry) else entry
+            if not isinstance(suite, Suite):
+                raise ColourGymError(
+                    f"suite {self.name!r}: its entry gave a {type(suite).__name__}, not a Suite"
+                )
+        return suite if suite.name == self.name else dataclasses.replace(suite, name=self.name)
+
+
+def register_suite(name: str, entry, *, doc: str | None = None, override: bool = False) -> None:
+    """Make a suite of your own available by name, to ``make_suite`` and ``colourgym bench``.
+
+    Parameters
+    ----------
+    name
+        Its name (letters, digits and ``-_.``); the suite built carries it.
+    entry
+        A :class:`Suite`, the path of a suite's TOML file (read when the suite is built), a
+        function that returns a :class:`Suite`, or a ``"module:attr"`` string naming one.
+    doc
+        One line for ``colourgym list``.
+    override
+        Replace a suite of the same name.
+
+    Examples
+    --------
+    >>> register_suite("quick-3", make_suite("quick", n_seeds=3), override=True)
+    >>> make_suite("quick-3").n_seeds
+    3
+    """
+    from colourgym.utils._registry import _EntryPoint
+
+    if isinstance(entry, str) and ":" in entry:
+        entry = _EntryPoint(entry)  # checked now, imported when the suite is built
+        entry_doc = f"from {entry.entry}"
+    else:
+        entry_doc = None
+    if not isinstance(entry, Suite | str | os.PathLike) and not callable(entry):
+        raise ColourGymError(
+            "a suite entry is a Suite, a TOML file's path, a function returning a Suite or a "
+            f"'module:attr' string, got {type(entry).__name__}"
+        )
+    SUITES.register(name, _Registered(name, entry), doc=doc or entry_doc, override=override)
 
 
 def make_suite(name: str, /, **overrides: Any) -> Suite:

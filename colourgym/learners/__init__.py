@@ -54,7 +54,7 @@ from colourgym.learners._pixels import (
     object_features,
     pixel_statistic,
 )
-from colourgym.learners._registry import list_learners, make_learner
+from colourgym.learners._registry import list_learners, make_learner, register_learner
 from colourgym.learners._semi import LabelSpreadingClassifier
 from colourgym.learners._spaces import (
     ADAPTATIONS,
@@ -138,6 +138,7 @@ __all__ = [
     "labelled_mask",
     "list_learners",
     "make_learner",
+    "register_learner",
     "mean_rgb",
     "parzen_log_scores",
     "pool_posteriors",

@@ -59,6 +59,54 @@ def make_learner(name: str, **params: Any) -> BaseEstimator:
     return LEARNERS.make(name, **params)
 
 
+class _Clones:
+    """A factory of clones of one estimator, its parameters set from the options given."""
+
+    def __init__(self, estimator: BaseEstimator) -> None:
+        self.estimator = estimator
+        self.accepted_parameters = frozenset(estimator.get_params(deep=False))
+        self.__doc__ = f"clones of {type(estimator).__name__}"
+
+    def __call__(self, **params: Any) -> BaseEstimator:
+        from sklearn.base import clone
+
+        return clone(self.estimator).set_params(**params)
+
+
+def register_learner(name: str, entry, *, doc: str | None = None, override: bool = False) -> None:
+    """Make a learner of your own available by name, to suites, the bench and ``make_learner``.
+
+    Parameters
+    ----------
+    name
+        Its name (letters, digits and ``-_.``).
+    entry
+        A scikit-learn classifier class or a function that builds one from keyword options, an
+        estimator instance (each learner built is a clone of it, the options set on it), or a
+        ``"module:attr"`` string naming a class or function, imported when first built (also
+        in the bench's worker processes, which import it themselves).
+    doc
+        One line for ``colourgym list``.
+    override
+        Replace a learner of the same name.
+
+    Examples
+    --------
+    >>> from sklearn.neighbors import KNeighborsClassifier
+    >>> register_learner("knn-7", KNeighborsClassifier(n_neighbors=7), override=True)
+    >>> make_learner("knn-7").n_neighbors
+    7
+
+    A learner whose parameters include ``random_state`` gets each run's seed in the bench.
+    Its fits should follow scikit-learn's conventions (``fit(X, y)`` on the answers so far,
+    ``predict_proba``, ``classes_``); strategies other than random sampling read
+    ``predict_proba``.
+    """
+    if isinstance(entry, BaseEstimator):
+        entry = _Clones(entry)
+    LEARNERS.register(name, entry, doc=doc, override=override)
+
+
 def list_learners() -> list[str]:
     """Names of the registered learners."""
     return LEARNERS.names()

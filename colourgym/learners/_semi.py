@@ -52,6 +52,8 @@ class LabelSpreadingClassifier(ParamNamesOnce, ProbaPredictMixin, ClassifierMixi
     """
 
     _draws_random = False  # see colourgym.learners.draws_random
+    #: Fitted on the whole pool, ``nan`` where unanswered: the bench's runs fit it so.
+    learns_from_unanswered = True
 
     def __init__(
         self, *, gamma: float = 2.0, alpha: float = 0.2, max_iter: int = 50, random_state=None

@@ -30,7 +30,13 @@ from colourgym.oracle._perception import (
 )
 from colourgym.oracle._person import NOT_SURE, Persona, ScreenPerson, SimulatedPerson
 from colourgym.oracle._population import PopulationConfig, sample_population
-from colourgym.oracle._registry import FITTED_PREFIX, ORACLES, list_oracles, make_oracle
+from colourgym.oracle._registry import (
+    FITTED_PREFIX,
+    ORACLES,
+    list_oracles,
+    make_oracle,
+    register_oracle,
+)
 from colourgym.oracle._terminal import TerminalPerson
 
 __all__ = [
@@ -56,6 +62,7 @@ __all__ = [
     "list_oracles",
     "load_persona",
     "make_oracle",
+    "register_oracle",
     "names_as_under_d65",
     "neutral_constancy",
     "noise_draws",

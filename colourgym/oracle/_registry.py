@@ -149,6 +149,25 @@ for _kind, _what in [
     ORACLES.add(_kind, _deficient(_kind), doc=f"A {_what} person; severity 1 is dichromacy.")
 
 
+def register_oracle(name: str, entry, *, doc: str | None = None, override: bool = False) -> None:
+    """Make a person of your own (an :class:`~colourgym.oracle.Oracle`) available by name.
+
+    Parameters
+    ----------
+    name
+        Its name (letters, digits and ``-_.``), for suites, ``--oracles`` and the envs.
+    entry
+        An :class:`~colourgym.oracle.Oracle` subclass, a function that builds one from keyword
+        options, or a ``"module:attr"`` string naming either, imported when first built
+        (also in the bench's worker processes).
+    doc
+        One line for ``colourgym list``.
+    override
+        Replace an oracle of the same name.
+    """
+    ORACLES.register(name, entry, doc=doc, override=override)
+
+
 def make_oracle(name: str, **options: Any) -> Oracle:
     """Build a registered oracle; unknown names and options fail listing the valid ones."""
     return ORACLES.make(name, **options)

@@ -26,6 +26,7 @@ from colourgym.strategies._strategies import (
     list_strategies,
     make_strategy,
     min_distances,
+    register_strategy,
     teacher_order,
     vote_entropy,
 )
@@ -55,6 +56,7 @@ __all__ = [
     "least_confident_scores",
     "list_strategies",
     "make_strategy",
+    "register_strategy",
     "margin_scores",
     "min_distances",
     "select_top",

@@ -461,6 +461,35 @@ STRATEGIES.add("stream-random", StreamRandom)
 STRATEGIES.add("stream-uncertainty", StreamUncertainty)
 
 
+def _is_stream(factory) -> bool:
+    return isinstance(factory, type) and issubclass(factory, StreamStrategy)
+
+
+def register_strategy(name: str, entry, *, doc: str | None = None, override: bool = False) -> None:
+    """Make a query strategy of your own available by name, to suites, the bench and envs.
+
+    Parameters
+    ----------
+    name
+        Its name (letters, digits and ``-_.``).
+    entry
+        A :class:`QueryStrategy` subclass (a :class:`StreamStrategy` one for a stream), a
+        function that builds one from keyword options, or a ``"module:attr"`` string naming
+        either, imported when first built (also in the bench's worker processes).
+    doc
+        One line for ``colourgym list``.
+    override
+        Replace a strategy of the same name.
+
+    Notes
+    -----
+    Every strategy is built with ``random_state`` (the run's strategy stream): accept it.
+    ``query(X, y, learner, ...)`` returns the indices of the objects to ask about next, with
+    ``y`` the answers so far (``nan`` or ``None`` where unanswered).
+    """
+    STRATEGIES.register(name, entry, doc=doc, override=override)
+
+
 def make_strategy(name: str, **options: Any) -> QueryStrategy:
     """Build a registered query strategy; unknown names and options fail listing valid ones.
 
@@ -497,5 +526,5 @@ def list_strategies(kind: str | None = None) -> list[str]:
     names = STRATEGIES.names()
     if kind is None:
         return names
-    stream = {n for n in names if issubclass(STRATEGIES._factories[n], StreamStrategy)}
+    stream = {n for n in names if _is_stream(STRATEGIES.factory(n))}
     return [n for n in names if (n in stream) == (kind == "stream")]

@@ -3,7 +3,7 @@ import io
 import numpy as np
 import pytest
 
-from colourgym.oracle import TerminalPerson, make_oracle
+from colourgym.oracle import BudgetExhausted, TerminalPerson, make_oracle
 from colourgym.scene._totems import TotemsConfig, sample_totems
 from colourgym.utils import ColourGymError
 
@@ -51,7 +51,7 @@ def test_terminal_input_ending_or_too_many_refusals_is_an_error(scene):
 def test_terminal_budget_stops_before_asking(scene):
     stream = io.StringIO("red\nred\nred\n")
     person = TerminalPerson(stream=stream, out=io.StringIO(), budget=1)
-    with pytest.raises(ColourGymError, match="budget of 1"):
+    with pytest.raises(BudgetExhausted, match="budget of 1"):
         person.answer(scene, None, np.random.default_rng(0))
     assert stream.tell() == 0 and person.questions_asked == 0
     with pytest.raises(ColourGymError, match="only by asking"):
