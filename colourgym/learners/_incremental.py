@@ -19,7 +19,7 @@ from sklearn.utils.validation import check_random_state
 from colourgym.learners._base import query_proba, softmax
 from colourgym.learners._knn import KNNClassifier, PaperKNN
 from colourgym.learners._parzen import ParzenClassifier
-from colourgym.utils._errors import ColourGymError, ColourGymRuntimeError
+from colourgym.utils._errors import ColourGymError
 
 
 @runtime_checkable
@@ -130,7 +130,7 @@ class RefitPool(_PoolBase):
         classes nobody has answered yet), in sorted order.
         """
         if not self.labelled_.any():
-            raise ColourGymRuntimeError("no answers yet; pool posteriors need at least one")
+            raise ColourGymError("no answers yet; pool posteriors need at least one")
         if self._cache is None:
             model = self.fitted()
             p = query_proba(model, self.X)
@@ -225,7 +225,7 @@ class IncrementalKNN(_PoolBase):
     def pool_proba(self) -> np.ndarray:
         """Posteriors of every pool sample, ``(n_pool, n_classes)``: neighbour vote shares."""
         if self._cache is None:
-            raise ColourGymRuntimeError("no answers yet; pool posteriors need at least one")
+            raise ColourGymError("no answers yet; pool posteriors need at least one")
         return self._cache  # column-major, updated in place by the next answer
 
 
@@ -269,7 +269,7 @@ class IncrementalParzen(_PoolBase):
     def pool_proba(self) -> np.ndarray:
         """Posteriors of every pool sample, ``(n_pool, n_classes)``."""
         if not self.labelled_.any():
-            raise ColourGymRuntimeError("no answers yet; pool posteriors need at least one")
+            raise ColourGymError("no answers yet; pool posteriors need at least one")
         if self._cache is None:
             self._cache = softmax(self.log_sums_)
         return self._cache
@@ -401,7 +401,7 @@ class PaperKNNPath(RefitPool):
     def pool_proba(self) -> np.ndarray:
         """Posteriors of every pool sample, ``(n_pool, n_classes)``: neighbour vote shares."""
         if not self.labelled_.any():
-            raise ColourGymRuntimeError("no answers yet; pool posteriors need at least one")
+            raise ColourGymError("no answers yet; pool posteriors need at least one")
         if self._cache is None:
             self._cache = self._votes("pool") / self.k_
         return self._cache
