@@ -1,15 +1,12 @@
-"""The command line as its users reach it: python -m, the README's error example."""
+"""The command line as its users reach it: python -m, the user guide's error example."""
 
 import re
 import subprocess
 import sys
-from pathlib import Path
 
 import pytest
 
 from colourgym.cli import main
-
-README = (Path(__file__).parents[1] / "README.md").read_text()
 
 
 def test_python_dash_m_runs_the_command_line():
@@ -23,8 +20,9 @@ def test_python_dash_m_runs_the_command_line():
     assert bad.returncode == 2 and bad.stderr.startswith("colourgym: error: unknown learner")
 
 
-def test_the_readme_error_example_is_what_the_command_prints(capsys):
-    block = re.search(r"```console\n\$ colourgym (.+)\n(colourgym: error: .+)\n```", README)
+def test_the_guides_error_example_is_what_the_command_prints(capsys, docs):
+    guide = docs.page("guide/bench.md")
+    block = re.search(r"```console\n\$ colourgym (.+)\n(colourgym: error: .+)\n```", guide)
     assert block is not None
     argv, expected = block.group(1).split(), block.group(2)
     assert main(argv) == 2
@@ -45,9 +43,9 @@ def test_a_person_at_the_terminal_is_refused_by_bench_with_the_reason(capsys):
 
 
 @pytest.mark.parametrize("suite", ["quick"])
-def test_the_readme_count_of_answers_a_suite_needs(suite):
+def test_the_guides_count_of_answers_a_suite_needs(suite, docs):
     from colourgym.bench import make_suite
 
     s = make_suite(suite)
     answers = (s.n_pool + s.n_test) * s.n_seeds * len(s.cells()) * len(s.oracles)
-    assert f"({answers:,} answers for `{suite}`)" in README.replace("\n", " ")
+    assert f"({answers:,} answers for `{suite}`)" in docs.page("guide/bench.md").replace("\n", " ")

@@ -241,7 +241,7 @@ class ColourQueryEnv(gym.Env):
         return self._obs(self.ask_action), {"n_answers": 0}
 
     def step(self, action):
-        """Say a name (``0 .. n_names - 1``) or ask the person (``n_names``)."""
+        """Say a name (an index below ``n_names``) or ask the person (``n_names``)."""
         if self._current is None:
             raise ColourGymError("call reset() before step()")
         action = check_action(

@@ -187,7 +187,7 @@ def uv_of(xyz: np.ndarray) -> np.ndarray:
 
 
 def constancy_index(seen: np.ndarray, light: np.ndarray, reference: np.ndarray) -> float:
-    """Colour constancy index of a neutral surface, pooled: 1 - sum |b - a| / sum |c - a|.
+    """Colour constancy index of a neutral surface, pooled: ``1 - sum |b - a| / sum |c - a|``.
 
     Arend et al. (1991)'s index in CIE 1976 u'v': ``a`` the reference white (perfect
     constancy: the neutral looks as under the reference light), ``b`` what is seen (the

@@ -70,15 +70,11 @@ def test_the_pooled_median_is_the_median_of_every_frame(report):
     assert row.split()[-1] == f"{learned:.2f}"
 
 
-def test_the_readme_example_runs_and_grey_edge_is_off_at_sunset():
-    from pathlib import Path
-
-    readme = (Path(__file__).parents[2] / "README.md").read_text()
-    block = next(b for b in readme.split("```python\n")[1:] if "render_with_light" in b)
-    code = block.split("```", 1)[0]
+def test_the_guides_example_runs_and_grey_edge_is_off_at_sunset(docs):
+    code = docs.block("experiments/illuminant.md", "python", "render_with_light")
     printed, namespace = [], {}
     namespace["print"] = lambda *a: printed.append(a)
-    exec(compile(code, "README.md", "exec"), namespace)
+    exec(compile(code, "illuminant.md", "exec"), namespace)
     (error,) = printed[0]
     # A sunset frame is mostly sky and water: a classical estimate is degrees off, not exact.
     assert 1.0 < float(error) < 60.0

@@ -1,7 +1,6 @@
 """colourgym.bench.make_pool: a bench unit's data as arrays, for other libraries."""
 
 import warnings
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -70,17 +69,13 @@ def test_labels_encode_to_indices_with_nan_and_back():
         pool.encode(["pink"])
 
 
-def test_the_readme_example_runs_with_scikit_activeml():
-    readme = (Path(__file__).parents[2] / "README.md").read_text()
-    block = next(
-        b for b in readme.split("```python\n")[1:] if "from colourgym.bench import make_pool" in b
-    )
-    code = block.split("```", 1)[0]
+def test_the_guides_example_runs_with_scikit_activeml(docs):
+    code = docs.block("guide/learners.md", "python", "from colourgym.bench import make_pool")
     assert "skactiveml" in code and "missing_label=np.nan" in code
     printed = []
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # scikit-activeml's "no labelled data yet" at the start
-        exec(compile(code, "README.md", "exec"), {"print": lambda *a: printed.append(a)})
+        exec(compile(code, "learners.md", "exec"), {"print": lambda *a: printed.append(a)})
     shape, _, regime = printed[0]
     assert shape == (200, 3) and regime == "dusk"
     accuracy = float(printed[1][0].rsplit(" ", 1)[1])
@@ -89,13 +84,11 @@ def test_the_readme_example_runs_with_scikit_activeml():
     assert set(predicted) <= set(make_pool(n_pool=2, n_test=2).names) and len(truth) == 3
 
 
-def test_the_readme_example_runs_with_modal():
-    readme = (Path(__file__).parents[2] / "README.md").read_text()
-    block = next(b for b in readme.split("```python\n")[1:] if "from modAL.uncertainty import" in b)
-    code = block.split("```", 1)[0]
+def test_the_guides_example_runs_with_modal(docs):
+    code = docs.block("guide/learners.md", "python", "from modAL.uncertainty import")
     printed, namespace = [], {}
     namespace["print"] = lambda *a: printed.append(a)
-    exec(compile(code, "README.md", "exec"), namespace)
+    exec(compile(code, "learners.md", "exec"), namespace)
     asked = namespace["asked"]
     assert len(asked) == len(set(asked)) == 20  # twenty different objects asked about
     line = printed[-1][0]

@@ -86,11 +86,8 @@ def test_cli_takes_a_suite_file(tmp_path, capsys):
     assert main(["bench", "--suite", str(tmp_path / "missing.toml")]) == 2
 
 
-def test_the_readme_suite_file_is_a_valid_suite(tmp_path):
-    from pathlib import Path
-
-    readme = (Path(__file__).parents[2] / "README.md").read_text()
-    block = readme.split("```toml\n", 1)[1].split("```", 1)[0]
+def test_the_guides_suite_file_is_a_valid_suite(tmp_path, docs):
+    block = docs.block("guide/bench.md", "toml", "[suite]")
     path = tmp_path / "readme.toml"
     path.write_text(block)
     suite = load_suite(path)
