@@ -1,4 +1,4 @@
-"""The README's table and figure of the day-sun suite: pre-trained k-NN that knows the sun.
+"""The day-sun suite's table and figure (docs/experiments/day.md): k-NN that knows the sun.
 
     colourgym bench --suite day-sun --workers 2 --out results-day-sun
     colourgym bench --suite day-sun-metering --workers 2 --out results-day-sun-metering

@@ -1,11 +1,11 @@
-"""The README's tables and figure of the day suites: pipelines from noon to blue hour.
+"""The day suites' tables and figure (docs/experiments/day.md): pipelines, noon to blue hour.
 
     colourgym bench --suite day --workers 2 --out results-day
     colourgym bench --suite day-metering --workers 2 --out results-day-metering
     python benchmarks/day_table.py results-day results-day-metering [--figure docs/day.png]
 
 From each suite's ``curves.csv`` (one row per run and answer), by scenario and regime, for
-one strategy (``--strategy``, default margin): the README's compact table (:func:`compact_table`),
+one strategy (``--strategy``, default margin): the day page's compact table (:func:`compact_table`),
 then
 
 1. mean held-out accuracy of each pipeline before any answer (pre-trained ones) and after 5,
@@ -164,7 +164,7 @@ def pretrained_table(tables: dict[str, dict]) -> list[str]:
 
 
 def compact_table(tables: dict[str, dict], budget: int = 20) -> list[str]:
-    """The README's table: the seed paper's k-NN, the best from scratch, the pre-trained one.
+    """The day page's table: the seed paper's k-NN, the best from scratch, the pre-trained one.
 
     For each camera: the paper's k-NN and k-NN on CIELAB after ``budget`` answers; the prior
     learner (pre-trained across the day) before any answer and after ``budget``, its points

@@ -1,4 +1,4 @@
-"""Make the README's pictures: rendered scenes, contact sheets, the quick suite's curves.
+"""The README's and the site's pictures: rendered scenes, contact sheets, the quick curves.
 
     python benchmarks/figures.py [--out docs]
 

@@ -1,4 +1,4 @@
-"""The README's lighting-shift table from the results of the shift and shift-awb suites.
+"""The lighting-shift table (docs/experiments/shift.md) from the shift and shift-awb suites.
 
     colourgym bench --suite shift --workers 2 --out results-shift
     colourgym bench --suite shift-awb --workers 2 --out results-shift-awb

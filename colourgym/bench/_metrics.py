@@ -480,16 +480,6 @@ def _pair_id(run: Run) -> tuple:
     return (run.key.get("suite"), run.key.get("seed"))
 
 
-def learning_curves(rows: Iterable[dict], metric: str = "accuracy") -> dict[tuple, dict]:
-    """``{group key: {(suite, seed): (n_answers, values)}}`` of ``metric``, for plots."""
-    if metric not in CURVE_METRICS:
-        raise ValueError(f"unknown metric {metric!r}; valid: {', '.join(CURVE_METRICS)}")
-    return {
-        g: {_pair_id(r): (r.n_answers, r.curves[metric]) for r in runs}
-        for g, runs in group_runs(runs_of(rows)).items()
-    }
-
-
 def default_checkpoints(budget: int) -> tuple[int, ...]:
     """Budgets reported when none are given: 5, 10, 20, 40, ... below ``budget``, and it."""
     out, c = [], 5
@@ -687,27 +677,3 @@ def _summarise(rows, checkpoints, targets, ceiling_fraction, n_boot, seed, level
              if "person_agreement" not in absent else (None,) * 3)  # fmt: skip
         out.append(rec)
     return out
-
-
-def mean_curve(
-    curves: Iterable[tuple[np.ndarray, np.ndarray]],
-    budget: int | None = None,
-    *,
-    n_boot: int = 2000,
-    level: float = 0.95,
-    seed: int = 0,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Mean of runs' curves over the answer counts 1..budget, with a bootstrap band.
-
-    Returns ``(grid, mean, low, high)``; counts some run does not reach are ``nan``.
-    """
-    curves = list(curves)
-    if budget is None:
-        budget = int(max(np.max(n) for n, _ in curves)) if curves else 0
-    grid = np.arange(1, budget + 1)
-    if not curves or not budget:
-        empty = np.full(len(grid), np.nan)
-        return grid, empty, empty, empty
-    data = np.vstack([step_values(n, v, grid) for n, v in curves])
-    mean, lo, hi = bootstrap_ci(data, n_boot=n_boot, level=level, seed=seed)
-    return grid, np.asarray(mean), np.asarray(lo), np.asarray(hi)

@@ -8,8 +8,6 @@ import json
 import platform
 from pathlib import Path
 
-import numpy as np
-
 from colourgym._version import __version__
 from colourgym.bench._metrics import _pc
 from colourgym.bench._metrics import summarise as summarise_runs
@@ -27,29 +25,6 @@ GROUP_FIELDS = tuple(f for f in RUN_FIELDS if f != "seed")
 
 #: Key of the manifest in a Parquet file's metadata.
 PARQUET_MANIFEST_KEY = b"colourgym.manifest"
-
-
-def _runs(rows: list[dict]) -> dict[tuple, dict[int, list[dict]]]:
-    """Rows grouped by run: group fields -> seed -> rows in answer order."""
-    grouped: dict[tuple, dict[int, list[dict]]] = {}
-    for r in rows:
-        key = tuple(r[f] for f in GROUP_FIELDS)
-        grouped.setdefault(key, {}).setdefault(r["seed"], []).append(r)
-    for seeds in grouped.values():
-        for run in seeds.values():
-            run.sort(key=lambda r: r["n_answers"])
-    return grouped
-
-
-def _curves(rows: list[dict]) -> dict[tuple, dict[int, tuple[np.ndarray, np.ndarray]]]:
-    """Learning curves: group fields -> seed -> (n_answers, accuracy)."""
-    return {
-        key: {
-            seed: (np.array([r["n_answers"] for r in run]), np.array([r["accuracy"] for r in run]))
-            for seed, run in seeds.items()
-        }
-        for key, seeds in _runs(rows).items()
-    }
 
 
 def summarise(rows: list[dict], suite: Suite) -> list[dict]:

@@ -24,7 +24,7 @@ N_ANSWERS = 900
 SHIFT = np.tile([1.0, 4.0, -3.0], (len(BASIC_TERMS), 1))
 TRUE = Persona(lapse=0.03, noise=3.0, abstain_margin=0.1, modifier_rate=0.2,
                centre_shift=tuple(map(tuple, SHIFT)))  # fmt: skip
-#: How close the fit must come (errors measured over five answer sets are in the README).
+#: How close the fit must come (errors measured over five answer sets are in docs/guide/person.md).
 TOLERANCE = {"lapse": 0.025, "noise": 1.0, "abstain_margin": 0.06, "mean_shift": 1.6}
 
 

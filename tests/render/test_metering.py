@@ -1,7 +1,7 @@
 """The default camera meters its frame at sea: the sky over the water, neither clipped.
 
 Measured at 640x480 over totems, buoys and dock, seeds 0-3, every daylight regime (the
-table in the README's camera section): at noon the sky's luma 105 against the water's 66
+table in docs/guide/scenes.md's camera section): at noon the sky's luma 105 against the water's 66
 (the incident meter's 59 against 35), no sky pixel at 255 away from the sun (the incident
 meter clipped every sky pixel at blue hour and under cloud before the sky dome). These
 tests take seeds 0-1 at the renderer's 160x120.

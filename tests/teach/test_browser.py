@@ -9,8 +9,8 @@ is refused.
 The browser is Debian's ``chromium`` (``apt-get install chromium``; .ci/run installs it),
 launched by its path; none is downloaded. Without it these tests skip with the reason,
 unless COLOURGYM_REQUIRE_BROWSER=1 (as CI sets), where they fail instead. With
-COLOURGYM_TEACH_SCREENSHOT=PATH the page's screenshot is written there (the README's
-docs/teach.png is made so).
+COLOURGYM_TEACH_SCREENSHOT=PATH the page's screenshot is written there (the teaching
+station guide's docs/teach.png is made so).
 """
 
 from __future__ import annotations
