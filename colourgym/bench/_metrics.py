@@ -520,8 +520,10 @@ def summarise(
     Each ``NAME`` below with an interval also has ``NAME_lo`` and ``NAME_hi``: the percentile
     bootstrap interval (``level``, ``n_boot`` resamples of the runs, seeded by ``seed``).
 
-    Fields
-    ------
+    Notes
+    -----
+    A record's fields:
+
     scenario, regime, test_regime, oracle, learner, strategy
         The group (``None`` where the table has no such column).
     runs, budget

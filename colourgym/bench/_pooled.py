@@ -47,7 +47,7 @@ def pooled_curves(
     for run in runs_of(rows):
         k = (run.key.get("learner"), run.key.get("strategy"))
         per.setdefault(k, {}).setdefault(run.key.get("seed"), []).append(run)
-    out = {}
+    out: dict = {}
     for k, by in per.items():
         budget = max(r.budget for rs in by.values() for r in rs)
         grid = np.arange(1, budget + 1)
@@ -103,10 +103,10 @@ def _pooled_summary(rows, checkpoints, ceiling_fraction, n_boot, seed) -> list[d
     info: dict[tuple, dict] = {}
     for run in runs:
         k = (run.key.get("learner"), run.key.get("strategy"))
-        rec = info.setdefault(k, {"groups": set(), "ceil": {}, "hit": []})
-        rec["groups"].add(tuple(run.key.get(c) for c in PAIR_COLUMNS))
-        rec["ceil"].setdefault(run.key.get("seed"), []).append(run.values["ceiling"])
-        rec["hit"].append(answers_to_fraction_of_ceiling(
+        seen = info.setdefault(k, {"groups": set(), "ceil": {}, "hit": []})
+        seen["groups"].add(tuple(run.key.get(c) for c in PAIR_COLUMNS))
+        seen["ceil"].setdefault(run.key.get("seed"), []).append(run.values["ceiling"])
+        seen["hit"].append(answers_to_fraction_of_ceiling(
             run.n_answers, run.curves["accuracy"], run.values["ceiling"], ceiling_fraction
         ))  # fmt: skip
     out = []

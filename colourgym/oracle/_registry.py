@@ -2,8 +2,7 @@
 
 from __future__ import annotations
 
-from io import TextIOBase
-from typing import Any
+from typing import Any, TextIO
 
 from colourgym.names._vocabulary import Vocabulary
 from colourgym.optics._human import ADAPTATION_DEGREE, PERSON_TRANSFORM
@@ -128,8 +127,8 @@ def _screen(
 
 
 def _terminal(
-    vocabulary: str | Vocabulary = "paper9", *, stream: TextIOBase | None = None,
-    out: TextIOBase | None = None, image_dir: str | None = None, budget: int | None = None,
+    vocabulary: str | Vocabulary = "paper9", *, stream: TextIO | None = None,
+    out: TextIO | None = None, image_dir: str | None = None, budget: int | None = None,
 ) -> TerminalPerson:  # fmt: skip
     """A real person typing names in the terminal; unknown words are refused and re-asked."""
     return TerminalPerson(vocabulary, stream=stream, out=out, image_dir=image_dir, budget=budget)

@@ -405,10 +405,10 @@ def teacher_order(names, confidence) -> np.ndarray:
     confidence = np.asarray(confidence, dtype=float)
     if names.shape != confidence.shape:
         raise ColourGymError("names and confidence must have the same length")
-    queues = {}
+    queues: dict[str, list[int]] = {}
     for i in np.lexsort((np.arange(len(names)), -confidence)):
         queues.setdefault(names[i], []).append(int(i))
-    order = []
+    order: list[int] = []
     depth = 0
     while len(order) < len(names):
         for q in queues.values():

@@ -171,7 +171,7 @@ class TeachSession:
         self.folder = Path(folder)
         self._lock = threading.RLock()
         self.version = 0
-        self._lock_file = None
+        self._lock_file: Any = None
         self._open_folder()
         try:
             self._load(model, vocabulary, learner, params, seed)

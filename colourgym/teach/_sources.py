@@ -122,7 +122,7 @@ class SceneSource(Source):
         self.regime = regime
         self.seed = int(seed)
         self._next = self.seed
-        self._renderer = None
+        self._renderer: Any = None
 
     def describe(self) -> str:  # noqa: D102
         return f"simulated {self.scenario_name} scenes, {self.regime or 'default'} light"

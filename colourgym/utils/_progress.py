@@ -113,7 +113,7 @@ class Progress:
     def update(self, n: int = 1, what: str | None = None) -> None:
         """``n`` more steps done; ``what`` names the step just done (shown beside the count)."""
         self.n += n
-        if self.mode == "bar":
+        if self.mode == "bar" and self._bar is not None:
             if what:
                 self._bar.set_postfix_str(what, refresh=False)
             self._bar.update(n)
