@@ -420,15 +420,11 @@ class _MLP(ParamNamesOnce, MLPClassifier):
     bit. Anything else goes through scikit-learn's own.
     """
 
-    def _fit_lbfgs(
-        self, X, y, sample_weight, activations, deltas, coef_grads, intercept_grads,
-        layer_units,
-    ):  # fmt: skip
+    def _fit_lbfgs(self, *args, **kwargs):
+        # scikit-learn's own call, whatever its release's arguments, unless the gate is open
         if not (_validated() and fast_paths()):
-            return super()._fit_lbfgs(
-                X, y, sample_weight, activations, deltas, coef_grads, intercept_grads,
-                layer_units,
-            )  # fmt: skip
+            return super()._fit_lbfgs(*args, **kwargs)
+        X, y, sample_weight, activations, deltas, coef_grads, intercept_grads, layer_units = args
         from scipy.optimize import OptimizeResult
         from sklearn.neural_network._multilayer_perceptron import _pack
         from sklearn.utils.optimize import _check_optimize_result
@@ -454,19 +450,15 @@ class _MLP(ParamNamesOnce, MLPClassifier):
         self.loss_ = f
         self._unpack(x)
 
-    def _loss_grad_lbfgs(
-        self, packed_coef_inter, X, y, sample_weight, activations, deltas, coef_grads,
-        intercept_grads,
-    ):  # fmt: skip
+    def _loss_grad_lbfgs(self, packed_coef_inter, *args):
+        if not (_validated() and fast_paths()):  # scikit-learn's own, with its arguments
+            return super()._loss_grad_lbfgs(packed_coef_inter, *args)
+        X, y, sample_weight, activations, deltas, coef_grads, intercept_grads = args
         if not (
-            _validated() and fast_paths() and sample_weight is None
-            and self.activation == "relu"
-            and self.loss == "log_loss" and type(X) is np.ndarray
+            sample_weight is None and self.activation == "relu" and self.loss == "log_loss"
+            and type(X) is np.ndarray
         ):  # fmt: skip
-            return super()._loss_grad_lbfgs(
-                packed_coef_inter, X, y, sample_weight, activations, deltas, coef_grads,
-                intercept_grads,
-            )  # fmt: skip
+            return super()._loss_grad_lbfgs(packed_coef_inter, *args)
         coefs, intercepts, n_layers = self.coefs_, self.intercepts_, self.n_layers_ - 1
         for i in range(n_layers):  # _unpack
             start, end, shape = self._coef_indptr[i]

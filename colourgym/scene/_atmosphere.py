@@ -198,9 +198,8 @@ def clear_sky_table() -> ClearSkyTable:
         return (resample @ values).T
 
     dni, dhi = on_grid(out["dni"]), on_grid(out["dhi"])
-    broadband = np.trapezoid if hasattr(np, "trapezoid") else np.trapz  # noqa: NPY201
-    extra = broadband(np.asarray(out["dni_extra"], dtype=float), wl, axis=0)
-    beam = broadband(np.nan_to_num(np.asarray(out["dni"], dtype=float)), wl, axis=0)
+    extra = np.trapezoid(np.asarray(out["dni_extra"], dtype=float), wl, axis=0)
+    beam = np.trapezoid(np.nan_to_num(np.asarray(out["dni"], dtype=float)), wl, axis=0)
     shape = (len(ZENITH_NODES), len(TURBIDITY_NODES), len(WATER_NODES))
     table = ClearSkyTable(
         log_dni=np.log(np.maximum(dni, _FLOOR)).reshape(*shape, -1),

@@ -103,6 +103,8 @@ def _one_line(capsys, code, match, status=2):
 @pytest.mark.parametrize("argv, match", [c[1:] for c in BENCH_OPTIONS],
                          ids=[c[0] for c in BENCH_OPTIONS])  # fmt: skip
 def test_bad_bench_options(argv, match, capsys):
+    if "dask" in argv:  # the cluster extra's; skipped only without it
+        pytest.importorskip("distributed")
     # The case's options win over TINY's (argparse keeps the last).
     _one_line(capsys, main(["bench", *TINY, *argv]), match)
 
@@ -112,6 +114,7 @@ def test_bad_bench_options(argv, match, capsys):
                          ids=["dask", "ray"])  # fmt: skip
 def test_an_unreachable_cluster_is_a_state_not_bad_input(argv, capsys):
     """Nothing listens there now: one line, exit 1 (the same command may work later)."""
+    pytest.importorskip("distributed" if "dask" in argv else "ray")
     _one_line(capsys, main(["bench", *TINY, *argv]), "cannot reach", status=1)
 
 

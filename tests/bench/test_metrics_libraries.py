@@ -62,14 +62,18 @@ def test_bootstrap_intervals_are_scipys_percentile_intervals():
     # interval; kept hand-written because scipy averages each resample in another order, and
     # means of answers counted to a few decimals often sit on a rounding edge: one in about
     # 200 intervals differs in the third decimal, which the tables print.
+    import inspect
+
     from scipy import stats
 
+    # scipy took the generator as random_state until 1.15, as rng since
+    seeded = "rng" if "rng" in inspect.signature(stats.bootstrap).parameters else "random_state"
     rng = np.random.default_rng(2)
     for trial in range(40):
         x = rng.uniform(0, 1, int(rng.integers(3, 40)))
         est, lo, hi = bootstrap_ci(x, n_boot=1000, seed=trial)
         ref = stats.bootstrap((x,), np.mean, n_resamples=1000, method="percentile",
-                              rng=np.random.default_rng(trial))  # fmt: skip
+                              **{seeded: np.random.default_rng(trial)})  # fmt: skip
         assert est == pytest.approx(x.mean(), abs=1e-15)
         assert lo == pytest.approx(ref.confidence_interval.low, abs=1e-12)
         assert hi == pytest.approx(ref.confidence_interval.high, abs=1e-12)
@@ -82,7 +86,7 @@ def test_bootstrap_intervals_are_scipys_percentile_intervals():
         _, lo, hi = bootstrap_ci((a, b), median_diff, n_boot=300, seed=trial)
         ref = stats.bootstrap(
             (a, b), median_diff, n_resamples=300, method="percentile", paired=True,
-            vectorized=False, rng=np.random.default_rng(trial),
+            vectorized=False, **{seeded: np.random.default_rng(trial)},
         )  # fmt: skip
         assert lo == pytest.approx(ref.confidence_interval.low, abs=1e-12)
         assert hi == pytest.approx(ref.confidence_interval.high, abs=1e-12)

@@ -70,6 +70,7 @@ def test_labels_encode_to_indices_with_nan_and_back():
 
 
 def test_the_guides_example_runs_with_scikit_activeml(docs):
+    pytest.importorskip("skactiveml")
     code = docs.block("guide/learners.md", "python", "from colourgym.bench import make_pool")
     assert "skactiveml" in code and "missing_label=np.nan" in code
     printed = []
@@ -85,6 +86,7 @@ def test_the_guides_example_runs_with_scikit_activeml(docs):
 
 
 def test_the_guides_example_runs_with_modal(docs):
+    pytest.importorskip("modAL")
     code = docs.block("guide/learners.md", "python", "from modAL.uncertainty import")
     printed, namespace = [], {}
     namespace["print"] = lambda *a: printed.append(a)
@@ -107,6 +109,7 @@ def test_the_guides_example_runs_with_modal(docs):
 
 
 def test_the_readme_loop_asks_twenty_distinct_objects():
+    pytest.importorskip("skactiveml")  # the test extra's; skipped only without it
     from skactiveml.classifier import SklearnClassifier
     from skactiveml.pool import UncertaintySampling
 

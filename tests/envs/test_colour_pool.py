@@ -42,6 +42,7 @@ def test_an_unknown_render_mode_is_refused():
 
 
 def test_stable_baselines3_check_env():
+    pytest.importorskip("stable_baselines3")
     from stable_baselines3.common.env_checker import check_env as sb3_check_env
 
     env = gym.make(POOL, **SMALL)

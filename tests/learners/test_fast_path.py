@@ -118,6 +118,18 @@ def _scaled_data(seed):
     return X, y, rng.normal(size=(30, d))
 
 
+def _gate_open() -> bool:
+    from colourgym.learners._fastpaths import fast_paths
+
+    return fast_paths()
+
+
+#: The tests that drive a private-code path directly: only where the gate would open it.
+needs_gate = pytest.mark.skipif(not _gate_open(), reason="scikit-learn or scipy is not the "
+                                "release the private-code paths are checked against")  # fmt: skip
+
+
+@needs_gate
 @pytest.mark.parametrize("seed", range(12))
 def test_forest_built_in_turn_equals_scikit_learn(seed):
     from sklearn.ensemble import RandomForestClassifier
@@ -196,6 +208,7 @@ def test_dataframes_keep_their_checks_inside_the_fast_path(name):
     np.testing.assert_array_equal(plain.predict_proba(test_frame), fast.predict_proba(test_frame))
 
 
+@needs_gate
 @pytest.mark.parametrize("seed", range(8))
 def test_lbfgsb_loop_equals_scipy_minimize(seed):
     from scipy.optimize import minimize, rosen, rosen_der
