@@ -14,7 +14,6 @@ from colourgym.bench._metrics import (
     normalised_auc,
     paired_bootstrap_ci,
 )
-from colourgym.bench._metrics import summarise as summarise_runs
 from colourgym.bench._oracle_report import format_oracle_report, oracle_report
 from colourgym.bench._pool import Pool, make_pool
 from colourgym.bench._pooled import format_pooled, pooled_summary, write_pooled
@@ -26,6 +25,7 @@ from colourgym.bench._results import (
     read_parquet,
     rows_to_csv,
     summarise,
+    summarise_runs,
     summary_to_csv,
     write_parquet,
     write_results,

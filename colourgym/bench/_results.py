@@ -10,7 +10,6 @@ from pathlib import Path
 
 from colourgym._version import __version__
 from colourgym.bench._metrics import _pc
-from colourgym.bench._metrics import summarise as summarise_runs
 from colourgym.bench._runner import (
     COLUMNS,
     FLOAT_COLUMNS,
@@ -27,18 +26,53 @@ GROUP_FIELDS = tuple(f for f in RUN_FIELDS if f != "seed")
 PARQUET_MANIFEST_KEY = b"colourgym.manifest"
 
 
-def summarise(rows: list[dict], suite: Suite) -> list[dict]:
-    """One record per cell x oracle x learner x strategy: the metrics module's summary.
+def summarise(
+    rows,
+    suite: Suite | None = None,
+    *,
+    checkpoints=None,
+    targets=None,
+    ceiling_fraction: float = 0.95,
+    n_boot: int = 2000,
+    seed: int = 0,
+    level: float = 0.95,
+) -> list[dict]:
+    """One tidy record per scenario x regime x test regime x oracle x learner x strategy.
 
-    The records of :func:`colourgym.bench.summarise_runs` (means with bootstrap intervals
-    over the seeds, answers to 95 % of the ceiling and to the suite's target, deficiency
-    against random, the person's agreement and time) at the suite's checkpoints, with the
-    suite's target under plain names: ``target``, ``answers_to_target`` (the median over the
-    runs that reached it) and ``reached`` (how many did; the rest are censored at the budget).
+    Means over the seeds with bootstrap intervals (accuracy at each checkpoint, AUC, the
+    ceiling, answers to a fraction of it and to each accuracy target, deficiency against
+    random sampling, the person's agreement and time; the user guide's metrics page
+    describes each field).
+
+    Parameters
+    ----------
+    rows
+        Result rows (``run_suite``'s, ``curves.csv``'s), or a ``RunTable`` of them.
+    suite
+        The suite they are of: its checkpoints and target are the defaults, and each record
+        has the target under plain names too: ``target``, ``answers_to_target`` (the median
+        over the runs that reached it) and ``reached`` (how many did; the rest are censored
+        at the budget). ``None``: checkpoints from the budget, targets 80, 90 and 95 %.
+    checkpoints, targets
+        Answer counts to report accuracy at, and accuracy targets; default the suite's.
+    ceiling_fraction, n_boot, seed, level
+        The share of each run's ceiling to count answers to, and the bootstrap's resamples,
+        seed and interval level.
     """
+    from colourgym.bench._metrics import summarise as summarise_records
+
+    if suite is not None:
+        checkpoints = suite.checkpoints if checkpoints is None else checkpoints
+        targets = (suite.target,) if targets is None else targets
+    records = summarise_records(
+        rows, checkpoints, targets if targets is not None else (0.8, 0.9, 0.95),
+        ceiling_fraction, n_boot, seed, level,
+    )  # fmt: skip
+    if suite is None:
+        return records
     name = _pc(suite.target)
     out = []
-    for rec in summarise_runs(rows, checkpoints=suite.checkpoints, targets=(suite.target,)):
+    for rec in records:
         share = rec.get(f"reached_{name}")
         out.append({
             **rec,
@@ -47,6 +81,20 @@ def summarise(rows: list[dict], suite: Suite) -> list[dict]:
             "reached": 0 if share is None else round(share * rec["runs"]),
         })  # fmt: skip
     return out
+
+
+def summarise_runs(rows, *args, **kwargs) -> list[dict]:
+    """Deprecated: :func:`summarise` without a suite (``summarise(rows, checkpoints=...)``)."""
+    import warnings
+
+    from colourgym.bench._metrics import summarise as summarise_records
+
+    warnings.warn(
+        "colourgym.bench.summarise_runs is summarise(rows, ...) without a suite now; "
+        "summarise_runs goes in the next release",
+        DeprecationWarning, stacklevel=2,
+    )  # fmt: skip
+    return summarise_records(rows, *args, **kwargs)
 
 
 def _varying(summary: list[dict]) -> list[str]:

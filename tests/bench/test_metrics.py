@@ -16,6 +16,7 @@ from colourgym.bench import (
     deficiency_ci,
     normalised_auc,
     paired_bootstrap_ci,
+    summarise,
     summarise_runs,
 )
 
@@ -166,7 +167,7 @@ OLD_COLUMNS = ("suite", "scenario", "oracle", "learner", "strategy", "seed", "n_
 
 @pytest.fixture(scope="module")
 def summary():
-    recs = summarise_runs(full_rows(), checkpoints=(2, 4), n_boot=300, seed=0)
+    recs = summarise(full_rows(), checkpoints=(2, 4), n_boot=300, seed=0)
     return {r["strategy"]: r for r in recs}
 
 
@@ -222,7 +223,7 @@ def test_summary_person_and_classes(summary):
 
 def test_summary_of_an_older_table_reports_missing_metrics_as_absent():
     rows = [{k: r[k] for k in OLD_COLUMNS} for r in full_rows()]
-    recs = {r["strategy"]: r for r in summarise_runs(rows, checkpoints=(2,), n_boot=50)}
+    recs = {r["strategy"]: r for r in summarise(rows, checkpoints=(2,), n_boot=50)}
     m = recs["margin"]
     assert m["regime"] is None and m["test_regime"] is None
     assert set(m["absent"]) == {"accuracy_answers", "classes_discovered", "person_seconds",
@@ -236,7 +237,7 @@ def test_summary_of_an_older_table_reports_missing_metrics_as_absent():
 
 def test_summary_reads_csv_strings_and_default_checkpoints():
     rows = [{k: str(v) for k, v in r.items()} for r in full_rows()]
-    recs = summarise_runs(rows, n_boot=50)
+    recs = summarise(rows, n_boot=50)
     m = next(r for r in recs if r["strategy"] == "margin")
     assert m["accuracy_at_4"] == pytest.approx(0.975) and m["answers_to_90"] == 2.5
     assert not any(k.startswith("accuracy_at_5") for k in m)  # checkpoints stop at the budget
@@ -244,14 +245,14 @@ def test_summary_reads_csv_strings_and_default_checkpoints():
 
 def test_summary_without_random_has_no_deficiency():
     rows = [r for r in full_rows() if r["strategy"] == "margin"]
-    (m,) = summarise_runs(rows, n_boot=50)
+    (m,) = summarise(rows, n_boot=50)
     assert m["deficiency"] is None and m["auc_vs_random"] is None
 
 
 def test_summary_run_that_reaches_at_the_first_answer():
     rows = [{"learner": "l", "strategy": "s", "seed": 0, "n_answers": n, "accuracy": 0.95}
             for n in (1, 2)]  # fmt: skip
-    (rec,) = summarise_runs(rows, n_boot=10)
+    (rec,) = summarise(rows, n_boot=10)
     assert rec["answers_to_90"] == 1 and rec["answers_to_95"] == 1 and rec["reached_95"] == 1.0
 
 
@@ -346,3 +347,10 @@ def test_a_runs_values_are_the_metric_functions(n_answers, accuracy):
         np.testing.assert_array_equal(run.auc("accuracy", budget), normalised_auc(n, acc, budget))
     for grid in (np.arange(1, 5), np.arange(1, 8), np.array([2, 4]), np.array([4, 1, 3, 2])):
         np.testing.assert_array_equal(run.on_grid("accuracy", grid), step_values(n, acc, grid))
+
+
+def test_summarise_runs_is_summarise_without_a_suite_and_says_so():
+    rows = full_rows()
+    with pytest.warns(DeprecationWarning, match="summarise_runs goes in the next release"):
+        old = summarise_runs(rows, checkpoints=(2, 4), n_boot=50, seed=1)
+    assert old == summarise(rows, checkpoints=(2, 4), n_boot=50, seed=1)
