@@ -9,7 +9,7 @@ import numpy as np
 
 from colourgym.bench._dataset import make_dataset
 from colourgym.bench._suites import INDOOR_LAMPS, INDOOR_SCENARIOS
-from colourgym.envs._objects import ObjectSource, check_scene_oracle
+from colourgym.envs._objects import ObjectSource, ObsMode, check_scene_oracle
 from colourgym.learners._base import labelled_mask
 from colourgym.oracle._registry import make_oracle
 from colourgym.scene._scenarios import make_scenario
@@ -132,7 +132,7 @@ def make_pool(
     test_regime: str | None = None,
     scenario_options: dict | None = None,
     oracle_options: dict | None = None,
-    obs_mode: str = "features",
+    obs_mode: ObsMode = "features",
 ) -> Pool:
     """Draw a pool and a held-out set, named by a simulated person, as the bench does.
 

@@ -16,7 +16,7 @@ import numpy as np
 
 from colourgym.bench._dataset import collect
 from colourgym.bench._metrics import TOLERANCE, confusion_matrix, summarise
-from colourgym.envs._objects import ObjectSource
+from colourgym.envs._objects import ObjectSource, ObsMode
 from colourgym.learners._incremental import PaperKNNPath
 from colourgym.learners._knn import PaperKNN
 from colourgym.optics._camera import CameraModel
@@ -82,7 +82,7 @@ WHITE_BALANCES = ("grey-world", "daylight")
 OBS_MODES = ("features", "image")
 
 
-def _check(regime: str, white_balance: str, obs_mode: str) -> None:
+def _check(regime: str, white_balance: str, obs_mode: ObsMode) -> None:
     if regime not in REGIMES:
         raise ColourGymError(f"unknown regime {regime!r}; valid: {', '.join(REGIMES)}")
     if white_balance not in WHITE_BALANCES:
@@ -142,7 +142,7 @@ def replicate_paper(
     oracle: str = "person",
     n_train: int = 614,
     n_test: int = 30,
-    obs_mode: str = "features",
+    obs_mode: ObsMode = "features",
     white_balance: str = "grey-world",
     cache: dict | None = None,
 ) -> dict:
@@ -273,7 +273,7 @@ def active_answers(
     n_eval: int = 300,
     target: float = 0.9,
     checkpoints=(10, 30, 100),
-    obs_mode: str = "features",
+    obs_mode: ObsMode = "features",
     n_boot: int = 2000,
     white_balance: str = "grey-world",
     cache: dict | None = None,
@@ -412,7 +412,7 @@ def replicate_study(
     n_seeds: int = 5,
     n_eval: int = 300,
     strategies=("random", "margin", "entropy", "teacher"),
-    obs_mode: str = "features",
+    obs_mode: ObsMode = "features",
     n_boot: int = 2000,
     white_balance: str = "grey-world",
     k_seeds: int = 30,

@@ -30,6 +30,7 @@ import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -45,6 +46,9 @@ from colourgym.bench._pooled import pooled_markdown, pooled_summary, write_poole
 from colourgym.utils._errors import ColourGymError
 from colourgym.utils._figure import figure, subplots
 from colourgym.utils._progress import Progress
+
+if TYPE_CHECKING:  # the envs stage is imported when first used
+    from colourgym.envs._objects import ObsMode
 
 #: The seed paper's class order (its Table I).
 PAPER_ORDER = ("grey", "blue", "brown", "green", "orange", "red", "violet", "white", "yellow")
@@ -152,7 +156,7 @@ def report_data(
     scenario_options: dict | None = None,
     oracle: str = "person",
     oracle_options: dict | None = None,
-    obs_mode: str = "features",
+    obs_mode: ObsMode = "features",
     n_train: int = 300,
     n_test: int = 200,
     seed: int = 0,

@@ -18,7 +18,7 @@ import os
 from dataclasses import dataclass
 from typing import Any, NamedTuple
 
-from colourgym.envs._objects import check_estimators
+from colourgym.envs._objects import ObsMode, check_estimators
 from colourgym.learners._pipeline import split_pipeline
 from colourgym.learners._registry import LEARNERS, PRIOR_LEARNERS, make_learner
 from colourgym.oracle._registry import ORACLES
@@ -280,7 +280,7 @@ class Suite:
     n_test: int = 200
     checkpoints: tuple[int, ...] = DEFAULT_CHECKPOINTS
     target: float = 0.9
-    obs_mode: str = "image"
+    obs_mode: ObsMode = "image"
     scenario_options: dict = dataclasses.field(default_factory=dict)
     oracle_options: dict = dataclasses.field(default_factory=dict)
     learner_options: dict = dataclasses.field(default_factory=dict)

@@ -9,6 +9,7 @@ from typing import Any
 import numpy as np
 
 from colourgym.deploy._namer import ColourNamer
+from colourgym.envs._objects import ObsMode
 from colourgym.utils._errors import ColourGymError
 from colourgym.utils._figure import subplots
 
@@ -42,7 +43,7 @@ def evaluate(
     people: int = 1,
     n: int = 500,
     seed: int = 0,
-    obs_mode: str = "features",
+    obs_mode: ObsMode = "features",
     scenario_options: Mapping[str, Mapping[str, Any]] | None = None,
 ) -> dict[str, Any]:
     """How the model names held-out objects: overall and per group (scenario x regime).

@@ -5,12 +5,15 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from colourgym.deploy._model import DEFAULT_FEATURES, ColourModel, provenance
 from colourgym.utils._errors import ColourGymError
+
+if TYPE_CHECKING:  # the envs stage is imported when first used
+    from colourgym.envs._objects import ObsMode
 
 #: Most simulated samples one pre-training may ask for (a few seconds per 10,000).
 MAX_PRETRAIN_SAMPLES = 1_000_000
@@ -77,7 +80,7 @@ def make_crowd(oracle: str, options: Mapping[str, Any], people: int, vocabulary)
 
 def simulate(
     cells: Sequence[tuple[str, str]], crowd: Sequence, n: int, seed: int, *, stream: int,
-    obs_mode: str = "features", scenario_options: Mapping[str, Mapping[str, Any]] | None = None,
+    obs_mode: ObsMode = "features", scenario_options: Mapping[str, Mapping[str, Any]] | None = None,
     progress: Callable[[int, int, str], None] | None = None, oracle: str | None = None,
     cameras: Sequence[Any] | None = None, pipeline=None,
 ) -> Simulated:  # fmt: skip
@@ -279,7 +282,7 @@ def pretrain(
     people: int = 20,
     n: int = 2000,
     seed: int = 0,
-    obs_mode: str = "features",
+    obs_mode: ObsMode = "features",
     scenario_options: Mapping[str, Mapping[str, Any]] | None = None,
     vocabulary: str = "paper9",
     data=None,

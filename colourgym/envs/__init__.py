@@ -63,6 +63,8 @@ _LAZY = {
     "TotemsPolicy": "_task_policies",
     "LearnerNames": "_task_policies",
     "task_policy": "_task_policies",
+    "ObsMode": "_objects",
+    "OBS_MODES": "_objects",
 }
 
 
@@ -104,6 +106,8 @@ def __getattr__(name: str):
 
 __all__ = [
     "ENV_SPECS",
+    "OBS_MODES",
+    "ObsMode",
     "TASK_ENV_IDS",
     "ColourPoolEnv",
     "ColourQueryEnv",

@@ -13,7 +13,7 @@ from sklearn.base import clone
 
 from colourgym.envs._checks import check_int, check_number
 from colourgym.envs._colour_query import InvalidAction, check_action
-from colourgym.envs._objects import ObjectSource, check_modes, check_scene_oracle
+from colourgym.envs._objects import ObjectSource, ObsMode, check_modes, check_scene_oracle
 from colourgym.learners._registry import make_learner
 from colourgym.names._vocabulary import make_vocabulary
 from colourgym.oracle._registry import make_oracle
@@ -130,7 +130,7 @@ class ColourPoolEnv(gym.Env):
         *,
         scenario_options: dict | None = None,
         oracle_options: dict | None = None,
-        obs_mode: str = "features",
+        obs_mode: ObsMode = "features",
         pool_size: int = 100,
         n_test: int = 100,
         evaluator: str = "paper-knn",

@@ -10,7 +10,7 @@ import numpy as np
 from gymnasium import spaces
 
 from colourgym.envs._checks import check_int, check_number
-from colourgym.envs._objects import ObjectSource, check_modes, check_scene_oracle
+from colourgym.envs._objects import ObjectSource, ObsMode, check_modes, check_scene_oracle
 from colourgym.names._vocabulary import make_vocabulary
 from colourgym.oracle._person import SimulatedPerson
 from colourgym.oracle._registry import make_oracle
@@ -120,7 +120,7 @@ class ColourQueryEnv(gym.Env):
         *,
         scenario_options: dict | None = None,
         oracle_options: dict | None = None,
-        obs_mode: str = "image",
+        obs_mode: ObsMode = "image",
         episode_length: int = 100,
         question_budget: int | None = None,
         query_cost: float = 0.1,

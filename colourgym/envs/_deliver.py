@@ -10,6 +10,7 @@ from gymnasium import spaces
 
 from colourgym.envs._checks import check_number
 from colourgym.envs._colour_query import check_action
+from colourgym.envs._objects import ObsMode
 from colourgym.envs._task_base import TaskEnv, fresh, image_fields
 
 #: Faces of the delivery platform's tower.
@@ -86,7 +87,7 @@ class DetectDeliverEnv(TaskEnv):
         self,
         *,
         scenario_options: dict | None = None,
-        obs_mode: str = "image",
+        obs_mode: ObsMode = "image",
         correct_reward: float = 10.0,
         wrong_reward: float = 0.0,
         min_pixels: int = 20,

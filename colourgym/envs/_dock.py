@@ -9,6 +9,7 @@ from gymnasium import spaces
 
 from colourgym.envs._checks import check_number
 from colourgym.envs._colour_query import check_action
+from colourgym.envs._objects import ObsMode
 from colourgym.envs._task_base import TaskEnv, fresh, image_fields
 
 #: Bays of the dock, one placard each.
@@ -77,7 +78,7 @@ class DockEnv(TaskEnv):
         self,
         *,
         scenario_options: dict | None = None,
-        obs_mode: str = "image",
+        obs_mode: ObsMode = "image",
         dock_reward: float = 10.0,
         correct_dock_reward: float = 10.0,
         min_pixels: int = 20,

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Iterator
-from typing import Literal
+from typing import Literal, get_args
 
 import numpy as np
 
@@ -20,8 +20,10 @@ from colourgym.scene._scene import Scene
 from colourgym.utils._errors import ColourGymError
 from colourgym.utils._seeding import SeedStreams
 
-#: How objects are observed: rendered images, the analytic patch sampler, or both.
-OBS_MODES = ("image", "features", "both")
+#: How objects are observed: rendered images (pyrender), the analytic patch sampler (the same
+#: colours without rasterising), or both.
+ObsMode = Literal["image", "features", "both"]
+OBS_MODES: tuple[str, ...] = get_args(ObsMode)
 
 
 def check_scene_oracle(person, name: str) -> None:
@@ -142,7 +144,7 @@ class ObjectSource:
     def __init__(
         self,
         scenario: Scenario,
-        mode: Literal["image", "features", "both"] = "image",
+        mode: ObsMode = "image",
         *,
         min_pixels: int = 20,
         camera: CameraModel = CameraModel(),

@@ -10,6 +10,7 @@ from gymnasium import spaces
 
 from colourgym.envs._checks import check_number
 from colourgym.envs._colour_query import check_action
+from colourgym.envs._objects import ObsMode
 from colourgym.envs._task_base import MAX_DRAWS, TaskEnv, image_fields
 from colourgym.scene._robotx import light_sequences, sample_light_buoy_batch
 from colourgym.utils._errors import ColourGymError
@@ -83,7 +84,7 @@ class ScanTheCodeEnv(TaskEnv):
         self,
         *,
         scenario_options: dict | None = None,
-        obs_mode: str = "image",
+        obs_mode: ObsMode = "image",
         frames_per_s: float = 2.0,
         max_frames: int = 20,
         correct_reward: float = 10.0,

@@ -12,7 +12,7 @@ from gymnasium import spaces
 
 from colourgym.envs._checks import check_int
 from colourgym.envs._colour_query import InvalidAction
-from colourgym.envs._objects import ObjectSource, SceneView, check_modes
+from colourgym.envs._objects import ObjectSource, ObsMode, SceneView, check_modes
 from colourgym.scene._batch import SceneBatch
 from colourgym.scene._lighting import REGIME_ALIASES
 from colourgym.scene._scenarios import Scenario, make_scenario
@@ -99,7 +99,7 @@ class TaskEnv(gym.Env):
         scenario: str,
         *,
         scenario_options: dict | None,
-        obs_mode: str,
+        obs_mode: ObsMode,
         min_pixels: int,
         render_mode: str | None,
     ) -> None:

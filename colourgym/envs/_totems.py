@@ -8,6 +8,7 @@ import numpy as np
 from gymnasium import spaces
 
 from colourgym.envs._checks import check_number
+from colourgym.envs._objects import ObsMode
 from colourgym.envs._task_base import TaskEnv, check_multi_action, fresh, image_fields
 from colourgym.names._vocabulary import make_vocabulary
 from colourgym.scene._robotx import BUOY_PAINTS
@@ -90,7 +91,7 @@ class TotemsEnv(TaskEnv):
         vocabulary: str = "paper9",
         *,
         scenario_options: dict | None = None,
-        obs_mode: str = "image",
+        obs_mode: ObsMode = "image",
         max_objects: int | None = None,
         reward_per_name: float = 1.0,
         min_pixels: int = 20,
