@@ -11,6 +11,7 @@ from pathlib import Path
 
 from colourgym._version import __version__
 from colourgym.utils._errors import ColourGymError, ColourGymException, exit_status
+from colourgym.utils._files import check_out
 
 
 class _Parser(argparse.ArgumentParser):
@@ -70,36 +71,6 @@ def _bounded(hi: int):
         return value
 
     return parse
-
-
-def check_out(path: Path, flag: str = "--out") -> Path:
-    """Make the output folder ``path``, or fail in one line if it cannot be written to.
-
-    A file, a path under a file, or a folder this process cannot write to are refused before
-    any work starts.
-    """
-    import tempfile
-
-    if path.exists() and not path.is_dir():
-        raise ColourGymError(
-            f"{flag} {str(path)!r} is a file; give a folder (it is made if absent)"
-        )
-    parent = path.absolute()
-    while not parent.exists() and parent != parent.parent:
-        parent = parent.parent
-    if not parent.is_dir():
-        raise ColourGymError(f"{flag} {str(path)!r} lies under {str(parent)!r}, which is a file; "
-                             "give a folder")  # fmt: skip
-    try:
-        path.mkdir(parents=True, exist_ok=True)
-        with tempfile.TemporaryFile(dir=path):
-            pass
-    except OSError as exc:
-        raise ColourGymError(
-            f"{flag} {str(path)!r} cannot be written to ({exc.strerror or exc}); give a folder "
-            "you can write to"
-        ) from None
-    return path
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -373,7 +344,7 @@ def _run_bench(args) -> int:
     from colourgym.bench._metrics import PAIR_COLUMNS as PAIR_FIELDS
     from colourgym.bench._pooled import format_pooled
     from colourgym.bench._results import format_table
-    from colourgym.bench._run import check_run, run
+    from colourgym.bench._run import run
     from colourgym.bench._suites import load_suite, make_suite, replace_fields
 
     overrides = {}
@@ -391,10 +362,6 @@ def _run_bench(args) -> int:
     if args.budget:
         kept = tuple(c for c in suite.checkpoints if c <= args.budget) or (args.budget,)
         suite = replace_fields(suite, budget=args.budget, checkpoints=kept)
-    check_run(suite, args.seed, out=args.out, resume=args.resume, backend=args.backend,
-              workers=args.workers, address=args.address)  # fmt: skip
-    if args.out is not None:
-        check_out(args.out)
     from colourgym.utils._progress import Progress
 
     bars = []

@@ -154,9 +154,12 @@ def run(
 
     n, capped = check_run(suite, base_seed, out=out, resume=resume, backend=backend,
                           workers=workers, address=address)  # fmt: skip
+    if out is not None:
+        from colourgym.utils._files import check_out
+
+        out = check_out(out)  # made now, and writable, or one line before any work
     if capped is not None:
         (on_note or log.warning)(capped)
-    out = Path(out) if out is not None else None
     resumed, files = 0, {}
     with contextlib.ExitStack() as stack:
         if out is not None:

@@ -30,9 +30,6 @@ from colourgym.strategies._strategies import make_strategy, teacher_order
 from colourgym.utils._errors import ColourGymError, ColourGymException
 from colourgym.utils._seeding import spawn_streams
 
-#: Learners fitted on the whole pool, answered or not.
-SEMI_SUPERVISED = frozenset({"label-spreading"})
-
 #: The fields that name a run, in the order rows are sorted.
 RUN_FIELDS = ("scenario", "regime", "test_regime", "oracle", "learner", "strategy", "seed")
 
@@ -288,9 +285,8 @@ def run_curve(
     # k-NN's path names the held-out objects itself, as the model refitted would.
     pool = pool_posteriors(learner, X, dataset.X_test)
     own_path = isinstance(pool, PaperKNNPath)
-    semi_supervised = learner_name in SEMI_SUPERVISED if isinstance(learner_name, str) else (
-        getattr(learner, "learns_from_unanswered", False)
-    )  # fmt: skip
+    # fitted on the whole pool, nan where unanswered (label spreading says so of itself)
+    semi_supervised = getattr(learner, "learns_from_unanswered", False)
     classes = _class_counts(dataset.y_test)
     curve, said, elapsed = [], set(), 0.0
     try:

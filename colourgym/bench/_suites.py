@@ -645,7 +645,7 @@ class _Registered:
             entry = entry.resolve(callable_only=False)
         if isinstance(entry, Suite):
             suite = entry
-        elif isinstance(entry, str | os.PathLike) and not (isinstance(entry, str) and ":" in entry):
+        elif isinstance(entry, str | os.PathLike):  # a TOML file ("module:attr" is resolved above)
             suite = load_suite(entry)
         else:
             suite = entry() if callable(entry) else entry

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import contextlib
-import contextvars
 from collections.abc import Iterator
 
 import numpy as np
@@ -14,8 +13,7 @@ from sklearn.utils.multiclass import check_classification_targets
 from sklearn.utils.validation import check_is_fitted, validate_data
 
 from colourgym.learners._fastpaths import ParamNamesOnce, answer_arrays_at_once
-
-_VALIDATED = contextvars.ContextVar("colourgym_validated_input", default=False)
+from colourgym.learners._validated import _VALIDATED, input_validated  # noqa: F401  (re-exported)
 
 
 @contextlib.contextmanager
@@ -40,11 +38,6 @@ def validated_input() -> Iterator[None]:
             yield
     finally:
         _VALIDATED.reset(token)
-
-
-def input_validated() -> bool:
-    """Whether this runs inside :func:`validated_input`."""
-    return _VALIDATED.get()
 
 
 def _plain(X) -> bool:

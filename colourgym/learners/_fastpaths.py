@@ -35,6 +35,8 @@ from sklearn.ensemble import RandomForestClassifier
 from sklearn.neural_network import MLPClassifier
 from sklearn.tree import DecisionTreeClassifier
 
+from colourgym.learners._validated import input_validated
+
 #: The releases (major.minor) whose private code the paths repeat, checked by the tests.
 TESTED_WITH = {"scikit-learn": "1.9", "scipy": "1.17"}
 
@@ -78,12 +80,6 @@ def fast_paths() -> bool:
     return fast_paths_status()["enabled"]
 
 
-def _validated() -> bool:
-    from colourgym.learners._base import input_validated
-
-    return input_validated()
-
-
 def answer_arrays_at_once() -> None:
     """Inside :func:`validated_input`: scikit-learn's dataframe tests answer a numpy array at once.
 
@@ -108,12 +104,12 @@ def answer_arrays_at_once() -> None:
         return
 
     def nw_into_df_or_series(x):
-        if type(x) is np.ndarray and _validated() and fast_paths():
+        if type(x) is np.ndarray and input_validated() and fast_paths():
             return False
         return frame_test(x)
 
     def get_feature_names(X):
-        if type(X) is np.ndarray and _validated() and fast_paths():
+        if type(X) is np.ndarray and input_validated() and fast_paths():
             return None
         return names(X)
 
@@ -307,7 +303,7 @@ class _Forest(ParamNamesOnce, RandomForestClassifier):
         """Fit as ``RandomForestClassifier.fit``."""
         self._tree_params = None
         try:
-            if _validated() and fast_paths() and self._plain_fit(sample_weight):
+            if input_validated() and fast_paths() and self._plain_fit(sample_weight):
                 return self._fit_in_turn(X, y)
             return super().fit(X, y, sample_weight)
         finally:
@@ -391,7 +387,7 @@ class _Forest(ParamNamesOnce, RandomForestClassifier):
 
     def _make_estimator(self, append=True, random_state=None):
         if not (
-            _validated() and fast_paths()
+            input_validated() and fast_paths()
             and type(self.estimator_) is DecisionTreeClassifier
             and random_state is not None and not append
             and getattr(self, "_tree_params", False) is not False
@@ -422,7 +418,7 @@ class _MLP(ParamNamesOnce, MLPClassifier):
 
     def _fit_lbfgs(self, *args, **kwargs):
         # scikit-learn's own call, whatever its release's arguments, unless the gate is open
-        if not (_validated() and fast_paths()):
+        if not (input_validated() and fast_paths()):
             return super()._fit_lbfgs(*args, **kwargs)
         X, y, sample_weight, activations, deltas, coef_grads, intercept_grads, layer_units = args
         from scipy.optimize import OptimizeResult
@@ -451,7 +447,7 @@ class _MLP(ParamNamesOnce, MLPClassifier):
         self._unpack(x)
 
     def _loss_grad_lbfgs(self, packed_coef_inter, *args):
-        if not (_validated() and fast_paths()):  # scikit-learn's own, with its arguments
+        if not (input_validated() and fast_paths()):  # scikit-learn's own, with its arguments
             return super()._loss_grad_lbfgs(packed_coef_inter, *args)
         X, y, sample_weight, activations, deltas, coef_grads, intercept_grads = args
         if not (

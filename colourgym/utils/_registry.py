@@ -212,9 +212,9 @@ class _EntryPoint:
                 if not hasattr(target, part):
                     raise ColourGymError(f"entry point {self.entry!r}: {module!r} has no {attr!r}")
                 target = getattr(target, part)
-            if callable_only and not callable(target):
-                raise ColourGymError(f"entry point {self.entry!r} is not callable")
             self._target = target
+        if callable_only and not callable(self._target):
+            raise ColourGymError(f"entry point {self.entry!r} is not callable")
         return self._target
 
     def __call__(self, **kwargs: Any) -> Any:
@@ -225,8 +225,8 @@ def _accepted_parameters(factory: Callable[..., Any]) -> frozenset[str] | None:
     """Keyword names ``factory`` accepts, or ``None`` when it takes ``**kwargs``."""
     if isinstance(factory, _EntryPoint):
         factory = factory.resolve()
-    accepted = getattr(factory, "accepted_parameters", None)
-    if accepted is not None:  # a factory that says what it takes (an estimator's clones)
+    accepted = None if isinstance(factory, type) else getattr(factory, "accepted_parameters", None)
+    if accepted is not None:  # a factory object that says what it takes (an estimator's clones)
         return frozenset(accepted)
     try:
         return _parameters_of(factory)
