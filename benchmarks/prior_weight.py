@@ -3,7 +3,7 @@
     python benchmarks/prior_weight.py
     python benchmarks/prior_weight.py --weights 0.001,0.005,0.02 --seeds 10 --workers 2
 
-The ``prior`` learner (PriorParzen) starts from 300 totem covers named by 20 people of one
+The ``prior`` learner (PriorParzenClassifier) starts from 300 totem covers named by 20 people of one
 population; each prior sample weighs ``prior_weight`` answers. The suite then has it learn from
 a person of another population (who names much as the prior does) and from a deuteranope (who
 does not). A heavy prior names colours well before any answer; a light one lets a person who

@@ -20,7 +20,7 @@ from stable_baselines3.common.logger import configure
 
 import colourgym  # noqa: F401  (registers the environments)
 
-options = dict(pool_size=16, n_test=40, question_budget=8)
+options = dict(n_pool=16, n_test=40, question_budget=8)
 env = gym.make("colourgym/ColourPool-v1", **options)
 obs, info = env.reset(seed=0)
 print({k: v.shape for k, v in obs.items()}, env.action_space)

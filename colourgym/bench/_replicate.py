@@ -18,7 +18,7 @@ from colourgym.bench._dataset import collect
 from colourgym.bench._metrics import TOLERANCE, confusion_matrix, summarise
 from colourgym.envs._objects import ObjectSource, ObsMode
 from colourgym.learners._incremental import PaperKNNPath
-from colourgym.learners._knn import PaperKNN
+from colourgym.learners._knn import PaperKNNClassifier
 from colourgym.optics._camera import CameraModel
 from colourgym.oracle._registry import make_oracle
 from colourgym.scene._lighting import LAMPS
@@ -186,7 +186,9 @@ def replicate_paper(
     terms = list(person.vocabulary.terms)
     X_train, y_train, truth_train, _ = train
     X_test, y_test, truth_test, _ = test
-    model = PaperKNN(random_state=spawn_streams(seed).int_seed("learner")).fit(X_train, y_train)
+    model = PaperKNNClassifier(random_state=spawn_streams(seed).int_seed("learner")).fit(
+        X_train, y_train
+    )
     pred = model.predict(X_test)
     confusion = confusion_matrix(y_test, pred, terms)
     best_k = max(model.k_scores_, key=lambda k: (model.k_scores_[k], -k))
@@ -235,7 +237,7 @@ def active_curve(
         ``accuracy_answers`` (against ``answers_eval``, if given), ``classes_discovered``, ``k``.
     """
     streams = spawn_streams(seed)
-    learner = PaperKNN(random_state=streams.int_seed("learner"))
+    learner = PaperKNNClassifier(random_state=streams.int_seed("learner"))
     options: dict = {"random_state": streams.strategy}
     if strategy == "teacher":  # the person shows each colour's clearest example in turn
         options["order"] = teacher_order(names_pool, confidence_pool)
@@ -306,7 +308,9 @@ def active_answers(
         )
         X, answers, names, conf = train
         X_eval, answers_eval, names_eval, _ = evals
-        full = PaperKNNPath(PaperKNN(random_state=spawn_streams(s).int_seed("learner")), X, X_eval)
+        full = PaperKNNPath(
+            PaperKNNClassifier(random_state=spawn_streams(s).int_seed("learner")), X, X_eval
+        )
         for i, a in enumerate(answers):
             full.add(i, a)
         ceiling = float(np.mean(full.predict_eval() == names_eval))

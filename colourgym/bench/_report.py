@@ -431,13 +431,13 @@ def decision_models(X: np.ndarray, y: np.ndarray) -> dict[str, object]:
     """
     from sklearn.neighbors import KNeighborsClassifier
 
-    from colourgym.learners._spheres import ClassSpheres
+    from colourgym.learners._spheres import SpheresClassifier
 
     y = np.asarray(y).astype(str)
     return {
         "K = 1 (as Fig. 1)": KNeighborsClassifier(n_neighbors=1).fit(X, y),
         "K = 20 (as Fig. 2)": KNeighborsClassifier(n_neighbors=min(20, len(y))).fit(X, y),
-        "class spheres (Sec. III-E)": ClassSpheres().fit(X, y),
+        "class spheres (Sec. III-E)": SpheresClassifier().fit(X, y),
     }
 
 
@@ -626,10 +626,12 @@ def write_report(
 
 def _data_section(data: ReportData, out: Path, paths: dict[str, Path]) -> list[str]:
     """Table I, Fig. 3 and Figs. 1-2 of a representative run: report lines; adds the figures."""
-    from colourgym.learners._knn import PaperKNN
+    from colourgym.learners._knn import PaperKNNClassifier
 
     classes = data.classes
-    model = PaperKNN(random_state=0).fit(data.X_train, np.asarray(data.y_train).astype(str))
+    model = PaperKNNClassifier(random_state=0).fit(
+        data.X_train, np.asarray(data.y_train).astype(str)
+    )
     pred = model.predict(data.X_test)
     cm = confusion_matrix(np.asarray(data.y_test).astype(str), pred, classes)
     acc = float(np.trace(cm) / max(cm.sum(), 1))

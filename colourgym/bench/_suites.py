@@ -18,12 +18,13 @@ import os
 from dataclasses import dataclass
 from typing import Any, NamedTuple
 
-from colourgym.envs._objects import ObsMode, check_estimators
+from colourgym.envs._objects import OBS_MODES, ObsMode, check_estimators
 from colourgym.learners._pipeline import split_pipeline
 from colourgym.learners._registry import LEARNERS, PRIOR_LEARNERS, make_learner
 from colourgym.oracle._registry import ORACLES
 from colourgym.scene._scenarios import SCENARIOS, make_scenario
 from colourgym.strategies._strategies import STRATEGIES, list_strategies
+from colourgym.utils._deprecation import UNSET, changing_default
 from colourgym.utils._errors import ColourGymError
 from colourgym.utils._registry import Registry
 
@@ -253,7 +254,9 @@ class Suite:
         Accuracy whose answers-to-reach is reported.
     obs_mode
         How objects are observed: ``"image"`` (pyrender images, the mean RGB of the named
-        part's pixels) or ``"features"`` (the analytic patch sampler, no GL, faster).
+        part's pixels) or ``"features"`` (the analytic patch sampler, no GL, faster). Unset,
+        ``"image"`` with a :class:`FutureWarning`: ``"features"`` from the next release, the
+        default everywhere else; every shipped suite names its own.
     scenario_options, oracle_options, learner_options
         Options per name: ``{"webcam": {"paints": "prototypes"}}``,
         ``{"deutan": {"severity": 0.6}}``, ``{"rf": {"n_estimators": 20}}``. A scenario's
@@ -280,7 +283,7 @@ class Suite:
     n_test: int = 200
     checkpoints: tuple[int, ...] = DEFAULT_CHECKPOINTS
     target: float = 0.9
-    obs_mode: ObsMode = "image"
+    obs_mode: ObsMode = UNSET
     scenario_options: dict = dataclasses.field(default_factory=dict)
     oracle_options: dict = dataclasses.field(default_factory=dict)
     learner_options: dict = dataclasses.field(default_factory=dict)
@@ -317,8 +320,10 @@ class Suite:
         object.__setattr__(self, "checkpoints", checkpoints)
         if not isinstance(self.target, int | float) or isinstance(self.target, bool):
             _fail("target", self.target, "a number within (0, 1]")
-        if not isinstance(self.obs_mode, str):
-            _fail("obs_mode", self.obs_mode, "'image' or 'features'")
+        object.__setattr__(self, "obs_mode", changing_default(
+            "Suite", "obs_mode", self.obs_mode, "image", "features"))  # fmt: skip
+        if self.obs_mode not in OBS_MODES:
+            _fail("obs_mode", self.obs_mode, f"one of {', '.join(map(repr, OBS_MODES))}")
         if isinstance(self.prior, dict):
             object.__setattr__(self, "prior", _prior(self.prior))
         if self.prior is not None and not isinstance(self.prior, PriorSpec):

@@ -31,7 +31,7 @@ def _sklearn_model(namer: ColourNamer):
     from sklearn.pipeline import Pipeline
 
     from colourgym.learners._base import WrappedClassifier
-    from colourgym.learners._knn import PaperKNN
+    from colourgym.learners._knn import PaperKNNClassifier
 
     if namer.pipeline.space not in ONNX_SPACES:
         other = (
@@ -47,7 +47,7 @@ def _sklearn_model(namer: ColourNamer):
     est = namer.estimator
     if isinstance(est, Pipeline):  # the colour space before it is built into the graph
         est = est.steps[-1][1]
-    if isinstance(est, PaperKNN):
+    if isinstance(est, PaperKNNClassifier):
         return est.knn_, [str(c) for c in est.knn_.classes_]
     own = isinstance(est, WrappedClassifier) and (
         type(est)._proba is WrappedClassifier._proba or type(est).proba_is_estimators

@@ -18,6 +18,7 @@ from colourgym.learners._registry import make_learner
 from colourgym.names._vocabulary import make_vocabulary
 from colourgym.oracle._registry import make_oracle
 from colourgym.scene._scenarios import make_scenario
+from colourgym.utils._deprecation import UNSET, renamed_argument, warn_deprecated
 from colourgym.utils._errors import ColourGymError
 from colourgym.utils._seeding import spawn_streams
 
@@ -48,7 +49,7 @@ class ColourPoolEnv(gym.Env):
     """Active learning as an environment: pick the next object of a pool to ask about.
 
     ## Description
-    At reset a pool of ``pool_size`` objects and a held-out set of ``n_test`` objects are drawn
+    At reset a pool of ``n_pool`` objects and a held-out set of ``n_test`` objects are drawn
     from the scenario. Each step the agent picks one pool object; if it is unanswered the
     person names it, and a named evaluator learner, refitted on all the answers so far, is
     scored on the held-out objects against the person's noise-free names. After a reset the
@@ -56,15 +57,15 @@ class ColourPoolEnv(gym.Env):
     (the held-out objects' names), in the vocabulary :attr:`names`.
 
     ## Action Space
-    ``Discrete(pool_size)``: the pool index to ask about. Picking an object already answered
+    ``Discrete(n_pool)``: the pool index to ask about. Picking an object already answered
     asks nothing (see ``on_repeat``); :meth:`action_masks` and ``info["action_mask"]`` mark
     the objects still unanswered, as masked agents (sb3-contrib's ``MaskablePPO``) and
     ``action_space.sample(mask=info["action_mask"])`` read them.
 
     ## Observation Space
-    ``Dict`` of ``features`` (``(pool_size, 3)`` float32: mean RGB, 0-255, of each pool object),
-    ``labelled`` (``MultiBinary(pool_size)``: answered or not) and ``answers``
-    (``(pool_size,)`` int64: the index of each answer, -1 where none).
+    ``Dict`` of ``features`` (``(n_pool, 3)`` float32: mean RGB, 0-255, of each pool object),
+    ``labelled`` (``MultiBinary(n_pool)``: answered or not) and ``answers``
+    (``(n_pool,)`` int64: the index of each answer, -1 where none).
 
     ## Rewards
     ``reward="accuracy-gain"``: the evaluator's held-out accuracy after the step minus
@@ -96,8 +97,9 @@ class ColourPoolEnv(gym.Env):
         Registered vocabulary name.
     obs_mode
         ``"features"`` (patch sampler, no GL; the default) or ``"image"`` (pyrender).
-    pool_size, n_test
-        Objects in the pool and in the held-out set.
+    n_pool, n_test
+        Objects in the pool and in the held-out set (``pool_size``, the old name of
+        ``n_pool``, works until the next release, with a :class:`DeprecationWarning`).
     evaluator
         Registered learner scored on the held-out set.
     reward
@@ -131,7 +133,7 @@ class ColourPoolEnv(gym.Env):
         scenario_options: dict | None = None,
         oracle_options: dict | None = None,
         obs_mode: ObsMode = "features",
-        pool_size: int = 100,
+        n_pool: int = 100,
         n_test: int = 100,
         evaluator: str = "paper-knn",
         reward: str = "accuracy-gain",
@@ -139,13 +141,15 @@ class ColourPoolEnv(gym.Env):
         question_budget: int | None = None,
         on_repeat: str = "wasted",
         render_mode: str | None = None,
+        pool_size: int = UNSET,
     ) -> None:
+        n_pool = renamed_argument("ColourPoolEnv", "pool_size", "n_pool", pool_size, n_pool, 100)
         check_modes(self.metadata, render_mode, obs_mode)
         if reward not in REWARDS:
             raise ColourGymError(f"unknown reward {reward!r}; valid: {', '.join(REWARDS)}")
         if on_repeat not in ON_REPEAT:
             raise ColourGymError(f"unknown on_repeat {on_repeat!r}; valid: {', '.join(ON_REPEAT)}")
-        check_int("pool_size", pool_size, 2, 100_000)
+        check_int("n_pool", n_pool, 2, 100_000)
         check_int("n_test", n_test, 2, 100_000)
         check_number("target_accuracy", target_accuracy, 0.0, 1.0, open_lo=True)
         if question_budget is not None:
@@ -160,21 +164,21 @@ class ColourPoolEnv(gym.Env):
         check_scene_oracle(self.person, oracle)
         self.evaluator = make_learner(evaluator)
         self.names = self.vocabulary.terms
-        self.pool_size, self.n_test = pool_size, n_test
+        self.n_pool, self.n_test = n_pool, n_test
         self.reward_mode = reward
         self.on_repeat = on_repeat
         self.render_mode = render_mode
         self.target_accuracy = float(target_accuracy)
-        self.question_budget = pool_size if question_budget is None else int(question_budget)
+        self.question_budget = n_pool if question_budget is None else int(question_budget)
         n = len(self.names)
         self.observation_space = spaces.Dict(
             {
-                "features": spaces.Box(0.0, 255.0, (pool_size, 3), np.float32),
-                "labelled": spaces.MultiBinary(pool_size),
-                "answers": spaces.Box(-1, n - 1, (pool_size,), np.int64),
+                "features": spaces.Box(0.0, 255.0, (n_pool, 3), np.float32),
+                "labelled": spaces.MultiBinary(n_pool),
+                "answers": spaces.Box(-1, n - 1, (n_pool,), np.int64),
             }
         )
-        self.action_space = spaces.Discrete(pool_size)
+        self.action_space = spaces.Discrete(n_pool)
         self._source = ObjectSource(self.scenario, "image" if obs_mode == "both" else obs_mode)
         self._X = None
         self._threads = None
@@ -225,7 +229,7 @@ class ColourPoolEnv(gym.Env):
 
     @property
     def X_pool(self) -> np.ndarray:
-        """Features of the pool objects, ``(pool_size, 3)`` mean RGB (after a reset)."""
+        """Features of the pool objects, ``(n_pool, 3)`` mean RGB (after a reset)."""
         return self._drawn("X_pool")
 
     @property
@@ -238,8 +242,14 @@ class ColourPoolEnv(gym.Env):
         """The person's slip-free names of the held-out objects (after a reset)."""
         return self._drawn("y_test")
 
+    @property
+    def pool_size(self) -> int:
+        """Deprecated: :attr:`n_pool`."""
+        warn_deprecated("ColourPoolEnv.pool_size", "ColourPoolEnv.n_pool")
+        return self.n_pool
+
     def action_masks(self) -> np.ndarray:
-        """Which pool objects are still unanswered: ``(pool_size,)`` bool, True = may ask.
+        """Which pool objects are still unanswered: ``(n_pool,)`` bool, True = may ask.
 
         Returns
         -------
@@ -247,7 +257,7 @@ class ColourPoolEnv(gym.Env):
             The mask (all True before the first reset).
         """
         if self._X is None:
-            return np.ones(self.pool_size, dtype=bool)
+            return np.ones(self.n_pool, dtype=bool)
         return self._answers < 0
 
     def _info(self, **extra) -> dict[str, Any]:
@@ -263,9 +273,9 @@ class ColourPoolEnv(gym.Env):
             raise ColourGymError(f"unknown reset option(s) {', '.join(sorted(options))}")
         self._streams = spawn_streams(int(self.np_random.integers(2**63 - 1)))
         self._learner_seed = self._streams.int_seed("learner")
-        self._X, self._pool_answers, _ = self._draw(self.pool_size)
+        self._X, self._pool_answers, _ = self._draw(self.n_pool)
         self._X_test, _, self._y_test = self._draw(self.n_test)
-        self._answers = np.full(self.pool_size, -1, dtype=np.int64)
+        self._answers = np.full(self.n_pool, -1, dtype=np.int64)
         self._steps = 0
         self._acc = 0.0
         self._last = None
@@ -275,7 +285,7 @@ class ColourPoolEnv(gym.Env):
         """Ask the person about pool object ``action``."""
         if self._X is None:
             raise ColourGymError("call reset() before step()")
-        i = check_action(self.action_space, action, f"use a pool index 0-{self.pool_size - 1}")
+        i = check_action(self.action_space, action, f"use a pool index 0-{self.n_pool - 1}")
         repeated = bool(self._answers[i] >= 0)
         if repeated and self.on_repeat == "error":
             raise InvalidAction(f"pool object {i} is already answered; pick an unanswered one")
@@ -298,8 +308,8 @@ class ColourPoolEnv(gym.Env):
         """The pool as swatches (``rgb_array``), or ``None`` without a render mode."""
         if self.render_mode != "rgb_array" or self._X is None:
             return None
-        cols = int(np.ceil(np.sqrt(self.pool_size)))
-        rows = -(-self.pool_size // cols)
+        cols = int(np.ceil(np.sqrt(self.n_pool)))
+        rows = -(-self.n_pool // cols)
         image = np.full((rows * SWATCH, cols * SWATCH, 3), 255, dtype=np.uint8)
         colours = np.clip(np.rint(self._X), 0, 255).astype(np.uint8)
         for k, rgb in enumerate(colours):

@@ -15,6 +15,7 @@ from colourgym.names._vocabulary import make_vocabulary
 from colourgym.oracle._person import SimulatedPerson
 from colourgym.oracle._registry import make_oracle
 from colourgym.scene._scenarios import make_scenario
+from colourgym.utils._deprecation import UNSET, changing_default
 from colourgym.utils._errors import ColourGymError
 from colourgym.utils._seeding import spawn_streams
 
@@ -94,6 +95,8 @@ class ColourQueryEnv(gym.Env):
         Registered vocabulary name.
     obs_mode
         ``"image"`` (pyrender), ``"features"`` (patch sampler, no GL) or ``"both"``.
+        Unset, ``"image"`` with a :class:`FutureWarning`: the default is ``"features"``
+        from the next release, as everywhere else in colourgym.
     episode_length
         Steps per episode.
     question_budget
@@ -120,7 +123,7 @@ class ColourQueryEnv(gym.Env):
         *,
         scenario_options: dict | None = None,
         oracle_options: dict | None = None,
-        obs_mode: ObsMode = "image",
+        obs_mode: ObsMode = UNSET,
         episode_length: int = 100,
         question_budget: int | None = None,
         query_cost: float = 0.1,
@@ -129,6 +132,7 @@ class ColourQueryEnv(gym.Env):
         min_pixels: int = 20,
         render_mode: str | None = None,
     ) -> None:
+        obs_mode = changing_default("ColourQueryEnv", "obs_mode", obs_mode, "image", "features")
         check_modes(self.metadata, render_mode, obs_mode)
         check_int("episode_length", episode_length, 1)
         if question_budget is not None:
@@ -155,9 +159,8 @@ class ColourQueryEnv(gym.Env):
         self.correct_reward = float(correct_reward)
         self.wrong_reward = float(wrong_reward)
         self.render_mode = render_mode
-        cfg = self.scenario.config
         self.observation_space = _observation_space(
-            obs_mode, cfg.height, cfg.width, len(self.names)
+            obs_mode, self.scenario.height, self.scenario.width, len(self.names)
         )
         self.action_space = spaces.Discrete(len(self.names) + 1)
         self._source = ObjectSource(self.scenario, obs_mode, min_pixels=min_pixels)

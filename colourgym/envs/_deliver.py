@@ -12,6 +12,7 @@ from colourgym.envs._checks import check_number
 from colourgym.envs._colour_query import check_action
 from colourgym.envs._objects import ObsMode
 from colourgym.envs._task_base import TaskEnv, fresh, image_fields
+from colourgym.utils._deprecation import UNSET
 
 #: Faces of the delivery platform's tower.
 N_FACES = 4
@@ -70,6 +71,8 @@ class DetectDeliverEnv(TaskEnv):
         Options of the ``deliver`` scenario (``{"regime": "low-sun"}``).
     obs_mode
         ``"image"`` (pyrender), ``"features"`` (patch sampler, no GL) or ``"both"``.
+        Unset, ``"image"`` with a :class:`FutureWarning`: the default is ``"features"``
+        from the next release, as everywhere else in colourgym.
     correct_reward, wrong_reward
         The rewards.
     min_pixels
@@ -87,7 +90,7 @@ class DetectDeliverEnv(TaskEnv):
         self,
         *,
         scenario_options: dict | None = None,
-        obs_mode: ObsMode = "image",
+        obs_mode: ObsMode = UNSET,
         correct_reward: float = 10.0,
         wrong_reward: float = 0.0,
         min_pixels: int = 20,

@@ -11,6 +11,7 @@ from colourgym.envs._checks import check_number
 from colourgym.envs._colour_query import check_action
 from colourgym.envs._objects import ObsMode
 from colourgym.envs._task_base import TaskEnv, fresh, image_fields
+from colourgym.utils._deprecation import UNSET
 
 #: Bays of the dock, one placard each.
 N_BAYS = 3
@@ -61,6 +62,8 @@ class DockEnv(TaskEnv):
         Options of the ``dock`` scenario (``{"regime": "dusk", "colours": ("red", "blue")}``).
     obs_mode
         ``"image"`` (pyrender), ``"features"`` (patch sampler, no GL) or ``"both"``.
+        Unset, ``"image"`` with a :class:`FutureWarning`: the default is ``"features"``
+        from the next release, as everywhere else in colourgym.
     dock_reward, correct_dock_reward
         The rewards.
     min_pixels
@@ -78,7 +81,7 @@ class DockEnv(TaskEnv):
         self,
         *,
         scenario_options: dict | None = None,
-        obs_mode: ObsMode = "image",
+        obs_mode: ObsMode = UNSET,
         dock_reward: float = 10.0,
         correct_dock_reward: float = 10.0,
         min_pixels: int = 20,

@@ -171,8 +171,8 @@ class ObjectSource:
     def renderer(self) -> PyrenderRenderer:
         """The pyrender renderer, opened on first use."""
         if self._renderer is None:
-            cfg = self.scenario.config
-            self._renderer = PyrenderRenderer(cfg.width, cfg.height, self.camera)
+            self._renderer = PyrenderRenderer(self.scenario.width, self.scenario.height,
+                                              self.camera)  # fmt: skip
         return self._renderer
 
     def view(self, streams: SeedStreams) -> SceneView:

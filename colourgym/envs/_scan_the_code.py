@@ -13,6 +13,7 @@ from colourgym.envs._colour_query import check_action
 from colourgym.envs._objects import ObsMode
 from colourgym.envs._task_base import MAX_DRAWS, TaskEnv, image_fields
 from colourgym.scene._robotx import light_sequences, sample_light_buoy_batch
+from colourgym.utils._deprecation import UNSET
 from colourgym.utils._errors import ColourGymError
 
 #: The action that watches one more frame; ``1 + i`` reports ``env.sequences[i]``.
@@ -62,6 +63,8 @@ class ScanTheCodeEnv(TaskEnv):
         Options of the ``light-buoy`` scenario (``{"regime": "fog", "led_radiance": 0.5}``).
     obs_mode
         ``"image"`` (pyrender), ``"features"`` (patch sampler, no GL) or ``"both"``.
+        Unset, ``"image"`` with a :class:`FutureWarning`: the default is ``"features"``
+        from the next release, as everywhere else in colourgym.
     frames_per_s
         Frames per second of the cycle (0.5-30): at 2, each colour shows in two frames.
     max_frames
@@ -84,7 +87,7 @@ class ScanTheCodeEnv(TaskEnv):
         self,
         *,
         scenario_options: dict | None = None,
-        obs_mode: ObsMode = "image",
+        obs_mode: ObsMode = UNSET,
         frames_per_s: float = 2.0,
         max_frames: int = 20,
         correct_reward: float = 10.0,

@@ -16,6 +16,7 @@ from colourgym.envs._objects import ObjectSource, ObsMode, SceneView, check_mode
 from colourgym.scene._batch import SceneBatch
 from colourgym.scene._lighting import REGIME_ALIASES
 from colourgym.scene._scenarios import Scenario, make_scenario
+from colourgym.utils._deprecation import changing_default
 from colourgym.utils._errors import ColourGymError
 from colourgym.utils._seeding import SeedStreams, copy_generator, spawn_streams
 
@@ -61,6 +62,7 @@ class _SceneFeed:
         self.scenario = scenario
         self.name = scenario.name
         self.config = scenario.config
+        self.width, self.height = scenario.width, scenario.height
         self.draw = draw
 
     def sample_batch(self, rng: np.random.Generator, n: int) -> SceneBatch:
@@ -103,6 +105,7 @@ class TaskEnv(gym.Env):
         min_pixels: int,
         render_mode: str | None,
     ) -> None:
+        obs_mode = changing_default(type(self).__name__, "obs_mode", obs_mode, "image", "features")
         check_modes(self.metadata, render_mode, obs_mode)
         if scenario not in self.scenarios:
             raise ColourGymError(

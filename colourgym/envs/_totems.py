@@ -12,6 +12,7 @@ from colourgym.envs._objects import ObsMode
 from colourgym.envs._task_base import TaskEnv, check_multi_action, fresh, image_fields
 from colourgym.names._vocabulary import make_vocabulary
 from colourgym.scene._robotx import BUOY_PAINTS
+from colourgym.utils._deprecation import UNSET
 from colourgym.utils._errors import ColourGymError
 
 
@@ -69,6 +70,8 @@ class TotemsEnv(TaskEnv):
         Registered vocabulary name whose terms the agent says.
     obs_mode
         ``"image"`` (pyrender), ``"features"`` (patch sampler, no GL) or ``"both"``.
+        Unset, ``"image"`` with a :class:`FutureWarning`: the default is ``"features"``
+        from the next release, as everywhere else in colourgym.
     max_objects
         Slots; by default the scenario's most objects per scene (``n_totems[1]``); objects
         beyond them are left out.
@@ -91,7 +94,7 @@ class TotemsEnv(TaskEnv):
         vocabulary: str = "paper9",
         *,
         scenario_options: dict | None = None,
-        obs_mode: ObsMode = "image",
+        obs_mode: ObsMode = UNSET,
         max_objects: int | None = None,
         reward_per_name: float = 1.0,
         min_pixels: int = 20,

@@ -2,15 +2,15 @@
 
 from colourgym.learners._base import WrappedClassifier, draws_random, labelled_mask, softmax
 from colourgym.learners._baselines import (
+    ForestClassifier,
     GaussianNBClassifier,
     LogisticRegressionClassifier,
-    MLPLearner,
     NearestCentroidClassifier,
-    RandomForestLearner,
+    NeuralNetClassifier,
     RBFSVMClassifier,
 )
 from colourgym.learners._features import mean_rgb
-from colourgym.learners._gaussian import RegularisedQDA
+from colourgym.learners._gaussian import RegularisedQDAClassifier
 from colourgym.learners._illuminant import (
     CONSTANCY,
     ESTIMATORS,
@@ -35,8 +35,13 @@ from colourgym.learners._incremental import (
     RefitPool,
     pool_posteriors,
 )
-from colourgym.learners._knn import KNNClassifier, PaperKNN, PriorKNN, select_k
-from colourgym.learners._parzen import ParzenClassifier, PriorParzen, parzen_log_scores, xkcd_prior
+from colourgym.learners._knn import KNNClassifier, PaperKNNClassifier, PriorKNNClassifier, select_k
+from colourgym.learners._parzen import (
+    ParzenClassifier,
+    PriorParzenClassifier,
+    parzen_log_scores,
+    xkcd_prior,
+)
 from colourgym.learners._pipeline import (
     ANALYTIC_ESTIMATORS,
     SAMPLER_ESTIMATORS,
@@ -71,7 +76,8 @@ from colourgym.learners._spaces import (
     rg_chromaticity,
     rgb_to_hsv,
 )
-from colourgym.learners._spheres import ClassSpheres
+from colourgym.learners._spheres import SpheresClassifier
+from colourgym.utils._deprecation import renamed_attributes
 
 __all__ = [
     "ANALYTIC_ESTIMATORS",
@@ -117,23 +123,23 @@ __all__ = [
     "make_feature",
     "rg_chromaticity",
     "rgb_to_hsv",
-    "ClassSpheres",
+    "SpheresClassifier",
     "GaussianNBClassifier",
     "IncrementalKNN",
     "KNNClassifier",
     "LabelSpreadingClassifier",
     "LogisticRegressionClassifier",
-    "MLPLearner",
+    "NeuralNetClassifier",
     "NearestCentroidClassifier",
-    "PaperKNN",
+    "PaperKNNClassifier",
     "ParzenClassifier",
     "PoolPosteriors",
-    "PriorKNN",
-    "PriorParzen",
+    "PriorKNNClassifier",
+    "PriorParzenClassifier",
     "RBFSVMClassifier",
-    "RandomForestLearner",
+    "ForestClassifier",
     "RefitPool",
-    "RegularisedQDA",
+    "RegularisedQDAClassifier",
     "WrappedClassifier",
     "labelled_mask",
     "list_learners",
@@ -146,3 +152,15 @@ __all__ = [
     "softmax",
     "xkcd_prior",
 ]
+
+#: Old names of the learners, served with a DeprecationWarning until the next release.
+_RENAMED = {
+    "PaperKNN": lambda: PaperKNNClassifier,
+    "PriorKNN": lambda: PriorKNNClassifier,
+    "PriorParzen": lambda: PriorParzenClassifier,
+    "RegularisedQDA": lambda: RegularisedQDAClassifier,
+    "ClassSpheres": lambda: SpheresClassifier,
+    "MLPLearner": lambda: NeuralNetClassifier,
+    "RandomForestLearner": lambda: ForestClassifier,
+}
+__getattr__ = renamed_attributes(__name__, _RENAMED)

@@ -147,7 +147,7 @@ def query_proba(model, X) -> np.ndarray:
     """The posteriors a query strategy weighs uncertainty by (``query_proba`` or ``predict_proba``).
 
     A learner whose names rest on more than the person's answers (a prior) may say that its
-    uncertainty is the answers' alone (:class:`~colourgym.learners.PriorParzen`'s
+    uncertainty is the answers' alone (:class:`~colourgym.learners.PriorParzenClassifier`'s
     ``query_from``), so that questions go where this person has said little, not where the
     prior happens to be unsure. Columns follow ``model.classes_``.
     """

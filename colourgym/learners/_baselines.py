@@ -253,7 +253,7 @@ class RBFSVMClassifier(WrappedClassifier):
         return softmax(d)
 
 
-class RandomForestLearner(WrappedClassifier):
+class ForestClassifier(WrappedClassifier):
     """Random forest (scikit-learn's ``RandomForestClassifier``).
 
     Parameters
@@ -294,7 +294,7 @@ class RandomForestLearner(WrappedClassifier):
         return proba
 
 
-class MLPLearner(WrappedClassifier):
+class NeuralNetClassifier(WrappedClassifier):
     """A small multi-layer perceptron on standardised features (scikit-learn's ``MLPClassifier``).
 
     The solver's convergence warnings are silenced: the loop refits on a few answers after

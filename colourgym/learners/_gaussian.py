@@ -15,7 +15,7 @@ from colourgym.learners._base import (
 from colourgym.learners._fastpaths import ParamNamesOnce
 
 
-class RegularisedQDA(ParamNamesOnce, ProbaPredictMixin, ClassifierMixin, BaseEstimator):
+class RegularisedQDAClassifier(ParamNamesOnce, ProbaPredictMixin, ClassifierMixin, BaseEstimator):
     """QDA whose class covariances are shrunk towards the covariance of all the data.
 
     scikit-learn's ``QuadraticDiscriminantAnalysis`` refuses a class with one sample, which is

@@ -17,7 +17,7 @@ from sklearn.base import clone
 from sklearn.utils.validation import check_random_state
 
 from colourgym.learners._base import query_proba, softmax
-from colourgym.learners._knn import KNNClassifier, PaperKNN
+from colourgym.learners._knn import KNNClassifier, PaperKNNClassifier
 from colourgym.learners._parzen import ParzenClassifier
 from colourgym.utils._errors import ColourGymError
 
@@ -293,9 +293,9 @@ def pool_posteriors(learner, X_pool, X_eval=None) -> PoolPosteriors:
     PoolPosteriors
         :class:`IncrementalKNN` for a uniform :class:`KNNClassifier` (without a prior),
         :class:`IncrementalParzen` for a :class:`ParzenClassifier`, :class:`PaperKNNPath`
-        for a :class:`PaperKNN` given ``X_eval``, else :class:`RefitPool`.
+        for a :class:`PaperKNNClassifier` given ``X_eval``, else :class:`RefitPool`.
     """
-    if type(learner) is PaperKNN and X_eval is not None:
+    if type(learner) is PaperKNNClassifier and X_eval is not None:
         return PaperKNNPath(learner, X_pool, X_eval)
     if type(learner) is KNNClassifier and learner.weights == "uniform":
         return IncrementalKNN(learner, X_pool)
@@ -305,24 +305,24 @@ def pool_posteriors(learner, X_pool, X_eval=None) -> PoolPosteriors:
 
 
 class PaperKNNPath(RefitPool):
-    """:class:`~colourgym.learners.PaperKNN` along an active-learning run, without sklearn refits.
+    """:class:`~colourgym.learners.PaperKNNClassifier` along an active-learning run, no refits.
 
-    The same model as refitting ``PaperKNN`` on the answers after each one (the same random
-    3:1 split from its ``random_state``, the K sweep, the odd K, the Euclidean vote with ties
+    The same model as refitting ``PaperKNNClassifier`` on the answers after each one (the same
+    random 3:1 split from its ``random_state``, the K sweep, the odd K, the Euclidean vote with ties
     to the first class in sorted order), computed from distance matrices made once per pool:
     a 614-answer run takes a second or two instead of half a minute.
 
     Parameters
     ----------
     learner
-        A :class:`PaperKNN` (its parameters are read, it is never fitted).
+        A :class:`PaperKNNClassifier` (its parameters are read, it is never fitted).
     X_pool
         Pool features, ``(n_pool, n_features)``.
     X_eval
         Held-out features the run is scored on.
     """
 
-    def __init__(self, learner: PaperKNN, X_pool, X_eval) -> None:
+    def __init__(self, learner: PaperKNNClassifier, X_pool, X_eval) -> None:
         super().__init__(learner, X_pool)
         X_eval = np.asarray(X_eval, dtype=float)
         self._d_pool = _sq_distances(self.X, self.X)
@@ -353,7 +353,7 @@ class PaperKNNPath(RefitPool):
 
     @property
     def k_(self) -> int:
-        """The K PaperKNN would pick on the answers so far."""
+        """The K PaperKNNClassifier would pick on the answers so far."""
         if self._k is None:
             self._k = self._select_k()
         return self._k

@@ -90,7 +90,7 @@ def _vote(model: KNeighborsClassifier, X) -> np.ndarray:
     return model.classes_[np.argmax(model.predict_proba(X), axis=1)]
 
 
-class PaperKNN(ParamNamesOnce, ClassifierMixin, BaseEstimator):
+class PaperKNNClassifier(ParamNamesOnce, ClassifierMixin, BaseEstimator):
     """k-NN in the input space with K picked by the seed paper's protocol.
 
     At each fit, the labelled data are split 3:1 at random; K = 1..10 are scored on the
@@ -210,7 +210,7 @@ class KNNClassifier(WrappedClassifier):
         return KNeighborsClassifier(n_neighbors=min(self.n_neighbors, len(X)), weights=self.weights)
 
 
-class PriorKNN(KNNClassifier):
+class PriorKNNClassifier(KNNClassifier):
     """k-NN over a prior made in simulation and the answers together: pre-trained k-NN.
 
     What ``colourgym pretrain --learner knn`` puts in a model file, and the boat tops up
@@ -222,7 +222,7 @@ class PriorKNN(KNNClassifier):
     On a prior pooled over a day at sea, K-NN takes each colour's neighbours from however
     many samples lie near it, so it follows the sparse low sun as closely as the dense
     noon; with the sun's position as a feature (``+sun``) the neighbours come from suns like
-    this frame's. The ``prior`` learner (:class:`~colourgym.learners.PriorParzen`) weighs
+    this frame's. The ``prior`` learner (:class:`~colourgym.learners.PriorParzenClassifier`) weighs
     its kernels by one width for the whole prior.
 
     Parameters

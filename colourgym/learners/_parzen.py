@@ -151,11 +151,11 @@ class ParzenClassifier(ParamNamesOnce, ProbaPredictMixin, ClassifierMixin, BaseE
         )  # fmt: skip
 
 
-#: What :meth:`PriorParzen.query_proba` may give query strategies.
+#: What :meth:`PriorParzenClassifier.query_proba` may give query strategies.
 QUERY_FROM = ("answers", "model")
 
 
-class PriorParzen(ParzenClassifier):
+class PriorParzenClassifier(ParzenClassifier):
     """Names colours before any answer from a prior, and adapts to each answer that arrives.
 
     The prior is a set of labelled feature vectors made in simulation (for example a pool

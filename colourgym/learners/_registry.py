@@ -7,35 +7,35 @@ from typing import Any
 from sklearn.base import BaseEstimator
 
 from colourgym.learners._baselines import (
+    ForestClassifier,
     GaussianNBClassifier,
     LogisticRegressionClassifier,
-    MLPLearner,
     NearestCentroidClassifier,
-    RandomForestLearner,
+    NeuralNetClassifier,
     RBFSVMClassifier,
 )
-from colourgym.learners._gaussian import RegularisedQDA
-from colourgym.learners._knn import KNNClassifier, PaperKNN, PriorKNN
-from colourgym.learners._parzen import ParzenClassifier, PriorParzen
+from colourgym.learners._gaussian import RegularisedQDAClassifier
+from colourgym.learners._knn import KNNClassifier, PaperKNNClassifier, PriorKNNClassifier
+from colourgym.learners._parzen import ParzenClassifier, PriorParzenClassifier
 from colourgym.learners._semi import LabelSpreadingClassifier
-from colourgym.learners._spheres import ClassSpheres
+from colourgym.learners._spheres import SpheresClassifier
 from colourgym.utils._registry import Registry
 
 LEARNERS: Registry[BaseEstimator] = Registry("learner")
-LEARNERS.add("paper-knn", PaperKNN)
-LEARNERS.add("spheres", ClassSpheres)
+LEARNERS.add("paper-knn", PaperKNNClassifier)
+LEARNERS.add("spheres", SpheresClassifier)
 LEARNERS.add("knn", KNNClassifier)
 LEARNERS.add("nearest-centroid", NearestCentroidClassifier)
 LEARNERS.add("gnb", GaussianNBClassifier)
-LEARNERS.add("qda", RegularisedQDA)
+LEARNERS.add("qda", RegularisedQDAClassifier)
 LEARNERS.add("logreg", LogisticRegressionClassifier)
 LEARNERS.add("svm", RBFSVMClassifier)
-LEARNERS.add("rf", RandomForestLearner)
-LEARNERS.add("mlp", MLPLearner)
+LEARNERS.add("rf", ForestClassifier)
+LEARNERS.add("mlp", NeuralNetClassifier)
 LEARNERS.add("parzen", ParzenClassifier)
 LEARNERS.add("label-spreading", LabelSpreadingClassifier)
-LEARNERS.add("prior", PriorParzen)
-LEARNERS.add("prior-knn", PriorKNN)
+LEARNERS.add("prior", PriorParzenClassifier)
+LEARNERS.add("prior-knn", PriorKNNClassifier)
 
 #: Learners pre-trained on a prior pool (``prior_X``, ``prior_y``; a suite's ``[suite.prior]``).
 PRIOR_LEARNERS = ("prior", "prior-knn")

@@ -14,7 +14,7 @@ from colourgym.learners._base import (
 from colourgym.learners._fastpaths import ParamNamesOnce
 
 
-class ClassSpheres(ParamNamesOnce, ProbaPredictMixin, ClassifierMixin, BaseEstimator):
+class SpheresClassifier(ParamNamesOnce, ProbaPredictMixin, ClassifierMixin, BaseEstimator):
     """One isotropic Gaussian per class: a centre (the mean) and a radius (the spread).
 
     The seed paper describes its learnt colour regions as spheres with a centre and a radius

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from colourgym.strategies._base import QueryStrategy, candidate_proba
+from colourgym.utils._deprecation import UNSET, renamed_argument
 from colourgym.utils._errors import ColourGymError
 
 
@@ -13,22 +14,27 @@ class StreamStrategy(QueryStrategy):
 
     ``query`` takes the arrivals as ``candidates`` (in arrival order; default every
     unlabelled sample in index order) and returns those it asks about, at most
-    ``batch_size`` and possibly none. It never asks more than ``budget`` times the number of
-    arrivals seen so far (counted over the strategy's life).
+    ``batch_size`` and possibly none. It never asks more than ``query_rate`` times the number
+    of arrivals seen so far (counted over the strategy's life).
 
     Parameters
     ----------
-    budget
-        Largest share of the arrivals that may be asked about, in (0, 1].
+    query_rate
+        Largest share of the arrivals that may be asked about, in (0, 1]. (A budget in
+        colourgym is always a number of answers; ``budget``, this argument's old name, works
+        until the next release, with a :class:`DeprecationWarning`.)
     random_state
         Seed or Generator.
     """
 
-    def __init__(self, *, budget: float = 0.1, random_state=None) -> None:
+    def __init__(self, *, query_rate: float = 0.1, random_state=None,
+                 budget: float = UNSET) -> None:  # fmt: skip
         super().__init__(random_state=random_state)
-        if not (0.0 < budget <= 1.0):
-            raise ColourGymError(f"budget must be within (0, 1], got {budget!r}")
-        self.budget = budget
+        query_rate = renamed_argument(type(self).__name__, "budget", "query_rate", budget,
+                                      query_rate, 0.1)  # fmt: skip
+        if not (0.0 < query_rate <= 1.0):
+            raise ColourGymError(f"query_rate must be within (0, 1], got {query_rate!r}")
+        self.query_rate = query_rate
         self.n_seen_ = 0
         self.n_asked_ = 0
 
@@ -40,7 +46,7 @@ class StreamStrategy(QueryStrategy):
         for j, u in enumerate(util):
             self.n_seen_ += 1
             want = self._ask(float(u), keys[j])
-            if want and self.n_asked_ + 1 <= self.budget * self.n_seen_:
+            if want and self.n_asked_ + 1 <= self.query_rate * self.n_seen_:
                 self.n_asked_ += 1
                 asked.append(j)
                 if len(asked) == batch_size:
@@ -49,14 +55,14 @@ class StreamStrategy(QueryStrategy):
 
 
 class StreamRandom(StreamStrategy):
-    """Ask about each arrival with probability ``budget``: the stream baseline."""
+    """Ask about each arrival with probability ``query_rate``: the stream baseline."""
 
     def utilities(self, X, y, learner, candidates):
         """All arrivals are equally useful."""
         return np.zeros(len(candidates))
 
     def _ask(self, utility, key):
-        return key < self.budget
+        return key < self.query_rate
 
 
 class StreamUncertainty(StreamStrategy):
@@ -65,12 +71,13 @@ class StreamUncertainty(StreamStrategy):
     An arrival is asked about when the model's top probability is below a threshold
     ``theta``. Each question lowers ``theta`` by a factor ``1 - step`` and each pass raises it
     by ``1 + step``, so the strategy keeps asking about the most uncertain arrivals as the
-    model grows confident, within the budget. Before any answer every arrival is uncertain.
+    model grows confident, within the query rate. Before any answer every arrival is
+    uncertain.
 
     Parameters
     ----------
-    budget
-        Largest share of the arrivals asked about.
+    query_rate
+        Largest share of the arrivals asked about (``budget`` until the next release).
     threshold
         Initial ``theta``.
     step
@@ -79,9 +86,9 @@ class StreamUncertainty(StreamStrategy):
         Seed or Generator.
     """
 
-    def __init__(self, *, budget: float = 0.1, threshold: float = 1.0, step: float = 0.01,
-                 random_state=None) -> None:  # fmt: skip
-        super().__init__(budget=budget, random_state=random_state)
+    def __init__(self, *, query_rate: float = 0.1, threshold: float = 1.0, step: float = 0.01,
+                 random_state=None, budget: float = UNSET) -> None:  # fmt: skip
+        super().__init__(query_rate=query_rate, random_state=random_state, budget=budget)
         if not (0.0 < step < 1.0):
             raise ColourGymError(f"step must be within (0, 1), got {step!r}")
         self.threshold = threshold

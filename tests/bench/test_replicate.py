@@ -72,16 +72,16 @@ def pool():
 
 
 def test_paper_knn_path_is_paper_knn_refitted(pool):
-    from colourgym.learners import PaperKNN
+    from colourgym.learners import PaperKNNClassifier
     from colourgym.learners._incremental import PaperKNNPath
 
     (X, answers, _, _), (X_eval, _, _, _) = pool
-    path = PaperKNNPath(PaperKNN(random_state=11), X, X_eval)
+    path = PaperKNNPath(PaperKNNClassifier(random_state=11), X, X_eval)
     order = np.random.default_rng(0).permutation(len(X))
     for n, i in enumerate(order, start=1):
         path.add(i, answers[i])
         lab = np.sort(order[:n])
-        ref = PaperKNN(random_state=11).fit(X[lab], answers[lab])
+        ref = PaperKNNClassifier(random_state=11).fit(X[lab], answers[lab])
         assert path.k_ == ref.k_, n
         assert path.k_scores_ == ref.k_scores_, n
         assert (path.predict_eval() == ref.predict(X_eval)).all(), n

@@ -75,5 +75,7 @@ def test_the_paper_knn_s_incremental_path_gives_the_refitted_curves(strategy, se
 
     data = _dataset(seed)
     path = run_curve(data, "paper-knn", strategy, seed, 25)
-    monkeypatch.setattr(incremental, "PaperKNN", type("NotPaperKNN", (), {}))  # refit instead
+    monkeypatch.setattr(
+        incremental, "PaperKNNClassifier", type("NotPaperKNN", (), {})
+    )  # refit instead
     assert run_curve(data, "paper-knn", strategy, seed, 25) == path

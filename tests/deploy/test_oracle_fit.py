@@ -107,7 +107,7 @@ def test_a_fitted_persona_answers_a_suite_and_an_env(fitted, report, capsys):
 
     import colourgym  # noqa: F401  (registers the environments)
 
-    env = gym.make("colourgym/ColourPool-v1", oracle=f"fitted:{path}", pool_size=12, n_test=20)
+    env = gym.make("colourgym/ColourPool-v1", oracle=f"fitted:{path}", n_pool=12, n_test=20)
     assert env.unwrapped.person.persona == person.persona
     env.close()
 

@@ -11,7 +11,7 @@ import colourgym  # noqa: F401  (registers the environments)
 from colourgym.utils import ColourGymError
 
 POOL = "colourgym/ColourPool-v1"
-SMALL = {"pool_size": 12, "n_test": 20}
+SMALL = {"n_pool": 12, "n_test": 20}
 
 
 def test_gymnasium_check_env_with_render():
@@ -56,7 +56,7 @@ def test_a_repeated_pick_spends_the_step_and_asks_nothing():
     assert info["action_mask"].dtype == np.int8 and info["action_mask"].all()
     obs, r1, _, _, info = env.step(3)
     assert not info["repeated"] and info["n_answers"] == 1 and "answer" in info
-    assert info["action_mask"][3] == 0 and info["action_mask"].sum() == SMALL["pool_size"] - 1
+    assert info["action_mask"][3] == 0 and info["action_mask"].sum() == SMALL["n_pool"] - 1
     np.testing.assert_array_equal(env.unwrapped.action_masks(), info["action_mask"] == 1)
     again, r2, term, trunc, info2 = env.step(3)
     assert info2["repeated"] and info2["n_answers"] == 1 and "answer" not in info2

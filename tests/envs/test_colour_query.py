@@ -17,8 +17,8 @@ MODES = {
     "colourgym/Totems-v0": ("image", "features", "both"),
 }
 SMALL = {
-    "colourgym/ColourPool-v0": {"pool_size": 20, "n_test": 20},
-    "colourgym/ColourPool-v1": {"pool_size": 20, "n_test": 20},
+    "colourgym/ColourPool-v0": {"n_pool": 20, "n_test": 20},
+    "colourgym/ColourPool-v1": {"n_pool": 20, "n_test": 20},
 }
 
 
@@ -213,7 +213,7 @@ def test_scenario_options_pick_the_regime():
 
 
 def test_pool_env_rewards_accuracy_gain_and_ends_at_the_target():
-    env = gym.make("colourgym/ColourPool-v0", pool_size=30, n_test=30, target_accuracy=0.99)
+    env = gym.make("colourgym/ColourPool-v0", n_pool=30, n_test=30, target_accuracy=0.99)
     obs, info = env.reset(seed=1)
     total = 0.0
     for i in range(30):
@@ -231,7 +231,7 @@ def test_pool_env_rewards_accuracy_gain_and_ends_at_the_target():
 
 
 def test_pool_env_cost_reward():
-    env = gym.make("colourgym/ColourPool-v0", pool_size=10, n_test=10, reward="cost")
+    env = gym.make("colourgym/ColourPool-v0", n_pool=10, n_test=10, reward="cost")
     env.reset(seed=0)
     assert env.step(3)[1] == -1.0
     env.close()

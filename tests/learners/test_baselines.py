@@ -8,9 +8,9 @@ from colourgym.learners import (
     KNNClassifier,
     LabelSpreadingClassifier,
     ParzenClassifier,
-    PriorParzen,
+    PriorParzenClassifier,
     RBFSVMClassifier,
-    RegularisedQDA,
+    RegularisedQDAClassifier,
     list_learners,
     make_learner,
 )
@@ -71,7 +71,7 @@ def test_gnb_floors_zero_variances():
 
 def test_qda_covariance_is_shrunk_to_the_pooled_one():
     X = np.array([[0.0, 0.0], [2.0, 0.0], [10.0, 10.0]])
-    model = RegularisedQDA(prior_count=1.0, ridge=1e-12).fit(X, [0, 0, 1])
+    model = RegularisedQDAClassifier(prior_count=1.0, ridge=1e-12).fit(X, [0, 0, 1])
     s0 = np.cov(X, rowvar=False, bias=True)
     s_a = np.array([[2.0, 0.0], [0.0, 0.0]])  # sum of squared deviations of class 0
     np.testing.assert_allclose(model.covariances_[0], (s_a + s0) / 3, atol=1e-9)
@@ -91,7 +91,7 @@ def test_parzen_probabilities_match_the_kernel_sums():
 
 def test_prior_names_colours_before_any_answer_and_answers_override_it():
     prior_X = np.array([[250.0, 10, 10], [10.0, 250, 10]])
-    model = PriorParzen(prior_X=prior_X, prior_y=["red", "green"], prior_weight=0.2)
+    model = PriorParzenClassifier(prior_X=prior_X, prior_y=["red", "green"], prior_weight=0.2)
     assert list(model.fit_prior().predict([[240.0, 20, 20], [20.0, 240, 20]])) == ["red", "green"]
     # one answer says this red-ish colour is "orange"; it outweighs the prior near it
     adapted = model.fit(np.array([[245.0, 15, 15]]), ["orange"])
@@ -116,9 +116,9 @@ def test_adapted_prior_keeps_its_weight_for_a_person_who_names_alike():
     rng = np.random.default_rng(0)
     prior_X, prior_y = _two_colour_prior(rng)
     X, y = _two_colour_prior(rng, 12)  # names just as the prior does
-    model = PriorParzen(prior_X=prior_X, prior_y=prior_y, bandwidth=10.0, prior_weight=0.2).fit(
-        X, y
-    )
+    model = PriorParzenClassifier(
+        prior_X=prior_X, prior_y=prior_y, bandwidth=10.0, prior_weight=0.2
+    ).fit(X, y)
     assert model.prior_weight_ == 0.2
 
 
@@ -129,10 +129,10 @@ def test_adapted_prior_yields_to_a_person_who_names_otherwise():
     X = np.array([[40.0, 200, 60], [20.0, 215, 70], [60.0, 185, 50], [35.0, 180, 75],
                   [220.0, 40, 40]])  # fmt: skip
     y = np.array(["brown", "brown", "brown", "brown", "red"])
-    fixed = PriorParzen(prior_X=prior_X, prior_y=prior_y, bandwidth=10.0, adapt_weight=False).fit(
-        X, y
-    )
-    adapted = PriorParzen(prior_X=prior_X, prior_y=prior_y, bandwidth=10.0).fit(X, y)
+    fixed = PriorParzenClassifier(
+        prior_X=prior_X, prior_y=prior_y, bandwidth=10.0, adapt_weight=False
+    ).fit(X, y)
+    adapted = PriorParzenClassifier(prior_X=prior_X, prior_y=prior_y, bandwidth=10.0).fit(X, y)
     assert fixed.prior_weight_ == 0.2
     assert adapted.prior_weight_ <= 0.2 / 8
     # A green a little way from the answers: the fixed prior's 30 greens outvote them.
@@ -141,7 +141,7 @@ def test_adapted_prior_yields_to_a_person_who_names_otherwise():
     assert adapted.predict(probe)[0] == "brown"
     # Two close answers against the prior, and one for it, are not enough to reject it
     # (a likelihood-ratio test at 5 %): the prior stays whole.
-    few = PriorParzen(prior_X=prior_X, prior_y=prior_y, bandwidth=10.0).fit(
+    few = PriorParzenClassifier(prior_X=prior_X, prior_y=prior_y, bandwidth=10.0).fit(
         X[[0, 0, 4]] + [[0, 0, 0], [4, -4, -2], [0, 0, 0]], y[[0, 0, 4]]
     )
     assert few.prior_weight_ == 0.2
@@ -159,23 +159,23 @@ def test_two_close_answers_that_agree_do_not_send_the_prior_to_the_floor():
     X = np.array([[130.0, 120, 50], [132.0, 118, 50], [220.0, 40, 40], [40.0, 200, 60],
                   [205.0, 55, 45], [55.0, 185, 55]])  # fmt: skip
     y = np.array(["red", "red", "red", "green", "red", "green"])
-    model = PriorParzen(prior_X=prior_X, prior_y=prior_y, bandwidth=10.0, prior_weight=0.2).fit(
-        X, y
-    )
+    model = PriorParzenClassifier(
+        prior_X=prior_X, prior_y=prior_y, bandwidth=10.0, prior_weight=0.2
+    ).fit(X, y)
     assert model.prior_weight_ >= 0.2 / 4
 
 
 def test_adapted_prior_needs_two_answers_to_judge():
     rng = np.random.default_rng(2)
     prior_X, prior_y = _two_colour_prior(rng)
-    one = PriorParzen(prior_X=prior_X, prior_y=prior_y, bandwidth=10.0).fit(
+    one = PriorParzenClassifier(prior_X=prior_X, prior_y=prior_y, bandwidth=10.0).fit(
         [[40.0, 200, 60]], ["brown"]
     )
     assert one.prior_weight_ == 0.2
     with pytest.raises(ValueError, match="adapt_weight must be True or False"):
-        PriorParzen(prior_X=prior_X, prior_y=prior_y, bandwidth=10.0, adapt_weight="yes").fit(
-            [[40.0, 200, 60]], ["brown"]
-        )
+        PriorParzenClassifier(
+            prior_X=prior_X, prior_y=prior_y, bandwidth=10.0, adapt_weight="yes"
+        ).fit([[40.0, 200, 60]], ["brown"])
 
 
 def test_queries_weigh_the_answers_alone_while_names_use_the_prior_too():
@@ -184,29 +184,33 @@ def test_queries_weigh_the_answers_alone_while_names_use_the_prior_too():
     X = np.array([[40.0, 200, 60], [44.0, 196, 58], [220.0, 40, 40]])
     y = np.array(["brown", "brown", "red"])
     probe = rng.uniform(0, 255, (50, 3))
-    model = PriorParzen(prior_X=prior_X, prior_y=prior_y, bandwidth=10.0).fit(X, y)
+    model = PriorParzenClassifier(prior_X=prior_X, prior_y=prior_y, bandwidth=10.0).fit(X, y)
     alone = ParzenClassifier(bandwidth=model.bandwidth_).fit(X, y)
     assert list(model.classes_) == ["brown", "green", "red"]
     expected = np.zeros((len(probe), 3))
     expected[:, [0, 2]] = alone.predict_proba(probe)  # nobody answered "green"
     np.testing.assert_allclose(model.query_proba(probe), expected, atol=1e-12)
     assert not np.allclose(model.predict_proba(probe), expected)  # the prior speaks here
-    asks_by_model = PriorParzen(
+    asks_by_model = PriorParzenClassifier(
         prior_X=prior_X, prior_y=prior_y, bandwidth=10.0, query_from="model"
     ).fit(X, y)
     np.testing.assert_array_equal(asks_by_model.query_proba(probe), model.predict_proba(probe))
     # Before any answer there are only the prior's votes, whatever query_from says.
-    before = PriorParzen(prior_X=prior_X, prior_y=prior_y, bandwidth=10.0).fit_prior()
+    before = PriorParzenClassifier(prior_X=prior_X, prior_y=prior_y, bandwidth=10.0).fit_prior()
     np.testing.assert_array_equal(before.query_proba(probe), before.predict_proba(probe))
     with pytest.raises(ValueError, match="query_from must be one of answers, model"):
-        PriorParzen(prior_X=prior_X, prior_y=prior_y, bandwidth=10.0, query_from="prior").fit(X, y)
+        PriorParzenClassifier(
+            prior_X=prior_X, prior_y=prior_y, bandwidth=10.0, query_from="prior"
+        ).fit(X, y)
 
 
 def test_prior_refuses_a_mismatched_prior_and_fit_prior_without_one():
     with pytest.raises(ValueError, match="prior_X has 3 features"):
-        PriorParzen(prior_X=np.zeros((2, 3)), prior_y=["a", "b"]).fit(np.zeros((2, 2)), [0, 1])
+        PriorParzenClassifier(prior_X=np.zeros((2, 3)), prior_y=["a", "b"]).fit(
+            np.zeros((2, 2)), [0, 1]
+        )
     with pytest.raises(ColourGymError, match="no prior"):
-        PriorParzen().fit_prior()
+        PriorParzenClassifier().fit_prior()
 
 
 def test_xkcd_prior_is_srgb_in_0_255_with_basic_terms():
@@ -215,7 +219,7 @@ def test_xkcd_prior_is_srgb_in_0_255_with_basic_terms():
     X, y = xkcd_prior()
     assert X.shape[1] == 3 and X.min() >= 0 and X.max() <= 255
     assert {"red", "green", "blue", "white", "black"} <= set(y)
-    model = PriorParzen(prior_X=X, prior_y=y).fit_prior()
+    model = PriorParzenClassifier(prior_X=X, prior_y=y).fit_prior()
     assert list(model.predict([[230.0, 20, 20], [20.0, 40, 220]])) == ["red", "blue"]
 
 
@@ -258,8 +262,8 @@ def test_auto_bandwidth_resolves_fine_patterns_and_smooths_coarse_ones():
     # A fine pattern named by a model of the chosen width beats the old fixed 10 units.
     X, y = _stripes(rng, 1500, 6.0)
     probe_X, probe_y = _stripes(rng, 400, 6.0)
-    auto = PriorParzen(prior_X=X, prior_y=y).fit_prior()  # the default
-    fixed = PriorParzen(prior_X=X, prior_y=y, bandwidth=10.0).fit_prior()
+    auto = PriorParzenClassifier(prior_X=X, prior_y=y).fit_prior()  # the default
+    fixed = PriorParzenClassifier(prior_X=X, prior_y=y, bandwidth=10.0).fit_prior()
     assert auto.bandwidth_ == select_bandwidth(X, y) <= 2.5 and fixed.bandwidth_ == 10.0
     assert auto.score(probe_X, probe_y) > fixed.score(probe_X, probe_y) + 0.2
 
@@ -270,22 +274,28 @@ def test_auto_bandwidth_is_the_same_model_as_its_width_given_and_is_repeatable()
     rng = np.random.default_rng(1)
     prior_X, prior_y = _stripes(rng, 800, 10.0)
     X, y = _stripes(rng, 12, 10.0)
-    auto = PriorParzen(prior_X=prior_X, prior_y=prior_y, bandwidth="auto").fit(X, y)
-    given = PriorParzen(prior_X=prior_X, prior_y=prior_y, bandwidth=auto.bandwidth_).fit(X, y)
+    auto = PriorParzenClassifier(prior_X=prior_X, prior_y=prior_y, bandwidth="auto").fit(X, y)
+    given = PriorParzenClassifier(prior_X=prior_X, prior_y=prior_y, bandwidth=auto.bandwidth_).fit(
+        X, y
+    )
     probe = _stripes(rng, 100, 10.0)[0]
     np.testing.assert_array_equal(auto.predict_proba(probe), given.predict_proba(probe))
     assert auto.prior_weight_ == given.prior_weight_
     np.testing.assert_array_equal(auto.query_proba(probe), given.query_proba(probe))
     # Chosen from the samples alone: again from scratch, and for a copy of the prior.
     _parzen._SELECTED.clear()
-    again = PriorParzen(prior_X=prior_X.copy(), prior_y=list(prior_y), bandwidth="auto")
+    again = PriorParzenClassifier(prior_X=prior_X.copy(), prior_y=list(prior_y), bandwidth="auto")
     assert again.fit_prior().bandwidth_ == auto.bandwidth_
 
 
 def test_auto_bandwidth_without_a_prior_is_the_plain_one_and_other_strings_are_refused():
     X, y = np.array([[10.0, 20, 30], [200.0, 20, 30]]), ["a", "b"]
-    assert PriorParzen().fit(X, y).bandwidth_ == ParzenClassifier().bandwidth == 10.0
+    assert PriorParzenClassifier().fit(X, y).bandwidth_ == ParzenClassifier().bandwidth == 10.0
     with pytest.raises(ValueError, match=r"bandwidth must be > 0 or 'auto', got 'wide'"):
-        PriorParzen(prior_X=np.zeros((2, 3)), prior_y=["a", "b"], bandwidth="wide").fit_prior()
+        PriorParzenClassifier(
+            prior_X=np.zeros((2, 3)), prior_y=["a", "b"], bandwidth="wide"
+        ).fit_prior()
     with pytest.raises(ValueError, match="bandwidth must be > 0 or 'auto', got -1"):
-        PriorParzen(prior_X=np.zeros((2, 3)), prior_y=["a", "b"], bandwidth=-1).fit_prior()
+        PriorParzenClassifier(
+            prior_X=np.zeros((2, 3)), prior_y=["a", "b"], bandwidth=-1
+        ).fit_prior()

@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from colourgym.learners import PaperKNN, select_k
+from colourgym.learners import PaperKNNClassifier, select_k
 
 
 def _blobs(n, noise, seed):
@@ -37,7 +37,7 @@ def test_select_k_skips_k_larger_than_the_training_part():
 @pytest.mark.parametrize("seed", range(6))
 def test_paper_knn_uses_the_best_k_made_odd(seed):
     X, y = _blobs(80, 70.0, seed)
-    model = PaperKNN(random_state=seed).fit(X, y)
+    model = PaperKNNClassifier(random_state=seed).fit(X, y)
     best, scores = select_k(X, y, random_state=seed)
     assert model.k_scores_ == scores
     assert model.k_ == (best + 1 if best % 2 == 0 else best)
@@ -49,22 +49,24 @@ def test_paper_knn_without_make_odd_keeps_an_even_k():
         X, y = _blobs(80, 70.0, seed)
         best, _ = select_k(X, y, random_state=seed)
         if best % 2 == 0:
-            assert PaperKNN(random_state=seed, make_odd=False).fit(X, y).k_ == best
+            assert PaperKNNClassifier(random_state=seed, make_odd=False).fit(X, y).k_ == best
             return
     pytest.fail("no seed gave an even best K")
 
 
 def test_paper_knn_is_reproducible_and_predicts_neighbours():
     X, y = _blobs(50, 20.0, 3)
-    a = PaperKNN(random_state=1).fit(X, y)
-    b = PaperKNN(random_state=1).fit(X, y)
+    a = PaperKNNClassifier(random_state=1).fit(X, y)
+    b = PaperKNNClassifier(random_state=1).fit(X, y)
     assert a.k_ == b.k_
     np.testing.assert_array_equal(a.predict(X), b.predict(X))
     assert (a.predict(np.array([[210.0, 25, 35]])) == 0).all()
 
 
 def test_paper_knn_with_few_samples_uses_k_1():
-    model = PaperKNN().fit(np.array([[0.0, 0, 0], [255.0, 0, 0]]), np.array(["grey", "red"]))
+    model = PaperKNNClassifier().fit(
+        np.array([[0.0, 0, 0], [255.0, 0, 0]]), np.array(["grey", "red"])
+    )
     assert model.k_ == 1 and model.k_scores_ == {}
     assert model.predict(np.array([[250.0, 10, 0]]))[0] == "red"
 
@@ -73,4 +75,4 @@ def test_paper_knn_with_few_samples_uses_k_1():
 def test_paper_knn_refuses_bad_parameters(params):
     X, y = _blobs(20, 10.0, 0)
     with pytest.raises(ValueError):
-        PaperKNN(**params).fit(X, y)
+        PaperKNNClassifier(**params).fit(X, y)

@@ -7,7 +7,7 @@ from colourgym.learners import (
     SUN_UNITS_DEG,
     FeaturePipeline,
     KNNClassifier,
-    PriorKNN,
+    PriorKNNClassifier,
     make_learner,
     sun_columns,
 )
@@ -79,22 +79,22 @@ def test_prior_knn_is_knn_on_the_prior_and_the_answers_together():
     rng = np.random.default_rng(1)
     X = rng.uniform(0, 255, (12, 3))
     y = np.array(["blue"] * 12)  # a name the prior does not have, and shorter ones' dtype
-    model = PriorKNN(prior_X=pX, prior_y=py, n_neighbors=7).fit(X, y)
+    model = PriorKNNClassifier(prior_X=pX, prior_y=py, n_neighbors=7).fit(X, y)
     direct = KNNClassifier(n_neighbors=7).fit(np.vstack([pX, X]), np.concatenate([py, y]))
     Q = rng.uniform(0, 255, (200, 3))
     np.testing.assert_array_equal(model.predict(Q), direct.predict(Q))
     np.testing.assert_array_equal(model.predict_proba(Q), direct.predict_proba(Q))
     assert set(model.classes_) == {"reddish", "green", "blue"}  # labels kept whole
-    before = PriorKNN(prior_X=pX, prior_y=py, n_neighbors=7).fit_prior()
+    before = PriorKNNClassifier(prior_X=pX, prior_y=py, n_neighbors=7).fit_prior()
     np.testing.assert_array_equal(
         before.predict(Q), KNNClassifier(n_neighbors=7).fit(pX, py).predict(Q)
     )
-    plain = PriorKNN(n_neighbors=7).fit(X[:8], np.array(["a", "b"] * 4))
+    plain = PriorKNNClassifier(n_neighbors=7).fit(X[:8], np.array(["a", "b"] * 4))
     assert plain.predict(X[:1])[0] in {"a", "b"}
     with pytest.raises(ColourGymError, match="no prior"):
-        PriorKNN().fit_prior()
+        PriorKNNClassifier().fit_prior()
     with pytest.raises(ColourGymError, match="features"):
-        PriorKNN(prior_X=pX, prior_y=py).fit(np.zeros((2, 5)), ["a", "b"])
+        PriorKNNClassifier(prior_X=pX, prior_y=py).fit(np.zeros((2, 5)), ["a", "b"])
     # the active loop refits it (the incremental k-NN would leave the prior out)
     assert isinstance(pool_posteriors(model, Q), RefitPool)
     assert make_learner("prior-knn").n_neighbors == 15

@@ -5,7 +5,7 @@ import inspect
 import numpy as np
 import pytest
 
-from colourgym.learners import ClassSpheres, KNNClassifier, PaperKNN, pool_posteriors
+from colourgym.learners import KNNClassifier, PaperKNNClassifier, SpheresClassifier, pool_posteriors
 from colourgym.strategies import (
     MarginSampling,
     QueryStrategy,
@@ -42,21 +42,27 @@ def name(request):
 
 def test_picks_only_unlabelled_samples(name):
     X, y = _pool()
-    picks = make_strategy(name, random_state=0).query(X, y, PaperKNN(random_state=0), batch_size=10)
+    picks = make_strategy(name, random_state=0).query(
+        X, y, PaperKNNClassifier(random_state=0), batch_size=10
+    )
     assert len(set(picks)) == 10 and min(picks) >= 6
 
 
 def test_same_seed_same_picks(name):
     X, y = _pool()
-    a = make_strategy(name, random_state=3).query(X, y, PaperKNN(random_state=0), batch_size=5)
-    b = make_strategy(name, random_state=3).query(X, y, PaperKNN(random_state=0), batch_size=5)
+    a = make_strategy(name, random_state=3).query(
+        X, y, PaperKNNClassifier(random_state=0), batch_size=5
+    )
+    b = make_strategy(name, random_state=3).query(
+        X, y, PaperKNNClassifier(random_state=0), batch_size=5
+    )
     np.testing.assert_array_equal(a, b)
 
 
 def test_candidates_restrict_the_picks(name):
     X, y = _pool()
     picks = make_strategy(name, random_state=0).query(
-        X, y, PaperKNN(random_state=0), candidates=[20, 21, 22]
+        X, y, PaperKNNClassifier(random_state=0), candidates=[20, 21, 22]
     )
     assert picks[0] in (20, 21, 22)
 
@@ -64,7 +70,7 @@ def test_candidates_restrict_the_picks(name):
 def test_return_utilities_has_nan_outside_candidates(name):
     X, y = _pool()
     _, util = make_strategy(name, random_state=0).query(
-        X, y, PaperKNN(random_state=0), return_utilities=True
+        X, y, PaperKNNClassifier(random_state=0), return_utilities=True
     )
     assert util.shape == (30,)
     assert np.isnan(util[:6]).all() and np.isfinite(util[6:]).all()
@@ -72,12 +78,15 @@ def test_return_utilities_has_nan_outside_candidates(name):
 
 def test_cold_start_works_without_labels(name):
     X, y = _pool(n_labelled=0)
-    assert len(make_strategy(name, random_state=0).query(X, y, PaperKNN(random_state=0))) == 1
+    assert (
+        len(make_strategy(name, random_state=0).query(X, y, PaperKNNClassifier(random_state=0)))
+        == 1
+    )
 
 
 def test_learner_is_not_modified(name):
     X, y = _pool()
-    learner = ClassSpheres()
+    learner = SpheresClassifier()
     make_strategy(name, random_state=0).query(X, y, learner)
     assert not hasattr(learner, "classes_")
 
@@ -90,7 +99,9 @@ def test_learner_is_not_modified(name):
 def test_bad_arguments_fail_clearly(name, kwargs, match):
     X, y = _pool()
     with pytest.raises(ColourGymError, match=match):
-        make_strategy(name, random_state=0).query(X, y, PaperKNN(random_state=0), **kwargs)
+        make_strategy(name, random_state=0).query(
+            X, y, PaperKNNClassifier(random_state=0), **kwargs
+        )
 
 
 def test_every_query_parameter_has_a_test():
@@ -110,14 +121,14 @@ def test_margin_scores_known_values():
 def test_margin_asks_about_the_sample_between_two_classes():
     X = np.array([[0.0, 0, 0], [200.0, 200, 200], [10.0, 10, 10], [100.0, 100, 100], [190.0] * 3])
     y = np.array(["grey", "white", np.nan, np.nan, np.nan], dtype=object)
-    picked = MarginSampling(random_state=0).query(X, y, ClassSpheres(prior_radius=40.0))
+    picked = MarginSampling(random_state=0).query(X, y, SpheresClassifier(prior_radius=40.0))
     assert picked[0] == 3
 
 
 def test_random_spreads_its_picks():
     X, y = _pool(n=200, n_labelled=0)
     s = make_strategy("random", random_state=0)
-    picks = [s.query(X, y, PaperKNN(random_state=0))[0] for _ in range(50)]
+    picks = [s.query(X, y, PaperKNNClassifier(random_state=0))[0] for _ in range(50)]
     assert len(set(picks)) > 35
 
 
@@ -133,7 +144,7 @@ def test_registry_refuses_unknown_names_and_options():
 def test_same_cold_start_for_every_strategy():
     X, y = _pool(n=50, n_labelled=0)
     picks = {
-        n: tuple(make_strategy(n, random_state=7).query(X, y, PaperKNN(random_state=0)))
+        n: tuple(make_strategy(n, random_state=7).query(X, y, PaperKNNClassifier(random_state=0)))
         for n in list_strategies("pool")
     }
     assert len(set(picks.values())) == 1
@@ -172,7 +183,7 @@ _LINE_Y = np.array(["grey", "white", np.nan, np.nan, np.nan], dtype=object)
 @pytest.mark.parametrize("name", ["margin", "least-confident", "entropy", "density", "eer"])
 def test_uncertainty_strategies_pick_the_point_between_two_classes(name):
     picked = make_strategy(name, random_state=0).query(
-        _LINE_X, _LINE_Y, ClassSpheres(prior_radius=40.0)
+        _LINE_X, _LINE_Y, SpheresClassifier(prior_radius=40.0)
     )
     assert picked[0] == 3
 
@@ -193,7 +204,7 @@ def test_density_prefers_the_crowded_uncertain_point():
                  + [[50.0, 50 + d, 0] for d in (1, 2, -1, -2, 3)])  # fmt: skip
     y = np.array(["a", "b"] + [np.nan] * 7, dtype=object)
     picked = make_strategy("density", random_state=0).query(
-        X, y, ClassSpheres(prior_radius=30.0), candidates=[2, 3]
+        X, y, SpheresClassifier(prior_radius=30.0), candidates=[2, 3]
     )
     assert picked[0] == 2
 
@@ -201,7 +212,9 @@ def test_density_prefers_the_crowded_uncertain_point():
 def test_coreset_picks_the_farthest_points_in_turn():
     X = np.array([[0.0, 0, 0], [1.0, 0, 0], [50.0, 0, 0], [100.0, 0, 0], [99.0, 0, 0]])
     y = np.array(["a", np.nan, np.nan, np.nan, np.nan], dtype=object)
-    picks = make_strategy("diversity", random_state=0).query(X, y, PaperKNN(), batch_size=2)
+    picks = make_strategy("diversity", random_state=0).query(
+        X, y, PaperKNNClassifier(), batch_size=2
+    )
     assert list(picks) == [3, 2]
 
 
@@ -210,7 +223,7 @@ def test_kmeans_batch_covers_both_clusters():
     X = np.vstack([[[0.0, 0, 0]], rng.normal(0, 1, (20, 3)), rng.normal(100, 1, (20, 3))])
     y = np.array(["a"] + [np.nan] * 40, dtype=object)
     picks = make_strategy("diversity", method="kmeans", random_state=0).query(
-        X, y, PaperKNN(), batch_size=2
+        X, y, PaperKNNClassifier(), batch_size=2
     )
     assert sorted(p > 20 for p in picks) == [False, True]
 
@@ -249,9 +262,9 @@ def stream_name(request):
 
 def test_stream_asks_within_the_budget(stream_name):
     X, y = _pool(n=400, n_labelled=6)
-    s = make_strategy(stream_name, budget=0.1, random_state=0)
+    s = make_strategy(stream_name, query_rate=0.1, random_state=0)
     asked = [
-        len(s.query(X, y, ClassSpheres(), candidates=[i], batch_size=1)) for i in range(6, 400)
+        len(s.query(X, y, SpheresClassifier(), candidates=[i], batch_size=1)) for i in range(6, 400)
     ]
     assert 0 < sum(asked) <= 0.1 * 394
     assert s.n_seen_ == 394 and s.n_asked_ == sum(asked)
@@ -259,25 +272,37 @@ def test_stream_asks_within_the_budget(stream_name):
 
 def test_stream_same_seed_same_decisions(stream_name):
     X, y = _pool(n=200)
-    a = make_strategy(stream_name, budget=0.2, random_state=4).query(
-        X, y, ClassSpheres(), batch_size=50
+    a = make_strategy(stream_name, query_rate=0.2, random_state=4).query(
+        X, y, SpheresClassifier(), batch_size=50
     )
-    b = make_strategy(stream_name, budget=0.2, random_state=4).query(
-        X, y, ClassSpheres(), batch_size=50
+    b = make_strategy(stream_name, query_rate=0.2, random_state=4).query(
+        X, y, SpheresClassifier(), batch_size=50
     )
     np.testing.assert_array_equal(a, b)
     assert len(a) and min(a) >= 6
 
 
-def test_stream_refuses_a_bad_budget(stream_name):
-    with pytest.raises(ColourGymError, match="budget"):
-        make_strategy(stream_name, budget=0.0)
+def test_stream_refuses_a_bad_query_rate(stream_name):
+    with pytest.raises(ColourGymError, match=r"query_rate must be within \(0, 1\], got 0.0"):
+        make_strategy(stream_name, query_rate=0.0)
+
+
+def test_stream_takes_its_old_argument_name_with_a_warning(stream_name):
+    X, y = _pool(n=200)
+    with pytest.warns(DeprecationWarning, match=r"budget=\.\.\.\) is deprecated: use query_rate"):
+        old = make_strategy(stream_name, budget=0.2, random_state=4)
+    new = make_strategy(stream_name, query_rate=0.2, random_state=4)
+    assert old.query_rate == 0.2
+    np.testing.assert_array_equal(old.query(X, y, SpheresClassifier(), batch_size=50),
+                                  new.query(X, y, SpheresClassifier(), batch_size=50))  # fmt: skip
+    with pytest.raises(ColourGymError, match="not both"):
+        make_strategy(stream_name, budget=0.2, query_rate=0.3)
 
 
 def test_stream_uncertainty_asks_the_uncertain_arrival():
-    s = make_strategy("stream-uncertainty", budget=1.0, threshold=0.9, random_state=0)
+    s = make_strategy("stream-uncertainty", query_rate=1.0, threshold=0.9, random_state=0)
     arrivals = [2, 3]  # 2 is near the grey answer (confident), 3 halfway (uncertain)
-    asked = s.query(_LINE_X, _LINE_Y, ClassSpheres(prior_radius=40.0), candidates=arrivals,
+    asked = s.query(_LINE_X, _LINE_Y, SpheresClassifier(prior_radius=40.0), candidates=arrivals,
                     batch_size=2)  # fmt: skip
     assert list(asked) == [3]
 
@@ -294,7 +319,7 @@ def test_teacher_order_takes_each_name_in_turn_clearest_first():
 def test_teacher_follows_its_order_and_needs_one():
     X, y = _pool()
     s = _registry_make_strategy("teacher", order=[7, 3, 12], random_state=0)
-    picks = list(s.query(X, y, PaperKNN(random_state=0), batch_size=3))
+    picks = list(s.query(X, y, PaperKNNClassifier(random_state=0), batch_size=3))
     assert picks[:2] == [7, 12] and picks[2] >= 6  # 3 is already answered; then any other
     with pytest.raises(ColourGymError, match="order="):
-        _registry_make_strategy("teacher").query(X, y, PaperKNN())
+        _registry_make_strategy("teacher").query(X, y, PaperKNNClassifier())
