@@ -18,7 +18,13 @@ from colourgym.scene._robotx import (
     light_sequences,
     light_state,
 )
-from colourgym.scene._scenarios import Scenario, list_scenarios, make_scenario, scenario_regimes
+from colourgym.scene._scenarios import (
+    Scenario,
+    list_scenarios,
+    make_scenario,
+    register_scenario,
+    scenario_regimes,
+)
 from colourgym.scene._scene import CameraPose, Light, Part, Scene, SceneObject, Surface
 from colourgym.scene._spectral import (
     WAVELENGTHS,
@@ -47,6 +53,7 @@ __all__ = [
     "daylight_spd",
     "illuminant_d65",
     "list_scenarios",
+    "register_scenario",
     "make_scenario",
     "observer_cmfs",
     "reflectance_from_srgb",

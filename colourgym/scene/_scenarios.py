@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import dataclasses
+import functools
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -48,34 +50,75 @@ from colourgym.utils._registry import Registry
 class Scenario:
     """A named, configured scene sampler.
 
+    The built-in scenarios draw their scenes from a fixed number of uniform draws each, in
+    batches; a scenario of one's own (:func:`register_scenario`) gives a ``sampler`` that
+    draws one :class:`Scene` at a time.
+
     Attributes
     ----------
     name
         Registry name (``"totems"``).
     config
-        The scenario's frozen settings.
+        The scenario's frozen settings: a built-in scenario's config dataclass (which says
+        how its scenes are drawn, whatever the name), or anything a ``sampler`` reads.
+    sampler
+        ``sampler(rng, config) -> Scene``: one scene from the scene stream ``rng``; for a
+        scenario whose config is not a built-in one.
+    offered_regimes
+        The lighting regimes it offers (``regime`` options the bench may give it); by default
+        the daylight regimes outdoors, or the lamps for a built-in indoor config.
     """
 
     name: str
     config: Any
+    sampler: Callable[[np.random.Generator, Any], Scene] | None = None
+    offered_regimes: tuple[str, ...] | None = None
+
+    def __post_init__(self) -> None:
+        if self.sampler is None and type(self.config) not in _KINDS:
+            raise ColourGymError(
+                f"scenario {self.name!r}: a config of type {type(self.config).__name__} needs a "
+                f"sampler(rng, config) -> Scene; the built-in configs are "
+                f"{', '.join(c.__name__ for c in _KINDS)}"
+            )
+        if self.sampler is not None and not callable(self.sampler):
+            raise ColourGymError(
+                f"scenario {self.name!r}: sampler must be a callable (rng, config) -> Scene, "
+                f"got {type(self.sampler).__name__}"
+            )
+        if self.offered_regimes is not None:
+            object.__setattr__(self, "offered_regimes", tuple(self.offered_regimes))
 
     def sample(self, rng: np.random.Generator) -> Scene:
         """Draw one scene from the scene stream ``rng``."""
-        return _SAMPLERS[self.name](rng, self.config)
+        if self.sampler is not None:
+            scene = self.sampler(rng, self.config)
+            if not isinstance(scene, Scene):
+                raise ColourGymError(
+                    f"scenario {self.name!r}: its sampler returned {type(scene).__name__}, "
+                    "not a colourgym.scene.Scene"
+                )
+            return scene
+        return _KINDS[type(self.config)][0](rng, self.config)
 
     def sample_batch(self, rng: np.random.Generator, n: int) -> SceneBatch:
         """Draw ``n`` scenes from ``rng`` as a :class:`SceneBatch`: those of ``n`` :meth:`sample` s.
 
-        Vectorised: each scene takes a fixed number of uniform draws
-        (:attr:`draws_per_scene`), so all ``n`` rows are drawn at once and made into scenes
-        as arrays (:meth:`from_draws`); each :class:`Scene` is built only when asked for.
+        Vectorised for the built-in scenarios: each scene takes a fixed number of uniform
+        draws (:attr:`draws_per_scene`), so all ``n`` rows are drawn at once and made into
+        scenes as arrays (:meth:`from_draws`); each :class:`Scene` is built only when asked
+        for. A ``sampler``'s scenes are drawn one after another.
         """
-        return self.from_draws(rng.random((n, self.draws_per_scene)))
+        if isinstance(n, bool) or not isinstance(n, int | np.integer) or n < 0:
+            raise ColourGymError(f"the number of scenes must be an integer >= 0, got {n!r}")
+        if self.sampler is not None:
+            return SceneBatch.from_scenes([self.sample(rng) for _ in range(int(n))])
+        return self.from_draws(rng.random((int(n), self.draws_per_scene)))
 
     @property
     def draws_per_scene(self) -> int:
         """Uniform draws each scene takes from its stream (``rng.random``), whatever the config."""
-        return _FROM_DRAWS[self.name][0]
+        return self._kind()[1]
 
     def from_draws(self, u: np.ndarray) -> SceneBatch:
         """The scenes of uniform draws ``u``, ``(n, draws_per_scene)``, a row per scene.
@@ -89,37 +132,60 @@ class Scenario:
                 f"{self.name} scenes take {self.draws_per_scene} uniform draws each: u must be "
                 f"(n, {self.draws_per_scene}), got shape {u.shape}"
             )
-        return _FROM_DRAWS[self.name][1](u, self.config)
+        return self._kind()[2](u, self.config)
+
+    def _kind(self) -> tuple:
+        if self.sampler is not None:
+            raise ColourGymError(
+                f"scenario {self.name!r} draws its scenes one at a time with its sampler: it "
+                "has no uniform draws per scene (use sample or sample_batch)"
+            )
+        return _KINDS[type(self.config)]
+
+    @property
+    def width(self) -> int:
+        """Width of the frames its scenes are seen in, pixels."""
+        return self._size[0]
+
+    @property
+    def height(self) -> int:
+        """Height of the frames its scenes are seen in, pixels."""
+        return self._size[1]
+
+    @functools.cached_property
+    def _size(self) -> tuple[int, int]:
+        if self.sampler is None:
+            return int(self.config.width), int(self.config.height)
+        camera = self.sample(np.random.default_rng(0)).camera  # a scene of its own stream
+        return int(camera.width), int(camera.height)
 
     @property
     def regimes(self) -> tuple[str, ...]:
         """The lighting regimes this scenario offers."""
-        return scenario_regimes(self.name)
+        if self.offered_regimes is not None:
+            return self.offered_regimes
+        from colourgym.scene._lighting import LAMPS, REGIMES
+
+        return ("indoor", *LAMPS) if isinstance(self.config, WebcamConfig) else tuple(REGIMES)
 
 
 def scenario_regimes(name: str) -> tuple[str, ...]:
     """Lighting regimes a scenario offers: lamps indoors, daylight regimes outdoors."""
     from colourgym.scene._lighting import LAMPS, REGIMES
 
-    return ("indoor", *LAMPS) if name == "webcam" else tuple(REGIMES)
+    if name in _BUILT_IN:
+        return ("indoor", *LAMPS) if name == "webcam" else tuple(REGIMES)
+    return make_scenario(name).regimes
 
 
-_SAMPLERS = {
-    "webcam": sample_webcam,
-    "totems": sample_totems,
-    "buoys": sample_buoys,
-    "light-buoy": sample_light_buoy,
-    "dock": sample_dock,
-    "deliver": sample_deliver,
-}
-#: Each scenario's uniform draws per scene, and its scenes made from them.
-_FROM_DRAWS = {
-    "webcam": (WEBCAM_DRAWS, webcam_from_draws),
-    "totems": (TOTEM_DRAWS, totems_from_draws),
-    "buoys": (BUOY_DRAWS, buoys_from_draws),
-    "light-buoy": (LIGHT_BUOY_DRAWS, light_buoy_from_draws),
-    "dock": (DOCK_DRAWS, dock_from_draws),
-    "deliver": (DELIVER_DRAWS, deliver_from_draws),
+#: Each built-in config's sampler of one scene, uniform draws per scene, and scenes of draws.
+_KINDS: dict[type, tuple[Callable, int, Callable]] = {
+    WebcamConfig: (sample_webcam, WEBCAM_DRAWS, webcam_from_draws),
+    TotemsConfig: (sample_totems, TOTEM_DRAWS, totems_from_draws),
+    BuoysConfig: (sample_buoys, BUOY_DRAWS, buoys_from_draws),
+    LightBuoyConfig: (sample_light_buoy, LIGHT_BUOY_DRAWS, light_buoy_from_draws),
+    DockConfig: (sample_dock, DOCK_DRAWS, dock_from_draws),
+    DeliverConfig: (sample_deliver, DELIVER_DRAWS, deliver_from_draws),
 }
 _CONFIGS = {
     "webcam": WebcamConfig,
@@ -129,6 +195,7 @@ _CONFIGS = {
     "dock": DockConfig,
     "deliver": DeliverConfig,
 }
+_BUILT_IN = frozenset(_CONFIGS)
 _DOCS = {
     "webcam": "The seed paper's setting: a coloured card filling a laptop webcam's view, indoors.",
     "totems": "RobotX totems (white body, coloured cover) on water under sampled daylight.",
@@ -171,7 +238,46 @@ def make_scenario(name: str, **options: Any) -> Scenario:
     **options
         Fields of the scenario's config dataclass (e.g. ``n_totems=(3, 4)``).
     """
-    return SCENARIOS.make(name, **options)
+    scenario = SCENARIOS.make(name, **options)
+    if not isinstance(scenario, Scenario):
+        raise ColourGymError(
+            f"scenario {name!r} was built as {type(scenario).__name__}, not a "
+            "colourgym.scene.Scenario"
+        )
+    if scenario.name != name:  # a variant of another scenario is known by its own name
+        scenario = dataclasses.replace(scenario, name=name)
+    return scenario
+
+
+def register_scenario(name: str, entry, *, doc: str | None = None,
+                      override: bool = False) -> None:  # fmt: skip
+    """Make a scenario of your own available by name, to suites, the envs and ``make_scenario``.
+
+    Parameters
+    ----------
+    name
+        Its name (letters, digits and ``-_.``).
+    entry
+        A function that builds a :class:`Scenario` from keyword options (the bench passes
+        ``regime`` among them), or a ``"module:attr"`` string naming one, imported when first
+        built (also in the bench's worker processes). A variant of a built-in scenario is
+        ``functools.partial(make_scenario, "buoys", ...)``; scenes of one's own come from a
+        ``Scenario(name, config, sampler=...)``.
+    doc
+        One line for ``colourgym list``.
+    override
+        Replace a scenario of the same name.
+
+    Examples
+    --------
+    >>> from functools import partial
+    >>> register_scenario("two-totems", partial(make_scenario, "totems", n_totems=(2, 2)),
+    ...                   override=True)
+    >>> scenario = make_scenario("two-totems", regime="noon")
+    >>> scenario.name, len(scenario.sample(np.random.default_rng(0)).objects)
+    ('two-totems', 2)
+    """
+    SCENARIOS.register(name, entry, doc=doc, override=override)
 
 
 def list_scenarios() -> list[str]:
