@@ -6,7 +6,8 @@ simulated scenes, video files, image folders, a webcam or a ROS topic; :func:`cr
 serves the page (FastAPI and uvicorn, the ``teach`` extra, imported only when used).
 """
 
-from colourgym.teach._server import Station, create_app, is_loopback, load_answers_zip
+from colourgym.teach._guard import is_loopback
+from colourgym.teach._routes import create_app
 from colourgym.teach._session import COLUMNS, Answer, TeachSession, TrainResult, srgb_to_lab
 from colourgym.teach._sources import (
     CaptureSource,
@@ -18,6 +19,7 @@ from colourgym.teach._sources import (
     SourceFrame,
     make_source,
 )
+from colourgym.teach._station import Station, load_answers_zip
 
 __all__ = [
     "COLUMNS",
