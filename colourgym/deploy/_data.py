@@ -101,7 +101,7 @@ def _mean(image: np.ndarray, mask: np.ndarray, what: str) -> np.ndarray:
     return image[mask].mean(axis=0, dtype=np.float64)
 
 
-def _box_mask(shape, x, y, w, h, what: str) -> np.ndarray:
+def _box_mask(shape, x, y, w, h, *, what: str) -> np.ndarray:
     H, W = shape
     try:
         x, y, w, h = (int(round(float(v))) for v in (x, y, w, h))
@@ -125,7 +125,8 @@ def _samples(X, labels, group, groups) -> Samples:
 
 def read_csv_samples(path: Path) -> Samples:
     """``R,G,B,label`` rows (0-255); a first line that is not numbers is a header."""
-    X, labels = [], []
+    X: list[list[float]] = []
+    labels: list[str] = []
     try:
         with open(path, newline="", encoding="utf-8") as f:
             for lineno, row in enumerate(csv.reader(f), 1):
@@ -198,7 +199,7 @@ def read_coco_samples(folder: Path) -> Samples:
                 mask = mask_utils.decode(mask_utils.merge(mask_utils.frPyObjects(seg, H, W)))
                 mask = mask.astype(bool)
             elif "bbox" in ann:
-                mask = _box_mask((H, W), *ann["bbox"], what)
+                mask = _box_mask((H, W), *ann["bbox"], what=what)
             else:
                 raise ColourGymError(f"{what} has neither a segmentation nor a box")
             label = ann.get("attributes", {}).get("colour_name") or cats.get(ann.get("category_id"))
@@ -236,7 +237,7 @@ def read_folder_samples(folder: Path) -> Samples:
                     mask = _read_mask(folder / row["mask"], image.shape[:2])
                 else:
                     mask = _box_mask(image.shape[:2], row["x"], row["y"], row["width"],
-                                     row["height"], what)  # fmt: skip
+                                     row["height"], what=what)  # fmt: skip
                 if not (row.get("label") or "").strip():
                     raise ColourGymError(f"{what}: the label is empty")
                 X.append(_mean(image, mask, what))
@@ -295,7 +296,11 @@ def read_bag_samples(
                 )
             topics[key] = topic
         conns = [c for c in reader.connections if c.topic in topics.values()]
-        image, rois, names, X, labels = None, [], [], [], []
+        image: np.ndarray | None = None
+        rois: list[tuple[Any, np.ndarray | None]] = []
+        names: list[tuple[Any, np.ndarray | None]] = []
+        X: list[np.ndarray] = []
+        labels: list[str] = []
         for conn, _, raw in reader.messages(connections=conns):
             msg = reader.deserialize(raw, conn.msgtype)
             if conn.topic == topics["image"]:
@@ -308,7 +313,7 @@ def read_bag_samples(
                 if img is None:
                     raise ColourGymError(f"{what} comes before any image")
                 mask = _box_mask(img.shape[:2], roi.x_offset, roi.y_offset, roi.width,
-                                 roi.height, what)  # fmt: skip
+                                 roi.height, what=what)  # fmt: skip
                 X.append(_mean(img, mask, what))
                 labels.append(name.data.strip())
     finally:
@@ -390,7 +395,8 @@ def export_dataset(
     voc = person.vocabulary
     categories = [{"id": i + 1, "name": t, "supercategory": "colour"}
                   for i, t in enumerate(voc.terms)]  # fmt: skip
-    images, annotations = [], []
+    images: list[dict[str, Any]] = []
+    annotations: list[dict[str, Any]] = []
     total = len(cells) * n
     for ci, (s, r) in enumerate(cells):
         scen = make_scenario(s, **_cell_options(s, r, dict(scenario_options or {})))

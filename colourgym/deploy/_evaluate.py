@@ -14,7 +14,9 @@ from colourgym.utils._errors import ColourGymError
 from colourgym.utils._figure import subplots
 
 
-def score(names: Sequence[str], truth: Sequence[str], predicted: Sequence[str]) -> dict[str, Any]:
+def score(
+    names: Sequence[str], truth: Sequence[str] | np.ndarray, predicted: Sequence[str] | np.ndarray
+) -> dict[str, Any]:
     """Accuracy, balanced accuracy and the confusion matrix (rows: truth) over ``names``."""
     from sklearn.metrics import balanced_accuracy_score, confusion_matrix
 
@@ -76,6 +78,7 @@ def evaluate(
     if data is None:
         if not isinstance(n, int) or isinstance(n, bool) or not 1 <= n <= 1_000_000:
             raise ColourGymError(f"n must be an integer within 1-1000000, got {n!r}")
+        assert scenarios is not None  # one of data and scenarios, checked above
         cells = check_cells(scenarios, regimes)
         check_sun_cells(namer.pipeline, cells)
         crowd = make_crowd(oracle, oracle_options or {}, people, voc)

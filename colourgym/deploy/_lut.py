@@ -23,6 +23,7 @@ in 0-255 units.
 from __future__ import annotations
 
 import json
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -231,6 +232,9 @@ class FilledTable(LookupTable):
     frame under the same light. Lookups then agree with the model at every colour asked,
     up to the cell's width (exactly with 256 cells).
     """
+
+    _known: np.ndarray
+    _answer: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]]
 
     def __init__(self, answer, names, cells: int) -> None:
         if cells not in LUT_SIZES:

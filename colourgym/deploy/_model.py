@@ -338,7 +338,9 @@ class ColourModel:
                 )
         else:
             if arrays is None:  # the one colourgym ships
-                arrays = pipeline.learned.to_arrays()
+                learned = pipeline.learned
+                assert learned is not None  # the learned constancy has an estimator
+                arrays = learned.to_arrays()
             arrays = {k.removeprefix(ILLUMINANT_PREFIX): v for k, v in arrays.items()}
             est = LearnedIlluminant.from_arrays(arrays, where="the model's illuminant estimator")
             said = dict(self.features).get("estimator", {})

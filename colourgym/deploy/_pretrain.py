@@ -5,7 +5,7 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 
@@ -101,7 +101,11 @@ def simulate(
     scenario_options = {k: dict(v) for k, v in (scenario_options or {}).items()}
     shares = np.full(len(cells), n // len(cells))
     shares[: n % len(cells)] += 1
-    X, answers, names, group, groups = [], [], [], [], []
+    X: list[np.ndarray] = []
+    answers: list[str] = []
+    names: list[str] = []
+    group: list[np.ndarray] = []
+    groups: list[dict[str, Any]] = []
     camera = None
     who = oracle or getattr(crowd[0], "name", None) or "person"
     for i, ((s, r), k) in enumerate(zip(cells, shares, strict=True)):
@@ -167,10 +171,10 @@ def check_cells(
 
     if not scenarios:
         raise ColourGymError("give at least one scenario")
-    cells = []
+    cells: list[tuple[str, str]] = []
     for s in scenarios:
         SCENARIOS.check_name(s)
-        wanted = regimes or [None]
+        wanted: Sequence[str | None] = regimes or [None]
         if not regimes and day and s not in INDOOR_SCENARIOS:
             wanted = [r for r in DAY_REGIMES if r in scenario_regimes(s)] or [None]
         for r in wanted:
@@ -265,7 +269,7 @@ def describe_drawn(model: ColourModel) -> list[str]:
         lines.append(f"{sc}: paints worn by up to +-{jitter:g} per channel, scene by scene")
     cct = [g["white_balance_cct"] for g in model.groups if "white_balance_cct" in g]
     if cct:
-        rng = info.get("white_balance_cct")
+        rng = cast("Sequence[float]", info.get("white_balance_cct"))
         lines.append(f"camera: fixed white balance drawn per cell from {rng[0]:g}-{rng[1]:g} K "
                      f"(drew {min(cct):.0f}-{max(cct):.0f} K over {len(cct)} cells)")  # fmt: skip
     return lines
@@ -379,11 +383,11 @@ def pretrain(
                    scenario_options=scenario_options, progress=progress,
                    oracle=oracle, cameras=cameras, pipeline=pipeline)  # fmt: skip
     y = np.array([voc.index(a) for a in sim.answers], dtype=np.int16)
-    features = {
+    model_features = {
         **DEFAULT_FEATURES,
         # Drawn per cell: the range, not the last cell's preset (each group has its own).
         "camera": sim.camera
-        if cameras is None
+        if white_balance_cct is None
         else {**sim.camera, "white_balance_cct": [float(v) for v in white_balance_cct]},
         "observed_with": "patch sampler" if obs_mode == "features" else "pyrender images",
         **pipeline.describe(),
@@ -391,7 +395,7 @@ def pretrain(
     model = ColourModel(
         learner=learner, params=learner_options, vocabulary=voc, X=sim.X, y=y,
         real=np.zeros(len(y), bool), group=sim.group, groups=sim.groups, seed=seed,
-        features=features,
+        features=model_features,
         provenance=provenance(
             made_by="colourgym pretrain", scenarios=list(scenarios),
             regimes=[r for _, r in cells], oracle=oracle, oracle_options=oracle_options,

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from functools import cached_property
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 
@@ -351,7 +351,7 @@ class CameraPipeline:
 
     def frame_means(
         self, raw: np.ndarray, keys: tuple[str, ...] | None = None
-    ) -> dict[str, np.ndarray]:
+    ) -> dict[str, np.ndarray | float]:
         """The statistics a camera meters and balances on: of a raw frame ``(h, w, 3)``.
 
         ``mean`` (3), ``centre`` (the centre-weighted mean green), ``minkowski`` (3, the
@@ -366,7 +366,7 @@ class CameraPipeline:
         wanted = set(_FRAME_STATISTICS if keys is None else keys)
         raw = np.asarray(raw, dtype=float)
         flat = raw.reshape(-1, 3)
-        out = {}
+        out: dict[str, Any] = {}
         if "mean" in wanted:
             out["mean"] = _column_means(flat)
         if "centre" in wanted:

@@ -78,7 +78,7 @@ def adapt(
     white: np.ndarray,
     white_reference: np.ndarray,
     *,
-    degree: float = 1.0,
+    degree: float | np.ndarray = 1.0,
     transform: str = "CAT02",
 ) -> np.ndarray:
     """Von Kries adaptation in a cone space with a degree of adaptation ``degree``.
@@ -113,8 +113,8 @@ def adapt(
         matrix = _cat_inverse(transform) @ (gain[:, None] * m)
         return np.asarray(xyz) @ matrix.T
     # One white (and degree) per colour: a matrix per colour.
-    degree = np.broadcast_to(np.asarray(degree, dtype=float), white.shape[:1])[:, None]
-    gain = degree * lms_wr / (white @ m.T) + (1.0 - degree)
+    degrees = np.broadcast_to(np.asarray(degree, dtype=float), white.shape[:1])[:, None]
+    gain = degrees * lms_wr / (white @ m.T) + (1.0 - degrees)
     matrix = _cat_inverse(transform) @ (gain[:, :, None] * m)
     return np.einsum("nij,nj->ni", matrix, np.asarray(xyz))
 
@@ -123,7 +123,7 @@ def adapted_xyz(
     reflectance: np.ndarray,
     spd: np.ndarray,
     *,
-    degree: float = 1.0,
+    degree: float | np.ndarray = 1.0,
     transform: str = "CAT02",
 ) -> np.ndarray:
     """CIE XYZ of surfaces under ``spd``, adapted from the light's white to D65's white.
@@ -218,7 +218,7 @@ def adapted_lab(
     reflectance: np.ndarray,
     spd: np.ndarray,
     *,
-    degree: float = 1.0,
+    degree: float | np.ndarray = 1.0,
     transform: str = "CAT02",
 ) -> np.ndarray:
     """CIELAB (D65 reference) of surfaces as a person adapted to the light ``spd`` sees them.

@@ -298,6 +298,12 @@ class _Objective:
     (:meth:`recandidate`), which is exact while the neighbours stay among them.
     """
 
+    cand_lab: list[np.ndarray] | None
+    cand_term: np.ndarray | None
+    cand_class: np.ndarray | None
+    mixed: np.ndarray | None
+    pure_class: np.ndarray | None
+
     def __init__(self, naming: _Naming, lab, outcomes, eps, tau: float):
         self.naming = naming
         self.lab = lab
@@ -331,6 +337,9 @@ class _Objective:
     def __call__(self, theta: np.ndarray) -> tuple[float, np.ndarray]:
         from scipy.special import expit
 
+        assert self.cand_lab is not None and self.cand_term is not None, "recandidate first"
+        assert self.cand_class is not None and self.mixed is not None
+        assert self.pure_class is not None
         self.evaluations += 1
         nm = self.naming
         n, kd, kappa2 = nm.n_classes, self.eps.shape[1], nm.kernel**2
@@ -339,12 +348,12 @@ class _Objective:
         own = theta[6:].reshape(-1, 3)
         z = self.z(sigma)[self.mixed]
         # Channel by channel: arrays (draws, candidates) without a trailing axis of 3.
-        diff = [z[:, i, None] - self.cand_lab[i] - shift[:, i][self.cand_term] for i in range(3)]
-        d2 = diff[0] ** 2 + diff[1] ** 2 + diff[2] ** 2
+        diffs = [z[:, i, None] - self.cand_lab[i] - shift[:, i][self.cand_term] for i in range(3)]
+        d2 = diffs[0] ** 2 + diffs[1] ** 2 + diffs[2] ** 2
         kk = min(nm.k, d2.shape[1])
         part = np.argpartition(d2, kk - 1, axis=1)[:, :kk]
         d2 = np.take_along_axis(d2, part, axis=1)
-        diff = np.stack([np.take_along_axis(d, part, axis=1) for d in diff], axis=-1)
+        diff = np.stack([np.take_along_axis(d, part, axis=1) for d in diffs], axis=-1)
         term = np.take_along_axis(self.cand_term, part, axis=1)
         cls = np.take_along_axis(self.cand_class, part, axis=1)
         w = np.exp(-(d2 - d2.min(axis=1, keepdims=True)) / (2.0 * kappa2))

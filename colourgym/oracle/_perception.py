@@ -182,7 +182,7 @@ def perceive_surfaces(
     reflectance: np.ndarray,
     spd: np.ndarray,
     *,
-    degree: float,
+    degree: float | np.ndarray,
     transform: str = "CAT16",
     deficiency: str | None = None,
     severity: float = 1.0,

@@ -294,7 +294,7 @@ class SimulatedPerson(Oracle):
 
     # -- perception -------------------------------------------------------------------------
 
-    def degree(self, spd: np.ndarray) -> float:
+    def degree(self, spd: np.ndarray) -> float | np.ndarray:
         """The degree of adaptation the person reaches under the light ``spd``."""
         if self.adaptation_degree is not None:
             return self.adaptation_degree
@@ -350,6 +350,9 @@ class SimulatedPerson(Oracle):
         by :attr:`surface_weight` (:func:`~colourgym.optics.adapting_white`). Indoors both
         are the room's light.
         """
+        # SceneBatch.__post_init__ fills the fields given as None.
+        assert batch.water_irradiance is not None and batch.water_spd is not None
+        assert batch.sky_dome is not None
         scene_of = batch.scene_of_object[objects]
         ambient = batch.illuminant[scene_of]
         outdoor = batch.water_irradiance[scene_of] > 0
@@ -584,6 +587,7 @@ class SimulatedPerson(Oracle):
     ) -> Answer:
         """Ask what colour one object in the scene is; see :meth:`Oracle.ask`."""
         target = resolve_object(scene, obj)
+        assert scene is not None  # resolve_object refuses a missing scene
         if rng is None:
             raise ColourGymError("a simulated person needs the oracle stream: pass rng")
         return self.respond(self.percept(scene, [target])[0], rng)

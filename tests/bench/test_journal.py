@@ -5,9 +5,9 @@ import os
 import signal
 import subprocess
 import sys
-import time
 
 import pytest
+from _wait import wait_until
 
 from colourgym.bench import make_suite, rows_to_csv, run_suite
 from colourgym.bench._journal import PARTIAL, SUITE_FILE, run_suite_resumable
@@ -118,16 +118,13 @@ def test_a_killed_process_resumes_to_the_uninterrupted_table(tmp_path):
     cut = tmp_path / "cut"
     proc = subprocess.Popen([*argv, "--out", str(cut)], stdout=subprocess.DEVNULL,
                             stderr=subprocess.DEVNULL)  # fmt: skip
+    journal = cut / PARTIAL
     try:
-        deadline = time.monotonic() + 120
         # Kill it once a few units are on disk, before it is done.
-        while time.monotonic() < deadline:
-            journal = cut / PARTIAL
-            if journal.exists() and journal.read_text().count("\n") >= 3:
-                break
-            time.sleep(0.05)
-        os.kill(proc.pid, signal.SIGKILL)
+        wait_until(lambda: journal.exists() and journal.read_text().count("\n") >= 3,
+                   timeout=120, interval=0.05, what=f"three units in {journal}")  # fmt: skip
     finally:
+        os.kill(proc.pid, signal.SIGKILL)
         proc.wait()
     assert (cut / SUITE_FILE).exists() and not (cut / "curves.csv").exists()
     assert subprocess.run([*argv, "--out", str(cut), "--resume"],

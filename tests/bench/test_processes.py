@@ -8,6 +8,7 @@ import sys
 import time
 
 import pytest
+from _wait import wait_until
 
 from colourgym.bench._journal import PARTIAL, SUITE_FILE
 
@@ -45,9 +46,9 @@ def test_no_worker_outlives_a_killed_bench(tmp_path, socket_watch):
     try:
         for watch in watches.values():
             watch.__enter__()
-        deadline = time.monotonic() + 240
         pending = dict(procs)
-        while pending and time.monotonic() < deadline:
+
+        def signal_the_ready():
             for name, proc in list(pending.items()):
                 journal = tmp_path / name / PARTIAL
                 ready = journal.exists() and journal.stat().st_size
@@ -56,8 +57,10 @@ def test_no_worker_outlives_a_killed_bench(tmp_path, socket_watch):
                     time.sleep(0.3)  # one more look at its tree
                     proc.send_signal(signals[name])
                     del pending[name]
-            time.sleep(0.05)
-        assert not pending, "the benches did not start in time"
+            return not pending
+
+        wait_until(signal_the_ready, timeout=240, interval=0.05,
+                   what=lambda: f"the benches to start: {', '.join(pending)} not yet")  # fmt: skip
         for name, proc in procs.items():
             errs[name] = proc.communicate(timeout=60)[1]
     finally:
@@ -70,10 +73,8 @@ def test_no_worker_outlives_a_killed_bench(tmp_path, socket_watch):
     for name, watch in watches.items():
         children = watch.processes
         assert len(children) >= 2, name  # the workers (and loky's resource tracker)
-        deadline = time.monotonic() + 10
-        while _alive(children) and time.monotonic() < deadline:
-            time.sleep(0.1)
-        assert not _alive(children), f"{name}: still alive: {_alive(children)}"
+        wait_until(lambda pids=children: not _alive(pids), timeout=10, interval=0.1,
+                   what=f"{name}: its workers {sorted(children)} to end")  # fmt: skip
         assert not watch.exposed(), name
         assert json.loads((tmp_path / name / SUITE_FILE).read_text()).get("finished") is None
         assert (tmp_path / name / PARTIAL).read_text().count("\n") >= 1

@@ -24,6 +24,7 @@ import json
 import sys
 import threading
 import time
+from pathlib import Path
 
 import numpy as np
 import rospy
@@ -48,6 +49,9 @@ def _regions(msg) -> list[dict]:
 
 
 def main(plan_path: str, out_path: str) -> int:
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # tests/, for the wait helper
+    from _wait import wait_until
+
     plan = json.loads(open(plan_path).read())
     msgs = load_messages()
     rospy.init_node("colourgym_test_client", anonymous=True, disable_signals=True)
@@ -80,17 +84,14 @@ def main(plan_path: str, out_path: str) -> int:
     rospy.wait_for_service(f"{node}/train", timeout=60)
     add = rospy.ServiceProxy(f"{node}/add_answer", msgs.AddAnswer)
     train = rospy.ServiceProxy(f"{node}/train", Trigger)
-    deadline = time.time() + 30
-    while time.time() < deadline and (
-        pub.get_num_connections() < 1
-        or sub.get_num_connections() < 1
-        or (mask_pub is not None and mask_pub.get_num_connections() < 1)
-        or (roi_pub is not None and roi_pub.get_num_connections() < 1)
-        or any(
-            p is not None and p.get_num_connections() < 1 for p in (sun_pub, imu_pub, fix_pub)
-        )  # fmt: skip
-    ):
-        time.sleep(0.05)
+    ends = {"image": pub, "names": sub, "mask": mask_pub, "roi": roi_pub, "sun": sun_pub,
+            "imu": imu_pub, "fix": fix_pub}  # fmt: skip
+
+    def unconnected() -> list[str]:
+        return [k for k, end in ends.items() if end is not None and end.get_num_connections() < 1]
+
+    wait_until(lambda: not unconnected(), timeout=30, interval=0.05,
+               what=lambda: f"the node on the {', '.join(unconnected())} topics")  # fmt: skip
 
     def wait_for(stamp: float, timeout: float):
         with arrived:

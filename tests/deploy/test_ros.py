@@ -18,12 +18,12 @@ import signal
 import socket
 import subprocess
 import sys
-import time
 import xmlrpc.client
 from pathlib import Path
 
 import numpy as np
 import pytest
+from _wait import wait_until
 
 from colourgym.utils import ColourGymError
 
@@ -110,19 +110,23 @@ def ros_env(tmp_path_factory):
     )
     try:
         proxy = xmlrpc.client.ServerProxy(env["ROS_MASTER_URI"])
-        deadline = time.time() + 30
-        while True:
+
+        def master_log() -> str:
+            return (home / "rosmaster.log").read_text()
+
+        def answers() -> bool:
             try:
                 code, _, _ = proxy.getSystemState("/colourgym_test")
                 if code == 1:
-                    break
+                    return True
             except OSError:
                 pass
-            if time.time() > deadline or master.poll() is not None:
-                raise RuntimeError(
-                    f"rosmaster did not start: {(home / 'rosmaster.log').read_text()}"
-                )
-            time.sleep(0.1)
+            if master.poll() is not None:
+                raise RuntimeError(f"rosmaster did not start: {master_log()}")
+            return False
+
+        wait_until(answers, timeout=30, interval=0.1,
+                   what=lambda: f"rosmaster to start: {master_log()}")  # fmt: skip
         env["_MASTER_PID"] = str(master.pid)
         yield env
     finally:
@@ -315,6 +319,11 @@ def _assert_found_as_namer_finds(namer, images, found, suns=None) -> None:
     assert n_regions >= 1
 
 
+def _dropped(log: str) -> list[int]:
+    """The frames each rate line of a node's log says ``max_rate`` dropped."""
+    return [int(m) for m in re.findall(r"; (\d+) dropped by max_rate", log)]
+
+
 def _plan(node, **topics):
     return {"node": node.name, "names_topic": f"{node.name}/names", **topics}
 
@@ -374,7 +383,8 @@ def test_node_names_masked_regions_and_learns_from_an_answer(
         ]
         records = _run_client(ros_env, _plan(node, steps=steps, **topics), tmp_path)
         listening = _listening(node.proc.pid)
-        time.sleep(0.6)  # one more rate line in the log
+        wait_until(lambda: "latency mean" in node.log(), timeout=10,
+                   what="a rate line in the node's log")  # fmt: skip
     log = node.log()
 
     rgb8, bgr8, refused, unknown, stale, again_rec, *adds = records[:-2]
@@ -482,15 +492,16 @@ def test_node_names_found_regions_and_rois(ros_env, model_file, namer, scenes, t
              "gap": 0.0, "timeout": 0.02},
         ]  # fmt: skip
         spaced, fast = _run_client(ros_env, _plan(node, steps=steps, **topics), tmp_path)
-        time.sleep(0.6)
+        named = sum(f is not None for f in fast["frames"])
+        # The last ones may fall after the last line.
+        wait_until(lambda: sum(_dropped(node.log())) >= len(burst) - named - 1, timeout=10,
+                   what="the burst's dropped frames in the node's rate lines")  # fmt: skip
     for image, box, frame in zip(images, boxes, spaced["frames"], strict=True):
         (region,) = frame["regions"]
         assert region["roi"] == box and region["name"] == namer.name(image, tuple(box)).name
-    named = sum(f is not None for f in fast["frames"])
     assert named <= 3, named
     assert "at most 4 frames/s" in node.log()
-    dropped = [int(m) for m in re.findall(r"; (\d+) dropped by max_rate", node.log())]
-    assert sum(dropped) >= len(burst) - named - 1  # the last ones may fall after the last line
+    assert sum(_dropped(node.log())) >= len(burst) - named - 1
 
 
 @pytest.mark.slow

@@ -14,12 +14,12 @@ import socket
 import subprocess
 import sys
 import textwrap
-import time
 import urllib.request
 import xmlrpc.client
 
 import numpy as np
 import pytest
+from _wait import wait_until
 from teach_helpers import PATCHES, kill_group, teach_server
 
 HAVE_ROS = (
@@ -69,15 +69,17 @@ def ros_env(tmp_path):
                               start_new_session=True)  # fmt: skip
     try:
         proxy = xmlrpc.client.ServerProxy(env["ROS_MASTER_URI"])
-        deadline = time.monotonic() + 30
-        while True:
+
+        def answers() -> bool:
             try:
                 if proxy.getSystemState("/test")[0] == 1:
-                    break
+                    return True
             except OSError:
                 pass
-            assert time.monotonic() < deadline and master.poll() is None, "no rosmaster"
-            time.sleep(0.1)
+            assert master.poll() is None, "no rosmaster: it ended"
+            return False
+
+        wait_until(answers, timeout=30, interval=0.1, what="the rosmaster to answer")
         yield env
     finally:
         kill_group(master)
@@ -95,13 +97,14 @@ def test_answers_from_a_ros_image_topic(ros_env, tmp_path, monkeypatch):
     try:
         args = ("--source", "ros:/camera/image_raw", "--session", str(tmp_path / "s"))
         with teach_server(*args) as (url, _):
-            deadline = time.monotonic() + 60
-            while True:
+
+            def read_state() -> dict:
                 with urllib.request.urlopen(url + "api/state") as r:
-                    state = json.load(r)
-                if state["frame"] >= 2 or time.monotonic() > deadline:
-                    break
-                time.sleep(0.2)
+                    return json.load(r)
+
+            wait_until(lambda: read_state()["frame"] >= 2, timeout=60, interval=0.2,
+                       what="the station's second frame from the topic")  # fmt: skip
+            state = read_state()
             assert state["live"] and state["frame"] >= 2, state["frame"]
             assert state["source"] == "ROS topic /camera/image_raw"
             for i, (name, _, box) in enumerate(PATCHES[:3]):

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from _wait import wait_until
 from teach_helpers import PATCHES, patch_image
 
 from colourgym.teach import CaptureSource, FolderSource, FrameHub, SceneSource, make_source
@@ -58,12 +59,9 @@ def test_video_source_plays_on_a_loop(tmp_path):
     hub = FrameHub(src)
     hub.start()
     try:
-        import time
-
-        deadline = time.monotonic() + 10
-        while hub.frame_id < 3 and time.monotonic() < deadline:
-            time.sleep(0.05)
-        assert hub.frame_id >= 3  # a live source keeps giving frames
+        # A live source keeps giving frames.
+        wait_until(lambda: hub.frame_id >= 3, timeout=10, interval=0.05,
+                   what=lambda: f"three frames from the hub (it has {hub.frame_id})")  # fmt: skip
     finally:
         hub.stop()
 

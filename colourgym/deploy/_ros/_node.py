@@ -47,6 +47,7 @@ import collections
 import json
 import threading
 import time
+from typing import Any
 
 import numpy as np
 import rospy
@@ -92,8 +93,9 @@ class SunSource:
         self.fix_topic = _param("fix_topic", "")
         self.latitude, self.longitude = _number("latitude"), _number("longitude")
         self.heading, self.camera_yaw = _number("heading"), _number("camera_yaw") or 0.0
-        self._latest = None  # from the topic: (elevation, azimuth); from the IMU: heading
-        self._place = None  # from the GPS: (latitude, longitude)
+        # From the topic: (elevation, azimuth); from the IMU: heading.
+        self._latest: tuple[float, float] | float | None = None
+        self._place: tuple[float, float] | None = None  # from the GPS: (latitude, longitude)
         self._warned = False
         self._subs = []
         if self.topic:
@@ -232,12 +234,14 @@ class NamerNode:
         # Answers and retrains take turns; frames never wait: a retrain fits and builds its
         # tables on a new namer while the old one names frames, then swaps it in.
         self._train_lock = threading.Lock()
-        self._roi = None
+        self._roi: tuple[int, int, int, int] | None = None
         self._masks: collections.deque = collections.deque(maxlen=10)
         self._last_named = -np.inf
         self._n_added = 0
         self._refused: set[str] = set()
-        self._stats = {"named": 0, "dropped": 0, "refused": 0, "latency": [], "since": time.time()}
+        self._stats: dict[str, Any] = {
+            "named": 0, "dropped": 0, "refused": 0, "latency": [], "since": time.time()
+        }  # fmt: skip
 
         self.sun = SunSource(msgs) if namer.pipeline.sun_feature else None
         started = time.perf_counter()
