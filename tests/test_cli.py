@@ -21,7 +21,7 @@ SMALL = ["--seeds", "1", "--budget", "6", "--learners", "spheres", "--strategies
         (["bench", "--learners", "knn-x"], "paper-knn"),
         (["bench", "--strategies", "guess"], "unknown strategy 'guess'"),
         (["bench", "--strategies", "guess"], "margin"),
-        (["bench", "--seed", "x"], "--seed: expected a non-negative integer"),
+        (["bench", "--seed", "x"], f"--seed: expected a seed within 0-{2**63 - 1}, got 'x'"),
         (["bench", "--budget", "0"], "--budget: expected a positive integer"),
         (["bench", "--backend", "spark"], "invalid choice: 'spark'"),
         (["bench", "--address", "tcp://127.0.0.1:1"], "add --backend"),

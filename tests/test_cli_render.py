@@ -53,7 +53,7 @@ def test_render_grid_makes_a_contact_sheet(tmp_path):
     "argv, match",
     [(["render", "harbour"], "valid scenarios"),
      (["render", "dock", "--regime", "night"], "valid regimes: daylight"),
-     (["render", "dock", "--width", "0"], "positive integer")],
+     (["render", "dock", "--width", "0"], "--width: expected an integer within 1-8192, got 0")],
 )  # fmt: skip
 def test_render_bad_input(argv, match, capsys):
     assert main(argv) == 2
@@ -95,7 +95,7 @@ def test_illuminant_report_writes_its_table_and_json(tmp_path, capsys):
     [
         (["--scenarios", "lake"], "unknown scenario 'lake'"),
         (["--regimes", "dawn"], "unknown regime 'dawn' for totems; valid regimes: daylight, noon"),
-        (["--train", "0"], "expected a positive integer"),
+        (["--train", "0"], "--train: expected an integer within 1-10000, got 0"),
     ],
 )
 def test_illuminant_report_refuses_bad_input_in_one_line(argv, message, capsys):

@@ -1,6 +1,7 @@
 """The bench as a library call: run a suite, journaled and resumable, and write its outputs.
 
-``colourgym bench`` is this function with a parser in front and a table printed after it.
+``colourgym bench`` is :func:`suite_from`, :func:`run` and :func:`format_run` with a parser
+in front.
 """
 
 from __future__ import annotations
@@ -10,6 +11,7 @@ import logging
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 from colourgym.bench._runner import Unit
 from colourgym.bench._suites import Suite
@@ -190,3 +192,99 @@ def run(
             finish(out)
     return BenchResult(suite, base_seed, rows, summary, pooled, wall, resumed, n, backend,
                        files, meta)  # fmt: skip
+
+
+def suite_from(suite: str | Path, /, *, budget: int | None = None, **overrides: Any) -> Suite:
+    """A suite by name or from a TOML file, with fields replaced: the bench's options.
+
+    Parameters
+    ----------
+    suite
+        A registered suite's name (:func:`~colourgym.bench.make_suite`) or a suite file
+        (:func:`~colourgym.bench.load_suite`): a name ending in ``.toml``, or a file.
+    budget
+        Answers per run; the suite's checkpoints past it are dropped (the budget is the only
+        one if none is left).
+    **overrides
+        Suite fields (``scenarios``, ``regimes``, ``oracles``, ``learners``, ``strategies``,
+        ``n_seeds``, ``obs_mode``...); those given as ``None`` keep the suite's value.
+    """
+    from colourgym.bench._suites import load_suite, make_suite, replace_fields
+
+    fields = {k: v for k, v in overrides.items() if v is not None}
+    name = str(suite)
+    if name.endswith(".toml") or Path(name).is_file():
+        out = load_suite(name, **fields)
+    else:
+        out = make_suite(name, **fields)
+    if budget is not None:
+        kept = tuple(c for c in out.checkpoints if c <= budget) or (budget,)
+        out = replace_fields(out, budget=budget, checkpoints=kept)
+    return out
+
+
+def run_record(result: BenchResult) -> dict[str, Any]:
+    """What ``colourgym bench --json`` prints: the run's timing, summaries and files written."""
+    return {
+        "suite": result.suite.name, "base_seed": result.base_seed,
+        "wall_time_s": round(result.wall_time, 3), "runs": result.suite.n_runs,
+        "summary": result.summary, "pooled": result.pooled,
+        "files": {k: str(v) for k, v in result.files.items()},
+    }  # fmt: skip
+
+
+#: The most lines of the table by group :func:`format_run` shows when it is also in a file.
+MAX_TABLE_LINES = 48
+
+
+def _count(n: int, stem: str) -> str:
+    if stem.endswith("g"):
+        return f"{n} {stem}{'y' if n == 1 else 'ies'}"
+    return f"{n} {stem}{'' if n == 1 else 's'}"
+
+
+def format_run(result: BenchResult, out: str | Path | None = None) -> str:
+    """What ``colourgym bench`` prints after a run, as text.
+
+    A headline (the suite's grid, seeds, budget and runs), the table by group (or, when it
+    has more than :data:`MAX_TABLE_LINES` lines and was written to ``out``, where to find
+    it), the learners x strategies table pooled over the groups if there are several, the
+    wall time and where the runs went, and a ``wrote PATH`` line for each file written.
+
+    Parameters
+    ----------
+    result
+        :func:`run`'s result.
+    out
+        The results folder it was given, if any, as the lines name it.
+    """
+    from colourgym.bench._metrics import PAIR_COLUMNS
+    from colourgym.bench._pooled import format_pooled
+    from colourgym.bench._results import format_table
+
+    suite, summary = result.suite, result.summary
+    cells = suite.cells()
+    regimes = sorted({c.regime for c in cells})
+    tests = sorted({c.test_regime for c in cells})
+    light = ", ".join(regimes) + (f" (scored under {', '.join(tests)})" if tests != regimes
+                                  else "")  # fmt: skip
+    lines = [
+        f"{suite.name} suite on {suite.scenario} in {light}, answered by {suite.oracle}: "
+        f"{_count(len(suite.learners), 'learner')} x "
+        f"{_count(len(suite.strategies), 'strateg')} x {_count(suite.n_seeds, 'seed')} "
+        f"(base seed {result.base_seed}), {suite.budget} answers each, "
+        f"{suite.n_test} held-out objects: {suite.n_runs} runs"
+    ]
+    groups = len({tuple(rec[f] for f in PAIR_COLUMNS) for rec in summary})
+    if len(summary) <= MAX_TABLE_LINES or out is None:
+        lines.append(format_table(summary, suite))
+    else:
+        folder = Path(out)
+        lines.append(f"the table by group has {len(summary)} lines: see "
+                     f"{folder / 'summary.csv'} or `colourgym report {folder}`")  # fmt: skip
+    if groups > 1:
+        lines += ["", format_pooled(result.pooled)]
+    lines.append(f"wall time {result.wall_time:.1f} s ({result.backend}, "
+                 f"{_count(result.workers, 'worker')})")  # fmt: skip
+    lines += [f"wrote {path}" for path in result.files.values()]
+    return "\n".join(lines)

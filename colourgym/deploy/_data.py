@@ -400,8 +400,7 @@ def export_dataset(
     total = len(cells) * n
     for ci, (s, r) in enumerate(cells):
         scen = make_scenario(s, **_cell_options(s, r, dict(scenario_options or {})))
-        cfg = scen.config
-        with PyrenderRenderer(cfg.width, cfg.height) as renderer:
+        with PyrenderRenderer(scen.width, scen.height) as renderer:
             for k in range(n):
                 streams = spawn_streams(np.random.SeedSequence(seed, spawn_key=(ci, k)))
                 scene = scen.sample(streams.scene)

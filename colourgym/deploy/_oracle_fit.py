@@ -1,4 +1,4 @@
-"""``colourgym oracle-fit``: a persona fitted to a real person's recorded answers.
+"""A persona fitted to a real person's recorded answers (``colourgym oracle-fit``).
 
 The answers are anything :func:`~colourgym.deploy.read_samples` reads (a CSV of
 ``R,G,B,label``, a folder of images with ``labels.csv``, COCO, a ROS bag), in the order they
@@ -12,9 +12,6 @@ simulated person and the fitted one are scored on the held-out answers.
 
 from __future__ import annotations
 
-import argparse
-import json
-import sys
 from pathlib import Path
 from typing import Any
 
@@ -138,75 +135,3 @@ def format_oracle_fit(report: dict[str, Any]) -> str:
         lines.append(f"wrote {report['persona_file']}: use it as --oracle fitted:"
                      f"{report['persona_file']}")  # fmt: skip
     return "\n".join(lines)
-
-
-def _share(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number within (0, 1), got {text!r}") from None
-    if not 0.0 < value < 1.0:
-        raise argparse.ArgumentTypeError(f"expected a number within (0, 1), got {text!r}")
-    return value
-
-
-def _positive(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number > 0, got {text!r}") from None
-    if not (np.isfinite(value) and value > 0):
-        raise argparse.ArgumentTypeError(f"expected a number > 0, got {text!r}")
-    return value
-
-
-def add_command(sub) -> None:
-    """Add ``oracle-fit`` to ``colourgym``'s subparsers."""
-    fit = sub.add_parser(
-        "oracle-fit",
-        help="fit a simulated person to a real person's answers; score every oracle on them",
-    )
-    fit.add_argument("--answers", type=Path, required=True,
-                     help="the recorded answers: a CSV of R,G,B,label, an image folder with "
-                          "labels.csv, COCO, or a ROS bag; '?' marks a 'not sure'")  # fmt: skip
-    fit.add_argument(
-        "--out",
-        type=Path,
-        default=Path("persona.json"),
-        help="where the fitted persona is written (default persona.json)",
-    )
-    fit.add_argument("--vocabulary", default="paper9", help="the names answered in")
-    fit.add_argument(
-        "--held-out",
-        type=_share,
-        default=0.25,
-        help="share of the answers held out to score on (default 0.25)",
-    )
-    fit.add_argument("--seed", type=int, default=0, help="seed of the split and noise draws")
-    fit.add_argument(
-        "--shift-prior",
-        type=_positive,
-        help="prior sd of each term's own centre shift, CIELAB (default: the population's, 2)",
-    )
-    fit.add_argument("--json", action="store_true", help="print the report as JSON")
-
-
-def _run(args) -> int:
-    from colourgym.names._vocabulary import VOCABULARIES
-
-    VOCABULARIES.check_name(args.vocabulary)
-    if not 0 <= args.seed < 2**63:
-        raise ColourGymError(f"--seed must be within 0-{2**63 - 1}, got {args.seed}")
-    report = oracle_fit(args.answers, out=args.out, vocabulary=args.vocabulary,
-                        held_out=args.held_out, seed=args.seed,
-                        shift_prior=args.shift_prior)  # fmt: skip
-    if args.json:
-        print(json.dumps(report, indent=2))
-    else:
-        print(format_oracle_fit(report))
-    sys.stdout.flush()
-    return 0
-
-
-#: The command's name and its runner, for ``colourgym``'s dispatch.
-COMMANDS = {"oracle-fit": _run}

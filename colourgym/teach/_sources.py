@@ -132,9 +132,8 @@ class SceneSource(Source):
         from colourgym.scene._describe import scene_to_dict
         from colourgym.utils._seeding import spawn_streams
 
-        cfg = self.scenario.config
         if self._renderer is None:
-            self._renderer = PyrenderRenderer(cfg.width, cfg.height)
+            self._renderer = PyrenderRenderer(self.scenario.width, self.scenario.height)
         seed, self._next = self._next, self._next + 1
         streams = spawn_streams(seed)
         scene = self.scenario.sample(streams.scene)

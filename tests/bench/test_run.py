@@ -62,3 +62,44 @@ def test_the_guides_example_runs(docs, tmp_path, monkeypatch):
     exec(compile(code, "bench.md", "exec"), namespace)
     assert namespace["result"].resumed == namespace["suite"].n_runs  # the second call
     assert "paper-knn" in printed[0][0] and (tmp_path / "results-py" / "curves.csv").exists()
+
+
+def test_suite_from_takes_the_bench_options(tmp_path):
+    from colourgym.bench._run import suite_from
+
+    assert suite_from("quick", learners=None, n_seeds=None) == make_suite("quick")
+    assert suite_from("quick", budget=7).checkpoints == (5,)
+    assert suite_from("quick", budget=3).checkpoints == (3,)
+    suite = suite_from("quick", learners=("spheres",), n_seeds=2, obs_mode="features")
+    assert suite.learners == ("spheres",) and suite.n_seeds == 2
+    path = tmp_path / "mine.toml"
+    path.write_text('[suite]\nlearners = ["knn"]\nbudget = 6\ncheckpoints = [2, 6]\n')
+    from_file = suite_from(str(path), n_seeds=1, budget=4)
+    assert from_file.name == "mine" and from_file.learners == ("knn",)
+    assert from_file.budget == 4 and from_file.checkpoints == (2,)
+    with pytest.raises(ColourGymError, match="unknown suite 'nope'"):
+        suite_from("nope")
+
+
+def test_format_run_is_what_the_command_prints(tmp_path, capsys, monkeypatch):
+    from colourgym.bench import _run
+    from colourgym.bench._run import format_run, run_record, suite_from
+
+    argv = ["bench", "--learners", "spheres", "--seeds", "1", "--budget", "4", "--obs-mode",
+            "features", "--quiet", "--workers", "1"]  # fmt: skip
+    assert main(argv) == 0
+    printed = capsys.readouterr().out.splitlines()
+    suite = suite_from("quick", learners=("spheres",), n_seeds=1, budget=4, obs_mode="features")
+    result = run(suite, 0)
+    text = format_run(result).splitlines()
+    wall = [i for i, line in enumerate(text) if line.startswith("wall time ")]
+    assert len(text) == len(printed) and len(wall) == 1
+    assert text[: wall[0]] == printed[: wall[0]] and text[0].startswith("quick suite on totems")
+    assert printed[wall[0]].endswith("(local, 1 worker)")
+    record = run_record(result)
+    assert record["runs"] == suite.n_runs and record["summary"] == result.summary
+    monkeypatch.setattr(_run, "MAX_TABLE_LINES", 0)
+    assert format_run(result) == "\n".join(text)  # no folder: the table all the same
+    short = format_run(result, out=tmp_path).splitlines()
+    assert short[1] == (f"the table by group has {len(result.summary)} lines: see "
+                        f"{tmp_path / 'summary.csv'} or `colourgym report {tmp_path}`")  # fmt: skip

@@ -1,0 +1,62 @@
+"""``colourgym teach``: the teaching station, a person teaching the robot in a browser."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from colourgym.cli import _types as types
+from colourgym.cli._command import Command
+
+
+def add(parser: argparse.ArgumentParser) -> None:
+    """The source, the session and model, the Active mode and the address."""
+    parser.add_argument("--source", default="scene:buoys",
+                        help="scene:SCENARIO (simulated, default scene:buoys), a video file, a "
+                        "folder of images, webcam[:N] or ros:TOPIC")  # fmt: skip
+    parser.add_argument("--regime", help="lighting regime of a simulated source")
+    parser.add_argument("--seed", type=types.seed(types.MAX_SEED_32), default=0,
+                        help="first scene's seed (default 0)")  # fmt: skip
+    parser.add_argument("--width", type=types.integer(16, 2048), default=480,
+                        help="simulated frame width (480)")  # fmt: skip
+    parser.add_argument("--height", type=types.integer(16, 2048), default=360,
+                        help="simulated frame height (360)")  # fmt: skip
+    parser.add_argument("--session", type=Path, required=True,
+                        help="session folder: made if absent, resumed if present")  # fmt: skip
+    parser.add_argument("--model", type=Path,
+                        help="a model file to top up (default: teach from none)")  # fmt: skip
+    parser.add_argument("--vocabulary", help="names, without --model (default paper9)")
+    parser.add_argument("--learner", help="learner, without --model (default paper-knn)")
+    parser.add_argument(
+        "--active",
+        metavar="STRATEGY",
+        help="start in Active mode: the robot asks, choosing by STRATEGY (e.g. margin)",
+    )
+    parser.add_argument("--host", default="127.0.0.1",
+                        help="address to listen on (default 127.0.0.1)")  # fmt: skip
+    parser.add_argument("--port", type=types.port, default=8765,
+                        help="port (default 8765; 0: any free)")  # fmt: skip
+
+
+def run(args: argparse.Namespace) -> int:
+    """Serve the station until Ctrl-C or SIGTERM."""
+    from colourgym.teach._serve import serve
+
+    serve(
+        args.session, source=args.source, regime=args.regime, seed=args.seed,
+        width=args.width, height=args.height, model=args.model, vocabulary=args.vocabulary,
+        learner=args.learner, active=args.active, host=args.host, port=args.port,
+    )  # fmt: skip
+    return 0
+
+
+COMMAND = Command(
+    "teach",
+    help="the teaching station: a person teaches the robot in a browser",
+    description="Serve a page where a person shows the robot a colour, names it, and trains "
+    "it (Add, Train, Undo, Active mode). Every answer is kept in --session DIR in the "
+    "image-folder dataset format. Listens on 127.0.0.1 unless --host is given; on any other "
+    "address a token printed at start is required.",
+    add=add,
+    run=run,
+)
