@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import os
 from contextlib import nullcontext
-from typing import Any
+from typing import Any, cast
 
 import gymnasium as gym
 import numpy as np
@@ -13,7 +13,13 @@ from sklearn.base import clone
 
 from colourgym.envs._checks import check_int, check_number
 from colourgym.envs._colour_query import InvalidAction, check_action
-from colourgym.envs._objects import ObjectSource, ObsMode, check_modes, check_scene_oracle
+from colourgym.envs._objects import (
+    ObjectSource,
+    ObsMode,
+    SceneOracle,
+    check_modes,
+    check_scene_oracle,
+)
 from colourgym.learners._registry import make_learner
 from colourgym.names._vocabulary import make_vocabulary
 from colourgym.oracle._registry import make_oracle
@@ -180,18 +186,19 @@ class ColourPoolEnv(gym.Env):
         )
         self.action_space = spaces.Discrete(n_pool)
         self._source = ObjectSource(self.scenario, "image" if obs_mode == "both" else obs_mode)
-        self._X = None
+        self._X: np.ndarray | None = None
         self._threads = None
 
     def _draw(self, count: int):
         feats, answers, truth = [], [], []
+        person = cast("SceneOracle", self.person)  # one of the scene (check_scene_oracle)
         for view in self._source.views_showing(self._streams, count):
             if not len(view.visible):
                 continue
             objects = [view.scene.objects[i] for i in view.visible]
             feats.append(view.features)
-            truth.extend(self.person.true_names(view.scene, objects))
-            answers.extend(self.person.answer(view.scene, objects, self._streams.oracle))
+            truth.extend(person.true_names(view.scene, objects))
+            answers.extend(person.answer(view.scene, objects, self._streams.oracle))
         return np.vstack(feats)[:count], np.array(answers[:count]), np.array(truth[:count])
 
     def _one_thread(self):
@@ -208,6 +215,7 @@ class ColourPoolEnv(gym.Env):
         if not lab.any():
             return 0.0
         y = np.array(self.names)[self._answers[lab]]
+        assert self._X is not None  # drawn at reset
         model = clone(self.evaluator)
         if "random_state" in model.get_params():
             model.set_params(random_state=self._learner_seed)
@@ -216,6 +224,7 @@ class ColourPoolEnv(gym.Env):
             return float(np.mean(model.predict(self._X_test) == self._y_test))
 
     def _obs(self) -> dict[str, np.ndarray]:
+        assert self._X is not None  # drawn at reset
         return {
             "features": self._X.astype(np.float32),
             "labelled": (self._answers >= 0).astype(np.int8),
@@ -261,7 +270,10 @@ class ColourPoolEnv(gym.Env):
         return self._answers < 0
 
     def _info(self, **extra) -> dict[str, Any]:
-        info = {"accuracy": self._acc, "n_answers": int((self._answers >= 0).sum())}
+        info: dict[str, Any] = {
+            "accuracy": self._acc,
+            "n_answers": int((self._answers >= 0).sum()),
+        }
         info.update(extra)
         info["action_mask"] = self.action_masks().astype(np.int8)
         return info

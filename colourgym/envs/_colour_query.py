@@ -3,14 +3,21 @@
 from __future__ import annotations
 
 from collections import deque
-from typing import Any
+from typing import Any, cast
 
 import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
 from colourgym.envs._checks import check_int, check_number
-from colourgym.envs._objects import ObjectSource, ObsMode, check_modes, check_scene_oracle
+from colourgym.envs._objects import (
+    ObjectSource,
+    ObsMode,
+    SceneOracle,
+    SceneView,
+    check_modes,
+    check_scene_oracle,
+)
 from colourgym.names._vocabulary import make_vocabulary
 from colourgym.oracle._person import SimulatedPerson
 from colourgym.oracle._registry import make_oracle
@@ -18,6 +25,11 @@ from colourgym.scene._scenarios import make_scenario
 from colourgym.utils._deprecation import UNSET, changing_default
 from colourgym.utils._errors import ColourGymError
 from colourgym.utils._seeding import spawn_streams
+
+#: An object shown to the agent (:meth:`ColourQueryEnv._next_object`): its scene's view, its
+#: place among the view's visible objects, its slip-free name, the person's percept of it
+#: (``None`` where unknown) and its features.
+Shown = tuple[SceneView, int, str, Any, np.ndarray]
 
 
 class InvalidAction(ColourGymError, AssertionError):
@@ -169,8 +181,8 @@ class ColourQueryEnv(gym.Env):
         # one at a time would, so its size changes nothing but the speed).
         self._max_batch = 64 if obs_mode == "features" else 1
         self._seen = [1, 1]  # objects shown, scenes sampled: the running rate
-        self._queue: deque = deque()
-        self._current = None
+        self._queue: deque[Shown] = deque()
+        self._current: Shown | None = None
 
     def _next_object(self) -> None:
         while not self._queue:
@@ -183,6 +195,7 @@ class ColourQueryEnv(gym.Env):
             if not shown:
                 continue
             # What the person sees and calls each shown object, for the whole batch at once.
+            labs: np.ndarray | list[None]
             if isinstance(self.person, SimulatedPerson):
                 labs = self.person.batch_percepts(
                     shown[0].batch, np.concatenate([v.objects for v in shown])
@@ -190,10 +203,11 @@ class ColourQueryEnv(gym.Env):
                 names = self.person.names_of(labs)
             else:
                 labs = [None] * sum(len(v.visible) for v in shown)
+                person = cast("SceneOracle", self.person)  # one of the scene (check_scene_oracle)
                 names = [
                     n
                     for v in shown
-                    for n in self.person.true_names(
+                    for n in person.true_names(
                         v.scene, [v.scene.objects[int(i)] for i in v.visible]
                     )
                 ]
@@ -213,6 +227,7 @@ class ColourQueryEnv(gym.Env):
         self._current = self._queue.popleft()
 
     def _obs(self, answer: int) -> dict[str, np.ndarray]:
+        assert self._current is not None  # drawn by _next_object
         view, j, *_ = self._current
         obs: dict[str, Any] = {}
         if view.frame is not None and self.obs_mode != "features":

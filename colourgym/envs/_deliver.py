@@ -126,7 +126,7 @@ class DetectDeliverEnv(TaskEnv):
         self._target = face.attributes["paint"]
         self._face = face.attributes["face"]
         slots = np.where(np.isin(np.arange(N_FACES), shown), np.arange(N_FACES), -1)
-        obs = self._slots(view, slots, N_FACES)
+        obs: dict[str, Any] = self._slots(view, slots, N_FACES)
         obs["target_colour"] = self.colours.index(self._target)
         self._last = obs
         return fresh(obs), {"regime": self._feed.config.regime, "target": self._target}

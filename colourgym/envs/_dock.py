@@ -117,7 +117,7 @@ class DockEnv(TaskEnv):
             o.attributes["bay"] for o in objects
             if (o.attributes["paint"], o.attributes["shape"]) == self._target
         ]  # fmt: skip
-        obs = self._slots(view, range(N_BAYS), N_BAYS)
+        obs: dict[str, Any] = self._slots(view, range(N_BAYS), N_BAYS)
         unseen = len(self.shapes)
         obs["shapes"] = np.array(
             [self.shapes.index(o.attributes["shape"]) if obs["visible"][i] else unseen

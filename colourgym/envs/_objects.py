@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Iterator
-from typing import Literal, get_args
+from typing import Any, Literal, Protocol, cast, get_args
 
 import numpy as np
 
@@ -15,8 +15,7 @@ from colourgym.render._frame import Frame
 from colourgym.render._patch import PatchSampler
 from colourgym.render._pyrender import PyrenderRenderer
 from colourgym.scene._batch import SceneBatch
-from colourgym.scene._scenarios import Scenario
-from colourgym.scene._scene import Scene
+from colourgym.scene._scene import Scene, SceneObject
 from colourgym.utils._errors import ColourGymError
 from colourgym.utils._seeding import SeedStreams
 
@@ -24,6 +23,20 @@ from colourgym.utils._seeding import SeedStreams
 #: colours without rasterising), or both.
 ObsMode = Literal["image", "features", "both"]
 OBS_MODES: tuple[str, ...] = get_args(ObsMode)
+
+
+class SceneOracle(Protocol):
+    """What the environments ask an oracle that looks at the scene (a simulated person)."""
+
+    def true_names(self, scene: Scene, objects: list[SceneObject] | None = None) -> list[str]:
+        """What each object is called, without slips (refused by a real person)."""
+        ...
+
+    def answer(
+        self, scene: Scene, objects: list[SceneObject] | None, rng: np.random.Generator
+    ) -> list[str]:
+        """What the oracle answers about each object, as vocabulary terms (counted)."""
+        ...
 
 
 def check_scene_oracle(person, name: str) -> None:
@@ -121,13 +134,35 @@ class SceneView:
         return self.batch.offsets[self.index] + self.visible
 
 
+class ScenarioLike(Protocol):
+    """What an :class:`ObjectSource` samples: a scenario, or what stands for one.
+
+    A :class:`~colourgym.scene.Scenario`, or a task environment's feed, which changes the
+    scenario it samples per episode.
+    """
+
+    @property
+    def name(self) -> str: ...
+
+    @property
+    def config(self) -> Any: ...
+
+    @property
+    def width(self) -> int: ...
+
+    @property
+    def height(self) -> int: ...
+
+    def sample_batch(self, rng: np.random.Generator, n: int) -> SceneBatch: ...
+
+
 class ObjectSource:
     """Sample scenes of a scenario and observe their objects in one of :data:`OBS_MODES`.
 
     Parameters
     ----------
     scenario
-        The scenario.
+        The scenario (or a :class:`ScenarioLike`).
     mode
         ``"image"`` (pyrender), ``"features"`` (patch sampler, no GL) or ``"both"``.
     min_pixels
@@ -143,7 +178,7 @@ class ObjectSource:
 
     def __init__(
         self,
-        scenario: Scenario,
+        scenario: ScenarioLike,
         mode: ObsMode = "image",
         *,
         min_pixels: int = 20,
@@ -200,16 +235,20 @@ class ObjectSource:
             observed = self._sampler.observe_batch(batch, render)
             learned = None
             if LEARNED in self.estimators:
-                # The learned estimator of the sampler's thumbnails, all the batch's at once.
+                # The learned estimator of the sampler's thumbnails, all the batch's at once
+                # (the sampler draws them for it).
                 from colourgym.learners._illuminant import frame_statistics, learned_illuminant
 
-                stats = np.array([frame_statistics(obs.thumbnail) for obs in observed])
+                stats = np.array(
+                    [frame_statistics(cast("np.ndarray", obs.thumbnail)) for obs in observed]
+                )
                 learned = learned_illuminant("sampler").predict_statistics(stats)
             for i, obs in enumerate(observed):
                 visible = np.flatnonzero(obs.visible & (obs.pixels >= self.min_pixels))
                 lights = {}
                 if obs.levels is not None:
-                    lights = {m: learned[i] if m == LEARNED else _green_one(obs.levels[_LEVELS[m]])
+                    lights = {m: cast("np.ndarray", learned)[i] if m == LEARNED
+                              else _green_one(obs.levels[_LEVELS[m]])
                               for m in self.estimators}  # fmt: skip
                 out.append(SceneView(batch, i, visible, obs.mean[visible], None, lights))
             return out

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from sklearn.base import clone
 
@@ -40,7 +42,7 @@ class LearnerPolicy:
         self.warmup = int(warmup)
         self.X: list[np.ndarray] = []
         self.y: list[str] = []
-        self._model = None
+        self._model: Any | None = None  # the learner fitted on the answers so far
         self._pending: np.ndarray | None = None
 
     def __call__(self, obs: dict) -> int:

@@ -133,12 +133,14 @@ class ScanTheCodeEnv(TaskEnv):
             sample_light_buoy_batch, config=self._feed.config, sequence=self._sequence, time_s=t
         )
         self._feed.use(self._feed.scenario, draw)
+        assert self._streams is not None  # the episode's, set by reset
         streams = self._streams.replace(scene=np.random.default_rng(self._buoy_seed))
         self._view = self._source.view(streams)
         self._frame = frame
 
     def _obs(self) -> dict[str, Any]:
         view = self._view
+        assert view is not None  # set by reset and each step
         state = view.scene.conditions["state"]
         obs: dict[str, Any] = {
             "mean_rgb": np.zeros(3, np.float32),
@@ -148,6 +150,7 @@ class ScanTheCodeEnv(TaskEnv):
         if len(view.visible):
             obs["mean_rgb"] = view.features[0].astype(np.float32)
         if self._images:
+            assert view.frame is not None  # rendered in the image modes
             obs["image"] = view.frame.image.copy()
             obs["mask"] = view.frame.named_masks[0].astype(np.uint8)
         return obs
@@ -155,6 +158,7 @@ class ScanTheCodeEnv(TaskEnv):
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
         """Start watching a new buoy; the seed fixes the buoy, its sequence and its moment."""
         self._begin(seed, options)
+        assert self._streams is not None  # set by _begin
         # A buoy whose panel the camera sees: its first frame is the scenario's own sample.
         for _ in range(MAX_DRAWS):
             self._buoy_seed = int(self._streams.scene.integers(2**63 - 1))

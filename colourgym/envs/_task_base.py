@@ -26,6 +26,10 @@ MAX_DRAWS = 1000
 #: Episodes whose first scene is drawn and observed ahead, at most (``features`` mode).
 MAX_AHEAD = 64
 
+#: An episode's first view drawn ahead (:meth:`TaskEnv._draw_ahead`): the scenario it was
+#: drawn for, the view, and the episode's scene and render streams after it.
+FirstView = tuple[Scenario, SceneView, np.random.Generator, np.random.Generator]
+
 
 def check_multi_action(space: spaces.MultiDiscrete, action, what: str) -> np.ndarray:
     """Return ``action`` as an int64 array if ``space`` contains it, else :class:`InvalidAction`.
@@ -126,9 +130,9 @@ class TaskEnv(gym.Env):
         # The episodes' seed streams are children of one SeedSequence, so those of the next
         # episodes are known ahead and their first scenes can be drawn and observed together.
         self._episode_seeds: np.random.SeedSequence | None = None
-        self._ahead: deque = deque()
+        self._ahead: deque[tuple[SeedStreams, FirstView | None]] = deque()
         self._ahead_size = 1
-        self._first = None
+        self._first: FirstView | None = None
 
     @property
     def regimes(self) -> tuple[str, ...]:
@@ -169,7 +173,7 @@ class TaskEnv(gym.Env):
         self._done = False
         return options
 
-    def _draw_ahead(self) -> list[tuple[SeedStreams, tuple | None]]:
+    def _draw_ahead(self) -> list[tuple[SeedStreams, FirstView | None]]:
         """The seed streams of the next episodes, each with its first view drawn ahead.
 
         In ``features`` mode the first scene of each of the next episodes is sampled from a
@@ -178,6 +182,7 @@ class TaskEnv(gym.Env):
         The batch doubles while its views are used, up to :data:`MAX_AHEAD`, and falls back
         to one when an episode asks for another scenario (a reset's ``regime``).
         """
+        assert self._episode_seeds is not None  # set by _begin
         if self.obs_mode != "features" or not self.draws_first_view:
             return [(spawn_streams(self._episode_seeds.spawn(1)[0]), None)]
         ahead = self._ahead_size
@@ -205,6 +210,7 @@ class TaskEnv(gym.Env):
         if first is not None and streams is None:
             scenario, view, scene, render = first
             if scenario == self._feed.scenario and self._feed.draw is None:
+                assert self._streams is not None  # the episode's, set with its first view
                 self._streams = self._streams.replace(scene=scene, render=render)
                 if ok(view):
                     return view
@@ -212,6 +218,7 @@ class TaskEnv(gym.Env):
             else:
                 self._ahead_size = 1
         streams = self._streams if streams is None else streams
+        assert streams is not None  # an episode's, set by _begin
         for _ in range(tries):
             view = self._source.view(streams)
             if ok(view):
@@ -236,6 +243,7 @@ class TaskEnv(gym.Env):
         obs: dict[str, np.ndarray] = {"mean_rgb": mean, "visible": visible}
         if self._images:
             frame = view.frame
+            assert frame is not None  # rendered in the image modes
             masks = np.zeros((n, *frame.image.shape[:2]), np.uint8)
             for slot, k in enumerate(objects):
                 if visible[slot]:

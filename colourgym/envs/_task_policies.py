@@ -8,6 +8,7 @@ policies turn its names into the task's actions.
 from __future__ import annotations
 
 import math
+from typing import cast
 
 import numpy as np
 from sklearn.exceptions import NotFittedError
@@ -146,7 +147,8 @@ class ScanTheCodePolicy:
             run = max(runs, key=lambda r: r[1] - r[0])
         else:
             return WATCH
-        return 1 + self.sequences.index(self.decode(self._p[run[0] : run[1]]))
+        lit_run = cast("list[np.ndarray]", self._p[run[0] : run[1]])  # lit frames: all read
+        return 1 + self.sequences.index(self.decode(lit_run))
 
 
 class DockPolicy:

@@ -27,6 +27,7 @@ import functools
 import os
 from math import ceil
 from numbers import Integral
+from typing import Any, cast
 
 import numpy as np
 from scipy.special import xlogy
@@ -136,8 +137,9 @@ class ParamNamesOnce:
     @classmethod
     def _get_param_names(cls) -> list[str]:
         if not fast_paths():
-            return super()._get_param_names()
-        return list(_init_parameters(cls))
+            return cast("Any", super())._get_param_names()  # BaseEstimator's, after this mixin
+        klass: type = cls
+        return list(_init_parameters(klass))
 
 
 def _lbfgsb(fun_and_grad, x0, *, maxfun, maxiter, gtol, maxcor=10, ftol=2.2204460492503131e-09,
@@ -235,7 +237,7 @@ class _TreeGrower:
             from sklearn.utils import check_random_state
 
             return check_random_state(seed)
-        self.generator.seed(seed)
+        self.generator.seed(cast("int", seed))  # an int, as a forest draws its trees' seeds
         return self.generator
 
     def __call__(self, tree, n_bootstrap: int) -> None:
@@ -252,11 +254,11 @@ class _TreeGrower:
         tree.n_features_in_ = n_features = X.shape[1]
         tree.n_outputs_ = 1
         if isinstance(tree.min_samples_leaf, Integral):
-            min_samples_leaf = tree.min_samples_leaf
+            min_samples_leaf = cast("int", tree.min_samples_leaf)
         else:
             min_samples_leaf = ceil(tree.min_samples_leaf * n_samples)
         if isinstance(tree.min_samples_split, Integral):
-            min_samples_split = tree.min_samples_split
+            min_samples_split = cast("int", tree.min_samples_split)
         else:
             min_samples_split = max(2, ceil(tree.min_samples_split * n_samples))
         min_samples_split = max(min_samples_split, 2 * min_samples_leaf)
@@ -267,7 +269,7 @@ class _TreeGrower:
         elif tree.max_features is None:
             max_features = n_features
         elif isinstance(tree.max_features, Integral):
-            max_features = tree.max_features
+            max_features = cast("int", tree.max_features)
         elif tree.max_features > 0.0:
             max_features = max(1, int(tree.max_features * n_features))
         else:

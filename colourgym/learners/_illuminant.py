@@ -28,6 +28,7 @@ from __future__ import annotations
 import io
 from dataclasses import dataclass
 from functools import lru_cache
+from typing import Any, cast
 
 import numpy as np
 from sklearn.base import BaseEstimator
@@ -115,7 +116,7 @@ def linear_frame(image: np.ndarray) -> np.ndarray:
     return _decode_table()[_check_frame(image)]
 
 
-def _check_method(method: str) -> Framework:
+def _check_method(method: str | Framework) -> Framework:
     if isinstance(method, Framework):
         return method
     if method == LEARNED:
@@ -408,6 +409,7 @@ def frame_statistics(image: np.ndarray, region: np.ndarray | None = None) -> np.
              _foreground_statistics(thumb, linear, ok)]  # fmt: skip
     if region is not None:
         region = _check_region(region, image.shape[:2])
+        assert region is not None  # as it was given
         rows, cols = np.flatnonzero(region.any(axis=1)), np.flatnonzero(region.any(axis=0))
         if not len(rows):
             raise ColourGymError("the region selects no pixel")
@@ -433,7 +435,8 @@ def _channel_first(thumb: np.ndarray) -> np.ndarray:
 
 def _decode(codes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Channel-first codes' linear values, and which pixels are usable (unclipped, not black)."""
-    return _decode_table()[codes], ((codes < CLIPPED) & (codes > 0)).all(axis=0)
+    usable = cast("np.ndarray", ((codes < CLIPPED) & (codes > 0)).all(axis=0))
+    return _decode_table()[codes], usable
 
 
 def _sixth_mean(values: np.ndarray) -> np.ndarray:
@@ -727,7 +730,8 @@ class LearnedIlluminant(BaseEstimator):
         from colourgym.utils._files import write_atomic
 
         buf = io.BytesIO()
-        np.savez_compressed(buf, **self.to_arrays())
+        arrays: dict[str, Any] = self.to_arrays()
+        np.savez_compressed(buf, **arrays)
         write_atomic(Path(path), buf.getvalue())
 
 

@@ -10,7 +10,7 @@ codes over the pool, never by copying the pool.
 
 from __future__ import annotations
 
-from typing import Protocol, runtime_checkable
+from typing import Protocol, cast, runtime_checkable
 
 import numpy as np
 from sklearn.base import clone
@@ -247,7 +247,7 @@ class IncrementalParzen(_PoolBase):
     def __init__(self, learner, X_pool) -> None:
         if type(learner) is not ParzenClassifier:
             raise ColourGymError("IncrementalParzen needs a plain ParzenClassifier")
-        if not learner.bandwidth > 0:
+        if not cast("float", learner.bandwidth) > 0:  # a number: "auto" is a subclass's
             raise ColourGymError(f"bandwidth must be > 0, got {learner.bandwidth!r}")
         super().__init__(learner, X_pool)
         self._two_h2 = 2.0 * float(learner.bandwidth) ** 2

@@ -89,7 +89,8 @@ class ParzenClassifier(ParamNamesOnce, ProbaPredictMixin, ClassifierMixin, BaseE
     _draws_random = False  # see colourgym.learners.draws_random
 
     def __init__(self, *, bandwidth: float = PLAIN_BANDWIDTH, random_state=None) -> None:
-        self.bandwidth = bandwidth
+        # A number here; a subclass may take "auto" too (PriorParzenClassifier).
+        self.bandwidth: float | str = bandwidth
         self.random_state = random_state
 
     def _check_params(self):
@@ -461,12 +462,12 @@ def loo_prior_weight(pX, py, X, y, max_weight: float, bandwidth: float) -> float
     # An answer whose name neither the prior nor another answer has is left out.
     known = np.isin(yc, pc) | (np.bincount(yc, minlength=n_classes)[yc] > 1)
     rows = np.flatnonzero(known)
-    totals = []
+    per_step = []
     for step in WEIGHT_STEPS:
         scores = np.logaddexp(answers[rows], np.log(float(max_weight) * step) + prior[rows])
         ll = scores[np.arange(len(rows)), yc[rows]] - logsumexp(scores, axis=1)
-        totals.append(ll.sum())
-    totals = np.asarray(totals)
+        per_step.append(ll.sum())
+    totals = np.asarray(per_step)
     keep = int(np.flatnonzero(totals >= totals.max() - LIKELIHOOD_TOLERANCE)[0])
     return float(max_weight) * float(WEIGHT_STEPS[keep])
 

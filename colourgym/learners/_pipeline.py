@@ -346,7 +346,9 @@ class FeaturePipeline:
         from colourgym.learners._illuminant import estimate_light
 
         if self.constancy == LEARNED:
-            return self.learned.predict([image])[0]
+            learned = self.learned
+            assert learned is not None  # the learned constancy has one
+            return learned.predict([image])[0]
         return estimate_light(image, self.constancy)
 
     def transformer(self):
@@ -418,6 +420,7 @@ class FeaturePipeline:
             from colourgym.learners._illuminant import arrays_digest
 
             est = self.learned
+            assert est is not None  # the learned constancy has one
             out["estimator"] = {
                 "kind": "kernel ridge on frame statistics (LearnedIlluminant)",
                 "frames": int(est.model_.X_fit_.shape[0]),

@@ -50,7 +50,7 @@ from __future__ import annotations
 import functools
 import math
 from dataclasses import dataclass
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -173,8 +173,9 @@ class SeaLight:
 
     def take(self, index: np.ndarray) -> SeaLight:
         """The terms of scenes ``index``."""
-        return SeaLight(*(None if getattr(self, f) is None else getattr(self, f)[index]
-                          for f in self.__dataclass_fields__))  # fmt: skip
+        terms: list[Any] = [None if getattr(self, f) is None else getattr(self, f)[index]
+                            for f in self.__dataclass_fields__]  # fmt: skip
+        return SeaLight(*terms)
 
 
 #: Angles from the sun beyond which the glow is not computed, where it has fallen below
@@ -206,12 +207,16 @@ def sky_dome(rays: np.ndarray, light: SeaLight) -> np.ndarray:
 
     Scenes without a dome see their uniform :attr:`SeaLight.sky`.
     """
-    domed = np.flatnonzero(light.dome.domed) if light.dome is not None else []
+    domed: np.ndarray | list[int] = (
+        np.flatnonzero(light.dome.domed) if light.dome is not None else []
+    )
     if len(domed) and len(domed) == len(light.sky):  # every scene's dome: no uniform sky
+        assert light.dome is not None and light.dome_raw is not None  # as of_batch sets them
         w = light.dome.take(domed).weights(rays[domed])
         return np.einsum("amk,akc->amc", w, light.dome_raw[domed])
     out = np.broadcast_to(light.sky[:, None, :], rays.shape).copy()
     if len(domed):
+        assert light.dome is not None and light.dome_raw is not None
         w = light.dome.take(domed).weights(rays[domed])
         out[domed] = np.einsum("amk,akc->amc", w, light.dome_raw[domed])
     return out
@@ -454,7 +459,7 @@ class Unmetered(NamedTuple):
         glint's empty pixels), and ``(h - top, w)`` what it adds to each (the sparkle less
         the smooth glint; meaningful where ``where``) in the sun's raw colour ``sun``
         ``(3,)``: the camera reads it only if it meters on the frame.
-    index, value
+    disc, value
         The flat indices of the pixels the sun's disc covers and what it adds to each
         (:func:`sun_disc`).
     """
@@ -463,7 +468,7 @@ class Unmetered(NamedTuple):
     where: np.ndarray
     change: np.ndarray
     sun: np.ndarray
-    index: np.ndarray
+    disc: np.ndarray
     value: np.ndarray
 
     @classmethod
@@ -474,7 +479,7 @@ class Unmetered(NamedTuple):
 
     def any(self) -> bool:
         """Whether anything is added to any pixel."""
-        return bool(len(self.index)) or bool(self.where.any())
+        return bool(len(self.disc)) or bool(self.where.any())
 
     def removed_from(self, raw: np.ndarray, transmission: np.ndarray | None = None):
         """``raw`` ``(h, w, 3)`` less what is added, a new array.
@@ -485,11 +490,11 @@ class Unmetered(NamedTuple):
         excess, value = by_channel(self.change[..., None], self.sun), self.value
         if transmission is not None:
             excess = excess * transmission[self.top :, :, None]
-            value = value * transmission.reshape(-1)[self.index][:, None]
+            value = value * transmission.reshape(-1)[self.disc][:, None]
         out = raw.copy()
         rows = out[self.top :]
         np.subtract(rows, excess, out=rows, where=self.where[..., None])
-        out.reshape(-1, 3)[self.index] -= value
+        out.reshape(-1, 3)[self.disc] -= value
         return out
 
 
@@ -688,6 +693,7 @@ def glitter(camera, rays: np.ndarray | None, level: np.ndarray, chance: np.ndarr
     (``rays`` may then be ``None``).
     """
     if facets is None:
+        assert rays is not None, "glitter needs the rays or their facet counts"
         facets = facet_counts(camera, rays)
     lam = facets * chance
     rng = np.random.default_rng(glitter_seed(camera, light))

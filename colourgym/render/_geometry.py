@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from colourgym.scene._scene import CameraPose, Scene
+from colourgym.scene._scene import CameraPose, Part, Scene
 from colourgym.utils._errors import ColourGymError, require
 
 #: Parts per object that segmentation codes leave room for.
@@ -34,9 +34,9 @@ def part_pose(part, base: np.ndarray | None = None) -> np.ndarray:
     return pose if base is None else base @ pose
 
 
-def scene_parts(scene: Scene) -> list[tuple[int, object, np.ndarray, int, bool]]:
+def scene_parts(scene: Scene) -> list[tuple[int, Part, np.ndarray, int, bool]]:
     """Every drawn part as (segmentation code, part, world pose, object index or -1, named)."""
-    out = []
+    out: list[tuple[int, Part, np.ndarray, int, bool]] = []
     for k, obj in enumerate(scene.objects):
         if len(obj.parts) > _MAX_PARTS:
             raise ColourGymError(
@@ -44,7 +44,7 @@ def scene_parts(scene: Scene) -> list[tuple[int, object, np.ndarray, int, bool]]
             )
         c, s = math.cos(obj.yaw), math.sin(obj.yaw)
         base = np.eye(4)
-        base[:3, :3] = [[c, -s, 0], [s, c, 0], [0, 0, 1]]
+        base[:3, :3] = [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]
         base[:3, 3] = obj.position
         for p_index, part in enumerate(obj.parts):
             out.append((1 + k * _MAX_PARTS + p_index, part, part_pose(part, base), k, part.named))

@@ -24,6 +24,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from functools import cached_property, lru_cache
+from typing import Literal, overload
 
 import numpy as np
 
@@ -169,9 +170,28 @@ class PatchSampler:
         """
         return self._observe_chunk(SceneBatch.from_scenes(scenes), None, means_only=True)
 
+    @overload
     def _observe_chunk(
-        self, batch: SceneBatch, rng: np.random.Generator | None, means_only: bool = False
-    ) -> list[PatchObservation]:
+        self,
+        batch: SceneBatch,
+        rng: np.random.Generator | Sequence[np.random.Generator] | None,
+        means_only: Literal[False] = False,
+    ) -> list[PatchObservation]: ...
+
+    @overload
+    def _observe_chunk(
+        self,
+        batch: SceneBatch,
+        rng: np.random.Generator | Sequence[np.random.Generator] | None,
+        means_only: Literal[True],
+    ) -> dict[str, np.ndarray]: ...
+
+    def _observe_chunk(
+        self,
+        batch: SceneBatch,
+        rng: np.random.Generator | Sequence[np.random.Generator] | None,
+        means_only: bool = False,
+    ) -> list[PatchObservation] | dict[str, np.ndarray]:
         pipe = self.pipeline
         n = self.n_points
         sens = pipe.response
@@ -184,6 +204,7 @@ class PatchSampler:
             ]
         scene_of = batch.scene_of_object[g]
         # Per-scene camera and light terms, vectorised over the chunk's scenes.
+        assert batch.indoors is not None and batch.water_irradiance is not None  # __post_init__
         modes = pipe.exposure_mode_for(batch.indoors)
         metered = np.isin(modes, METERED_MODES)
         from_frame = (metered.any() or pipe.frame_white_balance or means_only
@@ -256,6 +277,7 @@ class PatchSampler:
             for s, obs in enumerate(out):
                 obs.levels = _linear_levels(means, to_linear[s], s)
         if self.thumbnails:
+            assert points is not None  # counted with the frame's statistics
             for obs, thumb in zip(out, _thumbnails(batch, pipe, points[0], to_linear), strict=True):
                 obs.thumbnail = thumb
         return out
@@ -320,6 +342,9 @@ def _shade(batch: SceneBatch, sens, n, scene_of, shape_of, params, refl) -> _Sha
     of scenes ``scene_of`` of ``batch``.
     """
     P_all, N_all, area_all = _unit_tables(n)
+    # All set by SceneBatch.__post_init__.
+    assert batch.water_spd is not None and batch.water_irradiance is not None
+    assert batch.indoors is not None and batch.sky_dome is not None
     views = batch.camera
     cam_pos, yfov, width, height = views[:, 0:3], views[:, 6], views[:, 7], views[:, 8]
     fog = batch.fog_density
@@ -451,9 +476,9 @@ THUMB_COVER = 1.5
 @lru_cache(maxsize=32)
 def _thumbnail_rays(row: tuple[float, ...]) -> np.ndarray:
     """The rays of a camera's thumbnail pixels (every ``thumb_stride``-th), ``(th, tw, 3)``."""
-    from colourgym.scene._scene import CameraPose
+    from colourgym.scene._scene import CameraPose, float3
 
-    pose = CameraPose(row[0:3], row[3:6], row[6], int(row[7]), int(row[8]))
+    pose = CameraPose(float3(row[0:3]), float3(row[3:6]), row[6], int(row[7]), int(row[8]))
     step = thumb_stride(pose.width)
     return np.ascontiguousarray(camera_rays(pose)[::step, ::step])
 

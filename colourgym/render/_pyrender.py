@@ -40,6 +40,7 @@ from __future__ import annotations
 import functools
 import math
 import os
+from typing import Any, cast
 
 import numpy as np
 
@@ -587,8 +588,9 @@ def _dome_on_faces(basis: np.ndarray, at: np.ndarray, dome, tables) -> np.ndarra
     Each spectrum's irradiance at the normal times the part's (code ``at``) response to it,
     summed (matrix-vector products: a (m, 9) @ (9, 3) product is many times slower in BLAS).
     """
-    return sum(by_channel((basis @ sh)[:, None], table[at])
-               for sh, table in zip(dome.sh[0], tables, strict=True))  # fmt: skip
+    total = sum(by_channel((basis @ sh)[:, None], table[at])
+                for sh, table in zip(dome.sh[0], tables, strict=True))  # fmt: skip
+    return cast("np.ndarray", total)  # one term at least: never sum's start, 0
 
 
 def wave_blur(mss: float) -> float:
@@ -636,8 +638,8 @@ class PyrenderRenderer:
         self.pipeline = CameraPipeline(camera)
         self.platform = select_platform()
         self._pyrender = require("pyrender", "pyrender-maintained")
-        self._renderer = None
-        self._meshes: dict[str, object] = {}
+        self._renderer: Any = None  # a pyrender.OffscreenRenderer once opened
+        self._meshes: dict[tuple[str, bool], object] = {}
         self._rays: dict[tuple, np.ndarray] = {}
         self._stage_nodes = None
         # What the last frame at sea adds to its smooth background, which the meter does
@@ -887,7 +889,7 @@ class PyrenderRenderer:
         frame, gains, scale = self._finish(scene, self._compose(scene, passes), rng)
         white = self._compose(scene, passes, white=True)[0] * scale
         linear = self.pipeline.to_linear_srgb(white, gains)
-        drawn = frame.masks.any(axis=0)
+        drawn = cast("np.ndarray", frame.masks.any(axis=0))
         return frame, np.where(drawn[..., None], linear, np.nan)
 
     def _compose(self, scene: Scene, passes, *, white: bool = False):
@@ -914,12 +916,12 @@ class PyrenderRenderer:
         gloss = np.zeros(n_codes)
         owner = np.full(n_codes, -1)
         is_named = np.zeros(n_codes, dtype=bool)
-        for c, part, _, k, named in parts:
+        for c, part, _, k, part_named in parts:
             refl[c], gloss[c], owner[c], is_named[c] = (
                 part.surface.reflectance,
                 part.gloss,
                 k,
-                named,
+                part_named,
             )
             if part.emission is not None:
                 emission[c] = part.emission
@@ -950,7 +952,9 @@ class PyrenderRenderer:
         domed = dome is not None and bool(dome.domed[0])
         # The parts' response to each of the dome's spectra, or to the isotropic sky: the
         # image's faces and their reflections both take them.
-        dome_tables = [pipe.raw(refl, b) for b in dome.spectra[0]] if domed else None
+        dome_tables = (
+            [pipe.raw(refl, b) for b in dome.spectra[0]] if domed and dome is not None else None
+        )
         sky_table = None if domed else sky.irradiance * pipe.raw(refl, sky.spd)
         if domed and normals is not None:
             # Each face lit by the part of the dome it faces: the dome's irradiance at the

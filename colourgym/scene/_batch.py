@@ -186,6 +186,7 @@ class SceneBatch:
             for f in ("part_shape", "part_pose", "part_reflectance", "part_emission",
                       "part_emits")
         }  # fmt: skip
+        assert self.sky_dome is not None  # set by __post_init__
         return SceneBatch(
             **per_scene, **per_part, part_object=self.part_object[p0:p1] - first,
             build=lambda i: self.scene(start + i), frame_parts=frame,
@@ -198,6 +199,7 @@ class SceneBatch:
             object.__setattr__(
                 self, "frame_parts", FrameParts.of_scenes([self.scene(i) for i in range(len(self))])
             )
+        assert self.frame_parts is not None  # given, or set just above
         return self.frame_parts
 
     @classmethod
@@ -208,7 +210,7 @@ class SceneBatch:
         grid = scenes[0].sky_radiance.shape[0] if scenes else 81
         none = np.zeros(grid)
         down = (0.0, 0.0, -1.0)
-        camera, fog, spds, irradiance, sun_direction, lit = [], [], [], [], [], []
+        camera, fog, spds, irradiances, sun_directions, lit = [], [], [], [], [], []
         circumsolar, waves, walls = [], [], []
         water_spd, water_irradiance = [], []
         part_object, part_shape, pose, refl, emitters = [], [], [], [], []
@@ -234,9 +236,9 @@ class SceneBatch:
             water_irradiance.append(0.0 if water is None else water.irradiance)
             spds.append(none if sun is None else sun.spd)
             spds.append(none if sky is None else sky.spd)
-            irradiance.append((0.0 if sun is None else sun.irradiance,
-                               0.0 if sky is None else sky.irradiance))  # fmt: skip
-            sun_direction.append(down if sun is None else sun.direction)
+            irradiances.append((0.0 if sun is None else sun.irradiance,
+                                0.0 if sky is None else sky.irradiance))  # fmt: skip
+            sun_directions.append(down if sun is None else sun.direction)
             lit.append(sun is not None and sky is not None)
             indoors.append(scene.environment == "room")
             if not lit[-1] or len(scene.lights) != 2 + (water is not None):
@@ -254,8 +256,8 @@ class SceneBatch:
                         emitters.append((len(refl) - 1, part.emission))
             first += len(scene.objects)
         spd = np.array(spds, dtype=float).reshape(n_scenes, 2, grid)
-        irradiance = np.array(irradiance, dtype=float).reshape(n_scenes, 2)
-        sun_direction = np.array(sun_direction, dtype=float).reshape(n_scenes, 3)
+        irradiance = np.array(irradiances, dtype=float).reshape(n_scenes, 2)
+        sun_direction = np.array(sun_directions, dtype=float).reshape(n_scenes, 3)
         # Scene.illuminant(): the sun on a horizontal surface (indoors the lamp whole), then
         # the sky; the same sums in the same order.
         cos = np.where(indoors, 1.0, np.maximum(0.0, -sun_direction[:, 2]))

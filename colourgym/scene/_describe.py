@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from colourgym.scene._scene import Part, Scene
@@ -23,7 +25,7 @@ def _num(x):
 
 
 def _part(part: Part, spectra: bool) -> dict:
-    out = {
+    out: dict[str, Any] = {
         "shape": part.shape,
         "size": part.size,
         "offset": part.offset,
@@ -50,7 +52,7 @@ def scene_to_dict(scene: Scene, *, spectra: bool = False) -> dict:
     spectra
         Include reflectance and light spectra (81 values each, on ``wavelengths_nm``).
     """
-    out = {
+    out: dict[str, Any] = {
         "environment": scene.environment,
         "conditions": scene.conditions,
         "fog_density": scene.fog_density,

@@ -19,7 +19,7 @@ from colourgym.scene._atmosphere import (
     spectrum_cct,
     twilight_sky,
 )
-from colourgym.scene._scene import Light
+from colourgym.scene._scene import Light, float3
 from colourgym.scene._spectral import WAVELENGTHS, _on_grid, daylight_spd, reflectance_of_paint
 from colourgym.utils._errors import ColourGymError, require
 
@@ -290,13 +290,14 @@ class OutdoorLights:
         """Scene ``i``'s sun (directional), sky (diffuse, from above) and water (from below)."""
         return (
             Light("sun", self.sun_spd[i], float(self.sun_irradiance[i]),
-                  tuple(float(v) for v in self.sun_direction[i])),
+                  float3(self.sun_direction[i])),
             Light("sky", self.sky_spd[i], float(self.sky_irradiance[i]), (0.0, 0.0, -1.0)),
             Light("water", self.water_spd[i], float(self.water_irradiance[i]), (0.0, 0.0, 1.0)),
         )  # fmt: skip
 
     def conditions(self, i: int) -> dict:
         """What was sampled for scene ``i``, for records."""
+        assert self.circumsolar is not None  # set by __post_init__
         out = {
             "regime": self.regime.name,
             "sun_elevation_deg": math.degrees(float(self.elevation[i])),
@@ -497,7 +498,7 @@ class IndoorLights:
         """
         spd = lamp_spd(self.lamps[int(self.lamp[i])])
         return (
-            Light("sun", spd, 1.0, tuple(float(v) for v in self.direction[i])),
+            Light("sun", spd, 1.0, float3(self.direction[i])),
             Light("sky", spd, ROOM_IRRADIANCE, (0.0, 0.0, -1.0)),
         )
 

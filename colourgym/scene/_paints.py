@@ -44,6 +44,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 
 from colourgym.scene._outdoor import (
     BLACK_PAINT,
@@ -190,7 +191,7 @@ WATER_DIFFUSE_REFLECTANCE = 0.066
 WATER_INTERNAL_REFLECTANCE = 1.0 - (1.0 - WATER_DIFFUSE_REFLECTANCE) / WATER_INDEX**2
 
 
-def _decode(srgb: np.ndarray) -> np.ndarray:
+def _decode(srgb: npt.ArrayLike) -> np.ndarray:
     srgb = np.asarray(srgb, dtype=float)
     return np.where(srgb <= 0.04045, srgb / 12.92, ((srgb + 0.055) / 1.055) ** 2.4)
 

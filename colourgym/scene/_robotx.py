@@ -13,7 +13,7 @@ from colourgym.scene._batch import PART_SHAPES, FrameParts, SceneBatch
 from colourgym.scene._lighting import LIGHT_DRAWS, NOON_WHITE, outdoor_lights
 from colourgym.scene._outdoor import candidate_places, surface
 from colourgym.scene._paints import BUOY_PAINTS, SIGNAL_COLOURS, PaintedConfig, wear_attrs
-from colourgym.scene._scene import Part, Scene, SceneObject, Surface
+from colourgym.scene._scene import Part, PartShape, Scene, SceneObject, Surface, float3
 from colourgym.scene._sea_batch import (
     LAYOUT_DRAWS,
     MAX_OBJECTS,
@@ -67,7 +67,7 @@ class BuoysConfig(PaintedConfig):
 
 
 #: Each buoy kind's (named) body: shape, size, offset of its base or centre.
-BUOY_BODIES: dict[str, tuple[str, tuple[float, float, float], tuple[float, float, float]]] = {
+BUOY_BODIES: dict[str, tuple[PartShape, tuple[float, float, float], tuple[float, float, float]]] = {
     "marker": ("cylinder", (0.16, 0.16, 1.1), (0.0, 0.0, -0.1)),
     "round": ("sphere", (0.3, 0.3, 0.3), (0.0, 0.0, 0.15)),
     "can": ("cylinder", (0.25, 0.25, 0.6), (0.0, 0.0, -0.1)),
@@ -114,8 +114,7 @@ def buoys_from_draws(u: np.ndarray, config: BuoysConfig = BuoysConfig()) -> Scen
             name = kinds[int(kind[k])]
             paint_name = names[int(kind[k])][int(colour[k])]
             shape_name, size, offset = BUOY_BODIES[name]
-            skin = Surface(f"{name} buoy {paint_name}", tuple(float(v) for v in paint[k]),
-                           refl[k])  # fmt: skip
+            skin = Surface(f"{name} buoy {paint_name}", float3(paint[k]), refl[k])
             parts = (Part(shape_name, size, offset, skin, True, gloss=gloss),)
             x, y = (float(v) for v in layout.positions[k])
             attrs = {"paint": paint_name, "buoy": name, **wear_attrs(wear, k)}
@@ -405,7 +404,7 @@ _UPRIGHT = (0.0, 0.0, 0.0)
 
 #: Each symbol's (named) parts, 0.5 m across on the front (-y) face of its placard: shape,
 #: size, offset from the placard's anchor and rotation. A cross is two bars.
-SYMBOL_PARTS: dict[str, tuple[tuple[str, tuple, tuple, tuple], ...]] = {
+SYMBOL_PARTS: dict[str, tuple[tuple[PartShape, tuple, tuple, tuple], ...]] = {
     "circle": (("cylinder", (0.25, 0.25, 0.04), (0.0, -0.03, PLACARD_Z), _FACING),),
     "cross": (
         ("box", (0.5, 0.04, 0.12), (0.0, -0.05, PLACARD_Z), _UPRIGHT),
@@ -432,7 +431,10 @@ def _symbol_table(shapes: tuple[str, ...]) -> tuple[np.ndarray, ...]:
     Returns each symbol's first row and its number of rows, then each row's shape (an index
     into ``PART_SHAPES``) and its size, offset and rotation.
     """
-    first, count, part_shape, geometry = [], [], [], []
+    first: list[int] = []
+    count: list[int] = []
+    part_shape: list[int] = []
+    geometry: list[tuple[float, ...]] = []
     for name in shapes:
         first.append(len(part_shape))
         count.append(len(SYMBOL_PARTS[name]))
@@ -507,7 +509,7 @@ def dock_from_draws(u: np.ndarray, config: DockConfig = DockConfig()) -> SceneBa
         objects = []
         for index, k in enumerate(range(int(offsets[i]), int(offsets[i + 1]))):
             colour_name, shape_name = colours[int(colour[k])], shapes[int(shape[k])]
-            skin = Surface(f"symbol {colour_name}", tuple(float(v) for v in paint[k]), refl[k])
+            skin = Surface(f"symbol {colour_name}", float3(paint[k]), refl[k])
             symbol = tuple(
                 Part(part, size, offset, skin, True, rotation, gloss)
                 for part, size, offset, rotation in SYMBOL_PARTS[shape_name]
@@ -625,7 +627,7 @@ def deliver_from_draws(u: np.ndarray, config: DeliverConfig = DeliverConfig()) -
         objects = []
         for face, k in enumerate(range(i * PLATFORM_FACES, (i + 1) * PLATFORM_FACES)):
             name = colours[int(colour[k])]
-            skin = Surface(f"face {name}", tuple(float(v) for v in paint[k]), refl[k])
+            skin = Surface(f"face {name}", float3(paint[k]), refl[k])
             panel = Part("box", FACE_SIZE, FACE_OFFSET, skin, True, gloss=gloss)
             x, y = (float(v) for v in layout.positions[k])
             attrs = {"paint": name, "face": face, **wear_attrs(wear, k)}

@@ -3,8 +3,9 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Literal
+from typing import TYPE_CHECKING, Literal, cast
 
 import numpy as np
 
@@ -36,6 +37,14 @@ class Surface:
 #: Primitive shapes a part can have.
 SHAPES = ("cylinder", "box", "sphere", "cone", "triangle")
 
+#: A part's shape, one of :data:`SHAPES`.
+PartShape = Literal["cylinder", "box", "sphere", "cone", "triangle"]
+
+
+def float3(values: Iterable[float]) -> tuple[float, float, float]:
+    """Three numbers (an array's row) as the tuple of floats the classes here hold."""
+    return cast("tuple[float, float, float]", tuple(float(v) for v in values))
+
 
 @dataclass(frozen=True, eq=False)
 class Part:
@@ -65,7 +74,7 @@ class Part:
         white matte surface under irradiance 1; ``None`` for no emission.
     """
 
-    shape: Literal["cylinder", "box", "sphere", "cone", "triangle"]
+    shape: PartShape
     size: tuple[float, float, float]
     offset: tuple[float, float, float]
     surface: Surface

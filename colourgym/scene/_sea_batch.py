@@ -11,7 +11,7 @@ the layout.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 
 import numpy as np
@@ -128,7 +128,7 @@ def sea_batch(
     part_object: np.ndarray | None = None,
     emission: np.ndarray | None = None,
     emits: np.ndarray | None = None,
-    props_of: Callable[[int], tuple[Part, ...]] | None = None,
+    props_of: Callable[[int], Iterable[Part]] | None = None,
     conditions_of: Callable[[int], dict] | None = None,
     frame_parts: FrameParts | None = None,
 ) -> SceneBatch:
@@ -169,6 +169,7 @@ def sea_batch(
     # Builds scene i; it must not refer to the batch, or each batch would be a reference
     # cycle that only the garbage collector's rare full passes free.
     def build(i: int) -> Scene:
+        assert light.circumsolar is not None  # set by OutdoorLights.__post_init__
         conditions = light.conditions(i)
         if conditions_of is not None:
             conditions.update(conditions_of(i))

@@ -10,7 +10,7 @@ from colourgym.scene._batch import PART_SHAPES, FrameParts, SceneBatch
 from colourgym.scene._lighting import LIGHT_DRAWS, outdoor_lights
 from colourgym.scene._outdoor import surface
 from colourgym.scene._paints import TOTEM_PAINTS, PaintedConfig, wear_attrs
-from colourgym.scene._scene import Part, Scene, SceneObject, Surface
+from colourgym.scene._scene import Part, Scene, SceneObject, Surface, float3
 from colourgym.scene._sea_batch import (
     LAYOUT_DRAWS,
     MAX_OBJECTS,
@@ -108,7 +108,7 @@ def totems_from_draws(u: np.ndarray, config: TotemsConfig = TotemsConfig()) -> S
         objects = []
         for index, k in enumerate(range(int(offsets[i]), int(offsets[i + 1]))):
             name = colours[int(colour[k])]
-            cover = Surface(f"totem {name}", tuple(float(v) for v in paint[k]), refl[k])
+            cover = Surface(f"totem {name}", float3(paint[k]), refl[k])
             parts = (
                 Part("cylinder", BODY_SIZE, BODY_OFFSET, white),
                 Part("cylinder", COVER_SIZE, COVER_OFFSET, cover, named=True, gloss=gloss),

@@ -19,7 +19,7 @@ from colourgym.scene._lighting import (
     indoor_lights,
 )
 from colourgym.scene._outdoor import ViewConfig, jittered_paints, surface
-from colourgym.scene._scene import CameraPose, Part, Scene, SceneObject, Surface
+from colourgym.scene._scene import CameraPose, Part, Scene, SceneObject, Surface, float3
 from colourgym.scene._sea_batch import pick, reflectances
 from colourgym.utils._errors import ColourGymError, require
 
@@ -48,7 +48,7 @@ def colorchecker_surfaces() -> tuple[Surface, ...]:
     for name, sd in patches.items():
         refl = np.clip(_on_grid(sd), 0.0, 1.0)
         xyz = colour.sd_to_XYZ(sd, illuminant=colour.SDS_ILLUMINANTS["D65"]) / 100
-        srgb = tuple(float(v) for v in np.clip(colour.XYZ_to_sRGB(xyz), 0, 1))
+        srgb = float3(np.clip(colour.XYZ_to_sRGB(xyz), 0, 1))
         out.append(Surface(name=f"colorchecker {name}", srgb=srgb, reflectance=refl))
     return tuple(out)
 
@@ -232,7 +232,7 @@ def webcam_from_draws(u: np.ndarray, config: WebcamConfig = WebcamConfig()) -> S
         if measured is not None:
             skin = measured[int(index[i])]
         else:
-            skin = Surface(f"card {label}", tuple(float(v) for v in paint[i]), refl[i])
+            skin = Surface(f"card {label}", float3(paint[i]), refl[i])
         size = (float(w[i]), 0.004, float(h[i]))
         tilt = (float(tilt_x[i]), 0.0, float(tilt_z[i]))
         card = Part("box", size, (0.0, 0.0, 0.0), skin, True, tilt)
