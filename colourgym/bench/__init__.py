@@ -30,7 +30,7 @@ from colourgym.bench._results import (
     write_parquet,
     write_results,
 )
-from colourgym.bench._run import BenchResult, run
+from colourgym.bench._run import BenchResult, format_run, run, suite_from
 from colourgym.bench._runner import (
     COLUMNS,
     LIGHT_COLUMNS,
@@ -100,6 +100,8 @@ __all__ = [
     "report_data",
     "rows_to_csv",
     "run",
+    "suite_from",
+    "format_run",
     "run_curve",
     "run_keys",
     "run_suite",

@@ -60,15 +60,26 @@ _PNG = {"Software": None}
 
 
 def load_results(results_dir: str | Path) -> tuple[list[dict], dict]:
-    """Rows of ``results_dir/curves.csv`` (numbers parsed) and ``manifest.json`` (or ``{}``)."""
+    """Rows of ``results_dir/curves.csv`` (numbers parsed) and ``manifest.json`` (or ``{}``).
+
+    A folder kept compressed, with ``curves.csv.gz`` in place of ``curves.csv`` (as the
+    recorded runs under ``benchmarks/results/`` are), is read the same way.
+    """
+    import gzip
+
     results_dir = Path(results_dir)
     path = results_dir / "curves.csv"
+    packed = results_dir / "curves.csv.gz"
+    if not path.is_file() and packed.is_file():
+        path = packed
     if not path.is_file():
         raise ColourGymError(f"no results table {str(path)!r} (run `colourgym bench --out DIR`)")
     numeric = set(CURVE_METRICS) | set(RUN_METRICS)
     rows = []
     try:
-        with path.open(newline="", encoding="utf-8") as f:
+        opened = (gzip.open(path, "rt", newline="", encoding="utf-8") if path == packed
+                  else path.open(newline="", encoding="utf-8"))  # fmt: skip
+        with opened as f:
             if "\x00" in f.read():
                 raise ColourGymError(f"{path} holds NUL bytes; the table is damaged")
             f.seek(0)
@@ -104,7 +115,7 @@ def load_results(results_dir: str | Path) -> tuple[list[dict], dict]:
     except csv.Error as exc:
         raise ColourGymError(f"{path} is not a CSV table ({exc})") from None
     except OSError as exc:
-        raise ColourGymError(f"cannot read {str(path)!r}: {exc.strerror}") from None
+        raise ColourGymError(f"cannot read {str(path)!r}: {exc.strerror or exc}") from None
     if not rows:
         raise ColourGymError(f"{path} has no rows")
     man = results_dir / "manifest.json"

@@ -272,8 +272,8 @@ def format_run(result: BenchResult, out: str | Path | None = None) -> str:
         f"{suite.name} suite on {suite.scenario} in {light}, answered by {suite.oracle}: "
         f"{_count(len(suite.learners), 'learner')} x "
         f"{_count(len(suite.strategies), 'strateg')} x {_count(suite.n_seeds, 'seed')} "
-        f"(base seed {result.base_seed}), {suite.budget} answers each, "
-        f"{suite.n_test} held-out objects: {suite.n_runs} runs"
+        f"(base seed {result.base_seed}), {_count(suite.budget, 'answer')} each, "
+        f"{suite.n_test} held-out objects: {_count(suite.n_runs, 'run')}"
     ]
     groups = len({tuple(rec[f] for f in PAIR_COLUMNS) for rec in summary})
     if len(summary) <= MAX_TABLE_LINES or out is None:
