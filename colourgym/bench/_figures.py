@@ -399,9 +399,9 @@ def plot_answers_grid(summary: list[dict], path: str | Path, *, target: float = 
 
     bar.locator = MaxNLocator(integer=True)
     bar.update_ticks()
-    text = (f"Questions to {100 * target:g} % accuracy: median, runs that got there / runs; "
-            "grey: none within the budget")  # fmt: skip
-    fig.suptitle("\n".join(_title_lines(text, w)), fontsize="medium")
+    title = (f"Questions to {100 * target:g} % accuracy: median, runs that got there / runs; "
+             "grey: none within the budget")  # fmt: skip
+    fig.suptitle("\n".join(_title_lines(title, w)), fontsize="medium")
     fig.savefig(path, metadata=_PNG)
     return med
 

@@ -13,6 +13,7 @@ import time
 from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 
 from colourgym.learners._illuminant import (
     ESTIMATORS,
@@ -77,8 +78,8 @@ def lit_frames(
         "truth", "statistics", "object_truth", "object_statistics", "images",
         "sampler_statistics",
     )}  # fmt: skip
-    est = {m: [] for m in ESTIMATORS} if classical else {}
-    obj_est = {m: [] for m in ESTIMATORS} if classical else {}
+    est: dict[str, list[Any]] = {m: [] for m in ESTIMATORS} if classical else {}
+    obj_est: dict[str, list[Any]] = {m: [] for m in ESTIMATORS} if classical else {}
     try:
         for seed in seeds:
             streams = spawn_streams(int(seed))
@@ -110,8 +111,9 @@ def lit_frames(
     finally:
         if own:
             renderer.close()
-    data = {k: np.asarray(v, dtype=np.uint8 if k == "images" else np.float64)
-            for k, v in out.items()}  # fmt: skip
+    data: dict[str, Any] = {
+        k: np.asarray(v, dtype=np.uint8 if k == "images" else np.float64) for k, v in out.items()
+    }
     for key in ("truth", "object_truth"):
         data[key] = data[key].reshape(-1, 3)
     data["estimates"] = {m: np.reshape(v, (-1, 3)) for m, v in est.items()}
@@ -126,7 +128,7 @@ def _green1(rgb: np.ndarray) -> np.ndarray:
     return rgb / rgb[1]
 
 
-def _summary(errors: np.ndarray) -> dict[str, float]:
+def _summary(errors: npt.ArrayLike) -> dict[str, Any]:
     errors = np.asarray(errors, dtype=float)
     if not len(errors):
         return {"n": 0, "median": None, "mean": None, "worst25": None, "values": []}

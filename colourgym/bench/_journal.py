@@ -275,7 +275,8 @@ def run_suite_resumable(
                 "the same options, or choose another --out"
             )
         if old.get("versions") != ident["versions"]:
-            olds = old.get("versions") if isinstance(old.get("versions"), dict) else {}
+            versions = old.get("versions")
+            olds = versions if isinstance(versions, dict) else {}
             changed = sorted(
                 k for k in set(olds) | set(ident["versions"])
                 if olds.get(k) != ident["versions"].get(k)

@@ -642,11 +642,11 @@ def _summarise(rows, checkpoints, targets, ceiling_fraction, n_boot, seed, level
                 rec[f"answers_to_{name}"] = rec[f"answers_to_{name}_all"] = None
                 _put(rec, f"reached_{name}", (None,) * 3)
                 continue
-            hits = np.array(hits)
-            got = hits[~np.isnan(hits)]
+            arr = np.array(hits)
+            got = arr[~np.isnan(arr)]
             rec[f"answers_to_{name}"] = float(np.median(got)) if len(got) else None
-            _put(rec, f"reached_{name}", bootstrap_ci((~np.isnan(hits)).astype(float), **boot))
-            med = censored_median(hits)
+            _put(rec, f"reached_{name}", bootstrap_ci((~np.isnan(arr)).astype(float), **boot))
+            med = censored_median(arr)
             rec[f"answers_to_{name}_all"] = med if math.isfinite(med) else None
         secs = None
         if reach["ceiling"] is not None and "person_seconds" not in absent:

@@ -11,14 +11,14 @@ spectral pipeline the renderer uses (:class:`colourgym.optics.CameraPipeline`).
 from __future__ import annotations
 
 from itertools import combinations
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
 from colourgym.optics._camera import CameraModel, CameraPipeline
 from colourgym.oracle._constancy import categorical_constancy
 from colourgym.oracle._perception import DEFICIENCIES
-from colourgym.oracle._person import SimulatedPerson, face_light, face_ratio
+from colourgym.oracle._person import ScreenPerson, SimulatedPerson, face_light, face_ratio
 from colourgym.oracle._population import sample_population
 from colourgym.oracle._registry import make_oracle
 from colourgym.scene._lighting import DAY_REGIMES
@@ -67,7 +67,7 @@ def camera_names(
     camera = CameraPipeline()
     raw = camera.raw(reflectance, spd)
     raw = raw * camera.model.exposure / camera.raw(np.ones_like(spd), spd)[1]
-    screen = make_oracle("screen", vocabulary=vocabulary)
+    screen = cast(ScreenPerson, make_oracle("screen", vocabulary=vocabulary))
     return screen.names_of_pixels(list(camera.to_srgb(raw)[:, None, :]))
 
 
@@ -95,7 +95,7 @@ def regime_drift(refl, person, person_d65, camera_d65, vocabulary: str, seed: in
 
     rng = np.random.default_rng(np.random.SeedSequence(seed).spawn(3)[2])
     n = len(refl)
-    screen = make_oracle("screen", vocabulary=vocabulary)
+    screen = cast(ScreenPerson, make_oracle("screen", vocabulary=vocabulary))
     fixed, scene_wb = CameraPipeline(), CameraPipeline(CameraModel(white_balance="scene"))
     out = {}
     for name in DRIFT_REGIMES:
@@ -209,7 +209,7 @@ def oracle_report(
     ]
     abstained = float(np.mean(answers == "None"))
 
-    person = make_oracle("noiseless", vocabulary=vocabulary)
+    person = cast(SimulatedPerson, make_oracle("noiseless", vocabulary=vocabulary))
     person_d65 = np.array(person.names_of(person.perceive(refl, d65)))
     camera_d65 = np.array(camera_names(refl, d65, vocabulary))
     stability = {}
@@ -226,7 +226,7 @@ def oracle_report(
 
     deficiencies = {}
     for kind in DEFICIENCIES:
-        cvd = make_oracle(kind, vocabulary=vocabulary, severity=severity)
+        cvd = cast(SimulatedPerson, make_oracle(kind, vocabulary=vocabulary, severity=severity))
         seen = np.array(cvd.names_of(cvd.perceive(refl, d65)))
         changed = seen != person_d65
         pairs: dict[tuple[str, str], int] = {}
@@ -240,10 +240,10 @@ def oracle_report(
 
     constancy = {}
     if n_scenes:
+        default = cast(SimulatedPerson, make_oracle("person", vocabulary=vocabulary))
         constancy = categorical_constancy(
-            make_oracle("person", vocabulary=vocabulary), CONSTANCY_SCENARIOS,
-            CONSTANCY_REGIMES, n_scenes=n_scenes, seed=seed,
-        )  # fmt: skip
+            default, CONSTANCY_SCENARIOS, CONSTANCY_REGIMES, n_scenes=n_scenes, seed=seed
+        )
 
     return {
         "parameters": {

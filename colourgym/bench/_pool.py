@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
@@ -11,6 +11,7 @@ from colourgym.bench._dataset import make_dataset
 from colourgym.bench._suites import INDOOR_LAMPS, INDOOR_SCENARIOS
 from colourgym.envs._objects import ObjectSource, ObsMode, check_scene_oracle
 from colourgym.learners._base import labelled_mask
+from colourgym.oracle._person import SimulatedPerson
 from colourgym.oracle._registry import make_oracle
 from colourgym.scene._scenarios import make_scenario
 from colourgym.utils._errors import ColourGymError
@@ -170,7 +171,8 @@ def make_pool(
         low = 0 if name == "seed" else 1
         if not (isinstance(v, int | np.integer) and not isinstance(v, bool) and v >= low):
             raise ColourGymError(f"{name} must be an int >= {low}, got {v!r}")
-    person = make_oracle(oracle, **(oracle_options or {}))
+    # make_dataset names objects from their percepts, with SimulatedPerson's methods.
+    person = cast(SimulatedPerson, make_oracle(oracle, **(oracle_options or {})))
     check_scene_oracle(person, oracle)
     source = ObjectSource(
         make_scenario(scenario, **_scenario_options(scenario, regime, scenario_options)), obs_mode

@@ -12,6 +12,8 @@ the paper's people showed) and ``uniform`` (cards over the whole colour range).
 
 from __future__ import annotations
 
+from typing import TypedDict
+
 import numpy as np
 
 from colourgym.bench._dataset import collect
@@ -405,6 +407,17 @@ def k_distribution(reports: list[dict]) -> dict:
     }
 
 
+class _Session(TypedDict):
+    """The options :func:`replicate_study` passes to both halves of a study."""
+
+    regime: str
+    oracle: str
+    n_train: int
+    n_test: int
+    obs_mode: ObsMode
+    white_balance: str
+
+
 def replicate_study(
     *,
     seed: int = 0,
@@ -430,7 +443,7 @@ def replicate_study(
     if k_seeds < 0 or n_seeds < 0:
         raise ColourGymError(f"need k_seeds >= 0 and n_seeds >= 0, got {k_seeds}, {n_seeds}")
     out = {"paper": PAPER_FIGURES, "distributions": {}}
-    common = {"regime": regime, "oracle": oracle, "n_train": n_train, "n_test": n_test,
+    common: _Session = {"regime": regime, "oracle": oracle, "n_train": n_train, "n_test": n_test,
               "obs_mode": obs_mode, "white_balance": white_balance}  # fmt: skip
     bar = Progress(len(distributions) * (n_seeds + max(k_seeds, 1)), "replicate", "session")
     for paints in distributions:

@@ -27,10 +27,10 @@ from __future__ import annotations
 import csv
 import json
 import math
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any, Protocol, cast
 
 import numpy as np
 
@@ -49,6 +49,7 @@ from colourgym.utils._progress import Progress
 
 if TYPE_CHECKING:  # the envs stage is imported when first used
     from colourgym.envs._objects import ObsMode
+    from colourgym.oracle._person import SimulatedPerson
 
 #: The seed paper's class order (its Table I).
 PAPER_ORDER = ("grey", "blue", "brown", "green", "orange", "red", "violet", "white", "yellow")
@@ -93,7 +94,7 @@ def load_results(results_dir: str | Path) -> tuple[list[dict], dict]:
             for line, raw in enumerate(reader, start=2):
                 if None in raw or None in raw.values():
                     raise ColourGymError(
-                        f"{path} line {line}: {len(reader.fieldnames)} columns expected; the "
+                        f"{path} line {line}: {len(reader.fieldnames or ())} columns expected; the "
                         "table is damaged"
                     )
                 row: dict = {}
@@ -182,7 +183,8 @@ def report_data(
     source = ObjectSource(make_scenario(scenario, **(scenario_options or {})), obs_mode)
     try:
         ds = make_dataset(
-            source, make_oracle(oracle, **(oracle_options or {})), spawn_streams(seed),
+            source, cast("SimulatedPerson", make_oracle(oracle, **(oracle_options or {}))),
+            spawn_streams(seed),
             n_pool=n_train, n_test=n_test,
         )  # fmt: skip
     finally:
@@ -434,7 +436,13 @@ _U = np.array([1.0, -1.0, 0.0]) / math.sqrt(2)
 _V = np.array([1.0, 1.0, -2.0]) / math.sqrt(6)
 
 
-def decision_models(X: np.ndarray, y: np.ndarray) -> dict[str, object]:
+class _Predicts(Protocol):
+    """A fitted model, as the decision-region figure uses it: classes of points."""
+
+    def predict(self, X: np.ndarray) -> Any: ...
+
+
+def decision_models(X: np.ndarray, y: np.ndarray) -> dict[str, _Predicts]:
     """The models of the decision-region figure, fitted on ``(X, y)``.
 
     k-NN with K = 1 and K = 20 (the paper's Figs. 1 and 2) and the class spheres (its picture of
@@ -453,7 +461,7 @@ def decision_models(X: np.ndarray, y: np.ndarray) -> dict[str, object]:
 
 
 def plot_decision_regions(
-    models: dict[str, object],
+    models: Mapping[str, _Predicts],
     X: np.ndarray,
     y: np.ndarray,
     path: str | Path,

@@ -297,14 +297,16 @@ def run_curve(
             if seconds is not None:
                 elapsed += float(seconds[idx])
             pool.add(idx, y[idx])
-            key = SharedFits.key(pool.labelled_, y) if shared is not None else None
-            done = shared.get(key) if shared is not None else None
+            done = None
+            if shared is not None:
+                key = SharedFits.key(pool.labelled_, y)
+                done = shared.get(key)
             if done is not None:  # another run fitted these answers and predicted
                 model, pred = done
                 if isinstance(pool, RefitPool) and not (semi_supervised or own_path):
                     pool.adopt(model)  # the pool's own fit
             else:
-                if own_path:
+                if isinstance(pool, PaperKNNPath):  # own_path
                     model, pred = None, pool.predict_eval()
                 elif semi_supervised:  # learns from the unanswered pool too (nan = unanswered)
                     model = clone(learner).fit(X, y)
@@ -392,7 +394,9 @@ def prior_pool(suite: Suite, unit: Unit, source: ObjectSource) -> tuple[list, np
     suite's prior people. Returns each part's :class:`Observed` and all the answers.
     """
     spec = suite.prior
+    assert spec is not None, "a suite with a prior learner has a prior (Suite checks)"
     people = [_person(spec.oracle, options) for options in spec.oracles()]
+    parts: list[tuple[ObjectSource, tuple[int, ...], int]]
     if not spec.regimes:
         parts = [(source, (PRIOR_STREAM,), spec.n_pool)]
     else:  # shared over the regimes, each share from a stream of its own
@@ -461,8 +465,13 @@ def _run_unit(suite: Suite, unit: Unit) -> list[dict]:
             test_source=test_source,
         )  # fmt: skip
         uses_prior = [e for e in suite.learners if split_pipeline(e)[0] in PRIOR_LEARNERS]
-        pool = prior_pool(suite, unit, source) if uses_prior else None
-        priors = {e: (prior_features(pool[0], split_pipeline(e)[1]), pool[1]) for e in uses_prior}
+        priors = {}
+        if uses_prior:
+            seen_prior, answers_prior = prior_pool(suite, unit, source)
+            priors = {
+                e: (prior_features(seen_prior, split_pipeline(e)[1]), answers_prior)
+                for e in uses_prior
+            }
     finally:
         source.close()
         if test_source is not None:
@@ -530,7 +539,7 @@ def iter_runs(
     *,
     skip: Iterable[Unit] = (),
     backend: str = "local",
-    workers: int = 1,
+    workers: int | None = 1,
     address: str | None = None,
 ) -> Iterator[tuple[Unit, list[dict]]]:
     """Run every unit of ``suite`` not in ``skip``; yield each one's rows as it finishes.

@@ -13,11 +13,19 @@ simulated person and the fitted one are scored on the held-out answers.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
+from typing import Any, TypedDict
 
 import numpy as np
 
 from colourgym.utils._errors import ColourGymError
+
+
+class _Score(TypedDict):
+    """One oracle's score on the held-out answers, as the report lists it."""
+
+    oracle: str
+    log_likelihood: float
+    agreement: float
 
 
 def read_answers(path: str | Path, vocabulary: str = "paper9") -> tuple[np.ndarray, np.ndarray]:
@@ -81,7 +89,7 @@ def oracle_fit(
     for name, person in registered.items():
         people[name] = person.persona
         kinds[name] = (person.k, person.kernel)
-    scores = []
+    scores: list[_Score] = []
     for name, persona in people.items():
         k, kernel = kinds[name]
         s = score_persona(persona, srgb[test], outcomes[test], questions[test], vocabulary,

@@ -185,9 +185,10 @@ def test_pooled_summary_is_deterministic():
 
 def test_bench_prints_and_writes_the_pooled_summary(tmp_path, capsys, monkeypatch):
     from colourgym import cli
+    from colourgym.bench import _run
     from colourgym.bench._report import load_results
 
-    monkeypatch.setattr(cli, "MAX_TABLE_LINES", 3)  # the table by group: 4 lines
+    monkeypatch.setattr(_run, "MAX_TABLE_LINES", 3)  # the table by group: 4 lines
     argv = ["bench", "--oracles", "person,deutan", "--learners", "spheres", "--strategies",
             "random,margin", "--seeds", "2", "--budget", "4", "--obs-mode", "features",
             "--quiet", "--out", str(tmp_path)]  # fmt: skip
