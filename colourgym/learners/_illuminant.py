@@ -638,6 +638,9 @@ class LearnedIlluminant(BaseEstimator):
         target = log_chroma(lights)
         self.offset_ = target.mean(axis=0)
         self.model_.fit((X - self.mean_) / self.scale_, target - self.offset_)
+        # In C order, as a model file loads it (some scikit-learn releases leave it in Fortran
+        # order, and the product then rounds otherwise): a saved estimator names as this one.
+        self.model_.dual_coef_ = np.ascontiguousarray(self.model_.dual_coef_)
         # Each training row's squared norm, for the kernel at prediction time.
         self.fit_norms_ = (self.model_.X_fit_**2).sum(axis=1)
         self.n_statistics_ = X.shape[1]
