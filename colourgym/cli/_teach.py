@@ -36,6 +36,26 @@ def add(parser: argparse.ArgumentParser) -> None:
                         help="address to listen on (default 127.0.0.1)")  # fmt: skip
     parser.add_argument("--port", type=types.port, default=8765,
                         help="port (default 8765; 0: any free)")  # fmt: skip
+    sun = parser.add_argument_group(
+        "the sun's position",
+        "for a model that sees it (+sun), of frames other than a simulated scene's (which "
+        "knows its own): fixed, or from the place and heading at each frame's time",
+    )
+    sun.add_argument("--sun", metavar="ELEVATION,AZIMUTH",
+                     help="the sun's elevation and its azimuth from the camera's heading "
+                     "(counter-clockwise, 0 ahead), degrees (a sun below the horizon as "
+                     "--sun=-3,120)")  # fmt: skip
+    degrees = types.number()
+    sun.add_argument("--latitude", type=degrees, help="degrees north")
+    sun.add_argument("--longitude", type=degrees, help="degrees east")
+    sun.add_argument("--heading", type=degrees,
+                     help="the camera's compass heading, degrees clockwise from north")  # fmt: skip
+    sun.add_argument("--camera-yaw", type=degrees,
+                     help="the camera's degrees clockwise from the bow (default 0)")  # fmt: skip
+    sun.add_argument("--time",
+                     help="when every frame was taken, ISO-8601 with its zone "
+                     "(2026-10-15T17:00+08:00); default each frame's own time (a ROS stamp, "
+                     "else the clock)")  # fmt: skip
 
 
 def run(args: argparse.Namespace) -> int:
@@ -46,6 +66,8 @@ def run(args: argparse.Namespace) -> int:
         args.session, source=args.source, regime=args.regime, seed=args.seed,
         width=args.width, height=args.height, model=args.model, vocabulary=args.vocabulary,
         learner=args.learner, active=args.active, host=args.host, port=args.port,
+        sun=args.sun, time=args.time, latitude=args.latitude, longitude=args.longitude,
+        heading=args.heading, camera_yaw=args.camera_yaw,
     )  # fmt: skip
     return 0
 

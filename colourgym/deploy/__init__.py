@@ -11,7 +11,7 @@ rospy) are imported only when used.
 
 from colourgym.deploy._data import Samples, export_dataset, read_samples
 from colourgym.deploy._export import EXPORT_FORMATS, export_lut, export_onnx, onnx_learners
-from colourgym.deploy._lut import LUT_SIZES, FilledTable, LookupTable
+from colourgym.deploy._lut import LUT_SIZES, FilledTable, LookupTable, SunLookupTable, load_table
 from colourgym.deploy._model import (
     FORMAT_VERSION,
     ColourModel,
@@ -39,6 +39,8 @@ __all__ = [
     "LUT_SIZES",
     "FilledTable",
     "LookupTable",
+    "SunLookupTable",
+    "load_table",
     "ColourNamer",
     "Naming",
     "Region",

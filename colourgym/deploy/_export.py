@@ -199,22 +199,76 @@ def onnx_learners() -> list[str]:
     return ["paper-knn", "knn", "logreg", "rf", "mlp"]
 
 
-def export_lut(namer: ColourNamer, out: str | Path, *, cells: int = 256) -> dict[str, Any]:
-    """Write the namer's lookup table (``cells`` per channel) to ``out``."""
-    from colourgym.deploy._lut import LookupTable
+def export_lut(
+    namer: ColourNamer, out: str | Path, *, cells: int | None = None, elevation=None,
+    step=None, progress=None, check_n: int = 20_000, seed: int = 0,
+) -> dict[str, Any]:  # fmt: skip
+    """Write the namer's lookup table to ``out``: ``cells`` per channel (256 by default).
 
-    if cells not in LUT_SIZES:
+    For a model that sees the sun's position (and not the frame's light), a
+    :class:`~colourgym.deploy._lut.SunLookupTable`: a table of ``cells`` per channel (32 by
+    default) for each sun of the grid of ``elevation`` (a range, degrees) and ``step``
+    (of elevation and azimuth), by default :data:`~colourgym.deploy._lut.SUN_ELEVATION_DEG`
+    and :data:`~colourgym.deploy._lut.SUN_STEP_DEG`; ``progress(done, total)`` is called
+    after each sun. The table is then checked on ``check_n`` random 8-bit colours under as
+    many random suns within the grid's elevations (all round): the share the table names as
+    the model does is returned and recorded in the file (``agreement``).
+    """
+    from colourgym.deploy._lut import (
+        SUN_ELEVATION_DEG,
+        SUN_LUT_CELLS,
+        SUN_LUT_SIZES,
+        SUN_STEP_DEG,
+        LookupTable,
+        SunLookupTable,
+    )
+
+    p = namer.pipeline
+    sun_table = p.sun_feature and not p.light_feature
+    sizes = SUN_LUT_SIZES if sun_table else LUT_SIZES
+    cells = (SUN_LUT_CELLS if sun_table else 256) if cells is None else cells
+    if cells not in sizes:
         raise ColourGymError(
-            f"--cells must be one of {', '.join(map(str, LUT_SIZES))}, not {cells!r}"
+            f"--cells must be one of {', '.join(map(str, sizes))}"
+            + (" for a sun table" if sun_table else "") + f", not {cells!r}"
+        )  # fmt: skip
+    if not sun_table and (elevation is not None or step is not None):
+        raise ColourGymError(
+            f"--sun-elevation and --sun-step are for a model that sees the sun's position; "
+            f"the model's pipeline {p.name!r} does not"
         )
     _check_out(out)
-    if namer.pipeline.contextual:
+    if p.contextual and not sun_table:
         raise ColourGymError(
-            f"--format lut: the model's pipeline {namer.pipeline.name!r} names a colour by "
+            f"--format lut: the model's pipeline {p.name!r} names a colour by "
             f"{namer.sees} as well, so no one table holds it; export --format onnx (its graph "
             f"takes {namer.sees} beside the colour) or name frames with ColourNamer or the "
             "ROS node, which fill a table for each frame as it comes"
         )
+    if sun_table:
+        elevation = SUN_ELEVATION_DEG if elevation is None else elevation
+        table = SunLookupTable.from_estimator(
+            namer.estimator, namer.names, cells=cells, elevation=elevation,
+            step=SUN_STEP_DEG if step is None else step, meta={"model": namer.info()},
+            progress=progress,
+        )  # fmt: skip
+        rng = np.random.default_rng(seed)
+        colours = rng.integers(0, 256, (check_n, 3)).astype(np.uint8)
+        lo, hi = float(table.elevation[0]), float(table.elevation[-1])
+        suns = np.column_stack([rng.uniform(lo, hi, check_n), rng.uniform(-180, 180, check_n)])
+        want = namer.predict(np.hstack([colours, suns]).astype(np.float64))
+        got = table.lookup_each(colours, suns)[0]
+        agreement = float(np.mean(got == want))
+        table.meta["agreement"] = {
+            "share": agreement, "pairs": int(check_n), "seed": int(seed),
+            "of": "random 8-bit colours under random suns within the grid's elevations, "
+                  "against the model's predict",
+        }  # fmt: skip
+        table.save(out)
+        return {"format": "lut", "kind": "sun", "cells": cells, "path": str(out),
+                "bytes": Path(out).stat().st_size, "suns": table.labels.shape[:2],
+                "grid": table.describe(), "agreement": agreement,
+                "checked": int(check_n)}  # fmt: skip
     lut = namer.lut if cells == namer.lut_cells else LookupTable.from_estimator(
         namer.estimator, namer.names, cells=cells, samples=namer.model.X,
         meta={"model": namer.info()},

@@ -18,13 +18,39 @@ ZIP and ``.npy`` (a C++ node on the boat):
 
 Each cell holds the model's answer at the cell's centre colour, ``(i + 0.5) * 256 / N - 0.5``
 in 0-255 units.
+
+A model that sees the sun's position (``+sun``) names a colour by the sun as well; its table
+file (:class:`SunLookupTable`, the same ``colourgym export --format lut``) holds one such
+table for each sun of a grid, in one ``.npz`` archive:
+
+``labels``, ``confidence``
+    ``(E, A, N, N, N)`` uint8: the table of grid sun ``(elevation[i], azimuth[j])`` is
+    ``[i, j]``, its cells as above.
+``elevation``
+    ``(E,)`` float64: the grid's elevations, degrees, evenly spaced upwards.
+``azimuth``
+    ``(A,)`` float64: its azimuths from the camera's heading, degrees, ``j * 360 / A``
+    (counter-clockwise, 0 with the sun ahead: the whole circle).
+``names``
+    As above.
+``meta``
+    JSON: ``{"format": "colourgym-sun-lut", "format_version": 1, "cells": N,
+    "elevation_deg": [min, max, step], "azimuth_deg": [0, 360, step], "sha256": ...,
+    "agreement": {...}, "model": {...}}``; ``sha256`` is that of ``labels`` then
+    ``confidence`` (their bytes, C order), ``agreement`` what the export measured.
+
+A frame's sun is looked up at the nearest grid sun (the elevation clipped to the grid's
+range, the azimuth around the circle).
 """
 
 from __future__ import annotations
 
+import hashlib
 import json
+import zipfile
+import zlib
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -39,6 +65,19 @@ LUT_SIZES = (16, 32, 64, 128, 256)
 REFINE_FROM = 64
 LUT_FORMAT = "colourgym-lut"
 LUT_FORMAT_VERSION = 1
+SUN_LUT_FORMAT = "colourgym-sun-lut"
+SUN_LUT_FORMAT_VERSION = 1
+#: Cells per channel a sun table may have at each sun (256 would be 32 MiB a sun).
+SUN_LUT_SIZES = (16, 32, 64, 128)
+#: The default sun table: cells per channel, the elevations it spans and the steps of its
+#: grid of suns (elevation, azimuth), degrees: 33 x 24 suns of 32^3 cells (6.8 MB for a k-NN
+#: of 2,000 buoy and totem samples).
+SUN_LUT_CELLS = 32
+SUN_ELEVATION_DEG = (-6.0, 90.0)
+SUN_STEP_DEG = (3.0, 15.0)
+#: What a file read as a table may fail with (a damaged archive, a foreign file).
+_READ_ERRORS = (OSError, ValueError, EOFError, KeyError, UnicodeDecodeError, zipfile.BadZipFile,
+                zlib.error, json.JSONDecodeError)  # fmt: skip
 
 
 #: Confidence codes (0-255) as probabilities.
@@ -169,21 +208,10 @@ class LookupTable:
     @classmethod
     def load(cls, path: str | Path) -> LookupTable:
         """Read a table written by :meth:`save`; anything else is refused in one line."""
-        import zipfile
-
         path = Path(path)
-        try:
-            with np.load(path, allow_pickle=False) as z:
-                if not hasattr(z, "files") or set(z.files) != {
-                    "labels", "confidence", "names", "meta"
-                }:  # fmt: skip
-                    raise ColourGymError(f"{path} is not a colourgym lookup table")
-                labels, conf = z["labels"], z["confidence"]
-                names, meta = tuple(str(n) for n in z["names"]), json.loads(str(z["meta"]))
-        except (OSError, ValueError, EOFError, zipfile.BadZipFile, json.JSONDecodeError) as exc:
-            if isinstance(exc, ColourGymError):
-                raise
-            raise ColourGymError(f"{path} is not a readable lookup table ({exc})") from None
+        arrays, meta = _read_npz(path, ("labels", "confidence", "names"), LUT_FORMAT)
+        labels, conf = arrays["labels"], arrays["confidence"]
+        names = tuple(str(n) for n in arrays["names"].reshape(-1))
         n = labels.shape[0] if labels.ndim == 3 else -1
         if (
             meta.get("format") != LUT_FORMAT or n not in LUT_SIZES
@@ -192,12 +220,69 @@ class LookupTable:
             or (len(names) and labels.max() >= len(names))
         ):  # fmt: skip
             raise ColourGymError(f"{path} is not a valid colourgym lookup table")
-        if meta.get("format_version", 0) > LUT_FORMAT_VERSION:
-            raise ColourGymError(
-                f"{path} is lookup-table format {meta['format_version']}, from a newer "
-                f"colourgym; this one reads {LUT_FORMAT_VERSION}"
-            )
+        _check_version(path, meta, "lookup-table", LUT_FORMAT_VERSION)
         return cls(labels, conf, names, meta)
+
+
+def _check_version(path: Path, meta: dict, what: str, version: int) -> None:
+    if (
+        not isinstance(meta.get("format_version", 0), int)
+        or meta.get("format_version", 0) > version
+    ):
+        raise ColourGymError(
+            f"{path} is {what} format {meta.get('format_version')!r}, from a newer colourgym; "
+            f"this one reads {version}"
+        )
+
+
+def _read_npz(path: Path, members: tuple[str, ...], fmt: str) -> tuple[dict, dict]:
+    """The arrays ``members`` and the JSON ``meta`` of a table file, read without pickle.
+
+    Anything but a ``.npz`` archive of exactly those members and ``meta`` (a damaged, cut or
+    foreign file, or the other kind of table) is refused in one line.
+    """
+    kinds = {LUT_FORMAT: "lookup table", SUN_LUT_FORMAT: "sun lookup table"}
+    what = kinds[fmt]
+    if not path.is_file():
+        raise ColourGymError(f"{path} is not a file; give a {what} (colourgym export --format lut)")
+    try:
+        with open(path, "rb") as f:
+            head = f.read(6)
+        if head[:1] == b"\x80":
+            raise ColourGymError(
+                f"{path} holds pickled data, which colourgym never loads; it is not a {what}"
+            )
+        if head[:2] != b"PK" and head != b"\x93NUMPY":
+            raise ColourGymError(f"{path} is not a readable {what} (not a ZIP archive)")
+        loaded = np.load(path, allow_pickle=False)
+        if not isinstance(loaded, np.lib.npyio.NpzFile):
+            raise ColourGymError(f"{path} is not a colourgym {what} (a .npy array, not a .npz)")
+        with loaded as z:
+            if "meta" not in z.files:
+                raise ColourGymError(f"{path} is not a colourgym {what}")
+            meta = json.loads(str(z["meta"]))
+            if not isinstance(meta, dict):
+                raise ColourGymError(f"{path} is not a colourgym {what}")
+            other = meta.get("format")
+            if other in kinds and other != fmt:
+                raise ColourGymError(
+                    f"{path} is a colourgym {kinds[other]}, not a {what}: "
+                    + ("a model that sees the sun's position takes it"
+                       if other == SUN_LUT_FORMAT else "one for a model that sees only the colour")
+                )  # fmt: skip
+            if set(z.files) != {*members, "meta"}:
+                raise ColourGymError(f"{path} is not a colourgym {what}")
+            arrays = {k: z[k] for k in members}
+    except _READ_ERRORS as exc:
+        if isinstance(exc, ColourGymError):
+            raise
+        if "pickle" in str(exc).lower():  # a .npy of objects
+            raise ColourGymError(
+                f"{path} holds pickled data, which colourgym never loads; it is not a {what}"
+            ) from None
+        why = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise ColourGymError(f"{path} is not a readable {what} ({why})") from None
+    return arrays, meta
 
 
 def answerer(proba, classes, names, chunk: int = 32768):
@@ -266,6 +351,285 @@ class FilledTable(LookupTable):
             "this table is filled only where frames asked; a model that sees the frame's "
             "light has no one table to save"
         )
+
+
+def sun_grid(elevation=SUN_ELEVATION_DEG, step=SUN_STEP_DEG) -> tuple[np.ndarray, np.ndarray]:
+    """The grid of suns of a :class:`SunLookupTable`: its elevations and azimuths, degrees.
+
+    ``elevation`` is the range ``(min, max)`` (within -90 to 90, min below max) and
+    ``step`` the steps ``(elevation, azimuth)``; the elevations run from the minimum to the
+    maximum (their difference a whole number of steps), the azimuths round the circle from
+    0 (360 a whole number of steps).
+    """
+    try:
+        lo, hi = (float(v) for v in elevation)
+        el_step, az_step = (float(v) for v in step)
+    except (TypeError, ValueError):
+        raise ColourGymError(
+            "a sun grid is an elevation range (min, max) and steps (elevation, azimuth), "
+            f"degrees; got {elevation!r} and {step!r}"
+        ) from None
+    if not (np.isfinite([lo, hi, el_step, az_step]).all() and -90.0 <= lo < hi <= 90.0):
+        raise ColourGymError(
+            f"the sun's elevations run from -90 to 90 degrees, min < max; got {lo:g} to {hi:g}"
+        )
+    n_el = (hi - lo) / el_step + 1 if el_step > 0 else 0.0
+    n_az = 360.0 / az_step if az_step > 0 else 0.0
+    if (
+        el_step <= 0
+        or abs(n_el - round(n_el)) > 1e-6
+        or az_step <= 0
+        or abs(n_az - round(n_az)) > 1e-6
+    ):
+        raise ColourGymError(
+            f"the sun's steps must be positive, the elevation's a whole number in {lo:g} to "
+            f"{hi:g} degrees and the azimuth's in 360 (e.g. 3 and 15); got {el_step:g} and "
+            f"{az_step:g}"
+        )
+    elevations = lo + el_step * np.arange(round(n_el))
+    elevations[-1] = hi
+    return elevations, az_step * np.arange(round(n_az))
+
+
+@dataclass(frozen=True, eq=False)
+class SunLookupTable:
+    """The lookup tables of a model that sees the sun's position, one per sun of a grid.
+
+    ``[i, j]`` of :attr:`labels` and :attr:`confidence` is the :class:`LookupTable` of the
+    grid sun ``(elevation[i], azimuth[j])`` (:meth:`at`), each cell the model's answer at
+    the cell's centre colour under that sun. A frame's sun is looked up at the nearest grid
+    sun: the elevation clipped to the grid's range, the azimuth (from the camera's heading,
+    counter-clockwise) around the whole circle. The file is documented in this module.
+
+    Attributes
+    ----------
+    labels, confidence
+        ``(E, A, N, N, N)`` uint8.
+    names
+        Class names in index order.
+    elevation, azimuth
+        ``(E,)`` and ``(A,)`` float64: the grid's suns, degrees (:func:`sun_grid`).
+    meta
+        What the table was made from.
+    """
+
+    labels: np.ndarray
+    confidence: np.ndarray
+    names: tuple[str, ...]
+    elevation: np.ndarray
+    azimuth: np.ndarray
+    meta: dict[str, Any]
+    _tables: dict = field(default_factory=dict, repr=False)
+
+    @property
+    def cells(self) -> int:
+        """Cells per channel of each sun's table."""
+        return self.labels.shape[2]
+
+    @property
+    def step(self) -> tuple[float, float]:
+        """The grid's steps of elevation and azimuth, degrees."""
+        return float(self.elevation[1] - self.elevation[0]), 360.0 / len(self.azimuth)
+
+    def describe(self) -> str:
+        """The grid in words: its cells, suns, elevations and steps."""
+        el_step, az_step = self.step
+        return (
+            f"{self.cells}^3 cells at {len(self.elevation)} x {len(self.azimuth)} suns (elevation "
+            f"{self.elevation[0]:g} to {self.elevation[-1]:g} deg every {el_step:g}, azimuth "
+            f"every {az_step:g})"
+        )
+
+    @classmethod
+    def from_estimator(
+        cls, estimator, names, *, cells: int = SUN_LUT_CELLS, elevation=SUN_ELEVATION_DEG,
+        step=SUN_STEP_DEG, meta: dict | None = None, progress=None, chunk: int = 32768,
+    ) -> SunLookupTable:  # fmt: skip
+        """Evaluate a fitted classifier at every cell centre under every sun of the grid.
+
+        Parameters
+        ----------
+        estimator
+            A fitted classifier of ``(n, 5)`` inputs, a colour (0-255) then the sun's
+            elevation and azimuth (degrees), whose classes are names in ``names``.
+        names
+            The vocabulary's terms.
+        cells
+            Cells per channel, one of :data:`SUN_LUT_SIZES`.
+        elevation, step
+            The grid of suns (:func:`sun_grid`).
+        progress
+            Called as ``progress(done, total)`` after each sun.
+        """
+        if cells not in SUN_LUT_SIZES:
+            raise ColourGymError(
+                f"a sun table has {', '.join(map(str, SUN_LUT_SIZES))} cells per channel, "
+                f"not {cells!r}"
+            )
+        names = tuple(names)
+        if len(names) > 255:
+            raise ColourGymError(f"a table holds at most 255 classes, not {len(names)}")
+        elevations, azimuths = sun_grid(elevation, step)
+        c = cell_centres(cells)
+        r, g, b = np.meshgrid(c, c, c, indexing="ij")
+        colours = np.stack([r.ravel(), g.ravel(), b.ravel()], axis=1)
+        shape = (len(elevations), len(azimuths), cells, cells, cells)
+        labels, codes = np.empty(shape, np.uint8), np.empty(shape, np.uint8)
+        answer = answerer(estimator.predict_proba, estimator.classes_, names, chunk)
+        total = len(elevations) * len(azimuths)
+        for i, el in enumerate(elevations):
+            for j, az in enumerate(azimuths):
+                lab, conf = answer(np.hstack([colours, np.tile([el, az], (len(colours), 1))]))
+                labels[i, j] = lab.reshape(shape[2:])
+                codes[i, j] = np.round(conf * 255).astype(np.uint8).reshape(shape[2:])
+                if progress is not None:
+                    progress(i * len(azimuths) + j + 1, total)
+        return cls(labels, codes, names, elevations, azimuths, dict(meta or {}))
+
+    def _indices(self, sun) -> tuple[np.ndarray, np.ndarray]:
+        from colourgym.learners._pipeline import check_sun
+
+        sun = check_sun(sun)
+        el_step, az_step = self.step
+        i = np.clip(np.rint((sun[:, 0] - self.elevation[0]) / el_step), 0,
+                    len(self.elevation) - 1).astype(int)  # fmt: skip
+        j = np.rint((sun[:, 1] % 360.0) / az_step).astype(int) % len(self.azimuth)
+        return i, j
+
+    def index(self, sun) -> tuple[int, int]:
+        """The grid's indices ``(i, j)`` of the sun nearest ``sun`` (elevation, azimuth)."""
+        i, j = self._indices(sun)
+        if len(i) != 1:
+            raise ColourGymError(f"one sun position at a time, got {len(i)}")
+        return int(i[0]), int(j[0])
+
+    def lookup_each(self, rgb: np.ndarray, sun) -> tuple[np.ndarray, np.ndarray]:
+        """Class index and confidence of 8-bit colours ``(n, 3)``, each under its sun ``(n, 2)``."""
+        rgb = np.asarray(rgb)
+        if rgb.dtype != np.uint8 or rgb.ndim != 2 or rgb.shape[1] != 3:
+            raise ColourGymError(
+                f"expected 8-bit colours, (n, 3) uint8; got {rgb.dtype} {rgb.shape}"
+            )
+        i, j = self._indices(sun)
+        if len(i) not in (1, len(rgb)):
+            raise ColourGymError(f"{len(i)} sun positions for {len(rgb)} colours; give one each")
+        q = rgb >> (8 - int(np.log2(self.cells)))
+        at = (i, j, q[:, 0], q[:, 1], q[:, 2])
+        return self.labels[at], _CODES.take(self.confidence[at])
+
+    def grid_sun(self, sun) -> np.ndarray:
+        """The grid's sun nearest ``sun``: ``(2,)``, the azimuth in ``(-180, 180]``."""
+        i, j = self.index(sun)
+        az = float(self.azimuth[j])
+        return np.array([float(self.elevation[i]), az - 360.0 if az > 180.0 else az])
+
+    def at(self, sun) -> LookupTable:
+        """The :class:`LookupTable` of the grid's sun nearest ``sun`` (views of the arrays)."""
+        key = self.index(sun)
+        table = self._tables.get(key)
+        if table is None:
+            i, j = key
+            meta = {**self.meta, "sun": [float(self.elevation[i]), float(self.azimuth[j])]}
+            table = LookupTable(self.labels[i, j], self.confidence[i, j], self.names, meta)
+            self._tables[key] = table
+        return table
+
+    def lookup(self, image: np.ndarray, sun) -> tuple[np.ndarray, np.ndarray]:
+        """Class index and confidence of each pixel of an 8-bit RGB image under ``sun``."""
+        return self.at(sun).lookup(image)
+
+    def lookup_codes(self, image: np.ndarray, sun) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`lookup` with the confidences as stored: uint8, x 255."""
+        return self.at(sun).lookup_codes(image)
+
+    def lookup_values(self, rgb: np.ndarray, sun) -> tuple[np.ndarray, np.ndarray]:
+        """Class index and confidence of float RGB values 0-255 ``(..., 3)`` under ``sun``."""
+        return self.at(sun).lookup_values(rgb)
+
+    def _digest(self) -> str:
+        h = hashlib.sha256()
+        h.update(np.ascontiguousarray(self.labels).data)
+        h.update(np.ascontiguousarray(self.confidence).data)
+        return h.hexdigest()
+
+    def save(self, path: str | Path) -> Path:
+        """Write the table as documented in this module."""
+        path = Path(path)
+        el_step, az_step = self.step
+        meta = {
+            **{k: v for k, v in self.meta.items() if k not in ("sun", "sha256")},
+            "format": SUN_LUT_FORMAT, "format_version": SUN_LUT_FORMAT_VERSION,
+            "cells": self.cells,
+            "elevation_deg": [float(self.elevation[0]), float(self.elevation[-1]), el_step],
+            "azimuth_deg": [0.0, 360.0, az_step], "sha256": self._digest(),
+        }  # fmt: skip
+        try:
+            with open(path, "wb") as f:
+                np.savez_compressed(
+                    f, labels=self.labels, confidence=self.confidence,
+                    names=np.array(self.names, dtype=str),
+                    elevation=np.asarray(self.elevation, np.float64),
+                    azimuth=np.asarray(self.azimuth, np.float64),
+                    meta=np.array(json.dumps(meta)),
+                )  # fmt: skip
+        except OSError as exc:
+            raise ColourGymError(f"cannot write {path}: {exc.strerror or exc}") from None
+        return path
+
+    @classmethod
+    def load(cls, path: str | Path) -> SunLookupTable:
+        """Read a table written by :meth:`save`; anything else is refused in one line.
+
+        Each array's type and shape, the grid, the names and the checksum are checked.
+        """
+        path = Path(path)
+        members = ("labels", "confidence", "names", "elevation", "azimuth")
+        arrays, meta = _read_npz(path, members, SUN_LUT_FORMAT)
+        _check_version(path, meta, "sun lookup-table", SUN_LUT_FORMAT_VERSION)
+
+        def bad(why: str) -> ColourGymError:
+            return ColourGymError(f"{path} is not a valid colourgym sun lookup table: {why}")
+
+        labels, conf = arrays["labels"], arrays["confidence"]
+        el, az, names = arrays["elevation"], arrays["azimuth"], arrays["names"]
+        if labels.dtype != np.uint8 or conf.dtype != np.uint8 or labels.ndim != 5:
+            raise bad(f"labels are {labels.dtype} {labels.shape}, not (E, A, N, N, N) uint8")
+        n = labels.shape[2]
+        if n not in SUN_LUT_SIZES or labels.shape[2:] != (n, n, n) or conf.shape != labels.shape:
+            raise bad(f"labels {labels.shape} and confidence {conf.shape} are not one grid of "
+                      f"N^3 tables, N one of {', '.join(map(str, SUN_LUT_SIZES))}")  # fmt: skip
+        if names.dtype.kind != "U" or names.ndim != 1 or not 1 <= len(names) <= 255:
+            raise bad("names must be 1-255 texts")
+        names_t = tuple(str(v) for v in names)
+        if len(set(names_t)) != len(names_t) or int(labels.max(initial=0)) >= len(names_t):
+            raise bad(f"its labels must index its {len(names_t)} distinct names")
+        try:
+            lo, hi, el_step = (float(v) for v in meta["elevation_deg"])
+            az_step = float(meta["azimuth_deg"][2])
+            want_el, want_az = sun_grid((lo, hi), (el_step, az_step))
+        except (TypeError, ValueError, IndexError, KeyError, ColourGymError):
+            raise bad("its meta has no valid elevation_deg and azimuth_deg") from None
+        for got, want, what in ((el, want_el, "elevation"), (az, want_az, "azimuth")):
+            if got.dtype != np.float64 or got.shape != want.shape or not np.allclose(got, want):
+                raise bad(f"its {what} grid is not the one its meta states")
+        if labels.shape[:2] != (len(el), len(az)) or meta.get("cells") != n:
+            raise bad(f"labels {labels.shape} do not hold {len(el)} x {len(az)} suns of "
+                      f"{meta.get('cells')!r} cells")  # fmt: skip
+        table = cls(labels, conf, names_t, want_el, want_az, meta)
+        if meta.get("sha256") != table._digest():
+            raise bad("its tables do not match their checksum (damaged or edited)")
+        return table
+
+
+def load_table(path: str | Path) -> LookupTable | SunLookupTable:
+    """A table file of either kind (:meth:`LookupTable.load`, :meth:`SunLookupTable.load`)."""
+    path = Path(path)
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            fmt = json.loads(str(z["meta"])).get("format")
+    except (*_READ_ERRORS, AttributeError, TypeError):
+        fmt = None  # LookupTable.load says what is wrong with it
+    return SunLookupTable.load(path) if fmt == SUN_LUT_FORMAT else LookupTable.load(path)
 
 
 def _refine(labels, conf, grid_cells: int, answer, samples=None):

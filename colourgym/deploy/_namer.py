@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
+import json
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from colourgym.deploy._lut import FilledTable, LookupTable, answerer
+from colourgym.deploy._lut import FilledTable, LookupTable, SunLookupTable, answerer, load_table
 from colourgym.deploy._model import ColourModel, load_model, save_model
 from colourgym.utils._errors import ColourGymError
 
@@ -131,13 +132,15 @@ class ColourNamer:
         (:meth:`LookupTable.from_estimator`); 64 builds in a fifteenth of the time.
     lut
         A table exported from this model (``colourgym export --format lut``) to use
-        instead of building one.
+        instead of building one: a :class:`LookupTable`, or for a model that sees the sun's
+        position a :class:`~colourgym.deploy._lut.SunLookupTable`.
 
     A model whose pipeline gives the learner the frame's light (``+light``) or the sun's
     position (``+sun``) names a colour by them as well: it has no one table, and names
     pixels and regions by a table for each frame's light and sun, filled where the frame's
-    pixels ask (:meth:`table_at`). Such a model's methods take the frame's ``sun``:
-    its elevation and its azimuth from the camera's heading, degrees
+    pixels ask (:meth:`table_at`), or, for a ``+sun`` model given its exported sun table,
+    by that file's table of the grid sun nearest the frame's. Such a model's methods take
+    the frame's ``sun``: its elevation and its azimuth from the camera's heading, degrees
     (:func:`~colourgym.deploy.camera_sun` gives it from the time, the place and the
     heading).
     """
@@ -152,8 +155,9 @@ class ColourNamer:
     SUN_STEP_DEG = (0.5, 2.0)
 
     def __init__(
-        self, model: ColourModel, *, lut_cells: int = 256, lut: LookupTable | None = None
-    ) -> None:
+        self, model: ColourModel, *, lut_cells: int = 256,
+        lut: LookupTable | SunLookupTable | None = None,
+    ) -> None:  # fmt: skip
         self.model = model
         self.lut_cells = lut_cells if lut is None else lut.cells
         self._estimator = model.estimator()
@@ -161,13 +165,37 @@ class ColourNamer:
             raise ColourGymError(
                 f"the table names {', '.join(lut.names)}; the model {', '.join(model.names)}"
             )
-        self._lut: LookupTable | None = lut
-        self._coarse: LookupTable | None = None
         self._cols = np.array([model.names.index(str(c)) for c in self._estimator.classes_])
         self.pipeline = model.pipeline
-        if lut is not None and self.pipeline.contextual:
+        self._sun_lut: SunLookupTable | None = None
+        if isinstance(lut, SunLookupTable):
+            self._check_sun_table(lut)
+            self._sun_lut, lut = lut, None
+        elif lut is not None and self.pipeline.contextual:
             raise ColourGymError(self._no_table())
+        self._lut: LookupTable | None = lut
+        self._coarse: LookupTable | None = None
         self._at_light: dict[tuple, dict[int, FilledTable]] = {}
+
+    def _check_sun_table(self, table: SunLookupTable) -> None:
+        """Refuse a sun table for a model that does not see the sun alone, or another model."""
+        p = self.pipeline
+        if not p.sun_feature or p.light_feature:
+            raise ColourGymError(
+                f"the table is a sun lookup table, and the model's pipeline {p.name!r} "
+                + ("sees the frame's light as well" if p.sun_feature
+                   else "does not see the sun's position")
+                + ": give it a table exported from itself, or none"
+            )  # fmt: skip
+        made = table.meta.get("model") or {}
+        want = json.loads(json.dumps(self._meta(), default=str))  # as the file holds it
+        differs = [k for k in ("learner", "params", "vocabulary", "features", "samples",
+                               "answers") if made.get(k) != want[k]]  # fmt: skip
+        if differs:
+            raise ColourGymError(
+                f"the sun table was exported from another model (its {', '.join(differs)} "
+                "differ from this one's); export it again from this model"
+            )
 
     @classmethod
     def load(
@@ -176,9 +204,10 @@ class ColourNamer:
     ) -> ColourNamer:  # fmt: skip
         """Load a model file (checked; see :func:`~colourgym.deploy.load_model`).
 
-        ``lut`` is the path of a table exported from it, to skip building one.
+        ``lut`` is the path of a table exported from it (``colourgym export --format lut``),
+        to skip building one: a lookup table, or a sun table for a model that sees the sun.
         """
-        table = LookupTable.load(lut) if lut is not None else None
+        table = load_table(lut) if lut is not None else None
         return cls(load_model(path, verify=verify), lut_cells=lut_cells, lut=table)
 
     @property
@@ -201,18 +230,26 @@ class ColourNamer:
     def _no_table(self) -> str:
         onnx = ", and ONNX export takes the light's colour as input" if (
             self.pipeline.light_feature and not self.pipeline.sun_feature) else ""  # fmt: skip
+        sun = ("; its sun table (colourgym export --format lut) holds one for each sun of a "
+               "grid" if self.pipeline.sun_feature and not self.pipeline.light_feature
+               else "")  # fmt: skip
         return (
             f"the model's pipeline {self.pipeline.name!r} gives the learner {self.sees}: "
             "its name for a colour changes with them, so it has no one lookup table; "
-            f"ColourNamer names frames by a table filled for each frame (table_at){onnx}"
+            f"ColourNamer names frames by a table filled for each frame (table_at){onnx}{sun}"
         )
+
+    @property
+    def sun_lut(self) -> SunLookupTable | None:
+        """The sun table this namer names frames by (given, not yet retrained), or ``None``."""
+        return self._sun_lut
 
     @property
     def lut(self) -> LookupTable:
         """The lookup table of the current model (built on first use, after each retrain).
 
         A model that sees the frame's light or the sun has none (:meth:`table_at` gives a
-        frame's).
+        frame's, :attr:`sun_lut` a ``+sun`` model's exported tables).
         """
         if self.pipeline.contextual:
             raise ColourGymError(self._no_table())
@@ -249,7 +286,13 @@ class ColourNamer:
         light and sun asks the model, at the cell's centre; later ones, and those of the
         next frame under the same light and sun, read the table. ``cells``:
         :attr:`lut_cells` by default; 64 is what :meth:`find_regions` finds regions with.
+        With a sun table (:attr:`sun_lut`), that file's table of the grid sun nearest
+        ``sun``, at the file's cells, whatever ``cells`` asks.
         """
+        if self._sun_lut is not None:
+            if sun is None:
+                self._context(light, sun)  # the one line saying what to give
+            return self._sun_lut.at(sun)
         cells = self.lut_cells if cells is None else cells
         if not self.pipeline.contextual:
             if cells not in (self.lut_cells, 64):
@@ -276,9 +319,14 @@ class ColourNamer:
         return tables[cells]
 
     def table_sun(self, sun) -> np.ndarray:
-        """The sun position ``(2,)`` a table is made at: ``sun`` to :attr:`SUN_STEP_DEG`."""
+        """The sun position ``(2,)`` a table is made at: ``sun`` to :attr:`SUN_STEP_DEG`.
+
+        With a sun table (:attr:`sun_lut`), the grid's sun nearest ``sun``.
+        """
         from colourgym.learners._pipeline import check_sun
 
+        if self._sun_lut is not None:
+            return self._sun_lut.grid_sun(sun)
         el, az = check_sun(sun)[0]
         el_step, az_step = self.SUN_STEP_DEG
         az = (round(az / az_step) * az_step + 180.0) % 360.0 - 180.0
@@ -438,7 +486,8 @@ class ColourNamer:
     ) -> list[Region]:  # fmt: skip
         """Regions of one colour: connected pixels the table gives one name with confidence.
 
-        Pixels are named by the 64-cell table (:attr:`coarse_lut`), corrected first for a
+        Pixels are named by the 64-cell table (:attr:`coarse_lut`; with a sun table, its
+        table of the frame's sun), corrected first for a
         model whose pipeline divides out the frame's light (``light``, or estimated from
         ``image`` once). Regions smaller than ``min_area`` pixels are noise; larger than
         ``max_area_fraction`` of the frame, background (sky, water). Each region is then
@@ -539,13 +588,16 @@ class ColourNamer:
     def retrain(self, *, tables: bool = False) -> TrainReport:
         """Refit on every sample, the answers added included (the paper's Train).
 
-        The lookup tables are rebuilt on their next use, or now with ``tables``.
+        The lookup tables are rebuilt on their next use, or now with ``tables``; a sun
+        table given is dropped (it is the old model's), and frames are named by tables
+        filled as they ask.
         """
         est = self.model.estimator()
         self._estimator = est
         self._cols = np.array([self.names.index(str(c)) for c in est.classes_])
         self._lut = None
         self._coarse = None
+        self._sun_lut = None
         self._at_light = {}
         if tables and not self.pipeline.contextual:
             _ = self.lut, self.coarse_lut
@@ -560,8 +612,11 @@ class ColourNamer:
 
     def info(self) -> dict[str, Any]:
         """What the namer runs: the model file's header fields and the table's size."""
-        return {**self._meta(), "names": list(self.names), "lut_cells": self.lut_cells,
-                "provenance": dict(self.model.provenance)}  # fmt: skip
+        out = {**self._meta(), "names": list(self.names), "lut_cells": self.lut_cells,
+               "provenance": dict(self.model.provenance)}  # fmt: skip
+        if self._sun_lut is not None:
+            out["sun_lut"] = self._sun_lut.describe()
+        return out
 
 
 def _validation(model: ColourModel, est) -> float | None:

@@ -78,7 +78,7 @@ def create_app(station: Station, *, token: str | None = None, loopback: bool = T
     async def regions(frame_id: int):
         frame = station.hub.get(frame_id)
         h, w = frame.image.shape[:2]
-        return {"frame": frame_id, "width": w, "height": h, "info": _public_info(frame.info),
+        return {"frame": frame_id, "width": w, "height": h, "info": _public_info(frame),
                 "regions": await run(station.describe_regions, frame_id)}  # fmt: skip
 
     @app.get("/api/frame/{frame_id}.jpg")
@@ -149,7 +149,7 @@ def create_app(station: Station, *, token: str | None = None, loopback: bool = T
     async def load_model_file(request: Request):
         path = await receive_upload(request)
         try:
-            await run(station.session.replace_base, path)
+            await run(station.replace_base, path)
         finally:
             path.unlink(missing_ok=True)
         return await run(station.state)
@@ -177,7 +177,7 @@ def create_app(station: Station, *, token: str | None = None, loopback: bool = T
                     h, w = frame.image.shape[:2]
                     await websocket.send_text(json.dumps({
                         "type": "frame", "frame": fid, "width": w, "height": h,
-                        "regions": regions, "info": _public_info(frame.info),
+                        "regions": regions, "info": _public_info(frame),
                     }))  # fmt: skip
                     await websocket.send_bytes(data)
                     sent_version = -1  # guesses may be new: the page refreshes the state too
@@ -198,9 +198,13 @@ def create_app(station: Station, *, token: str | None = None, loopback: bool = T
     return Guard(app, token=token, loopback=loopback)
 
 
-def _public_info(info: dict[str, Any]) -> dict[str, Any]:
-    """What the page is told of a frame: its source, scenario, regime and scene seed."""
-    return {k: v for k, v in info.items() if k in ("source", "scenario", "regime", "scene_seed")}
+def _public_info(frame) -> dict[str, Any]:
+    """What the page is told of a frame: its source, scenario, regime, scene seed and sun."""
+    out = {k: v for k, v in frame.info.items()
+           if k in ("source", "scenario", "regime", "scene_seed")}  # fmt: skip
+    if frame.sun is not None:  # elevation, azimuth from the camera's heading
+        out["sun"] = [round(float(v), 2) for v in frame.sun]
+    return out
 
 
 def _jpeg(image: np.ndarray) -> bytes:

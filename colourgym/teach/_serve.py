@@ -37,6 +37,12 @@ def serve(
     active: str | None = None,
     host: str = "127.0.0.1",
     port: int = 8765,
+    sun=None,
+    time=None,
+    latitude: float | None = None,
+    longitude: float | None = None,
+    heading: float | None = None,
+    camera_yaw: float | None = None,
 ) -> None:
     """Serve the teaching station until Ctrl-C or SIGTERM.
 
@@ -63,27 +69,51 @@ def serve(
         Start in Active mode, the robot choosing what to ask by this strategy.
     host, port
         The address to listen on (``port`` 0: any free one).
+    sun, time, latitude, longitude, heading, camera_yaw
+        The sun's position of a source's frames other than a simulated scene's (which knows
+        its own): fixed (``sun``: elevation and azimuth from the camera's heading, degrees,
+        or ``"ELEVATION,AZIMUTH"``), or from the place and the heading at each frame's time
+        (:class:`~colourgym.teach._sources.FrameSun`). A model that sees the sun's position
+        (``+sun``) is refused, in one line saying what to give, for frames without it.
     """
     require("fastapi", "colourgym[teach]")
     uvicorn = require("uvicorn", "colourgym[teach]")
     from colourgym.teach._guard import is_loopback
     from colourgym.teach._routes import create_app
     from colourgym.teach._session import TeachSession, srgb_to_lab
-    from colourgym.teach._sources import FrameHub, make_source
+    from colourgym.teach._sources import FrameHub, FrameSun, make_source, sun_refusal
     from colourgym.teach._station import Station
 
     if active is not None:
         Station.check_strategy(active)
     if model is not None and (vocabulary or learner):
         raise ColourGymError("--vocabulary and --learner come from the --model file; give either")
+    frame_sun = FrameSun(sun=sun, time=time, latitude=latitude, longitude=longitude,
+                         heading=heading, camera_yaw=camera_yaw)  # fmt: skip
+    if frame_sun.given and str(source).startswith("scene:"):
+        raise ColourGymError(
+            "a simulated source knows each frame's sun: leave out --sun, --latitude, "
+            "--longitude, --heading, --camera-yaw and --time"
+        )
     loopback = is_loopback(host)
     sock = _bind(host, port)
-    teaching = TeachSession(session, model=model, vocabulary=vocabulary, learner=learner,
-                            seed=seed)  # fmt: skip
+    try:
+        if model is not None:  # before the session folder is made with the model in it
+            from colourgym.deploy._model import read_header
+
+            if read_header(model).get("features", {}).get("sun_feature"):
+                refusal = sun_refusal(source, frame_sun)
+                if refusal:
+                    raise ColourGymError(refusal)
+        teaching = TeachSession(session, model=model, vocabulary=vocabulary, learner=learner,
+                                seed=seed)  # fmt: skip
+    except BaseException:
+        sock.close()
+        raise
     hub = None
     try:
         frames = make_source(source, regime=regime, seed=seed, width=width, height=height)
-        hub = FrameHub(frames)
+        hub = FrameHub(frames, sun=frame_sun)
         hub.start()
         station = Station(teaching, hub, strategy=active, seed=seed)
         srgb_to_lab([0, 0, 0])  # colour-science loads now, not while the first page waits
@@ -92,8 +122,9 @@ def serve(
         bound = sock.getsockname()[1]
         shown = f"[{host}]" if ":" in host else host
         url = f"http://{shown}:{bound}/" + (f"?token={token}" if token else "")
-        print(f"colourgym teach: {frames.describe()}; session {session} "
-              f"({len(teaching.answers)} answers)", flush=True)  # fmt: skip
+        told = hub.describe_sun()
+        print(f"colourgym teach: {frames.describe()}" + (f", {told}" if told else "")
+              + f"; session {session} ({len(teaching.answers)} answers)", flush=True)  # fmt: skip
         print(f"colourgym teach: open {url}", flush=True)
         if token:
             print("colourgym teach: not loopback: every request needs the token above",

@@ -9,8 +9,10 @@ A session folder holds
   and its region; the other columns say when (``time``, ``seconds`` to answer), the mean
   colour (``r``, ``g``, ``b``), what the model said before the answer (``guess``,
   ``confidence``), the light where the source knows it (``scenario``, ``regime``,
-  ``scene_seed``, ``light``), where the frame came from (``source``, ``frame_x`` ...) and
-  whether the robot asked (``asked``, ``strategy``);
+  ``scene_seed``, ``light``), where the frame came from (``source``, ``frame_x`` ...),
+  whether the robot asked (``asked``, ``strategy``) and the sun's position the answer was
+  given under where it was known (``sun_elevation``, ``sun_azimuth``: degrees, the azimuth
+  from the camera's heading), which a model that sees the sun (``+sun``) is trained on;
 - ``model.cgm``: the model of the last Train (a model file, answers included);
 - ``base.cgm``: the model file the session started from, when one was given.
 
@@ -44,8 +46,10 @@ from colourgym.utils._files import fsync_dir, write_atomic
 COLUMNS = (
     "image", "mask", "label", "id", "time", "seconds", "r", "g", "b", "guess", "confidence",
     "source", "frame_x", "frame_y", "frame_width", "frame_height", "scenario", "regime",
-    "scene_seed", "light", "asked", "strategy",
+    "scene_seed", "light", "asked", "strategy", "sun_elevation", "sun_azimuth",
 )  # fmt: skip
+#: The columns of sessions written before the sun's were kept (read, and given the sun's).
+COLUMNS_V1 = COLUMNS[:-2]
 #: Most answers a session holds, and the largest crop side kept (pixels).
 MAX_ANSWERS = 100_000
 MAX_CROP = 512
@@ -83,19 +87,13 @@ def srgb_to_lab(rgb) -> np.ndarray:
 
 
 def check_plain(model, path) -> None:
-    """Refuse a base model whose features divide out the frame's light.
+    """Refuse a base model whose features divide out the frame's light (``+light`` does).
 
     The station records each answer's mean colour as the camera gave it, with a crop of the
-    frame, not the whole frame a light is estimated from.
+    frame, not the whole frame a light is estimated from. A model that sees the sun's
+    position (``+sun``) is taught with each frame's sun.
     """
     pipeline = model.pipeline
-    if pipeline.sun_feature:
-        raise ColourGymError(
-            f"{path}: the model sees the sun's position beside each colour, and the teaching "
-            "station records the camera's colours without it; top it up on the boat "
-            "(ColourNamer.add with sun=, or the ROS node's ~add_answer), or teach a model "
-            "pre-trained without +sun"
-        )
     if pipeline.constancy is not None:
         raise ColourGymError(
             f"{path}: the model divides the frame's light ({pipeline.constancy}) out of each "
@@ -114,10 +112,18 @@ class Answer:
     rgb: np.ndarray
     row: dict[str, str] = field(default_factory=dict)
 
+    @property
+    def sun(self) -> tuple[float, float] | None:
+        """The sun's elevation and azimuth from the heading it was given under, or ``None``."""
+        el, az = self.row.get("sun_elevation"), self.row.get("sun_azimuth")
+        return (float(el), float(az)) if el and az else None
+
     def to_json(self) -> dict[str, Any]:
         """The answer as the page shows it."""
         r = self.row
+        sun = self.sun
         return {
+            "sun": None if sun is None else [round(sun[0], 2), round(sun[1], 2)],
             "id": self.id, "label": self.label, "rgb": [round(float(v), 2) for v in self.rgb],
             "guess": r.get("guess") or None,
             "confidence": float(r["confidence"]) if r.get("confidence") else None,
@@ -321,12 +327,28 @@ class TeachSession:
             rows = list(reader)
         except (UnicodeDecodeError, csv.Error) as exc:
             raise ColourGymError(f"{path} is not a session's answers ({exc})") from None
-        if tuple(reader.fieldnames or ()) != COLUMNS:
+        columns = tuple(reader.fieldnames or ())
+        if columns not in (COLUMNS, COLUMNS_V1):
             raise ColourGymError(
-                f"{path} has columns {', '.join(reader.fieldnames or ()) or 'none'}; a session's "
+                f"{path} has columns {', '.join(columns) or 'none'}; a session's "
                 f"answers have {', '.join(COLUMNS)}"
             )
         for lineno, row in enumerate(rows, 2):
+            row = {**row, "sun_elevation": row.get("sun_elevation") or "",
+                   "sun_azimuth": row.get("sun_azimuth") or ""}  # fmt: skip
+            if bool(row["sun_elevation"]) != bool(row["sun_azimuth"]):
+                raise ColourGymError(f"{path} line {lineno}: give both sun_elevation and "
+                                     "sun_azimuth, or neither")  # fmt: skip
+            if row["sun_elevation"]:
+                try:
+                    el, az = float(row["sun_elevation"]), float(row["sun_azimuth"])
+                except ValueError:
+                    el = az = float("nan")
+                if not (np.isfinite(el) and np.isfinite(az) and abs(el) <= 90.0):
+                    raise ColourGymError(
+                        f"{path} line {lineno}: sun_elevation must be -90 to 90 degrees and "
+                        "sun_azimuth finite degrees"
+                    )
             try:
                 rgb = np.array([float(row[c]) for c in "rgb"])
                 ident = int(row["id"])
@@ -350,6 +372,15 @@ class TeachSession:
                         f"{path.parent / (key + 's')}"
                     )
             self.answers.append(Answer(ident, label, rgb, dict(row)))
+        if columns != COLUMNS:  # an older session: its answers, with the sun's columns empty
+            self._rewrite_answers([a.row for a in self.answers])
+
+    def _rewrite_answers(self, rows: list[dict[str, str]]) -> None:
+        out = io.StringIO()
+        w = csv.DictWriter(out, COLUMNS, lineterminator="\n")
+        w.writeheader()
+        w.writerows(rows)
+        write_atomic(self.labels_csv, out.getvalue())
 
     # -- names --------------------------------------------------------------------------------
 
@@ -379,24 +410,40 @@ class TeachSession:
 
     # -- answers ------------------------------------------------------------------------------
 
-    def guess(self, rgb) -> tuple[str | None, float | None]:
-        """The current model's name for a mean colour and its confidence (``None`` untrained)."""
+    @property
+    def sees_sun(self) -> bool:
+        """Whether the session's model sees the sun's position (``+sun``): answers need it."""
+        return self.base is not None and self.base.pipeline.sun_feature
+
+    def guess(self, rgb, sun=None) -> tuple[str | None, float | None]:
+        """The current model's name for a mean colour and its confidence (``None`` untrained).
+
+        ``sun`` is the frame's sun's position, which a model that sees it needs.
+        """
         with self._lock:
             if self.namer is None:
                 return None, None
-            n = self.namer.name_rgb(rgb)
+            if self.namer.pipeline.sun_feature and sun is None:
+                raise ColourGymError(
+                    "the model sees the sun's position, and this frame has none to name it by"
+                )
+            n = self.namer.name_rgb(rgb, sun=sun)
             return n.name, n.confidence
 
     def add(
         self, image: np.ndarray, mask: np.ndarray, name: str, *, seconds: float | None = None,
-        info: dict[str, Any] | None = None,
+        info: dict[str, Any] | None = None, sun=None,
     ) -> Answer:  # fmt: skip
         """Record one answer: the region ``mask`` of ``image`` is called ``name``.
 
         Written and synced to the folder before it returns (see the module's description).
         ``info`` holds the light and source columns (``source``, ``scenario``, ``regime``,
-        ``scene_seed``, ``light``, ``asked``, ``strategy``).
+        ``scene_seed``, ``light``, ``asked``, ``strategy``); ``sun`` the frame's sun's
+        elevation and azimuth from the camera's heading (degrees), which a session whose
+        model sees the sun needs.
         """
+        from colourgym.learners._pipeline import check_sun
+
         image = np.asarray(image)
         mask = np.asarray(mask, dtype=bool)
         if image.ndim != 3 or image.shape[2] != 3 or image.dtype != np.uint8:
@@ -406,6 +453,13 @@ class TeachSession:
         if seconds is not None and (not np.isfinite(seconds) or not 0 <= seconds <= 86_400):
             raise ColourGymError(f"seconds must be within 0-86400, got {seconds!r}")
         term = self.check_name(name)
+        if sun is not None:
+            sun = tuple(float(v) for v in check_sun(sun)[0])
+        elif self.sees_sun:
+            raise ColourGymError(
+                "the model sees the sun's position, and this answer's frame has none; an "
+                "answer is kept with the sun it was given under"
+            )
         ys, xs = np.nonzero(mask)
         x0, y0, x1, y1 = xs.min(), ys.min(), xs.max() + 1, ys.max() + 1
         H, W = mask.shape
@@ -424,7 +478,7 @@ class TeachSession:
         with self._lock:
             if len(self.answers) >= MAX_ANSWERS:
                 raise ColourGymError(f"a session holds at most {MAX_ANSWERS} answers")
-            guess, conf = self.guess(rgb)
+            guess, conf = self.guess(rgb, sun)
             ident = self.answers[-1].id + 1 if self.answers else 1
             stem = f"{ident:06d}"
             row = {c: "" for c in COLUMNS}
@@ -436,6 +490,8 @@ class TeachSession:
                 "guess": guess or "", "confidence": "" if conf is None else f"{conf:.4f}",
                 "frame_x": str(int(x0)), "frame_y": str(int(y0)),
                 "frame_width": str(int(x1 - x0)), "frame_height": str(int(y1 - y0)),
+                "sun_elevation": "" if sun is None else f"{sun[0]:.4f}",
+                "sun_azimuth": "" if sun is None else f"{sun[1]:.4f}",
             })  # fmt: skip
             for key in ("source", "scenario", "regime", "scene_seed", "light", "asked", "strategy"):
                 value = info.get(key)
@@ -471,12 +527,7 @@ class TeachSession:
                     f"the last answer is now #{top.id}, not #{last} (added in another tab); "
                     "look again before undoing"
                 )
-            rows = [a.row for a in self.answers[:-1]]
-            out = io.StringIO()
-            w = csv.DictWriter(out, COLUMNS, lineterminator="\n")
-            w.writeheader()
-            w.writerows(rows)
-            write_atomic(self.labels_csv, out.getvalue())
+            self._rewrite_answers([a.row for a in self.answers[:-1]])
             for key in ("image", "mask"):
                 (self.folder / "answers" / top.row[key]).unlink(missing_ok=True)
             self.answers.pop()
@@ -493,6 +544,9 @@ class TeachSession:
             if not self.answers:
                 return self.base
             X = np.array([a.rgb for a in self.answers])
+            if self.sees_sun:
+                self._check_suns()
+                X = np.hstack([X, np.array([a.sun for a in self.answers])])
             labels = [a.label for a in self.answers]
             group = {"source": "answers", "session": self.folder.name}
             if self.base is not None:
@@ -533,6 +587,8 @@ class TeachSession:
         with self._lock:
             base = load_model(path)
             check_plain(base, path)
+            if base.pipeline.sun_feature:
+                self._check_suns(path)
             if base.vocabulary.terms != self.vocabulary.terms:
                 raise ColourGymError(
                     f"the model names {', '.join(base.vocabulary.terms)}; this session names "
@@ -543,6 +599,17 @@ class TeachSession:
             self.meta.update(base="base.cgm", learner=base.learner)
             self._write_meta(self.meta)
             self.version += 1
+
+    def _check_suns(self, path=None) -> None:
+        """Refuse a ``+sun`` model for answers kept without the sun they were given under."""
+        without = [a.id for a in self.answers if a.sun is None]
+        if without:
+            where = f"{path}: " if path is not None else ""
+            raise ColourGymError(
+                f"{where}the model sees the sun's position, and {len(without)} of this "
+                f"session's answers (#{without[0]}...) were kept without it; teach it in a new "
+                "session"
+            )
 
     def state(self) -> dict[str, Any]:
         """What every open page shows."""
@@ -558,4 +625,5 @@ class TeachSession:
                 "has_model": self.namer is not None, "vocabulary": list(self.vocabulary.terms),
                 "words": self.words(), "learner": self.meta["learner"],
                 "base": self.meta.get("base"), "folder": str(self.folder),
+                "sees_sun": self.sees_sun,
             }  # fmt: skip

@@ -1,8 +1,11 @@
 """Where the teaching station's frames come from: simulated scenes, files, a webcam, ROS.
 
 Every source gives RGB uint8 frames with what is known about them (:class:`SourceFrame`):
-a simulated scene knows its light (scenario, regime, seed, the sun and sky) and its objects'
-regions; a file, a webcam or a ROS topic knows only where the frame came from. A source is
+a simulated scene knows its light (scenario, regime, seed, the sun and sky), the sun's
+position relative to its camera and its objects' regions; a file, a webcam or a ROS topic
+knows only where the frame came from and when (a ROS frame's stamp, else the clock when it
+was grabbed), and the station gives it the sun's position from the person's settings
+(:class:`FrameSun`). A source is
 ``live`` (a camera, a video, a topic: frames keep coming) or stepped (scenes, an image
 folder: the next frame when the person asks). Sources are used from one thread only (the
 renderer's GL context belongs to the thread that made it).
@@ -50,12 +53,21 @@ class SourceFrame:
         Object regions the source knows (simulated scenes): dicts with ``mask`` and ``object``.
     grabbed
         When the hub received it (``time.monotonic()``).
+    sun
+        The sun's elevation and its azimuth from the camera's heading, degrees, where known
+        (a simulated scene's :meth:`~colourgym.scene.Scene.sun_position`, or the station's
+        :class:`FrameSun`); ``None`` otherwise.
+    time
+        When it was taken, POSIX seconds (UTC): a ROS frame's stamp, else the clock when it
+        was grabbed; ``None`` for a simulated scene.
     """
 
     image: np.ndarray
     info: dict[str, Any]
     regions: list[dict[str, Any]] = field(default_factory=list)
     grabbed: float = 0.0
+    sun: tuple[float, float] | None = None
+    time: float | None = None
 
 
 def _check_frame(image: np.ndarray, what: str) -> np.ndarray:
@@ -75,6 +87,8 @@ class Source:
     live = False
     #: Seconds between frames of a live source, at most.
     period = 0.1
+    #: Whether each frame comes with its sun's position (a simulated scene outdoors).
+    knows_sun = False
 
     def describe(self) -> str:
         """What the page shows as the source."""
@@ -117,7 +131,10 @@ class SceneSource(Source):
                     f"unknown regime {regime!r} for {scenario}; valid regimes: {', '.join(valid)}"
                 )
             options["regime"] = regime
+        from colourgym.bench._suites import INDOOR_SCENARIOS
+
         self.scenario_name = scenario
+        self.knows_sun = scenario not in INDOOR_SCENARIOS
         self.scenario = make_scenario(scenario, **options)
         self.regime = regime
         self.seed = int(seed)
@@ -149,7 +166,9 @@ class SceneSource(Source):
             "regime": conditions.get("regime", self.regime or ""), "scene_seed": seed,
             "light": {k: v for k, v in conditions.items() if k != "regime"},
         }  # fmt: skip
-        return SourceFrame(np.ascontiguousarray(frame.image), info, regions)
+        sun = scene.sun_position()
+        return SourceFrame(np.ascontiguousarray(frame.image), info, regions,
+                           sun=None if sun is None else (float(sun[0]), float(sun[1])))  # fmt: skip
 
     def close(self) -> None:  # noqa: D102
         if self._renderer is not None:
@@ -183,7 +202,7 @@ class FolderSource(Source):
             img = cv2.imread(str(path), cv2.IMREAD_COLOR)
             if img is not None:
                 return SourceFrame(_check_frame(img[..., ::-1].copy(), str(path)),
-                                   {"source": str(path)})  # fmt: skip
+                                   {"source": str(path)}, time=time.time())  # fmt: skip
         raise ColourGymError(f"no image in {self.folder} is one OpenCV can read")
 
 
@@ -215,7 +234,8 @@ class CaptureSource(Source):
         if not ok or img is None:
             return None
         name = str(self.target) if self.is_file else f"webcam:{self.target}"
-        return SourceFrame(_check_frame(img[..., ::-1].copy(), name), {"source": name})
+        return SourceFrame(_check_frame(img[..., ::-1].copy(), name), {"source": name},
+                           time=time.time())  # fmt: skip
 
     def close(self) -> None:  # noqa: D102
         self._cap.release()
@@ -257,10 +277,155 @@ class RosSource(Source):
         image = _check_frame(image_to_rgb(msg), f"ROS topic {self.topic}")
         stamp = getattr(msg.header, "stamp", None)
         info = {"source": f"ros:{self.topic}" + (f"@{stamp.to_sec():.3f}" if stamp else "")}
-        return SourceFrame(image, info)
+        taken = stamp.to_sec() if stamp and not stamp.is_zero() else time.time()
+        return SourceFrame(image, info, time=taken)
 
     def close(self) -> None:  # noqa: D102
         self._sub.unregister()
+
+
+#: What the station says when a ``+sun`` model meets frames whose sun it cannot know.
+SUN_OPTIONS = (
+    "give --sun ELEVATION,AZIMUTH (degrees, the azimuth from the camera's heading, "
+    "counter-clockwise), or the place and the heading: --latitude DEG --longitude DEG "
+    "--heading DEG (the camera's compass heading; --camera-yaw DEG from the bow, --time "
+    "ISO-8601 for frames not taken now)"
+)
+
+
+def _time(value) -> float:
+    """POSIX seconds from an ISO-8601 time with its zone, or from seconds."""
+    import datetime as dt
+
+    if isinstance(value, int | float) and not isinstance(value, bool):
+        if not np.isfinite(value):
+            raise ColourGymError(f"--time must be finite, got {value!r}")
+        return float(value)
+    text = str(value).strip()
+    try:
+        when = dt.datetime.fromisoformat(text.replace("Z", "+00:00"))
+    except ValueError:
+        raise ColourGymError(
+            f"--time must be an ISO-8601 time with its zone (2026-10-15T17:00+08:00), got {text!r}"
+        ) from None
+    if when.tzinfo is None or when.utcoffset() is None:
+        raise ColourGymError(
+            f"--time {text} has no time zone; give one (2026-10-15T17:00+08:00, or Z for UTC)"
+        )
+    return when.timestamp()
+
+
+def _degrees(name: str, value) -> float:
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        number = float("nan")
+    if not np.isfinite(number):
+        raise ColourGymError(f"{name} must be finite degrees, got {value!r}")
+    return number
+
+
+class FrameSun:
+    """The sun's position of frames whose source does not know it, from the person's settings.
+
+    Either ``sun`` (elevation and azimuth from the camera's heading, degrees: fixed), or
+    the place and the heading: the sun at ``latitude`` and ``longitude`` (degrees north and
+    east) at each frame's time (:attr:`SourceFrame.time`, or ``time`` for every frame: an
+    ISO-8601 time with its zone, or POSIX seconds), seen along ``heading`` (the camera's
+    compass heading, degrees clockwise from true north) plus ``camera_yaw`` (the camera's
+    degrees clockwise from the bow), through :func:`~colourgym.deploy.camera_sun`, as the
+    ROS node's parameters of the same names give it.
+    """
+
+    def __init__(
+        self, *, sun=None, time=None, latitude=None, longitude=None, heading=None,
+        camera_yaw=None,
+    ) -> None:  # fmt: skip
+        from colourgym.deploy._sun import _check_place
+        from colourgym.learners._pipeline import check_sun
+
+        place = {"--latitude": latitude, "--longitude": longitude, "--heading": heading}
+        others = {**place, "--time": time, "--camera-yaw": camera_yaw}
+        self.sun: tuple[float, float] | None = None
+        self.place: tuple[float, float] | None = None
+        self.heading = self.camera_yaw = 0.0
+        self.time = None if time is None else _time(time)
+        if sun is not None:
+            given = [k for k, v in others.items() if v is not None]
+            if given:
+                raise ColourGymError(
+                    f"give the sun's position (--sun) or the place and heading to compute it "
+                    f"from, not both ({', '.join(given)} given with --sun)"
+                )
+            if isinstance(sun, str):
+                try:
+                    sun = [float(v) for v in sun.split(",")]
+                except ValueError:
+                    sun = [np.nan]
+            el, az = check_sun(sun)[0]
+            az = (float(az) + 180.0) % 360.0 - 180.0  # in (-180, 180], as scenes give it
+            self.sun = (float(el), 180.0 if az == -180.0 else az)
+            return
+        if all(v is None for v in others.values()):
+            return
+        missing = [k for k, v in place.items() if v is None]
+        if missing:
+            raise ColourGymError(
+                f"the sun from the place and heading needs --latitude, --longitude and "
+                f"--heading; {', '.join(missing)} missing (or give --sun ELEVATION,AZIMUTH)"
+            )
+        lat, lon = _check_place(latitude, longitude)
+        self.place = (float(lat), float(lon))
+        self.heading = _degrees("--heading", heading)
+        self.camera_yaw = _degrees("--camera-yaw", 0.0 if camera_yaw is None else camera_yaw)
+
+    @property
+    def given(self) -> bool:
+        """Whether the person gave the sun, or a place and heading to compute it from."""
+        return self.sun is not None or self.place is not None
+
+    def at(self, frame: SourceFrame) -> tuple[float, float] | None:
+        """The sun's position for ``frame`` (``None`` if nothing was given)."""
+        from colourgym.deploy._sun import camera_sun
+
+        if self.sun is not None or self.place is None:
+            return self.sun
+        when = self.time if self.time is not None else frame.time
+        if when is None:
+            when = time.time()
+        el, az = camera_sun(when, *self.place, self.heading + self.camera_yaw)
+        return float(el), float(az)
+
+    def describe(self) -> str | None:
+        """Where the sun comes from, in words (``None`` if nothing was given)."""
+        if self.sun is not None:
+            return f"sun {self.sun[0]:g} deg up, {self.sun[1]:g} deg from the heading (fixed)"
+        if self.place is None:
+            return None
+        import datetime as dt
+
+        lat, lon = self.place
+        when = "each frame's time"
+        if self.time is not None:
+            when = dt.datetime.fromtimestamp(self.time, dt.UTC).isoformat(timespec="seconds")
+        yaw = f", camera yaw {self.camera_yaw:g} deg" if self.camera_yaw else ""
+        return (f"the sun at {lat:g} N {lon:g} E at {when}, heading {self.heading:g} deg"
+                f"{yaw}")  # fmt: skip
+
+
+def sun_refusal(spec: str, frame_sun: FrameSun | None) -> str | None:
+    """Why a ``+sun`` model cannot be taught from ``spec`` and ``frame_sun`` (``None``: it can)."""
+    from colourgym.bench._suites import INDOOR_SCENARIOS
+
+    spec = str(spec)
+    if spec.startswith("scene:"):
+        if spec[6:] in INDOOR_SCENARIOS:
+            return (f"the model sees the sun's position (+sun), and {spec} is indoors, under "
+                    "lamps, with no sun; give an outdoor scenario")  # fmt: skip
+        return None
+    if frame_sun is not None and frame_sun.given:
+        return None
+    return f"the model sees the sun's position (+sun), and {spec} does not know it: {SUN_OPTIONS}"
 
 
 def make_source(
@@ -310,13 +475,16 @@ class FrameHub:
     keep, seconds, max_bytes
         The frames an answer may refer to: the last ``keep``, and those grabbed in the last
         ``seconds`` while they fit in ``max_bytes``; besides, those pinned (:meth:`pin`).
+    sun
+        The sun's position of frames the source gives without one (:class:`FrameSun`).
     """
 
     def __init__(
         self, source: Source, *, keep: int = 24, seconds: float = 20.0,
-        max_bytes: int = 256 * 2**20,
+        max_bytes: int = 256 * 2**20, sun: FrameSun | None = None,
     ) -> None:  # fmt: skip
         self.source = source
+        self.sun = sun
         self.keep = keep
         self.seconds = seconds
         self.max_bytes = max_bytes
@@ -350,6 +518,8 @@ class FrameHub:
                 t0 = time.monotonic()
                 try:
                     frame = self.source.grab()
+                    if frame is not None and frame.sun is None and self.sun is not None:
+                        frame.sun = self.sun.at(frame)
                 except ColourGymException as exc:
                     self.error, frame = str(exc), None
                 with self._cond:
@@ -365,6 +535,17 @@ class FrameHub:
                     time.sleep(max(0.0, self.source.period - (time.monotonic() - t0)))
         finally:
             self.source.close()
+
+    @property
+    def knows_sun(self) -> bool:
+        """Whether every frame comes with its sun's position (the source's, or :attr:`sun`'s)."""
+        return self.source.knows_sun or (self.sun is not None and self.sun.given)
+
+    def describe_sun(self) -> str | None:
+        """Where the frames' sun comes from, in words; ``None`` where it is not known."""
+        if self.source.knows_sun:
+            return "each scene's own sun"
+        return None if self.sun is None else self.sun.describe()
 
     def next(self, timeout: float = 60.0) -> int:
         """Ask a stepped source for its next frame and wait for it; returns its id."""

@@ -70,12 +70,18 @@ class Station:
         Active mode's strategy; ``None`` starts with Active mode off.
     seed
         Seed of the strategies' tie-breaks.
+
+    A session whose model sees the sun's position (``+sun``) needs frames that come with
+    their sun (:attr:`FrameHub.knows_sun`): each guess, answer and question goes by its
+    frame's sun, and each answer is kept with it.
     """
 
     def __init__(self, session: TeachSession, hub: FrameHub, *, strategy: str | None = None,
                  seed: int = 0) -> None:  # fmt: skip
         if strategy is not None:
             self.check_strategy(strategy)
+        if session.sees_sun and not hub.knows_sun:
+            raise ColourGymError(self.no_sun(hub))
         self.session = session
         self.hub = hub
         self.strategy = strategy
@@ -85,6 +91,14 @@ class Station:
         self._found: dict[int, list[np.ndarray]] = {}
         self._lock = threading.RLock()
         self._asks = 0
+
+    @staticmethod
+    def no_sun(hub: FrameHub) -> str:
+        """The line refusing a ``+sun`` model for frames without their sun."""
+        from colourgym.teach._sources import SUN_OPTIONS
+
+        return (f"the model sees the sun's position (+sun), and {hub.source.describe()} does "
+                f"not know it: {SUN_OPTIONS}")  # fmt: skip
 
     @staticmethod
     def check_strategy(name: str) -> str:
@@ -117,7 +131,7 @@ class Station:
         namer = self.session.namer
         if namer is None:
             raise TeachError("train first: regions are found by the model", 409)
-        found = [r.mask for r in namer.find_regions(frame.image)][:32]
+        found = [r.mask for r in namer.find_regions(frame.image, sun=frame.sun)][:32]
         with self._lock:
             self._found = {frame_id: found}
         return self.describe_regions(frame_id)
@@ -128,7 +142,7 @@ class Station:
         out = []
         for r in self.regions(frame_id):
             rgb = frame.image[r["mask"]].mean(axis=0)
-            name, conf = self.session.guess(rgb)
+            name, conf = self.session.guess(rgb, frame.sun)
             out.append({"id": r["id"], "bbox": _bbox(r["mask"]), "outline": _outline(r["mask"]),
                         "point": _point(r["mask"]), "kind": r["kind"], "guess": name,
                         "confidence": conf})  # fmt: skip
@@ -169,8 +183,9 @@ class Station:
         frame_id, frame, mask, _ = self.region_mask(body)
         self.hub.pin(frame_id)
         rgb = frame.image[mask].mean(axis=0)
-        name, conf = self.session.guess(rgb)
-        return {"guess": name, "confidence": conf, "rgb": [round(float(v), 2) for v in rgb]}
+        name, conf = self.session.guess(rgb, frame.sun)
+        return {"guess": name, "confidence": conf, "rgb": [round(float(v), 2) for v in rgb],
+                "sun": _sun_json(frame.sun)}  # fmt: skip
 
     def add(self, body: dict[str, Any]) -> dict[str, Any]:
         """Record an answer (synced to disk before this returns)."""
@@ -196,7 +211,8 @@ class Station:
                 info.update(asked=True, strategy=ask["strategy"])
             else:
                 info["asked"] = False
-            answer = self.session.add(frame.image, mask, name, seconds=seconds, info=info)
+            answer = self.session.add(frame.image, mask, name, seconds=seconds, info=info,
+                                      sun=frame.sun)  # fmt: skip
             if asked:
                 self.ask = None
                 self.ask_version += 1
@@ -224,7 +240,14 @@ class Station:
         cand = np.array([frame.image[r["mask"]].mean(axis=0) for r in regions])
         model = self.session.model()
         if model is not None:
+            if model.pipeline.sun_feature:  # the candidates under their frame's sun
+                if frame.sun is None:
+                    raise TeachError("this frame has no sun's position for the model", 409)
+                cand = np.hstack([cand, np.tile(frame.sun, (len(cand), 1))])
             X = np.vstack([model.X, cand])
+            space = model.pipeline.input_transformer()  # as the model's learner sees them
+            if space is not None:
+                X = space.fit_transform(X)
             y = np.array([*model.labels, *([None] * len(cand))], dtype=object)
             learner = make_learner(model.learner, **dict(model.params))
         else:
@@ -267,14 +290,49 @@ class Station:
         """The session's state, the source, Active mode and its question."""
         out = self.session.state()
         out.update(source=self.hub.source.describe(), live=self.hub.source.live,
+                   sun=self.hub.describe_sun(),
                    ask=self.public_ask(), strategy=self.strategy,
                    strategies=list(ASK_STRATEGIES), frame=self.hub.frame_id,
                    version=self.version())  # fmt: skip
         return out
 
+    def replace_base(self, path: Path) -> None:
+        """Top up the model file at ``path`` from now on (:meth:`TeachSession.replace_base`).
+
+        A model that sees the sun's position is refused where the frames do not come with it.
+        """
+        from colourgym.deploy._model import read_header
+
+        try:
+            sees_sun = bool(read_header(path).get("features", {}).get("sun_feature"))
+        except ColourGymError:
+            sees_sun = False  # replace_base says what is wrong with the file
+        if sees_sun and not self.hub.knows_sun:
+            raise ColourGymError(self.no_sun(self.hub))
+        self.session.replace_base(path)
+
     def version(self) -> int:
         """Changes whenever anything a page shows changes (answers, model, question)."""
         return self.session.version * 100_003 + self.ask_version
+
+
+def _sun_json(sun) -> list[float] | None:
+    return None if sun is None else [round(float(v), 2) for v in sun]
+
+
+def _row_sun(row: dict[str, Any], lineno: int) -> tuple[float, float] | None:
+    """An archive row's sun (``sun_elevation``, ``sun_azimuth``), checked; ``None`` if blank."""
+    from colourgym.learners._pipeline import check_sun
+
+    el, az = row.get("sun_elevation") or "", row.get("sun_azimuth") or ""
+    if not el and not az:
+        return None
+    try:
+        sun = check_sun([float(el), float(az)])[0]
+    except (ValueError, ColourGymError):
+        raise TeachError(f"labels.csv line {lineno}: sun_elevation must be -90 to 90 degrees "
+                         "and sun_azimuth finite degrees, both given", 422) from None  # fmt: skip
+    return float(sun[0]), float(sun[1])
 
 
 def load_answers_zip(station: Station, path: Path) -> int:
@@ -301,13 +359,20 @@ def load_answers_zip(station: Station, path: Path) -> int:
         check_inside(root, rows)
         read_samples(root)  # the dataset format, checked whole before anything is added
         session = station.session
+        suns = []
         for lineno, row in enumerate(rows, 2):
             try:
                 session.check_name(row["label"])
             except ColourGymError as exc:
                 raise TeachError(f"labels.csv line {lineno}: {exc}", 422) from None
+            suns.append(_row_sun(row, lineno))
+            if suns[-1] is None and session.sees_sun:
+                raise TeachError(
+                    f"labels.csv line {lineno}: no sun_elevation and sun_azimuth, and the "
+                    "session's model sees the sun's position", 422,
+                )  # fmt: skip
         n = 0
-        for row in rows:
+        for row, sun in zip(rows, suns, strict=True):
             image = _read_image(root / row["image"])
             mask = _read_mask(root / row["mask"], image.shape[:2]) if row.get("mask") else None
             if mask is None:
@@ -317,7 +382,7 @@ def load_answers_zip(station: Station, path: Path) -> int:
             info["source"] = f"upload:{row.get('source') or ''}"
             info = {k: v for k, v in info.items() if v is not None}
             seconds = row.get("seconds")
-            session.add(image, mask, row["label"], info=info,
+            session.add(image, mask, row["label"], info=info, sun=sun,
                         seconds=float(seconds) if seconds else None)  # fmt: skip
             n += 1
         return n

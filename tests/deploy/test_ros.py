@@ -589,6 +589,36 @@ def test_node_names_frames_under_the_sun_of_its_clock_place_and_heading(
 
 
 @pytest.mark.slow
+def test_node_names_frames_by_the_sun_table_exported_from_its_model(ros_env, renderer, tmp_path):
+    """A ``+sun`` model's sun table (``_lut:=``): each frame named by the grid sun nearest its
+    sun, as ColourNamer given the same file names it."""
+    import datetime as dt
+
+    from colourgym.deploy import ColourNamer, camera_sun, export_lut, pretrain, save_model
+    from colourgym.scene import make_scenario
+
+    model = pretrain(["buoys"], ["noon", "sunset"], learner="knn", n=200, people=3, seed=3,
+                     features="lab+sun", white_balance_cct=None)  # fmt: skip
+    path = save_model(model, tmp_path / "sun.cgm")
+    table = tmp_path / "sun-lut.npz"
+    export_lut(ColourNamer(model), table, cells=32, elevation=(-6, 30), step=(6, 45))
+    namer = ColourNamer.load(path, lut=table)
+    rng = np.random.default_rng(6)
+    scenes = [make_scenario("buoys", regime="golden-hour").sample(rng) for _ in range(2)]
+    images = np.stack([renderer.render(s, rng).image for s in scenes])
+    np.savez(tmp_path / "frames.npz", images=images)
+    stamp0 = dt.datetime(2026, 10, 15, 9, 0, tzinfo=dt.UTC).timestamp()
+    place = ("_latitude:=1.35", "_longitude:=103.68", "_heading:=280", f"_lut:={table}")
+    with _Node(ros_env, path, tmp_path / "sunlut.log", "namer_sunlut", *place) as node:
+        step = {"op": "publish", "frames": str(tmp_path / "frames.npz"), "stamp0": stamp0}
+        found = _run_client(ros_env, _plan(node, image_topic="/image", steps=[step]),
+                            tmp_path)[0]["frames"]  # fmt: skip
+    assert f"the sun lookup table {table}, 32^3 cells at 7 x 8 suns" in node.log()
+    suns = [camera_sun(stamp0 + i, 1.35, 103.68, 280.0) for i in range(len(images))]
+    _assert_found_as_namer_finds(namer, images, found, suns)
+
+
+@pytest.mark.slow
 def test_node_corrects_frames_by_the_learned_estimator_a_model_holds(ros_env, scenes, tmp_path):
     """A ``learned+lab`` model: the node estimates each frame's light by the file's estimator."""
     from colourgym.deploy import ColourNamer, pretrain, save_model

@@ -139,12 +139,12 @@ def test_an_answer_on_the_boat_keeps_its_frame_s_sun(namer, sunset):
         fresh.add(frame.image, mask, "red")
 
 
-def test_no_one_table_holds_it_but_onnx_takes_the_sun_as_inputs(namer, tmp_path):
-    from colourgym.deploy import export_lut, export_onnx
+def test_onnx_takes_the_sun_as_inputs(namer, tmp_path):
+    """(Its lookup table, one for each sun of a grid: ``test_sun_lut.py``.)"""
+    from colourgym.deploy import export_onnx
 
-    with pytest.raises(ColourGymError, match=r"--format lut.*sun's position.*ROS node"):
-        export_lut(namer, tmp_path / "t.npz")
-    assert not list(tmp_path.iterdir())
+    with pytest.raises(ColourGymError, match=r"has no one lookup table.*its sun table"):
+        _ = namer.lut
     pytest.importorskip("skl2onnx")
     ort = pytest.importorskip("onnxruntime")
     r = export_onnx(namer, tmp_path / "m.onnx", check_n=3000)
@@ -205,7 +205,7 @@ def test_evaluation_gives_the_model_each_frame_s_sun(namer):
 
 
 def test_no_sun_no_model(tmp_path):
-    """A room has no sun, a file of samples no sun positions, the teaching station neither."""
+    """A room has no sun, a file of samples no sun positions; the teaching station takes it."""
     from colourgym.deploy import read_samples
     from colourgym.teach._session import check_plain
 
@@ -217,5 +217,4 @@ def test_no_sun_no_model(tmp_path):
         pretrain(["buoys"], n=10, features="lab+sun", data=read_samples(csv))
     model = pretrain(["buoys"], ["noon"], learner="knn", n=12, people=2, features="lab+sun",
                      white_balance_cct=None)  # fmt: skip
-    with pytest.raises(ColourGymError, match=r"sun's position.*without \+sun"):
-        check_plain(model, "m.cgm")
+    check_plain(model, "m.cgm")  # the station gives each answer its frame's sun

@@ -18,7 +18,9 @@ Private parameters (``~name``), all optional:
     For the regions found without a ROI or mask topic.
 ``lut_cells`` (256), ``lut`` (none)
     The lookup table: cells a channel (256 holds every 8-bit colour; 64 builds about 15 times
-    faster), or a table exported from the model (``colourgym export --format lut``).
+    faster), or a table exported from the model (``colourgym export --format lut``): for a
+    model that sees the sun's position, its sun table, whose table of the grid sun nearest
+    each frame's names it (until a retrain, after which tables are filled per frame).
 ``frame_buffer`` (30)
     How many recent frames an answer may refer to (by stamp).
 ``save_path`` (none)
@@ -269,7 +271,9 @@ class NamerNode:
         self._timer = rospy.Timer(rospy.Duration(self.log_period), self._log_rate)
         info = namer.info()
         tables = (
-            f"lookup tables of {namer.lut_cells} cells a channel filled per frame "
+            f"the sun lookup table {_param('lut', '')}, {namer.sun_lut.describe()}"
+            if namer.sun_lut is not None
+            else f"lookup tables of {namer.lut_cells} cells a channel filled per frame "
             f"(the model sees {namer.sees})"
             if namer.pipeline.contextual
             else f"lookup table of {namer.lut_cells} cells a channel ready in {tables_s:.1f} s"

@@ -123,7 +123,9 @@ function showFrame(meta, bitmap) {
   teach.bitmap = bitmap;
   const info = meta.info || {};
   $("frameinfo").textContent = `frame ${meta.frame}` +
-    (info.regime ? ` · ${info.scenario} · ${info.regime} · scene ${info.scene_seed}` : "");
+    (info.regime ? ` · ${info.scenario} · ${info.regime} · scene ${info.scene_seed}` : "") +
+    (info.sun ? ` · sun ${info.sun[0].toFixed(1)}° up, ${info.sun[1].toFixed(0)}° from the heading` : "");
+  $("frameinfo").dataset.sun = info.sun ? info.sun.join(",") : "";
   draw();
 }
 
@@ -177,7 +179,8 @@ function plotLab(answers) {
 function showState(st) {
   const old = teach.state;
   teach.state = st;
-  $("source").textContent = st.source;
+  $("source").textContent = st.source + (st.sun ? ` · ${st.sun}` : "") +
+    (st.sees_sun ? " · the model sees the sun" : "");
   $("folder").textContent = st.folder.split("/").pop();
   $("folder").title = st.folder;
   $("count").textContent = String(st.answers.length);
