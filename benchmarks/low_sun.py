@@ -1,6 +1,7 @@
 """What a buoy's colour allows at low sun: k-NN on many of one person's answers in one light.
 
     python benchmarks/low_sun.py [--scenario buoys] [--n 1500] [--test 500] [--seed 3]
+        [--json benchmarks/results/low-sun/scores.json]
 
 For each regime (noon, golden hour, sunset): ``--n`` objects of the scenario and ``--test``
 others, observed as the day suite observes them (features mode, the fixed 5500 K camera, the
@@ -15,6 +16,8 @@ across the day, and 20 answers of the person, try to reach.
 from __future__ import annotations
 
 import argparse
+import json
+from pathlib import Path
 
 import numpy as np
 
@@ -52,14 +55,30 @@ def main(argv=None) -> int:
     ap.add_argument("--n", type=int, default=1500)
     ap.add_argument("--test", type=int, default=500)
     ap.add_argument("--seed", type=int, default=3)
+    ap.add_argument("--json", type=Path, help="also write the scores here, as the table reads them")
     args = ap.parse_args(argv)
     res = ceilings(args.scenario, args.n, args.test, args.seed)
-    head = ["regime", *PIPELINES, "answers = names"]
-    print("| " + " | ".join(head) + " |\n|" + "---|" * len(head))
-    for regime in REGIMES:
-        cells = [f"{res[(regime, p)]:.3f}" for p in PIPELINES]
-        print(f"| {regime} | " + " | ".join(cells) + f" | {res[(regime, 'agreement')]:.3f} |")
+    scores = {regime: {key: float(res[(regime, key)]) for key in (*PIPELINES, "agreement")}
+              for regime in REGIMES}  # fmt: skip
+    if args.json is not None:
+        args.json.parent.mkdir(parents=True, exist_ok=True)
+        record = {"scenario": args.scenario, "n": args.n, "test": args.test, "seed": args.seed,
+                  "scores": scores}  # fmt: skip
+        args.json.write_text(json.dumps(record, indent=2) + "\n")
+    print(table(scores), end="")
     return 0
+
+
+def table(scores: dict[str, dict[str, float]]) -> str:
+    """The scores by regime and pipeline as a Markdown table."""
+    head = ["regime", *PIPELINES, "answers = names"]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for regime in REGIMES:
+        cells = [f"{scores[regime][p]:.3f}" for p in PIPELINES]
+        lines.append(
+            f"| {regime} | " + " | ".join(cells) + f" | {scores[regime]['agreement']:.3f} |"
+        )
+    return "\n".join(lines) + "\n"
 
 
 if __name__ == "__main__":

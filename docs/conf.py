@@ -12,6 +12,7 @@ from __future__ import annotations
 import importlib
 import os
 import re
+import shutil
 from pathlib import Path
 
 os.environ.setdefault("PYOPENGL_PLATFORM", "egl")
@@ -81,7 +82,12 @@ PACKAGES = (
 
 
 def write_api_pages(out: Path = HERE / "api") -> None:
-    """One reference page per public package: an autosummary of its ``__all__``, in order."""
+    """One reference page per public package: an autosummary of its ``__all__``, in order.
+
+    The stubs autosummary made before are removed first: a name that left ``__all__`` (a
+    renamed class) must not keep a page.
+    """
+    shutil.rmtree(out / "generated", ignore_errors=True)
     out.mkdir(exist_ok=True)
     index = ["# API reference", "", "Every name below is in its package's `__all__`.", ""]
     index += ["```{toctree}", ":maxdepth: 1", ""] + [name for name in PACKAGES] + ["```", ""]
