@@ -161,6 +161,8 @@ BUILDERS: dict[str, Callable[[], str]] = {
     "day-learned": day_learned,
     "illuminant-pipelines": illuminant_pipelines,
     "low-sun": low_sun,
+    "day-sun": day_sun,
+    "day-sun-summary": day_sun_summary,
 }
 
 
