@@ -1,6 +1,7 @@
 """Render rate against a raw pyrender colour pass of the same scenes, in the same process.
 
-    python benchmarks/render_rate.py [--frames 200] [--sizes 160x120,320x240,640x480] [--json]
+    python benchmarks/render_rate.py [--frames 200] [--sizes 160x120,320x240,640x480]
+        [--turns 1] [--renders-only] [--json]
     PYOPENGL_PLATFORM=osmesa python benchmarks/render_rate.py      # the OSMesa backend
 
 Cases (each over the same pre-sampled totems scenes):
@@ -17,24 +18,29 @@ Cases (each over the same pre-sampled totems scenes):
 The ratio frame / baseline is what the spectral pipeline costs; it is comparable across
 machines where absolute times are not. Each size also reports per-frame medians of the raw
 pass and of the frame's stages (GL passes, compositing, camera), which hold steadier than
-the means where other work shares the machine.
+the means where other work shares the machine, and the process's CPU time besides the wall
+time (GL's own threads included). ``--turns N`` measures every size N times, the sizes in
+turn, each turn with the machine's load average before it (compare ratios within one run on a
+shared machine); ``--renders-only`` leaves out the patch sampler and scene sampling.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import platform
 import time
 
 import numpy as np
 
 
-def _time(fn, items) -> float:
-    start = time.perf_counter()
+def _time(fn, items) -> tuple[float, float]:
+    """Mean wall and CPU time (this process's, every thread) of ``fn`` over ``items``."""
+    start, cpu = time.perf_counter(), time.process_time()
     for item in items:
         fn(item)
-    return (time.perf_counter() - start) / len(items)
+    return (time.perf_counter() - start) / len(items), (time.process_time() - cpu) / len(items)
 
 
 def _stages(renderer, scenes, baseline) -> dict:
@@ -46,23 +52,29 @@ def _stages(renderer, scenes, baseline) -> dict:
     """
     names = ("baseline", "passes", "compose", "camera")
     times = {k: [] for k in names}
+    cpu = {k: [] for k in names}
     noise = np.random.default_rng(1)
     for scene in scenes:
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         baseline(scene)
-        t1 = time.perf_counter()
+        t1, c1 = time.perf_counter(), time.process_time()
         passes = renderer._passes(scene)
-        t2 = time.perf_counter()
+        t2, c2 = time.perf_counter(), time.process_time()
         composed = renderer._compose(scene, passes)
-        t3 = time.perf_counter()
+        t3, c3 = time.perf_counter(), time.process_time()
         renderer._finish(scene, composed, noise)
-        t4 = time.perf_counter()
-        for k, dt in zip(names, (t1 - t0, t2 - t1, t3 - t2, t4 - t3), strict=True):
+        t4, c4 = time.perf_counter(), time.process_time()
+        for k, dt, dc in zip(names, (t1 - t0, t2 - t1, t3 - t2, t4 - t3),
+                             (c1 - c0, c2 - c1, c3 - c2, c4 - c3), strict=True):  # fmt: skip
             times[k].append(dt * 1e3)
+            cpu[k].append(dc * 1e3)
     out = {k: round(float(np.median(v)), 1) for k, v in times.items()}
     out["frame"] = round(out["passes"] + out["compose"] + out["camera"], 1)
     out["ratio"] = round(out["frame"] / out["baseline"], 2)
-    return out
+    cpu_out = {k: round(float(np.median(v)), 1) for k, v in cpu.items()}
+    cpu_out["frame"] = round(cpu_out["passes"] + cpu_out["compose"] + cpu_out["camera"], 1)
+    cpu_out["ratio"] = round(cpu_out["frame"] / cpu_out["baseline"], 2)
+    return {**out, "cpu": cpu_out}
 
 
 def measure(width: int, height: int, frames: int) -> dict:
@@ -83,17 +95,22 @@ def measure(width: int, height: int, frames: int) -> dict:
         renderer._renderer.render(prs, flags=pyrender.RenderFlags.SHADOWS_DIRECTIONAL)
 
     noise = np.random.default_rng(1)
-    t_base = _time(baseline, scenes)
-    t_frame = _time(lambda s: renderer.render(s, noise), scenes)
+    load = os.getloadavg()[0]
+    t_base, c_base = _time(baseline, scenes)
+    t_frame, c_frame = _time(lambda s: renderer.render(s, noise), scenes)
     stages = _stages(renderer, scenes, baseline)
     renderer.close()
     return {
         "size": f"{width}x{height}",
         "frames": frames,
+        "load_before": round(load, 2),
         "baseline_ms": round(t_base * 1e3, 2),
         "frame_ms": round(t_frame * 1e3, 2),
         "frame_fps": round(1.0 / t_frame, 1),
         "ratio_frame_to_baseline": round(t_frame / t_base, 2),
+        "baseline_cpu_ms": round(c_base * 1e3, 2),
+        "frame_cpu_ms": round(c_frame * 1e3, 2),
+        "ratio_cpu": round(c_frame / c_base, 2),
         "median_ms": stages,
         "gl_renderer": gl["renderer"],
         "platform": renderer.platform,
@@ -178,23 +195,39 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--frames", type=int, default=200)
     parser.add_argument("--sizes", default="160x120,320x240,640x480")
+    parser.add_argument("--turns", type=int, default=1)
+    parser.add_argument("--renders-only", action="store_true")
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args()
-    results = [
-        measure(*(int(v) for v in size.split("x")), args.frames) for size in args.sizes.split(",")
-    ]
-    extra = {**patch_rate(), "machine": platform.platform()}
+    sizes = [tuple(int(v) for v in size.split("x")) for size in args.sizes.split(",")]
+    results = []
+    for turn in range(1, args.turns + 1):
+        for width, height in sizes:
+            results.append({"turn": turn, **measure(width, height, args.frames)})
+            if not args.json:
+                _print(results[-1])
+    extra = {} if args.renders_only else patch_rate()
+    extra["machine"] = platform.platform()
     if args.json:
         print(json.dumps({"renders": results, **extra}, indent=2))
         return
-    for r in results:
-        print(
-            f"{r['size']:>8s} {r['platform']}: baseline {r['baseline_ms']:6.2f} ms, "
-            f"frame {r['frame_ms']:6.2f} ms ({r['frame_fps']} fps), ratio "
-            f"{r['ratio_frame_to_baseline']}; per-frame medians {r['median_ms']}"
-        )
     for k, v in extra.items():
         print(f"{k}: {v}")
+
+
+def _print(r: dict) -> None:
+    m, c = r["median_ms"], r["median_ms"]["cpu"]
+    print(
+        f"turn {r['turn']} {r['size']:>8s} {r['platform']} (load {r['load_before']}): "
+        f"baseline {r['baseline_ms']:6.2f} ms, frame {r['frame_ms']:6.2f} ms "
+        f"({r['frame_fps']} fps), ratio {r['ratio_frame_to_baseline']} (CPU "
+        f"{r['baseline_cpu_ms']:.2f} / {r['frame_cpu_ms']:.2f} ms, {r['ratio_cpu']}); "
+        f"per-frame medians: raw pass {m['baseline']}, GL passes {m['passes']}, compositing "
+        f"{m['compose']}, camera {m['camera']}, frame {m['frame']} ms, ratio {m['ratio']} "
+        f"(CPU {c['baseline']}, {c['passes']}, {c['compose']}, {c['camera']}, {c['frame']} ms, "
+        f"ratio {c['ratio']})",
+        flush=True,
+    )
 
 
 if __name__ == "__main__":

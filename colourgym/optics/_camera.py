@@ -23,6 +23,8 @@ _LUT_SIZE = 65536
 #: half a megabyte of raw signal, what a core's cache holds beside its temporaries.
 _BAND_PIXELS = 20480
 
+#: Pixels in each band that :meth:`CameraPipeline.highlight` takes at a time.
+_HIGHLIGHT_BAND = 16384
 #: White-balance modes; the last three are computed from the frame.
 WHITE_BALANCES = ("daylight", "scene", "grey-world", "shades-of-grey", "white-patch")
 #: The white-patch white balance's bright level: each channel's value above which this share
@@ -84,7 +86,7 @@ def top_mean(values: np.ndarray, share: float, weights: np.ndarray | None = None
         values = values.ravel()
         n = share * len(values)
         k = min(int(math.ceil(n)), len(values))
-        top = np.partition(values, len(values) - k)[len(values) - k :]
+        top = _largest(values, k)
         top, weights = np.sort(top)[::-1], np.ones(k)
     else:
         weights = np.broadcast_to(np.asarray(weights, dtype=float), values.shape)
@@ -96,6 +98,43 @@ def top_mean(values: np.ndarray, share: float, weights: np.ndarray | None = None
     total = (taken * top).sum(axis=-1)
     out = total / np.maximum(np.reshape(n, np.shape(total)), 1e-300)
     return float(out) if np.ndim(out) == 0 else out
+
+
+def _largest(values: np.ndarray, k: int) -> np.ndarray:
+    """The ``k`` largest of ``values`` (1-D), in no order: those ``np.partition`` finds.
+
+    Of a large array, first only those not below a level that at least ``k`` of them
+    reach (from every 16th value, the level about ``2 k`` of all reach; NaN, which
+    partition takes for the largest, is never below it; all of them where fewer than ``k``
+    reach it): the same values, for a pass over them instead of a partition of them all.
+    """
+    size = len(values)
+    if 0 < k and size >= 4096 and 16 * k <= size:
+        sample = values[::16]
+        j = min(len(sample), 2 * (k // 16) + 8)
+        level = np.partition(sample, len(sample) - j)[len(sample) - j]
+        above = values[~(values < level)]
+        if len(above) >= k:
+            return np.partition(above, len(above) - k)[len(above) - k :]
+    return np.partition(values, size - k)[size - k :]
+
+
+def _above_floor(green: np.ndarray) -> bool:
+    """Whether every one of ``green`` (1-D) lies above the matrix meter's floor, surely.
+
+    The floor is :data:`METER_FLOOR` times their mean as :func:`_column_means` sums it,
+    in order; of positive numbers that sum and numpy's pairwise one are each within a
+    relative ``n 2^-53`` of the exact sum, so the pairwise mean a millionth higher bounds
+    it. Where all lie above that bound, the floor takes none of them, whatever it is to the
+    last bit, and need not be summed.
+    """
+    if not len(green):
+        return False
+    least = float(green.min())
+    if not least > 0.0:  # (NaN too)
+        return False
+    bound = float(green.mean()) * (1.0 + 1e-6) * METER_FLOOR
+    return bool(np.isfinite(bound)) and least > max(bound, 1e-30)
 
 
 def _column_means(values: np.ndarray) -> np.ndarray:
@@ -322,11 +361,31 @@ class CameraPipeline:
         """
         raw = np.asarray(raw, dtype=float)
         m = self._highlight_map
-        r, g, b = raw[..., 0], raw[..., 1], raw[..., 2]
-        out = r * m[0, 0] + g * m[1, 0] + b * m[2, 0]
-        for c in (1, 2):  # channel by channel: faster than a product with a 3x3 matrix
-            np.maximum(out, r * m[0, c] + g * m[1, c] + b * m[2, c], out=out)
-        return out
+        if raw.shape[-1:] != (3,) or raw.ndim < 2:
+            r, g, b = raw[..., 0], raw[..., 1], raw[..., 2]
+            out = r * m[0, 0] + g * m[1, 0] + b * m[2, 0]
+            for c in (1, 2):  # channel by channel: faster than a product with a 3x3 matrix
+                np.maximum(out, r * m[0, c] + g * m[1, c] + b * m[2, c], out=out)
+            return out
+        # The same, each column ``(r m0 + g m1) + b m2``, a band of pixels at a time into
+        # buffers the processor's cache holds.
+        flat = raw.reshape(-1, 3)
+        out = np.empty(len(flat))
+        column, term = np.empty(_HIGHLIGHT_BAND), np.empty(_HIGHLIGHT_BAND)
+        for start in range(0, len(flat), _HIGHLIGHT_BAND):
+            band = flat[start : start + _HIGHLIGHT_BAND]
+            r, g, b = band[:, 0], band[:, 1], band[:, 2]
+            best, col, t = out[start : start + len(band)], column[: len(band)], term[: len(band)]
+            for c in (0, 1, 2):
+                into = best if c == 0 else col
+                np.multiply(r, m[0, c], out=into)
+                np.multiply(g, m[1, c], out=t)
+                into += t
+                np.multiply(b, m[2, c], out=t)
+                into += t
+                if c:
+                    np.maximum(best, col, out=best)
+        return out.reshape(raw.shape[:-1])
 
     @cached_property
     def _highlight_map(self) -> np.ndarray:
@@ -382,9 +441,12 @@ class CameraPipeline:
                 flat, 1.0 - WHITE_PATCH_SHARE, axis=0, method="inverted_cdf"
             )
         if "log_mean" in wanted:
-            green = out["mean"][1] if "mean" in out else _column_means(flat[:, 1:2])[0]
-            floor = max(float(green) * METER_FLOOR, 1e-30)
-            out["log_mean"] = float(np.exp(np.log(np.maximum(flat[:, 1], floor)).mean()))
+            logs = np.ascontiguousarray(flat[:, 1], dtype=float)
+            if "mean" in out or not _above_floor(logs):
+                green = out["mean"][1] if "mean" in out else _column_means(logs[:, None])[0]
+                floor = max(float(green) * METER_FLOOR, 1e-30)
+                np.maximum(logs, floor, out=logs)
+            out["log_mean"] = float(np.exp(np.log(logs, out=logs).mean()))
         if "highlight" in wanted:
             out["highlight"] = top_mean(self.highlight(flat), HIGHLIGHT_SHARE)
         return {k: out[k] for k in _FRAME_STATISTICS if k in out}
@@ -462,11 +524,46 @@ class CameraPipeline:
         h, w = raw.shape[:2]
         rows = max(1, _BAND_PIXELS // max(w, 1))
         image = np.empty(raw.shape, dtype=np.uint8)
+        gains = np.asarray(gains)
+        if (raw.dtype != np.float64 or raw.ndim != 3 or not isinstance(exposure, float)
+                or gains.shape != raw.shape[-1:]):  # fmt: skip
+            for top in range(0, h, rows):
+                band = raw[top : top + rows] * exposure
+                if rng is not None:
+                    band = self.add_noise(band, rng)
+                image[top : top + rows] = self.to_srgb8(band, gains)
+            return self.jpeg(image)
+        # The same steps into buffers kept from band to band (each step the same product,
+        # sum, clip or conversion of each number as in add_noise, to_linear_srgb and
+        # encode8, the noise drawn into place as standard_normal draws it).
+        matrix = self.correction.T
+        shot, read = self.model.shot_noise, self.model.read_noise
+        shape = (min(rows, h), *raw.shape[1:])
+        signal, sigma, noise = np.empty(shape), np.empty(shape), np.empty(shape)
+        index = np.empty(shape, dtype=np.intp)
+        lut = self._encode_lut
         for top in range(0, h, rows):
-            band = raw[top : top + rows] * exposure
+            m = min(rows, h - top)
+            a, b, c, k = signal[:m], sigma[:m], noise[:m], index[:m]
+            np.multiply(raw[top : top + m], exposure, out=a)
+            x = a
             if rng is not None:
-                band = self.add_noise(band, rng)
-            image[top : top + rows] = self.to_srgb8(band, gains)
+                np.maximum(a, 0.0, out=b)
+                np.sqrt(b, out=b)
+                b *= shot
+                b += read
+                rng.standard_normal(out=c)
+                c *= b
+                c += a
+                x = c
+            for ch in range(b.shape[-1]):  # the white balance, a channel at a time
+                np.multiply(x[..., ch], gains[ch], out=b[..., ch])
+            np.matmul(b, matrix, out=a)  # the colour correction, row by row
+            np.clip(a, 0.0, 1.0, out=a)
+            a *= _LUT_SIZE - 1
+            a += 0.5
+            np.copyto(k, a, casting="unsafe")  # truncated, as astype(np.int32)
+            np.take(lut, k, out=image[top : top + m])
         return self.jpeg(image)
 
     def encode8(self, linear: np.ndarray, dtype=np.uint8) -> np.ndarray:

@@ -392,7 +392,8 @@ FRAME_TOLERANCE = 2e-3
 FACET_SIZE = 0.01
 
 
-def sea_frame(camera, rays: np.ndarray, empty: np.ndarray, light: SeaLight, facets=None):
+def sea_frame(camera, rays: np.ndarray, empty: np.ndarray, light: SeaLight, facets=None,
+              below=None):  # fmt: skip
     """The background of a whole frame at sea: sky, water, glitter and the sun's disc.
 
     :func:`sea_background` as a frame's pixels see it, ``(h, w, 3)`` (meaningful where
@@ -411,11 +412,13 @@ def sea_frame(camera, rays: np.ndarray, empty: np.ndarray, light: SeaLight, face
     background on the ``empty`` pixels (:class:`Unmetered`): what a camera's meter does
     not read (the disc saturates the sensor; the sparkle changes from frame to frame as the
     waves move, and the meter settles over many frames). ``facets``: :func:`facet_counts`
-    of the frame's rays, ``(h * w,)``, if at hand (they are the camera's alone).
+    of the frame's rays, ``(h * w,)``, if at hand (they are the camera's alone), as
+    ``below``, ``rays[..., 2] < 0``.
     """
     one = light.take(np.zeros(1, dtype=np.int64))
     h, w = empty.shape
-    below = rays[..., 2] < 0
+    if below is None:
+        below = rays[..., 2] < 0
     glints = bool(one.beam[0] > 0)
     out, fields = _interpolated(lambda r: _sea_fields(r, one), camera, rays, empty, below,
                                 one.sun[0], glint=glints)  # fmt: skip
@@ -641,7 +644,7 @@ def _interpolated(f, camera, rays, need, below, sun, glint=True):
     redo = np.repeat(np.repeat(grown, k, axis=0)[:h], k, axis=1)[:, :w] & need
     redo = np.flatnonzero(redo)  # once, for the three arrays indexed by it
     if len(redo):
-        exact = f(rays.reshape(-1, 3)[redo])
+        exact = f(np.take(rays.reshape(-1, 3), redo, axis=0))  # (as [redo], faster)
         out.reshape(-1, 3)[redo] = exact[:, :3]
         if glint:
             fields.reshape(-1, 2)[redo] = exact[:, 3:]

@@ -40,6 +40,7 @@ from __future__ import annotations
 import functools
 import math
 import os
+import sys
 from typing import Any, cast
 
 import numpy as np
@@ -121,6 +122,25 @@ def _code_index(octahedral: np.ndarray, at: np.ndarray) -> np.ndarray:
     index = octahedral[..., 0].ravel()[at].astype(np.int64) << 8
     index |= octahedral[..., 1].ravel()[at]
     return index
+
+
+def _rows(table: np.ndarray, at: np.ndarray) -> np.ndarray:
+    """``table[at]``: the rows ``at`` of a 2-D table, by ``np.take``.
+
+    The same rows, copied a row at a time: some four times faster than indexing for rows of
+    a few numbers.
+    """
+    return np.take(table, at, axis=0)
+
+
+def _codes(seg_img: np.ndarray) -> np.ndarray:
+    """``(h, w)`` int64 the parts' codes of a segmentation pass: red + (green << 8).
+
+    The red and green bytes side by side are that number as a little-endian ``uint16``.
+    """
+    if sys.byteorder == "little" and seg_img.flags.c_contiguous and seg_img.shape[-1] % 2 == 0:
+        return seg_img.view(np.uint16)[..., 0].astype(np.int64)
+    return seg_img[..., 0].astype(np.int64) + (seg_img[..., 1].astype(np.int64) << 8)
 
 
 def _unit_normals(octahedral: np.ndarray) -> np.ndarray:
@@ -221,7 +241,20 @@ def _far_faces_renderer():
     light's uniforms, the shadow map's texture, the GL state), the same for every part, is
     set once a pass, and each uniform's location asked of GL once. At 160x120 that was
     about a third of the passes' time; the pixels, codes and depths are the same.
+
+    And only where the parts are (:func:`drawn_box`): each offscreen pass clears, draws,
+    resolves and reads back the rectangle that holds every vertex's projection (the rest of
+    its frame is the clear colour and depth, set in numpy), and the shadow pass clears the
+    texels it or the last one drew, draws only about the parts (every texel outside is then
+    as a whole clear leaves it: the shading reads it far from the parts too, at an edge
+    whose fragment's position is extrapolated). A segmentation pass, drawn without
+    multisampling, resolves its colour and depth in one blit; each of the frame's passes
+    may draw into framebuffers of its own (``target``) and be read after the next is drawn
+    (``defer``, :class:`Pending`), so GL draws one while the next is sent instead of
+    waiting between them. At 640x480 the parts' rectangle is about a quarter of the frame;
+    the clears, blits and reads were most of the segmentation passes' time.
     """
+    import contextlib
     import ctypes
     import sys
 
@@ -250,6 +283,92 @@ def _far_faces_renderer():
         depth[far] = 0.0
         return depth
 
+    def drawn_box(points, view_projection, size, margin):
+        """The rectangle of a render target outside which nothing of a pass is drawn.
+
+        ``(x0, y0, x1, y1)`` in GL's window coordinates (pixels or texels, rows from the
+        bottom) of a ``size`` ``(width, height)`` target seen through ``view_projection``:
+        the bounds of the projections of ``points`` (``(n, 3)``, every vertex the pass
+        draws, in the world), widened by ``margin`` and clipped to the target. A
+        triangle's projection lies within its corners' while all of them are in front of
+        the eye (clipping only takes parts of it away), so no fragment falls outside.
+        ``None`` (the whole target) without ``points``, where one lies at or behind the
+        eye's plane, or where the rectangle would take the whole target anyway;
+        ``(0, 0, 0, 0)`` where nothing is drawn.
+        """
+        if points is None:
+            return None
+        if not len(points):
+            return (0, 0, 0, 0)
+        clip = view_projection[:, :3] @ points.T + view_projection[:, 3:]  # (4, n)
+        w = clip[3]
+        if not (w > 1e-6).all():
+            return None
+        x, y = clip[0] / w, clip[1] / w
+        extent = np.asarray(size, dtype=float)
+        start = np.floor((np.array([x.min(), y.min()]) + 1.0) / 2.0 * extent) - margin
+        stop = np.ceil((np.array([x.max(), y.max()]) + 1.0) / 2.0 * extent) + margin
+        if not (np.isfinite(start).all() and np.isfinite(stop).all()):
+            return None
+        x0, y0 = (int(v) for v in np.clip(start, 0, extent))
+        x1, y1 = (int(v) for v in np.clip(stop, 0, extent))
+        # Whole groups of 4 columns: rows of RGB bytes then need no padding when read.
+        x0, x1 = x0 - x0 % 4, min(size[0], x1 + (-x1) % 4)
+        if x1 % 4 and x1 - x0 < size[0]:
+            return None
+        if x1 <= x0 or y1 <= y0:
+            return (0, 0, 0, 0)
+        if (x0, y0, x1, y1) == (0, 0, size[0], size[1]):
+            return None
+        return (x0, y0, x1, y1)
+
+    def resolve(fb_ms, fb, size, box, clear, read, rgba, seg, z_near, z_far):
+        """A pass's colour (and depth, if ``read`` is ``"both"``) from its framebuffers.
+
+        Only the rectangle ``box`` (:func:`drawn_box`; ``None``: the whole frame) is
+        resolved and read; the rest of the frame holds the ``clear`` colour and depth 1
+        (linear 0). A segmentation pass (``seg``: drawn without multisampling, every sample
+        of a pixel the same) resolves colour and depth in one blit.
+        """
+        width, height = size
+        form, channels = (GL.GL_RGBA, 4) if rgba else (GL.GL_RGB, 3)
+        x0, y0, x1, y1 = (0, 0, width, height) if box is None else box
+        w, h = x1 - x0, y1 - y0
+        colour = np.empty((height, width, channels), dtype=np.uint8)
+        colour[...] = np.asarray(clear[:channels]) * 255
+        depth = np.zeros((height, width), dtype=np.float32) if read == "both" else None
+        if not (w and h):
+            return colour, depth
+        # The rows of the box, top first (GL's rows are from the bottom).
+        rows = slice(height - y1, height - y0)
+        GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, fb_ms)
+        GL.glBindFramebuffer(GL.GL_DRAW_FRAMEBUFFER, fb)
+        if depth is not None and seg:
+            GL.glBlitFramebuffer(x0, y0, x1, y1, x0, y0, x1, y1,
+                                 GL.GL_COLOR_BUFFER_BIT | GL.GL_DEPTH_BUFFER_BIT,
+                                 GL.GL_NEAREST)  # fmt: skip
+        else:
+            GL.glBlitFramebuffer(x0, y0, x1, y1, x0, y0, x1, y1,
+                                 GL.GL_COLOR_BUFFER_BIT, GL.GL_LINEAR)  # fmt: skip
+            if depth is not None:
+                GL.glBlitFramebuffer(x0, y0, x1, y1, x0, y0, x1, y1,
+                                     GL.GL_DEPTH_BUFFER_BIT, GL.GL_NEAREST)  # fmt: skip
+        GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, fb)
+        if depth is not None:
+            buf = GL.glReadPixels(x0, y0, w, h, GL.GL_DEPTH_COMPONENT, GL.GL_FLOAT)
+            depth[rows, x0:x1] = linear_depth(buf, w, h, z_near, z_far)
+        buf = GL.glReadPixels(x0, y0, w, h, form, GL.GL_UNSIGNED_BYTE)
+        colour[rows, x0:x1] = np.frombuffer(buf, dtype=np.uint8).reshape(h, w, channels)[::-1]
+        return colour, depth
+
+    def cover(a, b):
+        """The least rectangle that holds rectangles ``a`` and ``b`` (:func:`drawn_box`)."""
+        if a[2] <= a[0] or a[3] <= a[1]:
+            return b
+        if b[2] <= b[0] or b[3] <= b[1]:
+            return a
+        return (min(a[0], b[0]), min(a[1], b[1]), max(a[2], b[2]), max(a[3], b[3]))
+
     def plain(primitive) -> bool:
         """Whether a lean pass (``FarFacesRenderer._lean_draws``) may draw a primitive.
 
@@ -271,6 +390,19 @@ def _far_faces_renderer():
         #: Whether the pass keeps the shadow map the previous pass drew (the same light and
         #: geometry).
         keep_shadow_map = False
+        #: Which framebuffers the pass draws into (:meth:`_framebuffers`): 0 pyrender's.
+        target = 0
+        #: Whether the pass leaves its framebuffers to be read later: it returns a
+        #: :class:`Pending` instead of its colour and depth.
+        defer = False
+        #: ``(n, 3)`` every vertex the pass draws, in the world (:func:`drawn_box`), if
+        #: known: only the rectangle about them is then cleared, drawn and read back.
+        points = None
+        #: The rectangle (:func:`drawn_box`) the last lean forward pass cleared, drew and
+        #: reads back; ``None``: the whole frame.
+        _box: tuple[int, int, int, int] | None = None
+        #: The colour that pass cleared its frame to.
+        _clear: tuple = (0.0, 0.0, 0.0, 0.0)
 
         def _shadow_mapping_pass(self, scene, light_node, flags):
             if self.keep_shadow_map:
@@ -278,12 +410,38 @@ def _far_faces_renderer():
             GL.glFrontFace(GL.GL_CW)
             try:
                 if not self._lean(scene, flags):
+                    if light_node.light.shadow_texture is not None:  # drawn anywhere
+                        light_node.light.shadow_texture._drawn_box = None
                     return super()._shadow_mapping_pass(scene, light_node, flags)
-                self._configure_shadow_mapping_viewport(light_node.light, flags)
-                self._lean_draws(scene, flags, None, depth_only=True, light_node=light_node)
+                # Only the texels the parts cover are drawn, and only those cleared that
+                # this pass or the last one drew: every other texel is as a clear of the
+                # whole map leaves it. The shading reads the map far from the parts too
+                # (at a multisampled edge a fragment's position is extrapolated).
+                texture = light_node.light.shadow_texture
+                V, P = self._get_light_cam_matrices(scene, light_node, flags)
+                box = drawn_box(self.points, P @ V, (texture.width, texture.height), 2)
+                last = getattr(texture, "_drawn_box", None)
+                with self._scissor(None if box is None or last is None else cover(box, last)):
+                    self._configure_shadow_mapping_viewport(light_node.light, flags)
+                    self._lean_draws(scene, flags, None, depth_only=True, light_node=light_node)
+                texture._drawn_box = box
                 return None
             finally:
                 GL.glFrontFace(GL.GL_CCW)
+
+        @staticmethod
+        @contextlib.contextmanager
+        def _scissor(box):
+            """Clear and draw within ``box`` only (the whole target if ``None``)."""
+            if box is None:
+                yield
+                return
+            GL.glEnable(GL.GL_SCISSOR_TEST)
+            GL.glScissor(box[0], box[1], box[2] - box[0], box[3] - box[1])
+            try:
+                yield
+            finally:
+                GL.glDisable(GL.GL_SCISSOR_TEST)
 
         def render(self, scene, flags, seg_node_map=None):
             self._rgba = bool(flags & RenderFlags.RGBA)
@@ -465,43 +623,89 @@ def _far_faces_renderer():
             if not self._lean(scene, flags):
                 return super()._forward_pass(scene, flags, seg_node_map)
             self._configure_forward_pass_viewport(flags)
+            offscreen = bool(flags & RenderFlags.OFFSCREEN)
+            if offscreen and self.target:
+                GL.glBindFramebuffer(GL.GL_DRAW_FRAMEBUFFER, self._framebuffers()[0])
             if flags & RenderFlags.SEG:
-                GL.glClearColor(0.0, 0.0, 0.0, 1.0)
+                self._clear = (0.0, 0.0, 0.0, 1.0)
                 seg_node_map = {} if seg_node_map is None else seg_node_map
             else:
-                GL.glClearColor(*scene.bg_color)
-            GL.glClear(GL.GL_COLOR_BUFFER_BIT | GL.GL_DEPTH_BUFFER_BIT)
-            if flags & RenderFlags.SEG:
-                GL.glDisable(GL.GL_MULTISAMPLE)
-            else:
-                GL.glEnable(GL.GL_MULTISAMPLE)
-            self._lean_draws(scene, flags, seg_node_map)
-            if flags & RenderFlags.OFFSCREEN:
+                self._clear = tuple(float(c) for c in scene.bg_color)
+            GL.glClearColor(*self._clear)
+            # Offscreen, only the rectangle about the parts is cleared, drawn and read back
+            # (:meth:`_read_main_framebuffer`): no fragment falls outside it, where the
+            # frame keeps its clear colour (0 or 1 in each channel, exactly 0 or 255 in
+            # bytes) and depth.
+            self._box = None
+            if offscreen and all(c in (0.0, 1.0) for c in self._clear):
+                V, P = self._get_camera_matrices(scene)
+                size = (self.viewport_width, self.viewport_height)
+                self._box = drawn_box(self.points, P @ V, size, 2)
+            with self._scissor(self._box):
+                GL.glClear(GL.GL_COLOR_BUFFER_BIT | GL.GL_DEPTH_BUFFER_BIT)
+                if flags & RenderFlags.SEG:
+                    GL.glDisable(GL.GL_MULTISAMPLE)
+                else:
+                    GL.glEnable(GL.GL_MULTISAMPLE)
+                self._lean_draws(scene, flags, seg_node_map)
+            if offscreen:
                 return self._read_main_framebuffer(scene, flags)
             return None
+
+        def _framebuffers(self):
+            """The multisampled framebuffer the pass draws into and the one it resolves to.
+
+            pyrender's for :attr:`target` 0, others of the same kind (made once, at the
+            viewport's size) for the others.
+            """
+            if not self.target:
+                return self._main_fb_ms, self._main_fb
+            size = (self.viewport_width, self.viewport_height)
+            made = self.__dict__.setdefault("_targets", {})
+            if self.target in made and made[self.target][0] != size:
+                self._delete_target(self.target)
+            if self.target not in made:
+                buffers = [int(b) for b in GL.glGenRenderbuffers(4)]
+                for buffer, form, samples in zip(
+                    buffers, (GL.GL_RGBA, GL.GL_DEPTH_COMPONENT24) * 2, (4, 4, 0, 0),
+                    strict=True,
+                ):  # fmt: skip
+                    GL.glBindRenderbuffer(GL.GL_RENDERBUFFER, buffer)
+                    if samples:
+                        GL.glRenderbufferStorageMultisample(GL.GL_RENDERBUFFER, samples, form,
+                                                            *size)  # fmt: skip
+                    else:
+                        GL.glRenderbufferStorage(GL.GL_RENDERBUFFER, form, *size)
+                fbs = [int(GL.glGenFramebuffers(1)) for _ in range(2)]
+                for fb, (colour, depth) in zip(fbs, (buffers[:2], buffers[2:]), strict=True):
+                    GL.glBindFramebuffer(GL.GL_DRAW_FRAMEBUFFER, fb)
+                    GL.glFramebufferRenderbuffer(GL.GL_DRAW_FRAMEBUFFER, GL.GL_COLOR_ATTACHMENT0,
+                                                 GL.GL_RENDERBUFFER, colour)  # fmt: skip
+                    GL.glFramebufferRenderbuffer(GL.GL_DRAW_FRAMEBUFFER, GL.GL_DEPTH_ATTACHMENT,
+                                                 GL.GL_RENDERBUFFER, depth)  # fmt: skip
+                made[self.target] = (size, fbs, buffers)
+            return tuple(made[self.target][1])
+
+        def _delete_target(self, target):
+            _, fbs, buffers = self.__dict__.get("_targets", {}).pop(target)
+            GL.glDeleteFramebuffers(len(fbs), fbs)
+            GL.glDeleteRenderbuffers(len(buffers), buffers)
+
+        def delete(self):
+            for target in list(self.__dict__.get("_targets", {})):
+                self._delete_target(target)
+            super().delete()
 
         def _read_main_framebuffer(self, scene, flags):
             if self.read is None or sys.platform == "darwin" or flags & RenderFlags.DEPTH_ONLY:
                 return super()._read_main_framebuffer(scene, flags)
-            width, height = self._main_fb_dims
-            GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, self._main_fb_ms)
-            GL.glBindFramebuffer(GL.GL_DRAW_FRAMEBUFFER, self._main_fb)
-            GL.glBlitFramebuffer(0, 0, width, height, 0, 0, width, height,
-                                 GL.GL_COLOR_BUFFER_BIT, GL.GL_LINEAR)  # fmt: skip
-            depth = None
-            if self.read == "both":
-                GL.glBlitFramebuffer(0, 0, width, height, 0, 0, width, height,
-                                     GL.GL_DEPTH_BUFFER_BIT, GL.GL_NEAREST)  # fmt: skip
-            GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, self._main_fb)
-            if self.read == "both":
-                buf = GL.glReadPixels(0, 0, width, height, GL.GL_DEPTH_COMPONENT, GL.GL_FLOAT)
-                camera = scene.main_camera_node.camera
-                depth = linear_depth(buf, width, height, camera.znear, camera.zfar)
-            rgba = bool(flags & RenderFlags.RGBA)
-            form, channels = (GL.GL_RGBA, 4) if rgba else (GL.GL_RGB, 3)
-            buf = GL.glReadPixels(0, 0, width, height, form, GL.GL_UNSIGNED_BYTE)
-            colour = np.frombuffer(buf, dtype=np.uint8).reshape(height, width, channels)
-            return np.flip(colour, axis=0), depth
+            camera = scene.main_camera_node.camera
+            pending = functools.partial(
+                resolve, *self._framebuffers(), (self.viewport_width, self.viewport_height),
+                self._box, self._clear, self.read, bool(flags & RenderFlags.RGBA),
+                bool(flags & RenderFlags.SEG), camera.znear, camera.zfar,
+            )  # fmt: skip
+            return Pending(pending) if self.defer else pending()
 
         def read_depth_buf(self):
             if self.read is None:
@@ -524,6 +728,18 @@ def _far_faces_renderer():
             return np.flip(np.frombuffer(buf, dtype=np.uint8).reshape(height, width, 4), axis=0)
 
     return FarFacesRenderer
+
+
+class Pending:
+    """A pass drawn and not yet read back: ``read()`` gives its colour and depth.
+
+    Reading a pass waits for GL to finish drawing it; the frame draws its passes into
+    framebuffers of their own (:func:`_far_faces_renderer`) and reads them after the last,
+    so GL draws one while the next is sent. It must be read in its renderer's context.
+    """
+
+    def __init__(self, read) -> None:
+        self.read = read
 
 
 def _release_offscreen(offscreen) -> None:
@@ -553,6 +769,13 @@ _IN_PLANE = 0.005
 #: Tables of the camera alone (rays, view terms, the water's, the smear) a renderer keeps
 #: before it starts again: more means cameras that move every scene.
 _CAMERA_TABLES = 64
+
+
+def _world_points(mesh, poses: np.ndarray) -> np.ndarray:
+    """``(k * n, 3)`` the ``n`` vertices of a pyrender ``mesh`` at each of ``poses``."""
+    vertices = np.concatenate([p.positions for p in mesh.primitives]).astype(float)
+    moved = vertices @ poses[:, :3, :3].transpose(0, 2, 1) + poses[:, None, :3, 3]
+    return moved.reshape(-1, 3)
 
 
 def _slope_kernel(elevation: np.ndarray, sigma: float) -> tuple[np.ndarray, np.ndarray] | None:
@@ -588,7 +811,7 @@ def _dome_on_faces(basis: np.ndarray, at: np.ndarray, dome, tables) -> np.ndarra
     Each spectrum's irradiance at the normal times the part's (code ``at``) response to it,
     summed (matrix-vector products: a (m, 9) @ (9, 3) product is many times slower in BLAS).
     """
-    total = sum(by_channel((basis @ sh)[:, None], table[at])
+    total = sum(by_channel((basis @ sh)[:, None], _rows(table, at))
                 for sh, table in zip(dome.sh[0], tables, strict=True))  # fmt: skip
     return cast("np.ndarray", total)  # one term at least: never sum's start, 0
 
@@ -628,6 +851,10 @@ class PyrenderRenderer:
         Resolution of the sun's shadow map.
     """
 
+    #: Whether the frame's passes are drawn each into framebuffers of its own and read
+    #: after the last (:class:`Pending`); if not, each is read as soon as it is drawn.
+    _pipelined = True
+
     def __init__(
         self,
         width: int = 160,
@@ -642,6 +869,10 @@ class PyrenderRenderer:
         self._meshes: dict[tuple[str, bool], object] = {}
         self._rays: dict[tuple, np.ndarray] = {}
         self._stage_nodes = None
+        self._points: np.ndarray | None = None  # every vertex of the last scene built
+        # The last passes' codes and depth at sea, the pixels left above the waterline and
+        # their heights (:meth:`_drawn_of`).
+        self._drawn: tuple[CameraPose, np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None = None
         # What the last frame at sea adds to its smooth background, which the meter does
         # not read (:meth:`_metered`), and the scene it belongs to.
         self._unmetered = Unmetered.none(self.width)
@@ -699,11 +930,19 @@ class PyrenderRenderer:
         for node in list(prs.mesh_nodes):
             prs.remove_node(node)
         seg_map, glossy = {}, []
+        poses: dict[str, list[np.ndarray]] = {}
         for code, part, pose, _, _ in scene_parts(scene):
             node = prs.add(self._mesh(part.shape), pose=pose)
             seg_map[node] = (code & 255, code >> 8, 0)
+            poses.setdefault(part.shape, []).append(pose)
             if part.gloss > 0:
                 glossy.append((node, part, pose))
+        # Every vertex drawn, in the world (the glossy meshes' are the matte ones'): what
+        # bounds each pass's rectangle (:func:`_far_faces_renderer`).
+        self._points = np.concatenate(
+            [_world_points(self._mesh(shape), np.asarray(p)) for shape, p in poses.items()]
+            or [np.zeros((0, 3))]
+        )
         cam = scene.camera
         cam_node.camera.yfov = cam.yfov
         cam_node.camera.aspectRatio = cam.width / cam.height
@@ -735,22 +974,31 @@ class PyrenderRenderer:
         flags = pr.RenderFlags
         sun = next(light for light in scene.lights if light.kind == "sun")
         prs.set_pose(light_node, _light_pose(sun.direction))
+        # Each pass into framebuffers of its own, read after the last is drawn (Pending).
         # Sky: (1 + max(n_z, 0)) / 2 of the zenith irradiance on a white surface, half from
         # straight above, half ambient: a Lambertian sky without occlusion.
-        shade_img = self._gl_pass(prs, flags.SHADOWS_DIRECTIONAL, depth=False)
+        shade = self._gl_pass(prs, flags.SHADOWS_DIRECTIONAL, depth=False, target=0)
         # The parts' codes in red and green, their world normals in blue and alpha.
-        seg_img, depth = self._gl_pass(prs, flags.SEG | flags.RGBA, seg_map)
-        code = seg_img[..., 0].astype(np.int64) + (seg_img[..., 1].astype(np.int64) << 8)
-        depth = depth.astype(np.float32, copy=False)  # (it is: read back as such)
+        seg = self._gl_pass(prs, flags.SEG | flags.RGBA, seg_map, target=1)
         at_sea = scene.environment != "room"
         mirror = self._mirror_pass(scene, prs, seg_map, self._stage()[2]) if at_sea else None
+        shade_img = self._read(shade)[0]
+        seg_img, depth = self._read(seg)
+        if mirror is not None:
+            mirror = self._mirror_codes(*self._read(mirror))
+        code = _codes(seg_img)
+        depth = depth.astype(np.float32, copy=False)  # (it is: read back as such)
         if at_sea:
             # The waterline: what lies below z = 0 is under the water's surface, which the
             # ray meets first; the pixel shows the water (the background's).
             drawn = np.flatnonzero(code)
-            under = drawn[self._height_of(cam, depth, drawn) < 0.0]
-            code.ravel()[under] = 0
-            depth.ravel()[under] = 0.0
+            height = self._height_of(cam, depth, drawn)
+            below = height < 0.0
+            code.ravel()[drawn[below]] = 0
+            depth.ravel()[drawn[below]] = 0.0
+            # The pixels left and their heights, which the compositing takes again
+            # (:meth:`_drawn_of`).
+            self._drawn = (cam, code, depth, drawn[~below], height[~below])
         sun_shade, sky_shade, water_shade = shade_img[..., 0], shade_img[..., 1], shade_img[..., 2]
         gloss_sun = None
         if glossy and sun.irradiance > 0:
@@ -765,19 +1013,37 @@ class PyrenderRenderer:
         normals = seg_img[..., 2:4]
         return sun_shade, sky_shade, water_shade, gloss_sun, code, depth, normals, mirror
 
-    def _gl_pass(self, prs, flags, seg_map=None, *, depth=True, shadows=True):
+    def _gl_pass(self, prs, flags, seg_map=None, *, depth=True, shadows=True, target=None):
         """One of the frame's GL passes: its colour and depth, or its colour (not ``depth``).
 
         Read back as the frame needs it (:func:`_far_faces_renderer`); without ``shadows``
-        the pass keeps the shadow map the last one drew.
+        the pass keeps the shadow map the last one drew. With a ``target`` (which of the
+        renderer's framebuffers it draws into) it is drawn only: it returns what
+        :meth:`_read` reads, ``(colour, depth)`` (the depth ``None`` without ``depth``).
         """
         gl = self._renderer._renderer
         gl.read, gl.keep_shadow_map = ("both" if depth else "colour"), not shadows
+        later = target is not None
+        gl.points, gl.target, gl.defer = self._points, target or 0, later
+        if not self._pipelined:
+            gl.target, gl.defer = 0, False
         try:
             out = self._renderer.render(prs, flags=flags, seg_node_map=seg_map)
         finally:
-            gl.read, gl.keep_shadow_map = None, False
-        return out if depth else out[0]
+            gl.read, gl.keep_shadow_map, gl.points = None, False, None
+            gl.target, gl.defer = 0, False
+        return out if depth or later else out[0]
+
+    def _read(self, drawn):
+        """The colour and depth of a pass :meth:`_gl_pass` drew (read now, if pending)."""
+        if not isinstance(drawn, Pending):
+            return drawn  # a platform without framebuffers reads at once
+        platform = self._renderer._platform
+        platform.make_current()
+        try:
+            return drawn.read()
+        finally:
+            platform.make_uncurrent()
 
     def _mirror_pass(self, scene: Scene, prs, seg_map, cam_node):
         """The parts' mirror images in the water plane: their codes, normals and depth.
@@ -789,19 +1055,37 @@ class PyrenderRenderer:
         takes clockwise faces for the front ones, and the shader's normals are the parts'
         own, unmirrored. The images of parts' underwater pieces come
         out above the plane and are dropped in :meth:`_reflect` (their depth says where
-        they lie). Returns the codes, the octahedral normals and the depth.
+        they lie). Returns the pass drawn, to :meth:`_read` (its framebuffers its own), and
+        :meth:`_mirror_codes` then gives the codes, the octahedral normals and the depth.
         """
         flags = self._pyrender.RenderFlags
         pose = prs.get_pose(cam_node)
         prs.set_pose(cam_node, _MIRROR @ pose)
         self._renderer._renderer.mirrored = True
         try:
-            seg_img, depth = self._gl_pass(prs, flags.SEG | flags.RGBA, seg_map)
+            return self._gl_pass(prs, flags.SEG | flags.RGBA, seg_map, target=2)
         finally:
             self._renderer._renderer.mirrored = False
             prs.set_pose(cam_node, pose)
-        code = seg_img[..., 0].astype(np.int64) + (seg_img[..., 1].astype(np.int64) << 8)
-        return code, seg_img[..., 2:4], depth.astype(np.float32, copy=False)
+
+    @staticmethod
+    def _mirror_codes(seg_img, depth):
+        """The mirror pass's codes, octahedral normals and depth from what it read back."""
+        return _codes(seg_img), seg_img[..., 2:4], depth.astype(np.float32, copy=False)
+
+    def _drawn_of(self, camera: CameraPose, code: np.ndarray, depth: np.ndarray, n_codes: int):
+        """The pixels of ``code`` that a part covers (flat), and their heights if known.
+
+        As ``np.flatnonzero(np.minimum(code, n_codes - 1))``; the passes' own (and the
+        heights they found at them, :meth:`_height_of` of ``depth``) where ``code`` and
+        ``depth`` are the last passes' of ``camera`` (the minimum keeps every code above 0
+        so).
+        """
+        if self._drawn is not None and n_codes > 1:
+            last_camera, last_code, last_depth, drawn, heights = self._drawn
+            if code is last_code and depth is last_depth and camera == last_camera:
+                return drawn, heights
+        return np.flatnonzero(np.minimum(code, n_codes - 1)), None
 
     def _height_of(self, camera: CameraPose, depth: np.ndarray, at: np.ndarray) -> np.ndarray:
         """The height z of what pixels ``at`` (flat indices) show at ``depth`` along the view.
@@ -925,9 +1209,9 @@ class PyrenderRenderer:
             )
             if part.emission is not None:
                 emission[c] = part.emission
-        code = np.minimum(code, n_codes - 1)
         # The pixels the parts cover (flat indices), and their codes.
-        drawn = np.flatnonzero(code)
+        drawn, heights = self._drawn_of(scene.camera, code, depth, n_codes)
+        code = np.minimum(code, n_codes - 1)
         at = code.ravel()[drawn]
         wet_codes = not white and scene.environment != "room"
         if white:
@@ -938,7 +1222,9 @@ class PyrenderRenderer:
             refl = np.concatenate([refl, wet_reflectance(refl)])
             emission, gloss = np.tile(emission, (2, 1)), np.tile(gloss, 2)
             owner, is_named = np.tile(owner, 2), np.tile(is_named, 2)
-            at = np.where(wet(self._height_of(scene.camera, depth, drawn)), at + n_codes, at)
+            if heights is None:
+                heights = self._height_of(scene.camera, depth, drawn)
+            at = np.where(wet(heights), at + n_codes, at)
         sun_shade, sky_shade, water_shade = (_linear(p.ravel()[drawn])
                                              for p in (sun_pass, sky_pass, water_pass))  # fmt: skip
         if water_light is not None:
@@ -947,7 +1233,7 @@ class PyrenderRenderer:
             sky_shade, water_shade = sky_shade - water_shade + 0.5, water_shade - sky_shade + 0.5
         sun_table = sun.irradiance * pipe.raw(refl, sun.spd)
         emit_table = pipe.raw(ones, emission) if emission.any() else None
-        part_raw = by_channel(sun_shade[:, None], sun_table[at])
+        part_raw = by_channel(sun_shade[:, None], _rows(sun_table, at))
         dome = scene.sky_dome
         domed = dome is not None and bool(dome.domed[0])
         # The parts' response to each of the dome's spectra, or to the isotropic sky: the
@@ -961,18 +1247,18 @@ class PyrenderRenderer:
             # pixel's normal (its three spectra's harmonics), unshadowed as the isotropic
             # sky was; parts only, the rest is the background's.
             index = _code_index(normals, drawn)
-            part_raw += _dome_on_faces(_sh_of_codes()[index], at, dome, dome_tables)
+            part_raw += _dome_on_faces(_rows(_sh_of_codes(), index), at, dome, dome_tables)
         else:
             # The isotropic sky, (1 + n_z) / 2 (or (1 + max(n_z, 0)) / 2 without water).
             if sky_table is None:
                 sky_table = sky.irradiance * pipe.raw(refl, sky.spd)
-            part_raw += by_channel(sky_shade[:, None], sky_table[at])
+            part_raw += by_channel(sky_shade[:, None], _rows(sky_table, at))
         water_table = None
         if water_light is not None and water_light.irradiance > 0:
             water_table = water_light.irradiance * pipe.raw(refl, water_light.spd)
-            part_raw += by_channel(water_shade[:, None], water_table[at])
+            part_raw += by_channel(water_shade[:, None], _rows(water_table, at))
         if emit_table is not None:
-            part_raw += emit_table[at]
+            part_raw += _rows(emit_table, at)
         tables = (refl, sun_table, emit_table, water_table, owner, n_codes if wet_codes else 0,
                   dome_tables, sky_table)  # fmt: skip
         if gloss_pass is not None:
@@ -1003,7 +1289,8 @@ class PyrenderRenderer:
         else:
             sea = _sea_light(scene, pipe)
             raw, self._unmetered = sea_frame(scene.camera, rays, empty, sea,
-                                             self._facets(scene.camera))  # fmt: skip
+                                             self._facets(scene.camera),
+                                             self._view_terms(scene.camera)[1])  # fmt: skip
             self._unmetered_scene = scene
         raw.reshape(-1, 3)[drawn] = part_raw
         if scene.environment != "room":
@@ -1058,20 +1345,20 @@ class PyrenderRenderer:
             at = np.where(wet(-image_z), at + wet_offset, at)
         # The normals and their harmonics by table, as the image's faces take them.
         index = _code_index(normals_m, hit)
-        normal = _normals_of_codes()[index]
+        normal = _rows(_normals_of_codes(), index)
         sun = next(light for light in scene.lights if light.kind == "sun")
         cos_sun = np.clip(normal @ -np.asarray(sun.direction, dtype=float), 0.0, None)
-        part = by_channel(cos_sun[:, None], sun_table[at])
+        part = by_channel(cos_sun[:, None], _rows(sun_table, at))
         if dome_tables is not None:
-            part += _dome_on_faces(_sh_of_codes()[index], at, scene.sky_dome, dome_tables)
+            part += _dome_on_faces(_rows(_sh_of_codes(), index), at, scene.sky_dome, dome_tables)
         else:
             up = normal[:, 2] if water_table is not None else np.clip(normal[:, 2], 0.0, None)
-            part += by_channel((0.5 + 0.5 * up)[:, None], sky_table[at])
+            part += by_channel((0.5 + 0.5 * up)[:, None], _rows(sky_table, at))
         if water_table is not None:
-            part += by_channel((0.5 - 0.5 * normal[:, 2])[:, None], water_table[at])
+            part += by_channel((0.5 - 0.5 * normal[:, 2])[:, None], _rows(water_table, at))
         if emit_table is not None:
-            part += emit_table[at]
-        rays = self._camera_rays(cam).reshape(-1, 3)[hit]
+            part += _rows(emit_table, at)
+        rays = _rows(self._camera_rays(cam).reshape(-1, 3), hit)
         mirrored = rays * (1.0, 1.0, -1.0)
         change = part - sky_glow(mirrored[None], sea)[0]
         sigma = wave_blur(scene.wave_slope_variance)
@@ -1101,9 +1388,12 @@ class PyrenderRenderer:
             full = np.flatnonzero(np.abs(bands).max(axis=1) > 0)
             image = np.einsum("rb,bk->rk", shares[:, full], bands[full], optimize=False)
             image = image.reshape(raw.shape[0], len(pairs), 3)
-        image *= (reach[:, pair_col] < far[None, :])[..., None]
+        nearer = reach[:, pair_col] < far[None, :]
+        for c in range(image.shape[-1]):  # a channel at a time (by_channel)
+            np.multiply(image[..., c], nearer, out=image[..., c])
         used, first = np.unique(pair_col, return_index=True)
-        total = np.add.reduceat(image, first, axis=1)
+        # (A column of one owner sums nothing: its pair as it is, as reduceat gives it.)
+        total = image if len(used) == len(pairs) else np.add.reduceat(image, first, axis=1)
         # Onto the water pixels of those columns, each once: a run of neighbouring columns
         # at a time, as slices of the frame from its first row of water on, the rest of
         # each slice (the parts, the sky) taking 0 (numpy's indexed arithmetic over the many

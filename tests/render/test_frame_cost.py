@@ -1,6 +1,7 @@
 """The frame's cheaper paths give what the plain computations they replace give, to the bit."""
 
 import itertools
+import math
 
 import numpy as np
 import pytest
@@ -195,3 +196,100 @@ def test_the_frames_grid_of_rays_is_kept_per_camera_and_read_only():
     assert np.array_equal(nodes, _node_rays(camera, ys, xs).reshape(-1, 3))
     assert np.array_equal(centres, _node_rays(camera, ys[:-1] + k // 2, xs[:-1] + k // 2)
                           .reshape(-1, 3))  # fmt: skip
+
+
+def test_passes_drawn_and_read_about_the_parts_are_the_whole_frames(renderer, monkeypatch):
+    """Only the rectangles about the parts cleared, drawn and read, each pass drawn into
+    framebuffers of its own and read after the last: what the whole frames drawn and read one
+    by one give, scene after scene (the shadow map cleared where the last scene drew), with
+    plain pyrender passes between."""
+    import pyrender
+
+    from colourgym.render import PyrenderRenderer
+
+    kinds = itertools.product(("dock", "totems", "buoys"), ("noon", "sunset", "glare", "overcast"))
+    scenes = [make_scenario(name, regime=regime).sample(np.random.default_rng(seed))
+              for seed, (name, regime) in enumerate(kinds)]  # fmt: skip
+    shadows = pyrender.RenderFlags.SHADOWS_DIRECTIONAL
+
+    def passes_of(r):
+        out = []
+        for i, scene in enumerate(scenes):
+            out.append(r._passes(scene))
+            if i % 3 == 1:  # a plain pass draws the shadow map anywhere
+                r._renderer.render(r._build(scene)[0], flags=shadows)
+        return out
+
+    boxed = passes_of(renderer)
+    build = PyrenderRenderer._build
+
+    def build_whole(self, scene):
+        out = build(self, scene)
+        self._points = None  # no rectangle: every pass clears, draws and reads its whole frame
+        return out
+
+    monkeypatch.setattr(PyrenderRenderer, "_build", build_whole)
+    monkeypatch.setattr(PyrenderRenderer, "_pipelined", False)
+    whole = passes_of(renderer)
+    for a, b in zip(boxed, whole, strict=True):
+        for x, y in zip(a, b, strict=True):
+            for u, v in zip(*((x, y) if isinstance(x, tuple) else ((x,), (y,))), strict=True):
+                assert (u is None) == (v is None)
+                if u is not None:
+                    assert u.dtype == v.dtype and np.array_equal(u, v)
+
+
+@pytest.mark.parametrize("kind", ["spread", "ties", "equal", "nan", "inf", "small"])
+def test_the_largest_values_are_partitions(kind):
+    """:func:`top_mean`'s ``k`` largest, found above a sampled level, are partition's."""
+    from colourgym.optics._camera import _largest, top_mean
+
+    rng = np.random.default_rng(len(kind))
+    n = 4000 if kind == "small" else 307200
+    values = rng.gamma(0.5, 1.0, n)
+    if kind == "ties":
+        values = np.round(values * 4.0) / 4.0
+    elif kind == "equal":
+        values[:] = 0.7
+    elif kind == "nan":
+        values[rng.random(n) < 0.001] = np.nan
+    elif kind == "inf":
+        values[rng.random(n) < 0.3] = -np.inf
+    for k in sorted({1, min(3072, n), min(19200, n), n // 16, n // 15}):
+        expected = np.sort(np.partition(values, n - k)[n - k :])
+        assert np.array_equal(np.sort(_largest(values, k)), expected, equal_nan=True)
+    for share in (0.01, 0.001, 0.5):
+        top = np.sort(np.partition(values, n - math.ceil(share * n))[n - math.ceil(share * n) :])
+        taken = np.diff(np.minimum(np.cumsum(np.ones(len(top))), share * n), prepend=0.0)
+        plain = (taken * top[::-1]).sum() / (share * n)
+        got = top_mean(values, share)
+        assert got == plain or (np.isnan(got) and np.isnan(plain))
+
+
+def test_the_highlight_a_band_at_a_time_is_the_whole_frames():
+    pipe = CameraPipeline()
+    m = pipe._highlight_map
+    for shape in ((480, 640, 3), (40000, 3), (7, 3), (2, 5, 7, 3)):
+        raw = np.random.default_rng(6).gamma(0.5, 0.4, shape)
+        r, g, b = raw[..., 0], raw[..., 1], raw[..., 2]
+        plain = r * m[0, 0] + g * m[1, 0] + b * m[2, 0]
+        for c in (1, 2):
+            plain = np.maximum(plain, r * m[0, c] + g * m[1, c] + b * m[2, c])
+        assert np.array_equal(pipe.highlight(raw), plain)
+
+
+@pytest.mark.parametrize("dark", [None, 0.5, 1.0, 2.0, 0.0])
+def test_the_log_mean_without_the_sum_for_its_floor_is_the_summed_ones(dark):
+    """Where every pixel is above the matrix meter's floor, its log mean is the floor's."""
+    from colourgym.optics._camera import METER_FLOOR, _above_floor
+
+    pipe = CameraPipeline()
+    raw = np.random.default_rng(7).gamma(2.0, 0.4, (120, 160, 3)) + 0.05
+    flat = raw.reshape(-1, 3)
+    for _ in range(0 if dark is None else 4):  # a pixel at (a share of) the floor
+        flat[17, 1] = float(np.cumsum(flat[:, 1])[-1] / len(flat)) * METER_FLOOR * dark
+    green = flat[:, 1].copy()
+    floor = max(float(_column_means(green[:, None])[0]) * METER_FLOOR, 1e-30)
+    assert _above_floor(green) == (dark is None or dark > 1.0 + 1e-5)
+    expected = float(np.exp(np.log(np.maximum(green, floor)).mean()))
+    assert pipe.frame_means(raw, ("log_mean",))["log_mean"] == expected
