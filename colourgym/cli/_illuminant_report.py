@@ -3,12 +3,11 @@
 from __future__ import annotations
 
 import argparse
-import json
-import sys
 from pathlib import Path
 
 from colourgym.cli import _types as types
 from colourgym.cli._command import Command
+from colourgym.cli._output import print_and_keep
 from colourgym.cli._render import MAX_PIXELS
 from colourgym.utils._errors import ColourGymError
 from colourgym.utils._files import check_out
@@ -69,11 +68,8 @@ def run(args: argparse.Namespace) -> int:
             save_estimators=args.save_estimators,
         )  # fmt: skip
     text = format_illuminant_report(report)
-    print(json.dumps(report, indent=2) if args.json else text)
-    if args.out is not None:
-        (args.out / "illuminant-report.json").write_text(json.dumps(report) + "\n")
-        (args.out / "illuminant-report.txt").write_text(text + "\n")
-        print(f"wrote {args.out / 'illuminant-report.json'}", file=sys.stderr)
+    print_and_keep(report, text, args.out, "illuminant-report", as_json=args.json,
+                   file_indent=None)  # fmt: skip
     return 0
 
 

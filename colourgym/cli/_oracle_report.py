@@ -3,12 +3,11 @@
 from __future__ import annotations
 
 import argparse
-import json
-import sys
 from pathlib import Path
 
 from colourgym.cli import _types as types
 from colourgym.cli._command import Command
+from colourgym.cli._output import print_and_keep
 
 
 def add(parser: argparse.ArgumentParser) -> None:
@@ -45,13 +44,9 @@ def run(args: argparse.Namespace) -> int:
         )  # fmt: skip
         bar.update(1, f"{args.people} people x {args.surfaces} surfaces")
     text = format_oracle_report(report)
-    print(json.dumps(report, indent=2) if args.json else text)
+    print_and_keep(report, text, args.out, "oracle-report", as_json=args.json)
     if args.out is not None:
-        args.out.mkdir(parents=True, exist_ok=True)
-        (args.out / "oracle-report.json").write_text(json.dumps(report, indent=2) + "\n")
-        (args.out / "oracle-report.txt").write_text(text + "\n")
         plot_oracle_report(report, args.out / "oracle-report.png")
-        print(f"wrote {args.out / 'oracle-report.json'}", file=sys.stderr)
     return 0
 
 

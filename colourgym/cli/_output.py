@@ -79,3 +79,22 @@ def teardown_logging(handler: logging.Handler) -> None:
     logger = logging.getLogger("colourgym")
     logger.removeHandler(handler)
     logger.setLevel(getattr(handler, "restore_level", logging.NOTSET))
+
+
+def print_and_keep(report: dict, text: str, out, stem: str, *, as_json: bool,
+                   file_indent: int | None = 2, announce: bool = True) -> None:  # fmt: skip
+    """Print a report (``text``, or its JSON with ``--json``) and, with ``--out``, keep both.
+
+    Writes ``<stem>.json`` (indented by ``file_indent``) and ``<stem>.txt`` in ``out`` (made
+    if need be) and, with ``announce``, says so on stderr.
+    """
+    import json
+    import sys
+
+    print(json.dumps(report, indent=2) if as_json else text)
+    if out is not None:
+        out.mkdir(parents=True, exist_ok=True)
+        (out / f"{stem}.json").write_text(json.dumps(report, indent=file_indent) + "\n")
+        (out / f"{stem}.txt").write_text(text + "\n")
+        if announce:
+            print(f"wrote {out / f'{stem}.json'}", file=sys.stderr)

@@ -3,11 +3,11 @@
 from __future__ import annotations
 
 import argparse
-import json
 from pathlib import Path
 
 from colourgym.cli import _types as types
 from colourgym.cli._command import Command
+from colourgym.cli._output import print_and_keep
 from colourgym.utils._errors import ColourGymError
 
 
@@ -64,11 +64,7 @@ def run(args: argparse.Namespace) -> int:
         white_balance=args.white_balance, regime=args.regime,
     )  # fmt: skip
     text = format_study(study)
-    print(json.dumps(study, indent=2) if args.json else text)
-    if args.out is not None:
-        args.out.mkdir(parents=True, exist_ok=True)
-        (args.out / "paper.json").write_text(json.dumps(study, indent=2) + "\n")
-        (args.out / "paper.txt").write_text(text + "\n")
+    print_and_keep(study, text, args.out, "paper", as_json=args.json, announce=False)
     return 0
 
 

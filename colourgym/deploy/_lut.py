@@ -194,16 +194,8 @@ class LookupTable:
         path = Path(path)
         meta = {"format": LUT_FORMAT, "format_version": LUT_FORMAT_VERSION,
                 "cells": self.cells, **self.meta}  # fmt: skip
-        try:
-            with open(path, "wb") as f:
-                np.savez_compressed(
-                    f, labels=self.labels,
-                    confidence=self.confidence,
-                    names=np.array(self.names, dtype=str), meta=np.array(json.dumps(meta)),
-                )  # fmt: skip
-        except OSError as exc:
-            raise ColourGymError(f"cannot write {path}: {exc.strerror or exc}") from None
-        return path
+        return _write_npz(path, meta, labels=self.labels, confidence=self.confidence,
+                          names=np.array(self.names, dtype=str))  # fmt: skip
 
     @classmethod
     def load(cls, path: str | Path) -> LookupTable:
@@ -233,6 +225,16 @@ def _check_version(path: Path, meta: dict, what: str, version: int) -> None:
             f"{path} is {what} format {meta.get('format_version')!r}, from a newer colourgym; "
             f"this one reads {version}"
         )
+
+
+def _write_npz(path: Path, meta: dict, **arrays: Any) -> Path:
+    """Write ``arrays`` and ``meta`` (as JSON) to the npz file ``path``, for :func:`_read_npz`."""
+    try:
+        with open(path, "wb") as f:
+            np.savez_compressed(f, **arrays, meta=np.array(json.dumps(meta)))
+    except OSError as exc:
+        raise ColourGymError(f"cannot write {path}: {exc.strerror or exc}") from None
+    return path
 
 
 def _read_npz(path: Path, members: tuple[str, ...], fmt: str) -> tuple[dict, dict]:
@@ -563,18 +565,10 @@ class SunLookupTable:
             "elevation_deg": [float(self.elevation[0]), float(self.elevation[-1]), el_step],
             "azimuth_deg": [0.0, 360.0, az_step], "sha256": self._digest(),
         }  # fmt: skip
-        try:
-            with open(path, "wb") as f:
-                np.savez_compressed(
-                    f, labels=self.labels, confidence=self.confidence,
-                    names=np.array(self.names, dtype=str),
-                    elevation=np.asarray(self.elevation, np.float64),
-                    azimuth=np.asarray(self.azimuth, np.float64),
-                    meta=np.array(json.dumps(meta)),
-                )  # fmt: skip
-        except OSError as exc:
-            raise ColourGymError(f"cannot write {path}: {exc.strerror or exc}") from None
-        return path
+        return _write_npz(path, meta, labels=self.labels, confidence=self.confidence,
+                          names=np.array(self.names, dtype=str),
+                          elevation=np.asarray(self.elevation, np.float64),
+                          azimuth=np.asarray(self.azimuth, np.float64))  # fmt: skip
 
     @classmethod
     def load(cls, path: str | Path) -> SunLookupTable:
