@@ -18,7 +18,8 @@ def add(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--scenario", type=types.names, help="comma-separated scenarios")
     parser.add_argument("--regime", "--regimes", dest="regimes", type=types.names,
                         help="comma-separated lighting regimes")  # fmt: skip
-    parser.add_argument("--data", type=Path, help="real labelled samples instead")
+    parser.add_argument("--data", type=Path, help="real labelled samples instead (for a +sun "
+                        "model, with their sun_elevation, sun_azimuth columns)")  # fmt: skip
     parser.add_argument("--oracle", default="person", help="who names the test objects")
     parser.add_argument("--oracle-options", type=types.options, default={}, help="key=value,...")
     parser.add_argument("--n", type=types.integer(1, 1_000_000), default=500,

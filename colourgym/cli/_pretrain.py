@@ -51,25 +51,20 @@ def add(parser: argparse.ArgumentParser) -> None:
     )  # fmt: skip
     parser.add_argument("--data", type=Path, action="append", default=[],
                         help="real labelled samples to add (CSV, COCO folder, image folder, "
-                        ".bag); repeatable")  # fmt: skip
+                        ".bag; a teaching session's answers/); repeatable; a +sun model takes "
+                        "them with their sun_elevation, sun_azimuth columns")  # fmt: skip
     parser.add_argument("--vocabulary", default="paper9", help="names (default paper9)")
     parser.add_argument("--out", type=Path, required=True, help="the model file to write")
 
 
 def read_data(paths: Sequence[Path]) -> Samples | None:
-    """The labelled samples of every file in ``paths``, one after another (``None``: none)."""
-    import numpy as np
+    """The labelled samples of every file in ``paths``, one after another (``None``: none).
 
-    from colourgym.deploy._data import Samples, read_samples
+    Each sample keeps its sun's position where its file gave one (NaN where it did not).
+    """
+    from colourgym.deploy._data import join_samples, read_samples
 
-    out = None
-    for path in paths:
-        s = read_samples(path)
-        out = s if out is None else Samples(
-            np.vstack([out.X, s.X]), np.concatenate([out.labels, s.labels]),
-            np.concatenate([out.group, s.group + len(out.groups)]), out.groups + s.groups,
-        )  # fmt: skip
-    return out
+    return join_samples([read_samples(p) for p in paths]) if paths else None
 
 
 def run(args: argparse.Namespace) -> int:

@@ -6,16 +6,23 @@ colour name (the simulated person's slip-free name), the person's answer and the
 was drawn under.
 
 Import (:func:`read_samples`) reads real labelled samples, one mean sRGB colour and a name
-each, from
+each, and where the file says it the sun's position each was named under, from
 
-- a CSV of ``R,G,B,label`` (the seed paper's form; a header line is optional);
+- a CSV of ``R,G,B,label`` (the seed paper's form; a header line is optional), or of
+  ``R,G,B,label,sun_elevation,sun_azimuth``;
 - a COCO folder (``annotations.json`` beside its images): each annotation's region (RLE,
   polygons or its box) with its ``colour_name`` attribute, or its category's name;
 - a folder of images with a ``labels.csv`` of ``image,label`` and either ``mask`` (a PNG of
-  the region, non-zero inside) or ``x,y,width,height`` (a box);
+  the region, non-zero inside) or ``x,y,width,height`` (a box), and optionally
+  ``sun_elevation,sun_azimuth`` (a teaching session's ``answers/`` is such a folder);
 - a ROS 1 bag (read with ``rosbags``, no ROS needed): ``sensor_msgs/Image`` frames on one
   topic, ``sensor_msgs/RegionOfInterest`` regions and ``std_msgs/String`` names on two
   others; the n-th region and the n-th name go together, with the last frame before them.
+
+The sun's position (:attr:`Samples.sun`) is the elevation and the azimuth from the camera's
+heading, degrees, as a teaching session keeps it: both given or both empty on a row
+(unknown), the elevation within -90 to 90 and the azimuth finite. A model that sees the sun
+(``+sun``) is topped up (:meth:`Samples.to_model`) only with samples that all have one.
 """
 
 from __future__ import annotations
@@ -49,24 +56,89 @@ class Samples:
         Where each came from (an index into ``groups``).
     groups
         Dicts with ``source`` and, where known, ``regime`` and ``scenario``.
+    sun
+        The sun's position each was named under, ``(n, 2)``: elevation and azimuth from the
+        camera's heading, degrees, a row of NaN where it is not known; ``None`` where the
+        files gave no sun at all.
     """
 
     X: np.ndarray
     labels: np.ndarray
     group: np.ndarray
     groups: tuple[dict, ...]
+    sun: np.ndarray | None = None
+
+    def __post_init__(self) -> None:
+        if self.sun is not None:
+            sun = np.asarray(self.sun, dtype=np.float64)
+            if sun.shape != (len(self.X), 2):
+                raise ColourGymError(
+                    f"the samples' sun positions are (n, 2) for {len(self.X)} samples, got "
+                    f"shape {sun.shape}"
+                )
+            object.__setattr__(self, "sun", sun)
 
     def __len__(self) -> int:
         return len(self.X)
 
+    def without_sun(self) -> np.ndarray:
+        """Which samples have no sun position, ``(n,)`` bool (all of them without :attr:`sun`)."""
+        if self.sun is None:
+            return np.ones(len(self.X), bool)
+        return np.isnan(self.sun).any(axis=1)
+
+    def sources(self, which: np.ndarray | None = None) -> list[str]:
+        """The ``source`` of the groups of the samples ``which`` (bool; all if ``None``)."""
+        gs = np.unique(self.group if which is None else self.group[which])
+        return list(dict.fromkeys(str(self.groups[int(g)].get("source", "?")) for g in gs))
+
+    def model_inputs(self, pipeline) -> np.ndarray:
+        """The samples as a model of ``pipeline`` takes them: each sun after its colour (``+sun``).
+
+        Refused (:func:`~colourgym.deploy._pretrain.check_data_pipeline`) for a pipeline that
+        sees the sun where a sample has none, and for one that divides out the frame's light.
+        """
+        from colourgym.deploy._pretrain import check_data_pipeline
+        from colourgym.learners._pipeline import check_sun
+
+        check_data_pipeline(pipeline, self)
+        if pipeline.sun_feature:
+            assert self.sun is not None  # every sample has its sun, checked above
+            return np.hstack([self.X, check_sun(self.sun, len(self.X))])
+        return self.X
+
     def to_model(self, model):
-        """``model`` (a :class:`~colourgym.deploy.ColourModel`) with these samples added."""
+        """``model`` (a :class:`~colourgym.deploy.ColourModel`) with these samples added.
+
+        For a model that sees the sun's position (``+sun``) each sample's :attr:`sun` goes
+        after its colour, and samples without one are refused; other models take the colours
+        alone.
+        """
+        X = self.model_inputs(model.pipeline)
         out = model
         for gi, g in enumerate(self.groups):
             sel = self.group == gi
             if sel.any():
-                out = out.with_samples(self.X[sel], list(self.labels[sel]), group=g)
+                out = out.with_samples(X[sel], list(self.labels[sel]), group=g)
         return out
+
+
+def join_samples(parts: Sequence[Samples]) -> Samples:
+    """The samples of ``parts``, one after another; suns NaN where a part had none."""
+    if not parts:
+        raise ColourGymError("no labelled sample found")
+    if len(parts) == 1:
+        return parts[0]
+    sun = None
+    if any(p.sun is not None for p in parts):
+        sun = np.vstack([np.full((len(p), 2), np.nan) if p.sun is None else p.sun
+                         for p in parts])  # fmt: skip
+    offsets = np.cumsum([0] + [len(p.groups) for p in parts[:-1]])
+    return Samples(
+        np.vstack([p.X for p in parts]), np.concatenate([p.labels for p in parts]),
+        np.concatenate([p.group + k for p, k in zip(parts, offsets, strict=True)]).astype(np.int16),
+        tuple(g for p in parts for g in p.groups), sun,
+    )  # fmt: skip
 
 
 def _cv2():
@@ -116,25 +188,63 @@ def _box_mask(shape, x, y, w, h, *, what: str) -> np.ndarray:
     return m
 
 
-def _samples(X, labels, group, groups) -> Samples:
+def _samples(X, labels, group, groups, sun=None) -> Samples:
     if not len(X):
         raise ColourGymError("no labelled sample found")
     return Samples(np.asarray(X, np.float64).reshape(-1, 3), np.asarray(labels, dtype=str),
-                   np.asarray(group, np.int16), tuple(groups))  # fmt: skip
+                   np.asarray(group, np.int16), tuple(groups),
+                   None if sun is None else np.asarray(sun, np.float64).reshape(-1, 2))  # fmt: skip
+
+
+#: The columns of a sample's sun position (degrees), as a teaching session writes them.
+SUN_COLUMNS = ("sun_elevation", "sun_azimuth")
+
+
+def _read_sun(elevation: str | None, azimuth: str | None, what: str) -> tuple[float, float]:
+    """A row's sun position (NaN, NaN where both are empty), checked as a session checks it."""
+    el, az = (elevation or "").strip(), (azimuth or "").strip()
+    if not el and not az:
+        return (np.nan, np.nan)
+    if not el or not az:
+        raise ColourGymError(f"{what}: give both sun_elevation and sun_azimuth, or neither")
+    try:
+        sun = float(el), float(az)
+    except ValueError:
+        sun = (np.nan, np.nan)
+    if not (np.isfinite(sun[0]) and np.isfinite(sun[1]) and abs(sun[0]) <= 90.0):
+        raise ColourGymError(
+            f"{what}: sun_elevation must be -90 to 90 degrees and sun_azimuth finite degrees, "
+            f"got {el!r}, {az!r}"
+        )
+    return sun
 
 
 def read_csv_samples(path: Path) -> Samples:
-    """``R,G,B,label`` rows (0-255); a first line that is not numbers is a header."""
+    """``R,G,B,label`` rows (0-255); a first line that is not numbers is a header.
+
+    Rows of ``R,G,B,label,sun_elevation,sun_azimuth`` give each sample's sun position too
+    (degrees; both empty where it is not known). The first line says which form the file is.
+    """
     X: list[list[float]] = []
     labels: list[str] = []
+    suns: list[tuple[float, float]] = []
+    width = None
     try:
         with open(path, newline="", encoding="utf-8") as f:
             for lineno, row in enumerate(csv.reader(f), 1):
                 if not row or all(not c.strip() for c in row):
                     continue
-                if len(row) != 4:
+                if width is None:
+                    if len(row) not in (4, 6):
+                        raise ColourGymError(
+                            f"{path} line {lineno}: expected 4 fields R,G,B,label (or 6: "
+                            f"R,G,B,label,sun_elevation,sun_azimuth), got {len(row)}"
+                        )
+                    width = len(row)
+                if len(row) != width:
+                    form = "R,G,B,label" if width == 4 else "R,G,B,label,sun_elevation,sun_azimuth"
                     raise ColourGymError(
-                        f"{path} line {lineno}: expected 4 fields R,G,B,label, got {len(row)}"
+                        f"{path} line {lineno}: expected {width} fields {form}, got {len(row)}"
                     )
                 try:
                     rgb = [float(c) for c in row[:3]]
@@ -148,13 +258,16 @@ def read_csv_samples(path: Path) -> Samples:
                     raise ColourGymError(f"{path} line {lineno}: R, G, B must be 0-255, got {rgb}")
                 if not row[3].strip():
                     raise ColourGymError(f"{path} line {lineno}: the label is empty")
+                if width == 6:
+                    suns.append(_read_sun(row[4], row[5], f"{path} line {lineno}"))
                 X.append(rgb)
                 labels.append(row[3].strip())
                 if len(X) > MAX_IMPORT:
                     raise ColourGymError(f"{path} holds over {MAX_IMPORT} samples")
     except UnicodeDecodeError:
         raise ColourGymError(f"{path} is not a UTF-8 text file") from None
-    return _samples(X, labels, np.zeros(len(X)), [{"source": str(path)}])
+    return _samples(X, labels, np.zeros(len(X)), [{"source": str(path)}],
+                    suns if width == 6 else None)  # fmt: skip
 
 
 def read_coco_samples(folder: Path) -> Samples:
@@ -212,9 +325,14 @@ def read_coco_samples(folder: Path) -> Samples:
 
 
 def read_folder_samples(folder: Path) -> Samples:
-    """Images with ``labels.csv``: ``image,label`` and ``mask`` or ``x,y,width,height``."""
+    """Images with ``labels.csv``: ``image,label`` and ``mask`` or ``x,y,width,height``.
+
+    With the columns ``sun_elevation`` and ``sun_azimuth`` (both or neither), each row's sun
+    position, degrees (both empty where it is not known), as a teaching session writes it.
+    """
     path = folder / "labels.csv"
     X, labels = [], []
+    suns: list[tuple[float, float]] = []
     cache: dict[str, np.ndarray] = {}
     try:
         with open(path, newline="", encoding="utf-8") as f:
@@ -226,6 +344,12 @@ def read_folder_samples(folder: Path) -> Samples:
                 raise ColourGymError(
                     f"{path} needs columns image, label and mask or x, y, width, height; "
                     f"has {', '.join(sorted(cols)) or 'none'}"
+                )
+            with_sun = cols & set(SUN_COLUMNS)
+            if len(with_sun) == 1:
+                raise ColourGymError(
+                    f"{path} has a {next(iter(with_sun))} column without its pair; give "
+                    "sun_elevation and sun_azimuth, or neither"
                 )
             for lineno, row in enumerate(reader, 2):
                 what = f"{path} line {lineno}"
@@ -240,11 +364,14 @@ def read_folder_samples(folder: Path) -> Samples:
                                      row["height"], what=what)  # fmt: skip
                 if not (row.get("label") or "").strip():
                     raise ColourGymError(f"{what}: the label is empty")
+                if with_sun:
+                    suns.append(_read_sun(row["sun_elevation"], row["sun_azimuth"], what))
                 X.append(_mean(image, mask, what))
                 labels.append(row["label"].strip())
     except UnicodeDecodeError:
         raise ColourGymError(f"{path} is not a UTF-8 text file") from None
-    return _samples(X, labels, np.zeros(len(X)), [{"source": str(folder)}])
+    return _samples(X, labels, np.zeros(len(X)), [{"source": str(folder)}],
+                    suns if with_sun else None)  # fmt: skip
 
 
 def _image_from_msg(msg, what: str) -> np.ndarray:

@@ -54,7 +54,9 @@ def evaluate(
     cells, scored against the person's slip-free names (the bench's accuracy). Their streams
     are spawned with a key of their own, so even the model's own pre-training seed never
     shows the same objects. Or give ``data`` (:func:`colourgym.deploy.read_samples`): real
-    samples scored against their labels, normalised through the model's vocabulary.
+    samples scored against their labels, normalised through the model's vocabulary; a
+    model that sees the sun's position (``+sun``) names each under its own sun
+    (:attr:`~colourgym.deploy.Samples.sun`), and data without one are refused.
 
     Returns
     -------
@@ -66,7 +68,6 @@ def evaluate(
     from colourgym.deploy._pretrain import (
         EVALUATE_STREAM,
         check_cells,
-        check_data_pipeline,
         check_sun_cells,
         make_crowd,
         simulate,
@@ -87,8 +88,8 @@ def evaluate(
                        pipeline=namer.pipeline)  # fmt: skip
         X, truth, group, groups = sim.X, sim.names, sim.group, sim.groups
     else:
-        check_data_pipeline(namer.pipeline)
-        X, group, groups = data.X, data.group, data.groups
+        X = data.model_inputs(namer.pipeline)  # each sample's sun after it for a +sun model
+        group, groups = data.group, data.groups
         truth = np.array([voc.normalise(str(t)) for t in data.labels])
     predicted = np.asarray(namer.names)[namer.predict(X)]
     out = {"names": list(namer.names), **score(namer.names, truth, predicted), "groups": []}

@@ -327,7 +327,10 @@ def pretrain(
         The names.
     data
         Real samples to add (:func:`colourgym.deploy.read_samples`), as answers of real
-        people; for the ``prior`` learner, what it adapts to.
+        people; for the ``prior`` learner, what it adapts to. With ``+sun`` every sample
+        needs its sun's position (:attr:`~colourgym.deploy.Samples.sun`: a teaching
+        session's answers have it), which goes after its colour; refused
+        (:func:`check_data_pipeline`) before any scene is drawn otherwise.
     progress
         Called with (cells done, cells, what) after each cell.
     white_balance_cct
@@ -366,6 +369,8 @@ def pretrain(
         check_estimators((pipeline.constancy,), obs_mode)
     cells = check_cells(scenarios, regimes, day=True)
     check_sun_cells(pipeline, cells)  # before any scene is drawn
+    if data is not None:
+        check_data_pipeline(pipeline, data)
     cameras = cell_cameras(len(cells), seed, white_balance_cct)
     voc = make_vocabulary(vocabulary)
     learner_options = dict(learner_options or {})
@@ -404,7 +409,6 @@ def pretrain(
         ),
     )  # fmt: skip
     if data is not None:
-        check_data_pipeline(pipeline)
         model = data.to_model(model)
     return model
 
@@ -421,17 +425,39 @@ def check_sun_cells(pipeline, cells: Sequence[tuple[str, str]]) -> None:
         )
 
 
-def check_data_pipeline(pipeline) -> None:
-    """Refuse samples read from files for a pipeline that needs what their frames said."""
-    if pipeline.sun_feature:
+def check_data_pipeline(pipeline, samples=None) -> None:
+    """Refuse samples read from files for a pipeline that needs what their frames said.
+
+    A pipeline that divides out the frame's light is refused whatever the samples: a file
+    holds mean colours, not their frames. One that sees the sun's position (``+sun``) takes
+    ``samples`` (:class:`~colourgym.deploy.Samples`) whose files gave every one's sun (a
+    teaching session's answers, a CSV or ``labels.csv`` with ``sun_elevation`` and
+    ``sun_azimuth``); without ``samples`` it is refused.
+    """
+    if pipeline.constancy is not None:
+        raise ColourGymError(
+            f"the feature pipeline {pipeline.name!r} divides each frame's light out, and "
+            "samples read from files are mean colours without their frames; add real answers "
+            "with ColourNamer.add (it corrects each by its frame), or use a pipeline without "
+            "an estimator (the plain one, lab, or lab+sun for samples with their sun)"
+        )
+    if not pipeline.sun_feature:
+        return
+    if samples is None:
         raise ColourGymError(
             f"the feature pipeline {pipeline.name!r} sees the sun's position, and samples "
             "read from files are mean colours without it; add real answers with "
             "ColourNamer.add (give it the frame's sun=), or leave out +sun"
         )
-    if pipeline.constancy is not None:
+    lacking = samples.without_sun()
+    if lacking.any():
+        where = samples.sources(lacking)
+        shown = ", ".join(where[:3]) + (f" and {len(where) - 3} more" if len(where) > 3 else "")
+        k = int(lacking.sum())
         raise ColourGymError(
-            f"the feature pipeline {pipeline.name!r} divides each frame's light out, and "
-            "samples read from files are mean colours without their frames; add real answers "
-            "with ColourNamer.add (it corrects each by its frame), or use the plain pipeline"
+            f"the feature pipeline {pipeline.name!r} sees the sun's position, and {k} of the "
+            f"{len(lacking)} samples read from files {'has' if k == 1 else 'have'} none "
+            f"(from {shown}); give each its sun_elevation and sun_azimuth (a teaching "
+            "session's answers, a CSV of R,G,B,label,sun_elevation,sun_azimuth), add real "
+            "answers with ColourNamer.add (give it the frame's sun=), or leave out +sun"
         )

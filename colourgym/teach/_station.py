@@ -357,9 +357,10 @@ def load_answers_zip(station: Station, path: Path) -> int:
         except (UnicodeDecodeError, csv.Error) as exc:
             raise TeachError(f"the archive's labels.csv is not UTF-8 CSV ({exc})") from None
         check_inside(root, rows)
-        read_samples(root)  # the dataset format, checked whole before anything is added
         session = station.session
         suns = []
+        # Each row's name and sun first, by its line (what the person must mend), then the
+        # dataset format, checked whole, before anything is added.
         for lineno, row in enumerate(rows, 2):
             try:
                 session.check_name(row["label"])
@@ -371,6 +372,7 @@ def load_answers_zip(station: Station, path: Path) -> int:
                     f"labels.csv line {lineno}: no sun_elevation and sun_azimuth, and the "
                     "session's model sees the sun's position", 422,
                 )  # fmt: skip
+        read_samples(root)
         n = 0
         for row, sun in zip(rows, suns, strict=True):
             image = _read_image(root / row["image"])

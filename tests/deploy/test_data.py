@@ -85,6 +85,85 @@ def test_csv_import_refuses_bad_rows(tmp_path, text, match):
         read_samples(p)
 
 
+def test_csv_import_with_suns(tmp_path):
+    p = tmp_path / "sun.csv"
+    p.write_text("R,G,B,label,sun_elevation,sun_azimuth\n200,20,20,red,12.5,-30\n"
+                 "10,10,200,Blue,,\n20,200,20,green, -3 , 400\n")  # fmt: skip
+    s = read_samples(p)
+    assert s.X.tolist() == [[200, 20, 20], [10, 10, 200], [20, 200, 20]]
+    assert list(s.labels) == ["red", "Blue", "green"]
+    assert s.sun is not None and s.sun.shape == (3, 2)
+    assert s.sun[0].tolist() == [12.5, -30] and s.sun[2].tolist() == [-3, 400]
+    assert np.isnan(s.sun[1]).all() and s.without_sun().tolist() == [False, True, False]
+    p.write_text("200,20,20,red,12.5,-30\n")  # no header
+    assert read_samples(p).sun.tolist() == [[12.5, -30]]
+    p.write_text("200,20,20,red\n")  # the seed paper's form: no sun at all
+    plain = read_samples(p)
+    assert plain.sun is None and plain.without_sun().tolist() == [True]
+
+
+@pytest.mark.parametrize(
+    ("text", "match"),
+    [
+        ("1,2,3,red,91,0\n", r"line 1: sun_elevation must be -90 to 90 degrees .*'91'"),
+        ("1,2,3,red,nan,0\n", r"line 1: sun_elevation must be -90 to 90"),
+        ("h,h,h,h,h,h\n1,2,3,red,10,inf\n", r"line 2: .*sun_azimuth finite degrees"),
+        ("1,2,3,red,10,east\n", r"line 1: .*sun_azimuth finite degrees, got '10', 'east'"),
+        ("1,2,3,red,10,\n", r"line 1: give both sun_elevation and sun_azimuth, or neither"),
+        ("1,2,3,red,1,2\n1,2,3,red\n", r"line 2: expected 6 fields R,G,B,label,sun_elevation,"),
+        ("1,2,3,red\n1,2,3,red,1,2\n", r"line 2: expected 4 fields R,G,B,label, got 6"),
+        ("1,2,3,red,4\n", r"line 1: expected 4 fields R,G,B,label \(or 6: .*got 5"),
+    ],
+)
+def test_csv_import_refuses_bad_suns(tmp_path, text, match):
+    p = tmp_path / "bad.csv"
+    p.write_text(text)
+    with pytest.raises(ColourGymError, match=match):
+        read_samples(p)
+
+
+def test_image_folder_with_suns(tmp_path):
+    import cv2
+
+    img = np.zeros((20, 30, 3), np.uint8)
+    img[2:8, 3:9] = (250, 10, 10)
+    cv2.imwrite(str(tmp_path / "a.png"), img[..., ::-1])
+    labels = tmp_path / "labels.csv"
+    head = "image,label,x,y,width,height,sun_elevation,sun_azimuth\n"
+    labels.write_text(head + "a.png,red,3,2,6,6,45.1234,-120.5\na.png,red,3,2,6,6,,\n")
+    s = read_samples(tmp_path)
+    assert s.sun[0].tolist() == [45.1234, -120.5] and np.isnan(s.sun[1]).all()
+    labels.write_text("image,label,x,y,width,height\na.png,red,3,2,6,6\n")
+    assert read_samples(tmp_path).sun is None
+    labels.write_text(head + "a.png,red,3,2,6,6,1,2\na.png,red,3,2,6,6,-90.5,0\n")
+    with pytest.raises(ColourGymError, match=r"labels\.csv line 3: sun_elevation must be -90"):
+        read_samples(tmp_path)
+    labels.write_text(head + "a.png,red,3,2,6,6,,7\n")
+    with pytest.raises(ColourGymError, match=r"labels\.csv line 2: give both sun_elevation"):
+        read_samples(tmp_path)
+    labels.write_text("image,label,x,y,width,height,sun_azimuth\na.png,red,3,2,6,6,7\n")
+    with pytest.raises(ColourGymError, match=r"a sun_azimuth column without its pair"):
+        read_samples(tmp_path)
+
+
+def test_joined_samples_keep_their_suns(tmp_path):
+    from colourgym.deploy._data import Samples, join_samples
+
+    a, b, c = tmp_path / "a.csv", tmp_path / "b.csv", tmp_path / "c.csv"
+    a.write_text("1,2,3,red\n")
+    b.write_text("4,5,6,green,10,20\n7,8,9,blue,-5,90\n")
+    c.write_text("9,9,9,white\n")
+    both = join_samples([read_samples(p) for p in (a, b, c)])
+    assert both.X.tolist() == [[1, 2, 3], [4, 5, 6], [7, 8, 9], [9, 9, 9]]
+    assert both.group.tolist() == [0, 1, 1, 2] and both.sources() == [str(a), str(b), str(c)]
+    assert both.without_sun().tolist() == [True, False, False, True]
+    assert both.sun[1:3].tolist() == [[10, 20], [-5, 90]]
+    assert both.sources(both.without_sun()) == [str(a), str(c)]
+    assert join_samples([read_samples(a), read_samples(c)]).sun is None
+    with pytest.raises(ColourGymError, match=r"\(n, 2\) for 1 samples, got shape \(1, 3\)"):
+        Samples(np.zeros((1, 3)), np.array(["red"]), np.zeros(1, int), ({},), np.zeros((1, 3)))
+
+
 def test_image_folder_with_masks_and_boxes(tmp_path):
     import cv2
 

@@ -205,7 +205,7 @@ def test_evaluation_gives_the_model_each_frame_s_sun(namer):
 
 
 def test_no_sun_no_model(tmp_path):
-    """A room has no sun, a file of samples no sun positions; the teaching station takes it."""
+    """A room has no sun, a file of colours alone no sun positions; one with them is taken."""
     from colourgym.deploy import read_samples
     from colourgym.teach._session import check_plain
 
@@ -213,8 +213,139 @@ def test_no_sun_no_model(tmp_path):
         pretrain(["buoys", "webcam"], n=10, features="lab+sun")
     csv = tmp_path / "s.csv"
     csv.write_text("r,g,b,name\n200,30,20,red\n20,200,30,green\n")
-    with pytest.raises(ColourGymError, match=r"without it.*sun="):
+    with pytest.raises(ColourGymError, match=r"2 of the 2 samples read from files have none "
+                       r"\(from .*s\.csv\).*sun_elevation and sun_azimuth.*sun="):  # fmt: skip
         pretrain(["buoys"], n=10, features="lab+sun", data=read_samples(csv))
+    csv.write_text("r,g,b,name,sun_elevation,sun_azimuth\n200,30,20,red,12.5,-40\n"
+                   "20,200,30,green,3.25,170\n")  # fmt: skip
     model = pretrain(["buoys"], ["noon"], learner="knn", n=12, people=2, features="lab+sun",
-                     white_balance_cct=None)  # fmt: skip
+                     white_balance_cct=None, data=read_samples(csv))  # fmt: skip
+    assert model.X.shape == (14, 5) and model.real.sum() == 2
+    assert model.X[model.real].tolist() == [[200, 30, 20, 12.5, -40], [20, 200, 30, 3.25, 170]]
+    assert [model.vocabulary.terms[i] for i in model.y[model.real]] == ["red", "green"]
     check_plain(model, "m.cgm")  # the station gives each answer its frame's sun
+    # A model that does not see the sun takes the colours alone.
+    plain = pretrain(["buoys"], ["noon"], n=12, people=2, data=read_samples(csv))
+    assert plain.X.shape == (14, 3)
+    assert plain.X[plain.real].tolist() == [[200, 30, 20], [20, 200, 30]]
+    with pytest.raises(ColourGymError, match=r"divides each frame's light out.*lab\+sun"):
+        pretrain(["buoys"], n=10, features="grey-world+lab+sun", data=read_samples(csv))
+
+
+#: The suns the session's answers are given under (elevation, azimuth from the heading).
+SESSION_SUNS = [(12.345678, -40.5), (3.25, 170.0), (-2.0, 359.99)]
+
+
+@pytest.fixture(scope="module")
+def sun_session(sun_file, tmp_path_factory):
+    """A teaching session of three answers, each with its sun, on the +sun model."""
+    from colourgym.teach import TeachSession
+
+    folder = tmp_path_factory.mktemp("teach") / "day1"
+    img = np.full((40, 90, 3), 90, np.uint8)
+    patches = [("red", (200, 30, 35), 5), ("green", (40, 160, 60), 35), ("blue", (30, 60, 190), 65)]
+    with TeachSession(folder, model=sun_file) as session:
+        for (name, rgb, x), sun in zip(patches, SESSION_SUNS, strict=True):
+            img[10:30, x : x + 20] = rgb
+            mask = np.zeros(img.shape[:2], bool)
+            mask[12:28, x + 2 : x + 18] = True
+            session.add(img, mask, name, sun=sun)
+        written = session.model()
+    return folder, written
+
+
+def test_a_sun_session_s_answers_top_up_a_sun_model(sun_session):
+    from colourgym.deploy import read_samples
+
+    folder, written = sun_session
+    samples = read_samples(folder / "answers")
+    assert len(samples) == 3 and samples.sun is not None
+    np.testing.assert_allclose(samples.sun, SESSION_SUNS, atol=5e-5)
+    model = pretrain(["buoys"], ["noon"], learner="knn", n=30, people=2, features="lab+sun",
+                     white_balance_cct=None, data=samples)  # fmt: skip
+    real = model.X[model.real]
+    assert real.shape == (3, 5)
+    np.testing.assert_allclose(real[:, 3:], SESSION_SUNS, atol=5e-5)  # to 4 decimals
+    # The answers as the session itself trains on them: the same colours and suns.
+    np.testing.assert_allclose(real, written.X[written.real], atol=1e-9)
+    assert [model.vocabulary.terms[i] for i in model.y[model.real]] == ["red", "green", "blue"]
+    assert model.groups[model.group[model.real][0]]["source"] == str(folder / "answers")
+
+
+def test_a_session_s_bad_sun_is_refused_naming_its_line(sun_session, tmp_path):
+    import shutil
+
+    from colourgym.deploy import read_samples
+
+    answers = tmp_path / "answers"
+    shutil.copytree(sun_session[0] / "answers", answers)
+    labels = answers / "labels.csv"
+    good = labels.read_text()
+    lines = good.splitlines()
+    lines[2] = lines[2].replace(",3.2500,", ",93.0000,")  # the second answer's elevation
+    assert lines[2] != good.splitlines()[2]
+    labels.write_text("\n".join(lines) + "\n")
+    with pytest.raises(ColourGymError, match=r"labels\.csv line 3: sun_elevation must be -90 to "
+                       r"90 degrees and sun_azimuth finite degrees, got '93\.0000'"):  # fmt: skip
+        read_samples(answers)
+    lines[2] = good.splitlines()[2].replace(",170.0000", ",")  # an elevation without azimuth
+    labels.write_text("\n".join(lines) + "\n")
+    with pytest.raises(ColourGymError, match=r"line 3: give both sun_elevation and sun_azimuth"):
+        read_samples(answers)
+
+
+def test_samples_with_and_without_suns_are_refused_for_a_sun_model(sun_session, tmp_path):
+    from colourgym.cli._pretrain import read_data
+
+    csv = tmp_path / "plain.csv"
+    csv.write_text("200,30,20,red\n20,200,30,green\n")
+    data = read_data([sun_session[0] / "answers", csv])
+    assert len(data) == 5 and data.sun is not None
+    np.testing.assert_allclose(data.sun[:3], SESSION_SUNS, atol=5e-5)
+    assert np.isnan(data.sun[3:]).all() and [g["source"] for g in data.groups] == [
+        str(sun_session[0] / "answers"), str(csv)]  # fmt: skip
+    with pytest.raises(ColourGymError, match=r"2 of the 5 samples read from files have none "
+                       r"\(from .*plain\.csv\)"):  # fmt: skip
+        pretrain(["buoys"], n=10, features="lab+sun", data=data)
+    plain = pretrain(["buoys"], ["noon"], n=12, people=2, data=data)  # no sun needed
+    assert plain.X.shape == (17, 3) and plain.real.sum() == 5
+
+
+def test_evaluate_names_each_sample_under_its_own_sun(namer, sun_session):
+    from colourgym.deploy import read_samples
+    from colourgym.deploy._evaluate import evaluate
+
+    samples = read_samples(sun_session[0] / "answers")
+    result = evaluate(namer, data=samples)
+    names = [namer.name_rgb(c, sun=s).name for c, s in zip(samples.X, samples.sun, strict=True)]
+    want = np.mean(np.array(names) == samples.labels)
+    assert result["n"] == 3 and result["accuracy"] == pytest.approx(want)
+    confusion = np.array(result["confusion"])
+    for label, name in zip(samples.labels, names, strict=True):
+        assert confusion[namer.names.index(label), namer.names.index(name)] >= 1
+
+
+def test_the_command_line_tops_up_and_scores_a_sun_model_with_a_session(
+    sun_session, tmp_path, capsys
+):
+    import json
+
+    from colourgym.cli import main
+    from colourgym.deploy import load_model
+
+    answers = str(sun_session[0] / "answers")
+    out = tmp_path / "m.cgm"
+    argv = ["pretrain", "--features", "lab+sun", "--data", answers, "--scenario", "buoys",
+            "--n", "50", "--people", "2", "--out", str(out), "--quiet"]  # fmt: skip
+    assert main(argv) == 0
+    model = load_model(out)
+    assert model.pipeline.sun_feature and model.real.sum() == 3
+    np.testing.assert_allclose(model.X[model.real][:, 3:], SESSION_SUNS, atol=5e-5)
+    capsys.readouterr()
+    assert main(["evaluate", "--model", str(out), "--data", answers, "--json", "--quiet"]) == 0
+    assert json.loads(capsys.readouterr().out)["n"] == 3
+    csv = tmp_path / "plain.csv"
+    csv.write_text("200,30,20,red\n")
+    assert main(["evaluate", "--model", str(out), "--data", str(csv), "--quiet"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "1 of the 1 samples read from files has none" in err and "\n" not in err

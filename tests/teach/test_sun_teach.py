@@ -100,18 +100,25 @@ def test_a_simulated_source_gives_each_answer_its_scene_s_sun(scene_station, tmp
         with zipfile.ZipFile(io.BytesIO(archive)) as z:
             labels = z.read("labels.csv").decode()
             members = {n: z.read(n) for n in z.namelist() if n != "labels.csv"}
-        rows = list(csv.DictReader(io.StringIO(labels)))
-        rows[1]["sun_elevation"] = rows[1]["sun_azimuth"] = ""
-        out, buf = io.StringIO(), io.BytesIO()
-        w = csv.DictWriter(out, COLUMNS, lineterminator="\n")
-        w.writeheader()
-        w.writerows(rows)
-        with zipfile.ZipFile(buf, "w") as z:
-            z.writestr("labels.csv", out.getvalue())
-            for n, data in members.items():
-                z.writestr(n, data)
-        r = c2.post("/api/session/answers", content=buf.getvalue(), headers=OCTET)
-        assert r.status_code == 422 and "line 3: no sun_elevation" in r.json()["error"]
+
+        def upload(rows):
+            out, buf = io.StringIO(), io.BytesIO()
+            w = csv.DictWriter(out, COLUMNS, lineterminator="\n")
+            w.writeheader()
+            w.writerows(rows)
+            with zipfile.ZipFile(buf, "w") as z:
+                z.writestr("labels.csv", out.getvalue())
+                for n, data in members.items():
+                    z.writestr(n, data)
+            return c2.post("/api/session/answers", content=buf.getvalue(), headers=OCTET)
+
+        for el, az, says in (("", "", "line 3: no sun_elevation"),
+                             ("95", "10", "line 3: sun_elevation must be -90 to 90"),
+                             ("20", "", "line 3: sun_elevation must be -90 to 90")):  # fmt: skip
+            rows = list(csv.DictReader(io.StringIO(labels)))
+            rows[1]["sun_elevation"], rows[1]["sun_azimuth"] = el, az
+            r = upload(rows)
+            assert r.status_code == 422 and says in r.json()["error"], r.json()
         assert len(other.answers) == 3
     finally:
         other.close()
