@@ -47,8 +47,9 @@ def _stages(renderer, scenes, baseline) -> dict:
     """Per-frame medians (ms) of the raw pass and of the frame's stages, scene by scene.
 
     The stages: the GL passes (shading, segmentation), the compositing (spectra, the sky and
-    the water), the camera (metering, noise, encoding). Medians of each scene's time, one
-    stage after another on the same scene, are steadier than means on a shared machine.
+    the water; from 320x240 up, the noise's draws on a second thread beside it), the camera
+    (metering, noise, encoding). Medians of each scene's time, one stage after another on
+    the same scene, are steadier than means on a shared machine.
     """
     names = ("baseline", "passes", "compose", "camera")
     times = {k: [] for k in names}
@@ -60,9 +61,9 @@ def _stages(renderer, scenes, baseline) -> dict:
         t1, c1 = time.perf_counter(), time.process_time()
         passes = renderer._passes(scene)
         t2, c2 = time.perf_counter(), time.process_time()
-        composed = renderer._compose(scene, passes)
+        composed, normals = renderer._composed(scene, passes, noise)
         t3, c3 = time.perf_counter(), time.process_time()
-        renderer._finish(scene, composed, noise)
+        renderer._finish(scene, composed, noise, normals)
         t4, c4 = time.perf_counter(), time.process_time()
         for k, dt, dc in zip(names, (t1 - t0, t2 - t1, t3 - t2, t4 - t3),
                              (c1 - c0, c2 - c1, c3 - c2, c4 - c3), strict=True):  # fmt: skip

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from functools import cached_property
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal, cast
 
 import numpy as np
 
@@ -17,6 +17,9 @@ from colourgym.scene._spectral import (
 )
 from colourgym.utils._channels import by_channel
 from colourgym.utils._errors import ColourGymError, require
+
+if TYPE_CHECKING:
+    from concurrent.futures import Executor
 
 _LUT_SIZE = 65536
 #: Pixels in each band of rows that :meth:`CameraPipeline.frame8` takes at a time: about
@@ -353,11 +356,12 @@ class CameraPipeline:
         protected = np.minimum(key, self.model.exposure / highlight)
         return np.maximum(protected, key / MATRIX_MAX_CUT)
 
-    def highlight(self, raw: np.ndarray) -> np.ndarray:
+    def highlight(self, raw: np.ndarray, executor: Executor | None = None) -> np.ndarray:
         """Each pixel's brightest channel in linear sRGB through the daylight preset, ``(...)``.
 
         What the matrix meter protects: where it passes 1 the pixel clips. It is taken with
         the preset's gains whatever the white balance, as a camera meters before balancing.
+        ``executor`` (a thread pool) may take half of the bands: the same numbers.
         """
         raw = np.asarray(raw, dtype=float)
         m = self._highlight_map
@@ -371,20 +375,34 @@ class CameraPipeline:
         # buffers the processor's cache holds.
         flat = raw.reshape(-1, 3)
         out = np.empty(len(flat))
-        column, term = np.empty(_HIGHLIGHT_BAND), np.empty(_HIGHLIGHT_BAND)
-        for start in range(0, len(flat), _HIGHLIGHT_BAND):
-            band = flat[start : start + _HIGHLIGHT_BAND]
-            r, g, b = band[:, 0], band[:, 1], band[:, 2]
-            best, col, t = out[start : start + len(band)], column[: len(band)], term[: len(band)]
-            for c in (0, 1, 2):
-                into = best if c == 0 else col
-                np.multiply(r, m[0, c], out=into)
-                np.multiply(g, m[1, c], out=t)
-                into += t
-                np.multiply(b, m[2, c], out=t)
-                into += t
-                if c:
-                    np.maximum(best, col, out=best)
+
+        def bands(starts: range) -> None:
+            column, term = np.empty(_HIGHLIGHT_BAND), np.empty(_HIGHLIGHT_BAND)
+            for start in starts:
+                band = flat[start : start + _HIGHLIGHT_BAND]
+                r, g, b = band[:, 0], band[:, 1], band[:, 2]
+                n = len(band)
+                best, col, t = out[start : start + n], column[:n], term[:n]
+                for c in (0, 1, 2):
+                    into = best if c == 0 else col
+                    np.multiply(r, m[0, c], out=into)
+                    np.multiply(g, m[1, c], out=t)
+                    into += t
+                    np.multiply(b, m[2, c], out=t)
+                    into += t
+                    if c:
+                        np.maximum(best, col, out=best)
+
+        starts = range(0, len(flat), _HIGHLIGHT_BAND)
+        if executor is not None and len(starts) > 1:
+            half = len(starts) // 2
+            other = executor.submit(bands, starts[half:])
+            try:
+                bands(starts[:half])
+            finally:
+                other.result()
+        else:
+            bands(starts)
         return out.reshape(raw.shape[:-1])
 
     @cached_property
@@ -409,7 +427,10 @@ class CameraPipeline:
         return tuple(dict.fromkeys(keys))
 
     def frame_means(
-        self, raw: np.ndarray, keys: tuple[str, ...] | None = None
+        self,
+        raw: np.ndarray,
+        keys: tuple[str, ...] | None = None,
+        executor: Executor | None = None,
     ) -> dict[str, np.ndarray | float]:
         """The statistics a camera meters and balances on: of a raw frame ``(h, w, 3)``.
 
@@ -420,7 +441,8 @@ class CameraPipeline:
         times the mean's) and ``highlight`` (the mean of :meth:`highlight` over the brightest
         :data:`HIGHLIGHT_SHARE` of the pixels). ``keys``: only those (as
         :meth:`frame_statistics` names them; each a pass over the frame, the Minkowski
-        mean's power the dearest), all if ``None``.
+        mean's power the dearest), all if ``None``. ``executor``: a thread pool that may
+        take half of :meth:`highlight`'s bands.
         """
         wanted = set(_FRAME_STATISTICS if keys is None else keys)
         raw = np.asarray(raw, dtype=float)
@@ -448,7 +470,7 @@ class CameraPipeline:
                 np.maximum(logs, floor, out=logs)
             out["log_mean"] = float(np.exp(np.log(logs, out=logs).mean()))
         if "highlight" in wanted:
-            out["highlight"] = top_mean(self.highlight(flat), HIGHLIGHT_SHARE)
+            out["highlight"] = top_mean(self.highlight(flat, executor), HIGHLIGHT_SHARE)
         return {k: out[k] for k in _FRAME_STATISTICS if k in out}
 
     def frame_gains(self, means: dict) -> np.ndarray:
@@ -510,7 +532,8 @@ class CameraPipeline:
         return self.encode8(self.to_linear_srgb(raw, gains))
 
     def frame8(self, raw: np.ndarray, exposure: float, gains: np.ndarray,
-               rng: np.random.Generator | None = None) -> np.ndarray:  # fmt: skip
+               rng: np.random.Generator | None = None, *, normals: np.ndarray | None = None,
+               executor: Executor | None = None) -> np.ndarray:  # fmt: skip
         """A raw frame ``(h, w, 3)`` to the camera's 8-bit image.
 
         Exposed (``raw * exposure``), with sensor noise from ``rng`` (:meth:`add_noise`;
@@ -520,39 +543,75 @@ class CameraPipeline:
         cache (about a third less time at 640x480): the same numbers as the whole frame at
         once, each step being pixel by pixel, the noise drawn in the frame's order and the
         colour correction a product per row of pixels, as numpy's matmul takes a frame.
+
+        ``normals`` are the noise's standard normal draws, ``raw``'s shape, already drawn
+        from the render stream in the frame's order (``rng.standard_normal(raw.shape)``, the
+        same numbers as drawn band by band), in place of ``rng``; they are overwritten.
+        With them, or without noise, the bands are independent, and ``executor`` (a thread
+        pool) may take half of them: the same numbers again, numpy's loops running beside
+        each other.
         """
         h, w = raw.shape[:2]
         rows = max(1, _BAND_PIXELS // max(w, 1))
         image = np.empty(raw.shape, dtype=np.uint8)
         gains = np.asarray(gains)
+        if normals is not None and normals.shape != raw.shape:
+            raise ColourGymError(f"normals of shape {normals.shape} for a frame of {raw.shape}")
         if (raw.dtype != np.float64 or raw.ndim != 3 or not isinstance(exposure, float)
                 or gains.shape != raw.shape[-1:]):  # fmt: skip
             for top in range(0, h, rows):
                 band = raw[top : top + rows] * exposure
-                if rng is not None:
+                if normals is not None:
+                    band = band + self._sigma(band) * normals[top : top + rows]
+                elif rng is not None:
                     band = self.add_noise(band, rng)
                 image[top : top + rows] = self.to_srgb8(band, gains)
             return self.jpeg(image)
-        # The same steps into buffers kept from band to band (each step the same product,
-        # sum, clip or conversion of each number as in add_noise, to_linear_srgb and
-        # encode8, the noise drawn into place as standard_normal draws it).
+        bands = range(0, h, rows)
+        if normals is not None and rng is not None:
+            raise ColourGymError("give the noise's rng or its normals, not both")
+        if executor is not None and rng is None and len(bands) > 1:
+            half = bands[len(bands) // 2]
+            other = executor.submit(self._frame_bands, raw, exposure, gains, None, normals,
+                                    image, half, h, rows)  # fmt: skip
+            try:
+                self._frame_bands(raw, exposure, gains, None, normals, image, 0, half, rows)
+            finally:
+                other.result()
+        else:
+            self._frame_bands(raw, exposure, gains, rng, normals, image, 0, h, rows)
+        return self.jpeg(image)
+
+    def _frame_bands(self, raw, exposure, gains, rng, normals, image, start, stop, rows) -> None:
+        """:meth:`frame8`'s rows ``start:stop`` into ``image``, a band of ``rows`` at a time.
+
+        The same steps into buffers kept from band to band (each step the same product,
+        sum, clip or conversion of each number as in add_noise, to_linear_srgb and
+        encode8, the noise drawn into place as standard_normal draws it, or taken from
+        ``normals``).
+        """
         matrix = self.correction.T
         shot, read = self.model.shot_noise, self.model.read_noise
-        shape = (min(rows, h), *raw.shape[1:])
-        signal, sigma, noise = np.empty(shape), np.empty(shape), np.empty(shape)
+        shape = (min(rows, stop - start), *raw.shape[1:])
+        signal, sigma = np.empty(shape), np.empty(shape)
+        noise = np.empty(shape) if normals is None else None
         index = np.empty(shape, dtype=np.intp)
         lut = self._encode_lut
-        for top in range(0, h, rows):
-            m = min(rows, h - top)
-            a, b, c, k = signal[:m], sigma[:m], noise[:m], index[:m]
+        for top in range(start, stop, rows):
+            m = min(rows, stop - top)
+            a, b, k = signal[:m], sigma[:m], index[:m]
             np.multiply(raw[top : top + m], exposure, out=a)
             x = a
-            if rng is not None:
+            if rng is not None or normals is not None:
                 np.maximum(a, 0.0, out=b)
                 np.sqrt(b, out=b)
                 b *= shot
                 b += read
-                rng.standard_normal(out=c)
+                if normals is None:
+                    c = cast("np.ndarray", noise)[:m]
+                    cast("np.random.Generator", rng).standard_normal(out=c)
+                else:
+                    c = normals[top : top + m]
                 c *= b
                 c += a
                 x = c
@@ -564,7 +623,6 @@ class CameraPipeline:
             a += 0.5
             np.copyto(k, a, casting="unsafe")  # truncated, as astype(np.int32)
             np.take(lut, k, out=image[top : top + m])
-        return self.jpeg(image)
 
     def encode8(self, linear: np.ndarray, dtype=np.uint8) -> np.ndarray:
         """Linear sRGB (unclipped) to 8-bit sRGB codes, by the camera's tone table.
@@ -597,6 +655,14 @@ class CameraPipeline:
             raise RuntimeError("JPEG encoding failed")
         return cv2.imdecode(buf, cv2.IMREAD_COLOR)[..., ::-1].copy()
 
+    def _sigma(self, raw: np.ndarray) -> np.ndarray:
+        """The noise's standard deviation at each value of ``raw``: shot and read noise."""
+        sigma = np.maximum(raw, 0.0)
+        np.sqrt(sigma, out=sigma)
+        sigma *= self.model.shot_noise
+        sigma += self.model.read_noise
+        return sigma
+
     def add_noise(
         self, raw: np.ndarray, rng: np.random.Generator, scale: np.ndarray | None = None
     ) -> np.ndarray:
@@ -605,10 +671,7 @@ class CameraPipeline:
         ``scale`` multiplies the noise of each pixel (shape ``raw.shape[:-1]``): for a value
         that averages several pixels, one over the square root of their number.
         """
-        sigma = np.maximum(raw, 0.0)
-        np.sqrt(sigma, out=sigma)
-        sigma *= self.model.shot_noise
-        sigma += self.model.read_noise
+        sigma = self._sigma(raw)
         if scale is not None:
             sigma *= scale[..., None]
         noise = rng.standard_normal(raw.shape)

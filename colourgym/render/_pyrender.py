@@ -41,6 +41,7 @@ import functools
 import math
 import os
 import sys
+import threading
 from typing import Any, cast
 
 import numpy as np
@@ -71,6 +72,9 @@ _HALF = 0.5
 _INTENSITY = _HALF * math.pi / 0.96
 _GAMMA = 2.2
 _GLOSSY_ROUGHNESS = 0.25
+#: Pixels from which a frame takes a second thread (:meth:`PyrenderRenderer._frame`): 320x240.
+#: Below it a thread's hand-off costs about what it saves, and the envs' frames are smaller.
+THREADED_PIXELS = 320 * 240
 _SKY_HEIGHT = 1000.0
 
 
@@ -847,8 +851,12 @@ class PyrenderRenderer:
         Image size in pixels.
     camera
         The camera's colour pipeline.
-    shadow_map_size
-        Resolution of the sun's shadow map.
+    threads
+        Threads a frame of :data:`THREADED_PIXELS` or more takes (``1`` or ``2``; the
+        default ``None``: 2): the second computes what the first does not wait for (the
+        noise's draws, the reflections, half the camera's bands), the same frame in about
+        15 % less wall time at 640x480 and a few per cent more CPU time. ``1`` where other
+        processes render beside it on every core. Smaller frames take one.
     """
 
     #: Whether the frame's passes are drawn each into framebuffers of its own and read
@@ -860,14 +868,19 @@ class PyrenderRenderer:
         width: int = 160,
         height: int = 120,
         camera: CameraModel = CameraModel(),
+        threads: int | None = None,
     ) -> None:
         self.width, self.height = int(width), int(height)
+        if threads not in (None, 1, 2) or isinstance(threads, bool):
+            raise ColourGymError(f"threads must be 1, 2 or None (2), got {threads!r}")
+        self.threads = 2 if threads is None else int(threads)
         self.pipeline = CameraPipeline(camera)
         self.platform = select_platform()
         self._pyrender = require("pyrender", "pyrender-maintained")
         self._renderer: Any = None  # a pyrender.OffscreenRenderer once opened
         self._meshes: dict[tuple[str, bool], object] = {}
-        self._rays: dict[tuple, np.ndarray] = {}
+        self._rays: dict[tuple, Any] = {}
+        self._tables_lock = threading.RLock()
         self._stage_nodes = None
         self._points: np.ndarray | None = None  # every vertex of the last scene built
         # The last passes' codes and depth at sea, the pixels left above the waterline and
@@ -877,6 +890,9 @@ class PyrenderRenderer:
         # not read (:meth:`_metered`), and the scene it belongs to.
         self._unmetered = Unmetered.none(self.width)
         self._unmetered_scene: Scene | None = None
+        # The second thread of large frames and the noise's draws it makes (:meth:`_frame`).
+        self._pool: Any = None
+        self._normals: np.ndarray | None = None
 
     @property
     def backend(self) -> str:
@@ -1054,7 +1070,7 @@ class PyrenderRenderer:
         reflection off calm water would. The mirror turns the faces' winding, so the pass
         takes clockwise faces for the front ones, and the shader's normals are the parts'
         own, unmirrored. The images of parts' underwater pieces come
-        out above the plane and are dropped in :meth:`_reflect` (their depth says where
+        out above the plane and are dropped in :meth:`_reflection` (their depth says where
         they lie). Returns the pass drawn, to :meth:`_read` (its framebuffers its own), and
         :meth:`_mirror_codes` then gives the codes, the octahedral normals and the depth.
         """
@@ -1098,10 +1114,66 @@ class PyrenderRenderer:
 
     def render(self, scene: Scene, rng: np.random.Generator | None = None) -> Frame:
         """Render ``scene``; ``rng`` (the render stream) draws sensor noise, none if ``None``."""
-        return self._finish(scene, self.raw(scene), rng)[0]
+        return self._frame(scene, self._passes(scene), rng)[0]
 
-    def _finish(self, scene: Scene, composed, rng) -> tuple[Frame, np.ndarray, float]:
-        """The camera on a raw image: the frame, its white-balance gains and exposure."""
+    def _frame(self, scene: Scene, passes, rng) -> tuple[Frame, np.ndarray, float]:
+        """The frame of ``passes``: compositing, then the camera (:meth:`_finish`).
+
+        From :data:`THREADED_PIXELS` up (unless :attr:`threads` is 1), a second thread
+        makes the sensor noise's normal draws while the parts are composited (the same draws
+        from ``rng``, in the same order, as the camera would make them: nothing else draws
+        from it in between), then the parts' reflections while the background at sea is
+        computed, and the camera's bands are shared between the two threads: the same
+        frame, in less wall time where a second core is free. Below it, one thread does all.
+        """
+        composed, normals = self._composed(scene, passes, rng)
+        try:
+            return self._finish(scene, composed, rng, normals=normals)
+        finally:
+            if normals is not None:
+                normals.result()  # drawn, whatever happened: the stream is the caller's again
+
+    def _composed(self, scene: Scene, passes, rng):
+        """:meth:`_compose` of ``passes``, and the noise's draws being made beside it.
+
+        The draws are a future of them, or ``None`` (no noise, or a frame below
+        :data:`THREADED_PIXELS`).
+        """
+        h, w = passes[4].shape
+        if h * w < THREADED_PIXELS or self.threads == 1:
+            return self._compose(scene, passes), None
+        pool = self._threads()
+        pending: list = []
+
+        def draw() -> None:
+            if rng is not None:
+                buffer = self._normals
+                if buffer is None or buffer.shape != (h, w, 3):
+                    buffer = self._normals = np.empty((h, w, 3))
+                pending.append(pool.submit(rng.standard_normal, out=buffer))
+
+        try:
+            composed = self._compose(scene, passes, pool=pool, then=draw)
+        except BaseException:
+            if pending:
+                pending[0].result()
+            raise
+        return composed, (pending[0] if pending else None)
+
+    def _threads(self):
+        """The renderer's second thread (:meth:`_frame`), started at its first large frame."""
+        if self._pool is None:
+            from concurrent.futures import ThreadPoolExecutor
+
+            self._pool = ThreadPoolExecutor(1, thread_name_prefix="colourgym-frame")
+        return self._pool
+
+    def _finish(self, scene: Scene, composed, rng, normals=None) -> tuple[Frame, np.ndarray, float]:
+        """The camera on a raw image: the frame, its white-balance gains and exposure.
+
+        ``normals``: the noise's draws from ``rng``, being made (a future, :meth:`_frame`),
+        awaited once the camera has metered.
+        """
         raw, masks, named, depth = composed
         pipe = self.pipeline
         sun = next(light for light in scene.lights if light.kind == "sun")
@@ -1112,7 +1184,7 @@ class PyrenderRenderer:
             # Only what this camera reads: the statistics it does not take are whole passes
             # over the frame.
             metered = self._metered(scene, raw, depth)
-            means = pipe.frame_means(metered, pipe.frame_statistics(indoors))
+            means = pipe.frame_means(metered, pipe.frame_statistics(indoors), self._pool)
         if pipe.metered(indoors):
             scale = float(pipe.frame_exposure(means, mode))
         else:
@@ -1121,7 +1193,9 @@ class PyrenderRenderer:
             gains = pipe.frame_gains(means)
         else:
             gains = pipe.gains(illuminant=scene.illuminant())
-        image = pipe.frame8(raw, scale, gains, rng)
+        if normals is not None:
+            rng, normals = None, normals.result()
+        image = pipe.frame8(raw, scale, gains, rng, normals=normals, executor=self._pool)
         frame = Frame(
             image=image, masks=masks, named_masks=named, depth=depth, backend=self.backend
         )
@@ -1170,18 +1244,23 @@ class PyrenderRenderer:
         the truth illuminant estimators are scored against.
         """
         passes = self._passes(scene)
-        frame, gains, scale = self._finish(scene, self._compose(scene, passes), rng)
+        frame, gains, scale = self._frame(scene, passes, rng)
         white = self._compose(scene, passes, white=True)[0] * scale
         linear = self.pipeline.to_linear_srgb(white, gains)
         drawn = cast("np.ndarray", frame.masks.any(axis=0))
         return frame, np.where(drawn[..., None], linear, np.nan)
 
-    def _compose(self, scene: Scene, passes, *, white: bool = False):
+    def _compose(self, scene: Scene, passes, *, white: bool = False, pool=None, then=None):
         """The raw image from the shading passes (``white``: of a matte white everywhere).
 
         The parts' light is composited at the pixels they cover only (by flat index, a small
-        share of most frames), the rest is the background's.
+        share of most frames), the rest is the background's. ``then()``, if given, is
+        called first (it hands the noise's draws to ``pool``); with ``pool`` (a thread pool
+        of one) the parts' reflections in the water are computed there next, beside the
+        background at sea.
         """
+        if then is not None:
+            then()
         sun_pass, sky_pass, water_pass, gloss_pass, code, depth, normals, mirror = passes
         sun = next(light for light in scene.lights if light.kind == "sun")
         sky = next(light for light in scene.lights if light.kind == "sky")
@@ -1280,6 +1359,15 @@ class PyrenderRenderer:
         rays = self._camera_rays(scene.camera)
         empty = code == 0
         sky_raw = pipe.raw(ones, scene.sky_radiance)
+        reflection: Any = ()
+        if scene.environment != "room":
+            along, down, water_depth = self._view_terms(scene.camera)
+            below = empty & down
+            sea = _sea_light(scene, pipe)
+            if mirror is not None and not white:
+                # The parts' reflections: on the pool's thread, if any, beside the background.
+                job = (self._reflection, scene, below, mirror, sea, tables)
+                reflection = pool.submit(*job) if pool is not None else job[0](*job[1:])
         if white:
             raw = np.zeros((h, w, 3))
         elif scene.environment == "room":
@@ -1287,17 +1375,14 @@ class PyrenderRenderer:
             raw = np.empty((h, w, 3))
             raw[...] = pipe.raw(scene.water.reflectance, wall_light)
         else:
-            sea = _sea_light(scene, pipe)
             raw, self._unmetered = sea_frame(scene.camera, rays, empty, sea,
-                                             self._facets(scene.camera),
-                                             self._view_terms(scene.camera)[1])  # fmt: skip
+                                             self._facets(scene.camera), down)  # fmt: skip
             self._unmetered_scene = scene
         raw.reshape(-1, 3)[drawn] = part_raw
         if scene.environment != "room":
-            along, down, water_depth = self._view_terms(scene.camera)
-            below = empty & down
-            if mirror is not None and not white:
-                self._reflect(scene, raw, below, mirror, sea, tables)
+            for rows, cols, light in (reflection if isinstance(reflection, (list, tuple))
+                                      else reflection.result()):  # fmt: skip
+                raw[rows, cols] += light
             depth = np.where(below, water_depth, depth)
 
         if scene.fog_density > 0 and not white:
@@ -1310,8 +1395,13 @@ class PyrenderRenderer:
 
         return raw, masks, named, depth
 
-    def _reflect(self, scene: Scene, raw, water, mirror, sea: SeaLight, tables) -> None:
-        """Add to the ``water`` pixels of ``raw`` the parts their reflection meets.
+    def _reflection(self, scene: Scene, water, mirror, sea: SeaLight, tables) -> list:
+        """What the ``water`` pixels add to the raw frame for the parts their reflection meets.
+
+        Returns ``(rows, cols, light)`` slices of the frame and the light each pixel of
+        them adds (0 off the water), for the raw frame's ``raw[rows, cols] += light``. It
+        reads the parts' mirror pass alone, not the frame, so it may be computed beside the
+        background (:meth:`_compose`).
 
         The background (:func:`~colourgym.render._background.sea_background`) reflects the
         sky along each pixel's mirror ray; where that ray meets a part's mirror image
@@ -1338,7 +1428,7 @@ class PyrenderRenderer:
         keep = image_z < -_IN_PLANE
         hit, image_z = hit[keep], image_z[keep]
         if not len(hit) or not water.any():
-            return
+            return []
         rows, cols = np.divmod(hit, code_m.shape[1])
         at = code_m.ravel()[hit]
         if wet_offset:  # the wet band's image, as wet as the band
@@ -1376,7 +1466,8 @@ class PyrenderRenderer:
         n_groups = int(group.max()) + 1
         pairs, pair = np.unique(cols * n_groups + group, return_inverse=True)
         pair_col = pairs // n_groups
-        image = np.zeros((raw.shape[0], len(pairs), 3))
+        height = code_m.shape[0]
+        image = np.zeros((height, len(pairs), 3))
         image[rows, pair] = change
         far = np.zeros(len(pairs))
         np.maximum.at(far, pair, seen)
@@ -1387,7 +1478,7 @@ class PyrenderRenderer:
             bands = np.add.reduceat(image, starts, axis=0).reshape(len(starts), -1)
             full = np.flatnonzero(np.abs(bands).max(axis=1) > 0)
             image = np.einsum("rb,bk->rk", shares[:, full], bands[full], optimize=False)
-            image = image.reshape(raw.shape[0], len(pairs), 3)
+            image = image.reshape(height, len(pairs), 3)
         nearer = reach[:, pair_col] < far[None, :]
         for c in range(image.shape[-1]):  # a channel at a time (by_channel)
             np.multiply(image[..., c], nearer, out=image[..., c])
@@ -1400,24 +1491,29 @@ class PyrenderRenderer:
         # water pixels below a part costs several times more).
         top = int(np.argmax(water.any(axis=1)))
         ends = np.flatnonzero(np.diff(used) > 1) + 1
+        out = []
         for j0, j1 in zip(np.append(0, ends), np.append(ends, len(used)), strict=True):
             c0, c1 = used[j0], used[j1 - 1] + 1
             share = fresnel[top:, c0:c1] * water[top:, c0:c1]
-            raw[top:, c0:c1] += by_channel(share[..., None], total[top:, j0:j1])
+            out.append((slice(top, None), slice(c0, c1),
+                        by_channel(share[..., None], total[top:, j0:j1])))  # fmt: skip
+        return out
 
     def _per_camera(self, kind: str, camera: CameraPose, make, *extra):
         """``make()`` for ``camera`` (and ``extra``), kept: what depends on the camera alone.
 
         One cache for every such table; cleared when it holds many (cameras that move
-        every scene).
+        every scene). Both of a large frame's threads (:meth:`_frame`) read it.
         """
         key = (kind, camera.position, camera.target, camera.yfov, camera.width, camera.height,
                *extra)  # fmt: skip
-        if key not in self._rays:
-            if len(self._rays) > _CAMERA_TABLES:
-                self._rays.clear()
-            self._rays[key] = make()
-        return self._rays[key]
+        with self._tables_lock:
+            table = self._rays.get(key)
+            if table is None:
+                if len(self._rays) > _CAMERA_TABLES:
+                    self._rays.clear()
+                table = self._rays[key] = make()
+            return table
 
     def _view_terms(self, camera: CameraPose) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Each ray's cosine to the view axis, whether it meets the water, and the depth there.
@@ -1487,7 +1583,13 @@ class PyrenderRenderer:
         _shadow_map_of_far_faces(self._renderer)
 
     def close(self) -> None:
-        """Release this renderer's GL context (other renderers in the process keep theirs)."""
+        """Release this renderer's GL context (other renderers in the process keep theirs).
+
+        Its second thread, if a large frame started one, ends too.
+        """
+        if self._pool is not None:
+            self._pool.shutdown(wait=True)
+            self._pool, self._normals = None, None
         if self._renderer is not None:
             _release_offscreen(self._renderer)
             self._renderer = None

@@ -137,6 +137,66 @@ def test_a_frame_developed_a_band_at_a_time_is_the_whole_frames(shape, jpeg_qual
         assert np.array_equal(pipe.frame8(raw, 0.61, gains, noise), whole)
 
 
+@pytest.mark.parametrize("jpeg_quality", [None, 80])
+@pytest.mark.parametrize("shape", [(480, 640), (37, 700), (5, 3)])
+def test_a_frame_from_normals_drawn_before_in_two_threads_is_the_one_drawn_in_place(
+    shape, jpeg_quality
+):
+    """The noise's normals drawn ahead (all at once), the bands shared with a thread pool:
+    the frame of the draws made band by band, to the bit; without noise too."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    pipe = CameraPipeline(CameraModel(jpeg_quality=jpeg_quality))
+    raw = np.random.default_rng(3).gamma(0.5, 0.4, (*shape, 3))
+    gains = np.array([1.2, 1.0, 1.9])
+    in_place = pipe.frame8(raw, 0.7, gains, np.random.default_rng(11))
+    quiet = pipe.frame8(raw, 0.7, gains)
+    with ThreadPoolExecutor(1) as pool:
+        for executor in (None, pool):
+            normals = np.random.default_rng(11).standard_normal(raw.shape)
+            ahead = pipe.frame8(raw, 0.7, gains, normals=normals, executor=executor)
+            assert np.array_equal(ahead, in_place)
+            assert np.array_equal(pipe.frame8(raw, 0.7, gains, executor=executor), quiet)
+    assert not np.array_equal(in_place, quiet)
+    with pytest.raises(ValueError, match="normals of shape"):
+        pipe.frame8(raw, 0.7, gains, normals=np.zeros((2, 2, 3)))
+    with pytest.raises(ValueError, match="not both"):
+        pipe.frame8(raw, 0.7, gains, np.random.default_rng(1), normals=np.zeros(raw.shape))
+
+
+def test_a_large_frame_on_two_threads_is_the_one_threads_frame(monkeypatch):
+    """From THREADED_PIXELS up the noise is drawn beside the compositing and the camera's
+    bands shared: the same frame, and the render stream left where one thread leaves it."""
+    import colourgym.render._pyrender as module
+    from colourgym.render import PyrenderRenderer
+
+    scenes = [make_scenario(name, regime=regime, width=320, height=240)
+              .sample(np.random.default_rng(seed))
+              for seed, (name, regime) in enumerate(
+                  [("totems", "noon"), ("buoys", "sunset"), ("dock", "overcast")])]  # fmt: skip
+
+    def frames(threads=None):
+        rng = np.random.default_rng(5)
+        with PyrenderRenderer(320, 240, threads=threads) as r:
+            out = [r.render(scene, rng).image for scene in scenes]
+            out.append(r.render(scenes[0]).image)  # no noise
+            out.append(r.render_with_light(scenes[1], rng)[0].image)
+            threaded = r._pool is not None
+        return out, rng.random(), threaded
+
+    two, after_two, threaded = frames()
+    asked, after_asked, single_asked = frames(threads=1)
+    monkeypatch.setattr(module, "THREADED_PIXELS", 10**9)
+    one, after_one, single = frames()
+    assert threaded and not single and not single_asked
+    assert after_two == after_one == after_asked
+    for a, b, c in zip(two, one, asked, strict=True):
+        assert np.array_equal(a, b) and np.array_equal(a, c)
+    for bad in (0, 3, 1.5, True, "2"):
+        with pytest.raises(ValueError, match="threads must be 1, 2 or None"):
+            PyrenderRenderer(320, 240, threads=bad)
+
+
 def test_the_meters_frame_takes_away_what_each_pixel_was_given():
     """:meth:`Unmetered.removed_from` is the pixel-by-pixel subtraction, fog and all."""
     from colourgym.render._background import Unmetered
@@ -267,15 +327,20 @@ def test_the_largest_values_are_partitions(kind):
 
 
 def test_the_highlight_a_band_at_a_time_is_the_whole_frames():
+    """Band by band, and with half the bands on a thread pool's thread: the whole frame's."""
+    from concurrent.futures import ThreadPoolExecutor
+
     pipe = CameraPipeline()
     m = pipe._highlight_map
-    for shape in ((480, 640, 3), (40000, 3), (7, 3), (2, 5, 7, 3)):
-        raw = np.random.default_rng(6).gamma(0.5, 0.4, shape)
-        r, g, b = raw[..., 0], raw[..., 1], raw[..., 2]
-        plain = r * m[0, 0] + g * m[1, 0] + b * m[2, 0]
-        for c in (1, 2):
-            plain = np.maximum(plain, r * m[0, c] + g * m[1, c] + b * m[2, c])
-        assert np.array_equal(pipe.highlight(raw), plain)
+    with ThreadPoolExecutor(1) as pool:
+        for shape in ((480, 640, 3), (40000, 3), (7, 3), (2, 5, 7, 3)):
+            raw = np.random.default_rng(6).gamma(0.5, 0.4, shape)
+            r, g, b = raw[..., 0], raw[..., 1], raw[..., 2]
+            plain = r * m[0, 0] + g * m[1, 0] + b * m[2, 0]
+            for c in (1, 2):
+                plain = np.maximum(plain, r * m[0, c] + g * m[1, c] + b * m[2, c])
+            assert np.array_equal(pipe.highlight(raw), plain)
+            assert np.array_equal(pipe.highlight(raw, pool), plain)
 
 
 @pytest.mark.parametrize("dark", [None, 0.5, 1.0, 2.0, 0.0])
