@@ -8,6 +8,9 @@ from colourgym.bench import BenchResult, make_suite, rows_to_csv, run
 from colourgym.cli import main
 from colourgym.utils import ColourGymError
 
+# Today's default obs_mode and its FutureWarning are tests/test_deprecations.py's.
+pytestmark = pytest.mark.filterwarnings("ignore:.*default obs_mode changes:FutureWarning")
+
 SMALL = dict(n_seeds=2, budget=4, n_pool=12, n_test=12, checkpoints=(2, 4),
              obs_mode="features", learners=("spheres",))  # fmt: skip
 

@@ -5,6 +5,9 @@ from colourgym.bench import Suite, load_suite, rows_to_csv, run_suite
 from colourgym.cli import main
 from colourgym.utils import ColourGymError
 
+# Today's default obs_mode and its FutureWarning are tests/test_deprecations.py's.
+pytestmark = pytest.mark.filterwarnings("ignore:.*default obs_mode changes:FutureWarning")
+
 TOML = """
 [suite]
 name = "dusk-spheres"

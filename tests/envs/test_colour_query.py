@@ -7,6 +7,9 @@ import colourgym  # noqa: F401  (registers the environments)
 from colourgym.envs import ENV_SPECS
 from colourgym.utils import ColourGymError
 
+# Today's default obs_mode and its FutureWarning are tests/test_deprecations.py's.
+pytestmark = pytest.mark.filterwarnings("ignore:.*default obs_mode changes:FutureWarning")
+
 MODES = {
     "colourgym/ColourQuery-v0": ("image", "features", "both"),
     "colourgym/ColourPool-v0": ("features", "image"),

@@ -8,6 +8,9 @@ from colourgym.envs import TASK_ENV_IDS, InvalidAction
 from colourgym.scene import REGIMES, light_state
 from colourgym.utils import ColourGymError
 
+# Today's default obs_mode and its FutureWarning are tests/test_deprecations.py's.
+pytestmark = pytest.mark.filterwarnings("ignore:.*default obs_mode changes:FutureWarning")
+
 SECTIONS = ("Description", "Action Space", "Observation Space", "Rewards", "Starting State",
             "Episode End", "Arguments", "Version History")  # fmt: skip
 
