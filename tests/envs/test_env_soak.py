@@ -1,10 +1,11 @@
 """Long runs: a random agent and a learner-driven policy, with no error and flat memory.
 
-Each run takes ``COLOURGYM_SOAK_STEPS`` steps (10,000 by default, about 2.5 minutes for all
-of them on 2 cores; set it lower for a quick check) in features mode;
-benchmarks/env_soak.py runs the same in image mode too. The resident memory after the first
-fifth of the steps may grow by at most :data:`GROWTH_MIB` by the end: keeping one 160x120
-frame (56 KiB) or one scene a step would exceed it within 800 steps.
+Each run takes ``COLOURGYM_SOAK_STEPS`` steps (3,000 by default, about a minute for all of
+them on 2 cores; the scan-the-code ones are a reset a step) in features mode; the long runs
+are benchmarks/env_soak.py's (10,000 steps and more, in image mode too). The resident memory
+after the first fifth of the steps may grow by at most :data:`GROWTH_MIB` by the end:
+keeping one 160x120 frame (56 KiB) or one scene a step would exceed it within 800 steps,
+a third of the 2,400 after the first fifth.
 """
 
 import os
@@ -17,7 +18,7 @@ import colourgym  # noqa: F401  (registers the environments)
 from colourgym.envs import TASK_ENV_IDS, LearnerPolicy, task_policy
 from colourgym.learners import make_learner
 
-STEPS = int(os.environ.get("COLOURGYM_SOAK_STEPS", "10000"))
+STEPS = int(os.environ.get("COLOURGYM_SOAK_STEPS", "3000"))
 GROWTH_MIB = 8.0
 QUERY = "colourgym/ColourQuery-v0"
 
