@@ -15,6 +15,7 @@ from colourgym.utils import ColourGymError
 ROOT = Path(__file__).resolve().parents[1]
 
 
+@pytest.mark.slow  # end to end (subprocesses or a whole run): CI runs it
 def test_every_table_is_what_its_recorded_run_gives():
     done = subprocess.run([sys.executable, str(ROOT / "benchmarks" / "experiments.py"), "tables",
                            "--check"], capture_output=True, text=True, cwd=ROOT)  # fmt: skip

@@ -183,6 +183,7 @@ def test_pooled_summary_is_deterministic():
     assert pooled_summary(rows, n_boot=100) == pooled_summary(rows, n_boot=100)
 
 
+@pytest.mark.slow  # end to end (subprocesses or a whole run): CI runs it
 def test_bench_prints_and_writes_the_pooled_summary(tmp_path, capsys, monkeypatch):
     from colourgym import cli
     from colourgym.bench import _run

@@ -83,6 +83,7 @@ def test_render_with_a_bad_platform_is_an_error_not_a_traceback(tmp_path):
     assert not list(tmp_path.iterdir())
 
 
+@pytest.mark.slow  # end to end (subprocesses or a whole run): CI runs it
 @pytest.mark.skipif(not ON_EGL, reason="lists EGL devices")
 def test_info_lists_the_egl_devices_and_the_one_in_use():
     out = _cli("info", "--json", PYOPENGL_PLATFORM="egl")

@@ -47,12 +47,14 @@ def osmesa_runs():
     return _run("osmesa"), _run("osmesa")
 
 
+@pytest.mark.slow  # end to end (subprocesses or a whole run): CI runs it
 def test_osmesa_is_bit_identical_across_processes(osmesa_runs):
     a, b = osmesa_runs
     assert a["platform"] == "osmesa"
     assert a["frames"] == b["frames"]
 
 
+@pytest.mark.slow  # end to end (subprocesses or a whole run): CI runs it
 def test_osmesa_masks_match_egl(osmesa_runs):
     egl = _run("egl")
     assert [f["masks"] for f in egl["frames"]] == [f["masks"] for f in osmesa_runs[0]["frames"]]

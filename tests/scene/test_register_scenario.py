@@ -132,6 +132,7 @@ def test_bad_scenarios_are_one_line_errors(registered):
     assert isinstance(make_scenario("buoys").config, BuoysConfig)
 
 
+@pytest.mark.slow  # end to end (subprocesses or a whole run): CI runs it
 def test_the_guides_example_runs(docs):
     code = docs.block("guide/extend.md", "python", "register_scenario")
     namespace = {"__name__": "__main__"}  # as a user's script
