@@ -557,6 +557,8 @@ class CameraPipeline:
         gains = np.asarray(gains)
         if normals is not None and normals.shape != raw.shape:
             raise ColourGymError(f"normals of shape {normals.shape} for a frame of {raw.shape}")
+        if normals is not None and rng is not None:
+            raise ColourGymError("give the noise's rng or its normals, not both")
         if (raw.dtype != np.float64 or raw.ndim != 3 or not isinstance(exposure, float)
                 or gains.shape != raw.shape[-1:]):  # fmt: skip
             for top in range(0, h, rows):
@@ -568,8 +570,6 @@ class CameraPipeline:
                 image[top : top + rows] = self.to_srgb8(band, gains)
             return self.jpeg(image)
         bands = range(0, h, rows)
-        if normals is not None and rng is not None:
-            raise ColourGymError("give the noise's rng or its normals, not both")
         if executor is not None and rng is None and len(bands) > 1:
             half = bands[len(bands) // 2]
             other = executor.submit(self._frame_bands, raw, exposure, gains, None, normals,
@@ -591,7 +591,6 @@ class CameraPipeline:
         ``normals``).
         """
         matrix = self.correction.T
-        shot, read = self.model.shot_noise, self.model.read_noise
         shape = (min(rows, stop - start), *raw.shape[1:])
         signal, sigma = np.empty(shape), np.empty(shape)
         noise = np.empty(shape) if normals is None else None
@@ -603,10 +602,7 @@ class CameraPipeline:
             np.multiply(raw[top : top + m], exposure, out=a)
             x = a
             if rng is not None or normals is not None:
-                np.maximum(a, 0.0, out=b)
-                np.sqrt(b, out=b)
-                b *= shot
-                b += read
+                self._sigma(a, out=b)
                 if normals is None:
                     c = cast("np.ndarray", noise)[:m]
                     cast("np.random.Generator", rng).standard_normal(out=c)
@@ -655,9 +651,12 @@ class CameraPipeline:
             raise RuntimeError("JPEG encoding failed")
         return cv2.imdecode(buf, cv2.IMREAD_COLOR)[..., ::-1].copy()
 
-    def _sigma(self, raw: np.ndarray) -> np.ndarray:
-        """The noise's standard deviation at each value of ``raw``: shot and read noise."""
-        sigma = np.maximum(raw, 0.0)
+    def _sigma(self, raw: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+        """The noise's standard deviation at each value of ``raw``: shot and read noise.
+
+        Into ``out`` (``raw``'s shape) if given.
+        """
+        sigma = np.maximum(raw, 0.0, out=out)
         np.sqrt(sigma, out=sigma)
         sigma *= self.model.shot_noise
         sigma += self.model.read_noise

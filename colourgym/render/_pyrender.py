@@ -1143,22 +1143,18 @@ class PyrenderRenderer:
         if h * w < THREADED_PIXELS or self.threads == 1:
             return self._compose(scene, passes), None
         pool = self._threads()
-        pending: list = []
-
-        def draw() -> None:
-            if rng is not None:
-                buffer = self._normals
-                if buffer is None or buffer.shape != (h, w, 3):
-                    buffer = self._normals = np.empty((h, w, 3))
-                pending.append(pool.submit(rng.standard_normal, out=buffer))
-
+        normals = None
+        if rng is not None:
+            if self._normals is None or self._normals.shape != (h, w, 3):
+                self._normals = np.empty((h, w, 3))
+            normals = pool.submit(rng.standard_normal, out=self._normals)
         try:
-            composed = self._compose(scene, passes, pool=pool, then=draw)
+            composed = self._compose(scene, passes, pool=pool)
         except BaseException:
-            if pending:
-                pending[0].result()
+            if normals is not None:
+                normals.result()
             raise
-        return composed, (pending[0] if pending else None)
+        return composed, normals
 
     def _threads(self):
         """The renderer's second thread (:meth:`_frame`), started at its first large frame."""
@@ -1250,17 +1246,14 @@ class PyrenderRenderer:
         drawn = cast("np.ndarray", frame.masks.any(axis=0))
         return frame, np.where(drawn[..., None], linear, np.nan)
 
-    def _compose(self, scene: Scene, passes, *, white: bool = False, pool=None, then=None):
+    def _compose(self, scene: Scene, passes, *, white: bool = False, pool=None):
         """The raw image from the shading passes (``white``: of a matte white everywhere).
 
         The parts' light is composited at the pixels they cover only (by flat index, a small
-        share of most frames), the rest is the background's. ``then()``, if given, is
-        called first (it hands the noise's draws to ``pool``); with ``pool`` (a thread pool
-        of one) the parts' reflections in the water are computed there next, beside the
+        share of most frames), the rest is the background's. With ``pool`` (a thread pool
+        of one) the parts' reflections in the water are computed there, beside the
         background at sea.
         """
-        if then is not None:
-            then()
         sun_pass, sky_pass, water_pass, gloss_pass, code, depth, normals, mirror = passes
         sun = next(light for light in scene.lights if light.kind == "sun")
         sky = next(light for light in scene.lights if light.kind == "sky")
@@ -1359,15 +1352,16 @@ class PyrenderRenderer:
         rays = self._camera_rays(scene.camera)
         empty = code == 0
         sky_raw = pipe.raw(ones, scene.sky_radiance)
-        reflection: Any = ()
+        reflection = None  # what gives the parts' reflections in the water, when called
         if scene.environment != "room":
             along, down, water_depth = self._view_terms(scene.camera)
             below = empty & down
-            sea = _sea_light(scene, pipe)
+            if not white:
+                sea = _sea_light(scene, pipe)
             if mirror is not None and not white:
-                # The parts' reflections: on the pool's thread, if any, beside the background.
-                job = (self._reflection, scene, below, mirror, sea, tables)
-                reflection = pool.submit(*job) if pool is not None else job[0](*job[1:])
+                # On the pool's thread, if any, beside the background.
+                job = functools.partial(self._reflection, scene, below, mirror, sea, tables)
+                reflection = job if pool is None else pool.submit(job).result
         if white:
             raw = np.zeros((h, w, 3))
         elif scene.environment == "room":
@@ -1380,8 +1374,7 @@ class PyrenderRenderer:
             self._unmetered_scene = scene
         raw.reshape(-1, 3)[drawn] = part_raw
         if scene.environment != "room":
-            for rows, cols, light in (reflection if isinstance(reflection, (list, tuple))
-                                      else reflection.result()):  # fmt: skip
+            for rows, cols, light in reflection() if reflection is not None else ():
                 raw[rows, cols] += light
             depth = np.where(below, water_depth, depth)
 
