@@ -3,28 +3,11 @@
 from __future__ import annotations
 
 import argparse
-import math
 from pathlib import Path
 
 from colourgym.cli import _types as types
 from colourgym.cli._command import Command
 from colourgym.utils._errors import ColourGymError
-
-
-def _pair(what: str):
-    """Two comma-separated finite numbers (degrees), e.g. ``-6,90``."""
-
-    def parse(text: str) -> tuple[float, float]:
-        try:
-            a, b = (float(v) for v in text.split(","))
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"expected {what}, got {text!r}") from None
-        if not (math.isfinite(a) and math.isfinite(b)):
-            raise argparse.ArgumentTypeError(f"expected {what}, got {text!r}")
-        return a, b
-
-    parse.__name__ = "degrees"
-    return parse
 
 
 def add(parser: argparse.ArgumentParser) -> None:
@@ -35,11 +18,12 @@ def add(parser: argparse.ArgumentParser) -> None:
                         help="lookup-table cells per channel: 256 (every 8-bit colour, the "
                         "default), 128, 64, 32 or 16; for a model that sees the sun, cells "
                         "of each sun's table: 32 (the default), 16, 64 or 128")  # fmt: skip
-    parser.add_argument("--sun-elevation", type=_pair("MIN,MAX degrees, e.g. -6,90"),
+    parser.add_argument("--sun-elevation", type=types.number_pair("MIN,MAX degrees, e.g. -6,90"),
                         metavar="MIN,MAX",
                         help="a +sun model's table: the sun's elevations it spans (default "
                         "-6,90; a negative minimum as --sun-elevation=-6,90)")  # fmt: skip
-    parser.add_argument("--sun-step", type=_pair("ELEVATION,AZIMUTH degrees, e.g. 3,15"),
+    steps = types.number_pair("ELEVATION,AZIMUTH degrees, e.g. 3,15")
+    parser.add_argument("--sun-step", type=steps,
                         metavar="ELEVATION,AZIMUTH",
                         help="a +sun model's table: the steps of its grid of suns (default "
                         "3,15)")  # fmt: skip

@@ -116,6 +116,29 @@ def number(*, above: float | None = None, below: float | None = None) -> Callabl
     return parse
 
 
+def number_pair(expected: str) -> Callable[[str], tuple[float, float]]:
+    """Two comma-separated finite numbers, e.g. ``-6,90``; ``expected`` says what they are.
+
+    Returns
+    -------
+    callable
+        The argparse type: text to ``(float, float)``, or
+        :class:`argparse.ArgumentTypeError` saying ``expected <expected>, got '...'``.
+    """
+
+    def parse(text: str) -> tuple[float, float]:
+        try:
+            a, b = (float(v) for v in text.split(","))
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected {expected}, got {text!r}") from None
+        if not (math.isfinite(a) and math.isfinite(b)):
+            raise argparse.ArgumentTypeError(f"expected {expected}, got {text!r}")
+        return a, b
+
+    parse.__name__ = "number pair"
+    return parse
+
+
 def names(text: str) -> tuple[str, ...]:
     """A comma-separated list of names, blanks dropped; at least one."""
     out = tuple(n.strip() for n in text.split(",") if n.strip())

@@ -200,8 +200,13 @@ def _samples(X, labels, group, groups, sun=None) -> Samples:
 SUN_COLUMNS = ("sun_elevation", "sun_azimuth")
 
 
-def _read_sun(elevation: str | None, azimuth: str | None, what: str) -> tuple[float, float]:
-    """A row's sun position (NaN, NaN where both are empty), checked as a session checks it."""
+def read_sun(elevation: str | None, azimuth: str | None, what: str) -> tuple[float, float]:
+    """A row's sun position from its two columns' texts, ``(nan, nan)`` where both are empty.
+
+    The one check of ``sun_elevation``, ``sun_azimuth`` columns (CSV samples, image folders,
+    a session's answers and their archives): both or neither, the elevation within -90 to
+    90 degrees, the azimuth finite; otherwise one line starting with ``what``.
+    """
     el, az = (elevation or "").strip(), (azimuth or "").strip()
     if not el and not az:
         return (np.nan, np.nan)
@@ -259,7 +264,7 @@ def read_csv_samples(path: Path) -> Samples:
                 if not row[3].strip():
                     raise ColourGymError(f"{path} line {lineno}: the label is empty")
                 if width == 6:
-                    suns.append(_read_sun(row[4], row[5], f"{path} line {lineno}"))
+                    suns.append(read_sun(row[4], row[5], f"{path} line {lineno}"))
                 X.append(rgb)
                 labels.append(row[3].strip())
                 if len(X) > MAX_IMPORT:
@@ -365,7 +370,7 @@ def read_folder_samples(folder: Path) -> Samples:
                 if not (row.get("label") or "").strip():
                     raise ColourGymError(f"{what}: the label is empty")
                 if with_sun:
-                    suns.append(_read_sun(row["sun_elevation"], row["sun_azimuth"], what))
+                    suns.append(read_sun(row["sun_elevation"], row["sun_azimuth"], what))
                 X.append(_mean(image, mask, what))
                 labels.append(row["label"].strip())
     except UnicodeDecodeError:

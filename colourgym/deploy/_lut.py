@@ -89,6 +89,13 @@ def cell_centres(cells: int) -> np.ndarray:
     return (np.arange(cells) + 0.5) * (256.0 / cells) - 0.5
 
 
+def cell_colours(cells: int) -> np.ndarray:
+    """``(cells ** 3, 3)`` every cell's centre colour, in the table's C order (r, g, b)."""
+    c = cell_centres(cells)
+    r, g, b = np.meshgrid(c, c, c, indexing="ij")
+    return np.stack([r.ravel(), g.ravel(), b.ravel()], axis=1)
+
+
 @dataclass(frozen=True, eq=False)
 class LookupTable:
     """Class and confidence of every cell of the RGB cube.
@@ -149,9 +156,7 @@ class LookupTable:
             raise ColourGymError(f"a table holds at most 255 classes, not {len(names)}")
         answer = answerer(estimator.predict_proba, estimator.classes_, names, chunk)
         grid_cells = REFINE_FROM if cells == 256 else cells
-        c = cell_centres(grid_cells)
-        r, g, b = np.meshgrid(c, c, c, indexing="ij")
-        labels, conf = answer(np.stack([r.ravel(), g.ravel(), b.ravel()], axis=1))
+        labels, conf = answer(cell_colours(grid_cells))
         if cells == 256:
             labels, conf = _refine(labels, conf, grid_cells, answer, samples)
         shape = (cells, cells, cells)
@@ -472,9 +477,7 @@ class SunLookupTable:
         if len(names) > 255:
             raise ColourGymError(f"a table holds at most 255 classes, not {len(names)}")
         elevations, azimuths = sun_grid(elevation, step)
-        c = cell_centres(cells)
-        r, g, b = np.meshgrid(c, c, c, indexing="ij")
-        colours = np.stack([r.ravel(), g.ravel(), b.ravel()], axis=1)
+        colours = cell_colours(cells)
         shape = (len(elevations), len(azimuths), cells, cells, cells)
         labels, codes = np.empty(shape, np.uint8), np.empty(shape, np.uint8)
         answer = answerer(estimator.predict_proba, estimator.classes_, names, chunk)

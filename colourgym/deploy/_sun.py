@@ -53,6 +53,20 @@ def _degrees(value, what: str) -> np.ndarray:
         raise ColourGymError(f"{what} must be a number of degrees, got {value!r}") from None
 
 
+def finite_degrees(value, what: str) -> float:
+    """One finite number of degrees from ``value`` (a number or its text).
+
+    Anything else is one line saying that ``what`` must be one.
+    """
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        number = float("nan")
+    if not np.isfinite(number):
+        raise ColourGymError(f"{what} must be a finite number of degrees, got {value!r}")
+    return number
+
+
 def _check_place(latitude, longitude) -> tuple[np.ndarray, np.ndarray]:
     lat = _degrees(latitude, "latitude")
     lon = _degrees(longitude, "longitude")

@@ -39,6 +39,7 @@ from typing import Any
 
 import numpy as np
 
+from colourgym.deploy._data import read_sun
 from colourgym.utils._errors import ColourGymError, ColourGymRuntimeError
 from colourgym.utils._files import fsync_dir, write_atomic
 
@@ -336,19 +337,7 @@ class TeachSession:
         for lineno, row in enumerate(rows, 2):
             row = {**row, "sun_elevation": row.get("sun_elevation") or "",
                    "sun_azimuth": row.get("sun_azimuth") or ""}  # fmt: skip
-            if bool(row["sun_elevation"]) != bool(row["sun_azimuth"]):
-                raise ColourGymError(f"{path} line {lineno}: give both sun_elevation and "
-                                     "sun_azimuth, or neither")  # fmt: skip
-            if row["sun_elevation"]:
-                try:
-                    el, az = float(row["sun_elevation"]), float(row["sun_azimuth"])
-                except ValueError:
-                    el = az = float("nan")
-                if not (np.isfinite(el) and np.isfinite(az) and abs(el) <= 90.0):
-                    raise ColourGymError(
-                        f"{path} line {lineno}: sun_elevation must be -90 to 90 degrees and "
-                        "sun_azimuth finite degrees"
-                    )
+            read_sun(row["sun_elevation"], row["sun_azimuth"], f"{path} line {lineno}")
             try:
                 rgb = np.array([float(row[c]) for c in "rgb"])
                 ident = int(row["id"])

@@ -315,16 +315,6 @@ def _time(value) -> float:
     return when.timestamp()
 
 
-def _degrees(name: str, value) -> float:
-    try:
-        number = float(value)
-    except (TypeError, ValueError):
-        number = float("nan")
-    if not np.isfinite(number):
-        raise ColourGymError(f"{name} must be finite degrees, got {value!r}")
-    return number
-
-
 class FrameSun:
     """The sun's position of frames whose source does not know it, from the person's settings.
 
@@ -341,7 +331,7 @@ class FrameSun:
         self, *, sun=None, time=None, latitude=None, longitude=None, heading=None,
         camera_yaw=None,
     ) -> None:  # fmt: skip
-        from colourgym.deploy._sun import _check_place
+        from colourgym.deploy._sun import _check_place, finite_degrees
         from colourgym.learners._pipeline import check_sun
 
         place = {"--latitude": latitude, "--longitude": longitude, "--heading": heading}
@@ -376,8 +366,8 @@ class FrameSun:
             )
         lat, lon = _check_place(latitude, longitude)
         self.place = (float(lat), float(lon))
-        self.heading = _degrees("--heading", heading)
-        self.camera_yaw = _degrees("--camera-yaw", 0.0 if camera_yaw is None else camera_yaw)
+        self.heading = finite_degrees(heading, "--heading")
+        self.camera_yaw = finite_degrees(0.0 if camera_yaw is None else camera_yaw, "--camera-yaw")
 
     @property
     def given(self) -> bool:

@@ -322,17 +322,14 @@ def _sun_json(sun) -> list[float] | None:
 
 def _row_sun(row: dict[str, Any], lineno: int) -> tuple[float, float] | None:
     """An archive row's sun (``sun_elevation``, ``sun_azimuth``), checked; ``None`` if blank."""
-    from colourgym.learners._pipeline import check_sun
+    from colourgym.deploy._data import read_sun
 
-    el, az = row.get("sun_elevation") or "", row.get("sun_azimuth") or ""
-    if not el and not az:
-        return None
     try:
-        sun = check_sun([float(el), float(az)])[0]
-    except (ValueError, ColourGymError):
-        raise TeachError(f"labels.csv line {lineno}: sun_elevation must be -90 to 90 degrees "
-                         "and sun_azimuth finite degrees, both given", 422) from None  # fmt: skip
-    return float(sun[0]), float(sun[1])
+        el, az = read_sun(row.get("sun_elevation"), row.get("sun_azimuth"),
+                          f"labels.csv line {lineno}")  # fmt: skip
+    except ColourGymError as exc:
+        raise TeachError(str(exc), 422) from None
+    return None if np.isnan(el) else (el, az)
 
 
 def load_answers_zip(station: Station, path: Path) -> int:

@@ -114,7 +114,7 @@ def test_a_simulated_source_gives_each_answer_its_scene_s_sun(scene_station, tmp
 
         for el, az, says in (("", "", "line 3: no sun_elevation"),
                              ("95", "10", "line 3: sun_elevation must be -90 to 90"),
-                             ("20", "", "line 3: sun_elevation must be -90 to 90")):  # fmt: skip
+                             ("20", "", "line 3: give both sun_elevation and")):  # fmt: skip
             rows = list(csv.DictReader(io.StringIO(labels)))
             rows[1]["sun_elevation"], rows[1]["sun_azimuth"] = el, az
             r = upload(rows)

@@ -68,16 +68,12 @@ def _param(name: str, default):
 
 def _number(name: str) -> float | None:
     """A private float parameter, ``None`` if unset; one line if it is not a number."""
+    from colourgym.deploy._sun import finite_degrees
+
     value = rospy.get_param(f"~{name}", None)
     if value is None or value == "":
         return None
-    try:
-        number = float(value)
-    except (TypeError, ValueError):
-        number = float("nan")
-    if not np.isfinite(number):
-        raise ColourGymError(f"parameter ~{name} must be a number of degrees, got {value!r}")
-    return number
+    return finite_degrees(value, f"parameter ~{name}")
 
 
 class SunSource:
