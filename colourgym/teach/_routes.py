@@ -25,7 +25,7 @@ from typing import Any
 import numpy as np
 
 from colourgym.teach._guard import COOKIE, Guard, TeachError, json_body, receive_upload
-from colourgym.teach._session import TeachSession
+from colourgym.teach._session import TeachSession, sun_json
 from colourgym.teach._sources import FrameGone
 from colourgym.teach._station import Station, load_answers_zip
 from colourgym.utils._errors import ColourGymError, ColourGymException, require
@@ -203,7 +203,7 @@ def _public_info(frame) -> dict[str, Any]:
     out = {k: v for k, v in frame.info.items()
            if k in ("source", "scenario", "regime", "scene_seed")}  # fmt: skip
     if frame.sun is not None:  # elevation, azimuth from the camera's heading
-        out["sun"] = [round(float(v), 2) for v in frame.sun]
+        out["sun"] = sun_json(frame.sun)
     return out
 
 

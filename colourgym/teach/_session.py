@@ -104,6 +104,11 @@ def check_plain(model, path) -> None:
         )
 
 
+def sun_json(sun) -> list[float] | None:
+    """A sun's elevation and azimuth as the page shows them (2 decimals), or ``None``."""
+    return None if sun is None else [round(float(v), 2) for v in sun]
+
+
 @dataclass
 class Answer:
     """One answer of the person: what was named, and everything known when it was."""
@@ -122,9 +127,8 @@ class Answer:
     def to_json(self) -> dict[str, Any]:
         """The answer as the page shows it."""
         r = self.row
-        sun = self.sun
         return {
-            "sun": None if sun is None else [round(sun[0], 2), round(sun[1], 2)],
+            "sun": sun_json(self.sun),
             "id": self.id, "label": self.label, "rgb": [round(float(v), 2) for v in self.rgb],
             "guess": r.get("guess") or None,
             "confidence": float(r["confidence"]) if r.get("confidence") else None,

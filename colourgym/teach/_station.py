@@ -21,7 +21,7 @@ from typing import Any
 import numpy as np
 
 from colourgym.teach._guard import TeachError, check_inside, unpack_archive
-from colourgym.teach._session import TeachSession
+from colourgym.teach._session import TeachSession, sun_json
 from colourgym.teach._sources import FrameHub
 from colourgym.utils._errors import ColourGymError
 
@@ -185,7 +185,7 @@ class Station:
         rgb = frame.image[mask].mean(axis=0)
         name, conf = self.session.guess(rgb, frame.sun)
         return {"guess": name, "confidence": conf, "rgb": [round(float(v), 2) for v in rgb],
-                "sun": _sun_json(frame.sun)}  # fmt: skip
+                "sun": sun_json(frame.sun)}  # fmt: skip
 
     def add(self, body: dict[str, Any]) -> dict[str, Any]:
         """Record an answer (synced to disk before this returns)."""
@@ -314,10 +314,6 @@ class Station:
     def version(self) -> int:
         """Changes whenever anything a page shows changes (answers, model, question)."""
         return self.session.version * 100_003 + self.ask_version
-
-
-def _sun_json(sun) -> list[float] | None:
-    return None if sun is None else [round(float(v), 2) for v in sun]
 
 
 def _row_sun(row: dict[str, Any], lineno: int) -> tuple[float, float] | None:
