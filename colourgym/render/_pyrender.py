@@ -854,9 +854,10 @@ class PyrenderRenderer:
     threads
         Threads a frame of :data:`THREADED_PIXELS` or more takes (``1`` or ``2``; the
         default ``None``: 2): the second computes what the first does not wait for (the
-        noise's draws, the reflections, half the camera's bands), the same frame in about
-        15 % less wall time at 640x480 and a few per cent more CPU time. ``1`` where other
-        processes render beside it on every core. Smaller frames take one.
+        noise's draws, the reflections, half the camera's bands), the same frame in 15-25 %
+        less wall time from 480x360 up (a few per cent at 320x240) for about the same CPU
+        time. ``1`` where other processes render beside it on every core. Smaller frames
+        take one.
     """
 
     #: Whether the frame's passes are drawn each into framebuffers of its own and read
