@@ -48,8 +48,9 @@ def _stages(renderer, scenes, baseline) -> dict:
 
     The stages: the GL passes (shading, segmentation), the compositing (spectra, the sky and
     the water; from 320x240 up the noise's draws and the reflections on a second thread
-    beside it), the camera (metering, the rest of the noise's wait, encoding). Medians of each scene's time, one stage after another on
-    the same scene, are steadier than means on a shared machine.
+    beside it), the camera (metering, the rest of the noise's wait, encoding). Medians of each
+    scene's time, one stage after another on the same scene, are steadier than means on a
+    shared machine.
     """
     names = ("baseline", "passes", "compose", "camera")
     times = {k: [] for k in names}
