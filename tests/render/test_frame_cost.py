@@ -10,6 +10,7 @@ from colourgym.optics import CameraModel
 from colourgym.optics._camera import CameraPipeline, _column_means
 from colourgym.render._geometry import scene_parts
 from colourgym.scene import make_scenario
+from colourgym.utils._errors import ColourGymError
 
 STATISTICS = ("mean", "centre", "minkowski", "bright", "log_mean", "highlight")
 
@@ -166,14 +167,17 @@ def test_a_frame_from_normals_drawn_before_in_two_threads_is_the_one_drawn_in_pl
 
 def test_a_large_frame_on_two_threads_is_the_one_threads_frame(monkeypatch):
     """From THREADED_PIXELS up the noise is drawn beside the compositing and the camera's
-    bands shared: the same frame, and the render stream left where one thread leaves it."""
+    bands shared: the same frame, in a room too, and the render stream left where one thread
+    leaves it; a scene of another size is refused before anything is drawn from it."""
     import colourgym.render._pyrender as module
     from colourgym.render import PyrenderRenderer
 
     scenes = [make_scenario(name, regime=regime, width=320, height=240)
               .sample(np.random.default_rng(seed))
               for seed, (name, regime) in enumerate(
-                  [("totems", "noon"), ("buoys", "sunset"), ("dock", "overcast")])]  # fmt: skip
+                  [("totems", "noon"), ("buoys", "sunset"), ("dock", "overcast"),
+                   ("webcam", "indoor")])]  # fmt: skip
+    small = make_scenario("totems", width=160, height=120).sample(np.random.default_rng(0))
 
     def frames(threads=None):
         rng = np.random.default_rng(5)
@@ -182,6 +186,10 @@ def test_a_large_frame_on_two_threads_is_the_one_threads_frame(monkeypatch):
             out.append(r.render(scenes[0]).image)  # no noise
             out.append(r.render_with_light(scenes[1], rng)[0].image)
             threaded = r._pool is not None
+            state = rng.bit_generator.state
+            with pytest.raises(ColourGymError, match="renderer is 320x240"):
+                r.render(small, rng)
+            assert rng.bit_generator.state == state
         return out, rng.random(), threaded
 
     two, after_two, threaded = frames()
