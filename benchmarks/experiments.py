@@ -4,7 +4,7 @@
     python benchmarks/experiments.py tables                     # the pages' tables, rewritten
     python benchmarks/experiments.py tables --check             # exit 1 where one differs
 
-Each table of the pages under ``docs/experiments/`` stands between two marks,
+Each table of the pages under ``docs/experiments/`` (and the README's one) stands between two marks,
 ``<!-- table: NAME -->`` and ``<!-- end of table: NAME -->`` (comments, unseen on the site and
 on GitHub), and is written here from the result files of the run it reports: a suite's
 ``manifest.json`` (the suite, the seeds, the versions and the machine), its ``summary.csv``
@@ -30,6 +30,8 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 RESULTS = HERE / "results"
 PAGES = HERE.parent / "docs" / "experiments"
+#: The README, which holds one table too (``readme-day``).
+README = HERE.parent / "README.md"
 
 #: The files of a suite's run that are kept, and those kept only where a table reads curves.
 KEPT = ("manifest.json", "summary.csv", "pooled.json")
@@ -152,6 +154,35 @@ def day_sun_summary() -> str:
     return "\n".join(lines) + "\n"
 
 
+#: The README's glance at the day: the best pipeline on the fixed camera, the regimes the
+#: targets name.
+README_DAY_PIPELINE = "prior-knn@lab+sun"
+README_DAY_REGIMES = ("golden-hour", "overcast", "haze", "sunset")
+
+
+def readme_day() -> str:
+    """Pre-trained and topped up with 20 answers, the best pipeline's loss to noon by scenario."""
+    import numpy as np
+
+    day = _script("day_table")
+    table = _day_sun()["fixed 5500 K"]
+    learner = README_DAY_PIPELINE
+    lines = ["| scenario | noon, +0 | noon, +20 | " + " | ".join(README_DAY_REGIMES)
+             + " | +0 / ceiling, worst regime |",
+             "|---|---|---|" + "---|" * (len(README_DAY_REGIMES) + 1)]  # fmt: skip
+    for s in ("totems", "buoys", "dock"):
+        noon = list(table[(s, "noon", learner)].values())
+        before = np.mean([r.values["accuracy_before"] for r in noon])
+        after = np.mean([day._at(r, 20) for r in noon])
+        gaps = [f"{np.mean(day.noon_gaps(table, s, g, learner)):+.1f}" for g in README_DAY_REGIMES]
+        share = min(np.mean([r.values["accuracy_before"] / r.values["ceiling"]
+                             for r in table[key].values()])
+                    for key in table if key[0] == s and key[2] == learner)  # fmt: skip
+        lines.append(f"| {s} | {before:.3f} | {after:.3f} | " + " | ".join(gaps)
+                     + f" | {share:.2f} |")  # fmt: skip
+    return "\n".join(lines) + "\n"
+
+
 #: Each table's name (its marks in the pages) and what makes it.
 BUILDERS: dict[str, Callable[[], str]] = {
     "standard": standard,
@@ -163,6 +194,7 @@ BUILDERS: dict[str, Callable[[], str]] = {
     "low-sun": low_sun,
     "day-sun": day_sun,
     "day-sun-summary": day_sun_summary,
+    "readme-day": readme_day,
 }
 
 
@@ -189,7 +221,7 @@ def _marks(name: str) -> re.Pattern:
 
 def tables(check: bool) -> int:
     """Rewrite every table in its page (or, with ``check``, say which differ); 1 if any do."""
-    pages = {path: path.read_text() for path in sorted(PAGES.glob("*.md"))}
+    pages = {path: path.read_text() for path in [*sorted(PAGES.glob("*.md")), README]}
     stale, missing = [], []
     for name, build in BUILDERS.items():
         found = [path for path, text in pages.items() if _marks(name).search(text)]
