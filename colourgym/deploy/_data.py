@@ -212,16 +212,16 @@ def read_sun(elevation: str | None, azimuth: str | None, what: str) -> tuple[flo
         return (np.nan, np.nan)
     if not el or not az:
         raise ColourGymError(f"{what}: give both sun_elevation and sun_azimuth, or neither")
+    from colourgym.learners._pipeline import check_sun  # the one rule for a sun's position
+
     try:
-        sun = float(el), float(az)
-    except ValueError:
-        sun = (np.nan, np.nan)
-    if not (np.isfinite(sun[0]) and np.isfinite(sun[1]) and abs(sun[0]) <= 90.0):
+        sun = check_sun([float(el), float(az)])[0]
+    except (ValueError, ColourGymError):
         raise ColourGymError(
             f"{what}: sun_elevation must be -90 to 90 degrees and sun_azimuth finite degrees, "
             f"got {el!r}, {az!r}"
-        )
-    return sun
+        ) from None
+    return float(sun[0]), float(sun[1])
 
 
 def read_csv_samples(path: Path) -> Samples:

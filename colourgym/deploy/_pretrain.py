@@ -425,14 +425,14 @@ def check_sun_cells(pipeline, cells: Sequence[tuple[str, str]]) -> None:
         )
 
 
-def check_data_pipeline(pipeline, samples=None) -> None:
+def check_data_pipeline(pipeline, samples) -> None:
     """Refuse samples read from files for a pipeline that needs what their frames said.
 
     A pipeline that divides out the frame's light is refused whatever the samples: a file
     holds mean colours, not their frames. One that sees the sun's position (``+sun``) takes
-    ``samples`` (:class:`~colourgym.deploy.Samples`) whose files gave every one's sun (a
-    teaching session's answers, a CSV or ``labels.csv`` with ``sun_elevation`` and
-    ``sun_azimuth``); without ``samples`` it is refused.
+    ``samples`` (:class:`~colourgym.deploy.Samples`) only where their files gave every
+    one's sun (a teaching session's answers, a CSV or ``labels.csv`` with ``sun_elevation``
+    and ``sun_azimuth``).
     """
     if pipeline.constancy is not None:
         raise ColourGymError(
@@ -443,12 +443,6 @@ def check_data_pipeline(pipeline, samples=None) -> None:
         )
     if not pipeline.sun_feature:
         return
-    if samples is None:
-        raise ColourGymError(
-            f"the feature pipeline {pipeline.name!r} sees the sun's position, and samples "
-            "read from files are mean colours without it; add real answers with "
-            "ColourNamer.add (give it the frame's sun=), or leave out +sun"
-        )
     lacking = samples.without_sun()
     if lacking.any():
         where = samples.sources(lacking)
