@@ -62,9 +62,10 @@ def _stages(renderer, scenes, baseline) -> dict:
         t1, c1 = time.perf_counter(), time.process_time()
         passes = renderer._passes(scene)
         t2, c2 = time.perf_counter(), time.process_time()
-        composed, normals = renderer._composed(scene, passes, noise)
+        pool, normals = renderer._beside(passes, noise)  # as PyrenderRenderer._frame
+        composed = renderer._compose(scene, passes, pool=pool)
         t3, c3 = time.perf_counter(), time.process_time()
-        renderer._finish(scene, composed, noise, normals)
+        renderer._finish(scene, composed, noise, normals, pool)
         t4, c4 = time.perf_counter(), time.process_time()
         for k, dt, dc in zip(names, (t1 - t0, t2 - t1, t3 - t2, t4 - t3),
                              (c1 - c0, c2 - c1, c3 - c2, c4 - c3), strict=True):  # fmt: skip

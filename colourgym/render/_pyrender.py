@@ -1127,35 +1127,30 @@ class PyrenderRenderer:
         computed, and the camera's bands are shared between the two threads: the same
         frame, in less wall time where a second core is free. Below it, one thread does all.
         """
-        composed, normals = self._composed(scene, passes, rng)
+        pool, normals = self._beside(passes, rng)
         try:
-            return self._finish(scene, composed, rng, normals=normals)
+            composed = self._compose(scene, passes, pool=pool)
+            return self._finish(scene, composed, rng, normals=normals, pool=pool)
         finally:
             if normals is not None:
                 normals.result()  # drawn, whatever happened: the stream is the caller's again
 
-    def _composed(self, scene: Scene, passes, rng):
-        """:meth:`_compose` of ``passes``, and the noise's draws being made beside it.
+    def _beside(self, passes, rng):
+        """The second thread of the frame of ``passes`` and the noise's draws it is making.
 
-        The draws are a future of them, or ``None`` (no noise, or a frame below
-        :data:`THREADED_PIXELS`).
+        ``(pool, normals)``: the thread pool (``None`` for a frame below
+        :data:`THREADED_PIXELS` or with :attr:`threads` 1) and the future of the draws from
+        ``rng`` (``None`` without a pool or without noise), to be awaited whatever happens.
         """
         h, w = passes[4].shape
         if h * w < THREADED_PIXELS or self.threads == 1:
-            return self._compose(scene, passes), None
+            return None, None
         pool = self._threads()
-        normals = None
-        if rng is not None:
-            if self._normals is None or self._normals.shape != (h, w, 3):
-                self._normals = np.empty((h, w, 3))
-            normals = pool.submit(rng.standard_normal, out=self._normals)
-        try:
-            composed = self._compose(scene, passes, pool=pool)
-        except BaseException:
-            if normals is not None:
-                normals.result()
-            raise
-        return composed, normals
+        if rng is None:
+            return pool, None
+        if self._normals is None or self._normals.shape != (h, w, 3):
+            self._normals = np.empty((h, w, 3))
+        return pool, pool.submit(rng.standard_normal, out=self._normals)
 
     def _threads(self):
         """The renderer's second thread (:meth:`_frame`), started at its first large frame."""
@@ -1165,11 +1160,13 @@ class PyrenderRenderer:
             self._pool = ThreadPoolExecutor(1, thread_name_prefix="colourgym-frame")
         return self._pool
 
-    def _finish(self, scene: Scene, composed, rng, normals=None) -> tuple[Frame, np.ndarray, float]:
+    def _finish(self, scene: Scene, composed, rng, normals=None,
+                pool=None) -> tuple[Frame, np.ndarray, float]:  # fmt: skip
         """The camera on a raw image: the frame, its white-balance gains and exposure.
 
-        ``normals``: the noise's draws from ``rng``, being made (a future, :meth:`_frame`),
-        awaited once the camera has metered.
+        ``normals``: the noise's draws from ``rng``, being made (a future, :meth:`_beside`),
+        awaited once the camera has metered; ``pool``: the frame's second thread, which
+        takes half the meter's highlight and of the camera's bands, if any.
         """
         raw, masks, named, depth = composed
         pipe = self.pipeline
@@ -1181,7 +1178,7 @@ class PyrenderRenderer:
             # Only what this camera reads: the statistics it does not take are whole passes
             # over the frame.
             metered = self._metered(scene, raw, depth)
-            means = pipe.frame_means(metered, pipe.frame_statistics(indoors), self._pool)
+            means = pipe.frame_means(metered, pipe.frame_statistics(indoors), pool)
         if pipe.metered(indoors):
             scale = float(pipe.frame_exposure(means, mode))
         else:
@@ -1192,7 +1189,7 @@ class PyrenderRenderer:
             gains = pipe.gains(illuminant=scene.illuminant())
         if normals is not None:
             rng, normals = None, normals.result()
-        image = pipe.frame8(raw, scale, gains, rng, normals=normals, executor=self._pool)
+        image = pipe.frame8(raw, scale, gains, rng, normals=normals, executor=pool)
         frame = Frame(
             image=image, masks=masks, named_masks=named, depth=depth, backend=self.backend
         )
